@@ -1,0 +1,53 @@
+//! `trimule fk`: joints to poses.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use miette::{Result, miette};
+use trimule::{Joints, Robot, read_numeric_csv};
+
+use crate::Cli;
+use crate::io::{Format, Table, read_input, robot, write_stdout};
+
+/// Forward kinematics: joint values to tool poses, by Newton's method.
+///
+/// Reads CSV with the header `q1,q2,q3,theta4,theta5` (mm and rad). Each row is solved from
+/// the previous row's passive limb, as along a path; the first from the home configuration
+/// (wrist centre at the centre of the task workspace). Writes `x,y,z` (tool tip, mm),
+/// `wx,wy,wz` (tool axis, spindle to tip), `theta1,theta2,q4` (passive limb) and the Newton
+/// `iterations`. The tolerance and iteration limit come from the robot configuration's
+/// `[forward_kinematics]` table; a row that does not converge is an error naming its line.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// Input CSV, or `-` for standard input (the default).
+    #[arg(value_name = "FILE|-")]
+    input: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+}
+
+const COLUMNS: &[&str] = &["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", "q4", "iterations"];
+
+pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
+    let robot = robot(cli)?;
+    let input = read_input(args.input.as_deref())?;
+    let rows = read_numeric_csv(input.bytes.as_slice(), ["q1", "q2", "q3", "theta4", "theta5"])
+        .map_err(|e| miette!("{}: {e}", input.name))?;
+    let mut seed = robot.home();
+    let mut table = Table { columns: COLUMNS, rows: Vec::with_capacity(rows.len()) };
+    for row in rows {
+        let joints = Joints::from_array(row.values);
+        let fk = robot
+            .forward(&joints, &seed)
+            .map_err(|e| miette!("{}: line {}: {e}", input.name, row.line))?;
+        seed = fk.passive;
+        let (r, w) = (fk.pose.tip(), fk.pose.axis());
+        let p = fk.passive;
+        #[allow(clippy::cast_precision_loss)]
+        let iterations = fk.iterations as f64;
+        table.rows.push(vec![r.x, r.y, r.z, w.x, w.y, w.z, p.theta1, p.theta2, p.q4, iterations]);
+    }
+    write_stdout(&table.render(args.format))?;
+    Ok(ExitCode::SUCCESS)
+}

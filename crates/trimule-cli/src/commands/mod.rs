@@ -1,0 +1,3 @@
+pub(crate) mod config;
+pub(crate) mod fk;
+pub(crate) mod ik;

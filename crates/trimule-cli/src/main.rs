@@ -1,0 +1,57 @@
+//! `trimule`: non-singular tool paths and joint programs for the TriMule hybrid robot.
+
+mod commands;
+mod io;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Non-singular tool paths and joint programs for hybrid machining robots with an A/C wrist
+/// (the TriMule).
+///
+/// Units are millimetres and radians. The tool axis of a pose points from the spindle to the
+/// tool tip, in the robot frame {R0}; CAM files, whose axes point the other way, are converted
+/// on reading.
+#[derive(Debug, Parser)]
+#[command(name = "trimule", version, about, long_about, max_term_width = 100)]
+struct Cli {
+    /// Robot configuration (TOML); the paper's TriMule when absent. See `trimule config init`.
+    #[arg(long, global = true, value_name = "FILE")]
+    robot: Option<std::path::PathBuf>,
+
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    Ik(commands::ik::Args),
+    Fk(commands::fk::Args),
+    #[command(subcommand)]
+    Config(commands::config::Command),
+}
+
+fn main() -> ExitCode {
+    // Messages name files and lines; wrapping would split them where people grep.
+    miette::set_hook(Box::new(|_| {
+        Box::new(miette::MietteHandlerOpts::new().wrap_lines(false).build())
+    }))
+    .expect("the report handler is set once");
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Ik(args) => commands::ik::run(&cli, args),
+        Command::Fk(args) => commands::fk::run(&cli, args),
+        Command::Config(command) => commands::config::run(&cli, command),
+    };
+    match result {
+        Ok(code) => code,
+        Err(report) => {
+            if io::is_broken_pipe(&report) {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("{report:?}");
+            ExitCode::from(io::EXIT_ERROR)
+        }
+    }
+}

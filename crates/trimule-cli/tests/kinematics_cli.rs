@@ -1,0 +1,174 @@
+//! `trimule ik`, `trimule fk` and `trimule config` from the outside.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn trimule() -> Command {
+    Command::cargo_bin("trimule").unwrap()
+}
+
+fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    (header, rows)
+}
+
+const POSES: &str = "x,y,z,wx,wy,wz\n0,-17.45,1350.15,0,0.01745,0.99985\n120,-250,1450,0.2,0.1,1\n";
+
+#[test]
+fn ik_writes_one_row_per_pose_and_fk_brings_the_poses_back() {
+    let out = trimule().arg("ik").write_stdin(POSES).assert().success().get_output().stdout.clone();
+    let (header, rows) = parse_csv(std::str::from_utf8(&out).unwrap());
+    assert_eq!(
+        header,
+        ["q1", "q2", "q3", "q4", "theta1", "theta2", "theta4", "theta5", "eps", "mu"]
+    );
+    assert_eq!(rows.len(), 2);
+    // The first pose lies in the y0-z0 plane: legs 2 and 3 are equal.
+    assert!((rows[0][1] - rows[0][2]).abs() < 1e-9);
+
+    let mut joints = String::from("q1,q2,q3,theta4,theta5\n");
+    for r in &rows {
+        joints.push_str(&format!("{},{},{},{},{}\n", r[0], r[1], r[2], r[6], r[7]));
+    }
+    let out =
+        trimule().arg("fk").write_stdin(joints).assert().success().get_output().stdout.clone();
+    let (header, back) = parse_csv(std::str::from_utf8(&out).unwrap());
+    assert_eq!(header, ["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", "q4", "iterations"]);
+    let (_, poses) = parse_csv(POSES);
+    for (pose, fk) in poses.iter().zip(&back) {
+        for k in 0..3 {
+            assert!((pose[k] - fk[k]).abs() < 1e-9, "{pose:?} vs {fk:?}");
+        }
+        let norm = (pose[3].powi(2) + pose[4].powi(2) + pose[5].powi(2)).sqrt();
+        for k in 3..6 {
+            assert!((pose[k] / norm - fk[k]).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn ik_json_has_the_same_numbers() {
+    let csv = trimule().arg("ik").write_stdin(POSES).assert().success().get_output().stdout.clone();
+    let json = trimule()
+        .args(["ik", "--format", "json"])
+        .write_stdin(POSES)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let (header, rows) = parse_csv(std::str::from_utf8(&csv).unwrap());
+    let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    let array = value.as_array().unwrap();
+    assert_eq!(array.len(), rows.len());
+    for (object, row) in array.iter().zip(&rows) {
+        let keys: Vec<&String> = object.as_object().unwrap().keys().collect();
+        assert_eq!(keys, header.iter().collect::<Vec<_>>());
+        for (name, v) in header.iter().zip(row) {
+            assert_eq!(object[name].as_f64().unwrap(), *v);
+        }
+    }
+}
+
+#[test]
+fn ik_reads_a_file_argument() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("poses.csv");
+    std::fs::write(&path, POSES).unwrap();
+    trimule().arg("ik").arg(&path).assert().success().stdout(predicate::str::starts_with("q1,q2"));
+}
+
+#[test]
+fn bad_input_names_the_line_and_writes_nothing() {
+    let cases = [
+        (
+            "x,y,z,wx,wy,wz\n0,10,1350,0,0,1\n0,1,1350,0,0,0\n",
+            "line 3: the tool axis has zero length",
+        ),
+        ("x,y,z,wx,wy,wz\n0,0,1350,0,0,1\n", "line 2: singular pose"),
+        (
+            "x,y,z,wx,wy,wz\n0,1,1350,0,abc,1\n",
+            "line 2, column wy: expected a number, found \"abc\"",
+        ),
+        ("x,y,z,wx,wy,wz\n0,1,1350,0,NaN,1\n", "line 2, column wy: NaN is not a finite number"),
+        ("x,y,z,wx,wy,wz\n0,1,1350,0,0\n", "line 2: expected 6 fields"),
+        ("x,y,z\n", "the header lacks column \"wx\""),
+        ("", "empty input"),
+        ("x,y,z,wx,wy,wz\n0,10,2900,0,0,1\n", "line 2: leg 1 would be"),
+        ("x,y,z,wx,wy,wz\n0,50,400,0,0,1\n", "line 2: out of reach"),
+    ];
+    for (input, message) in cases {
+        trimule()
+            .arg("ik")
+            .write_stdin(input)
+            .assert()
+            .code(1)
+            .stdout("")
+            .stderr(predicate::str::contains(message).and(predicate::str::contains("<stdin>")));
+    }
+    trimule()
+        .args(["ik", "/nonexistent/poses.csv"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("cannot read /nonexistent/poses.csv"));
+    trimule()
+        .arg("fk")
+        .write_stdin("q1,q2,q3,theta4,theta5\n700,700,700,0,0\n1e9,700,700,0,0\n")
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains("line 3: forward kinematics did not converge"));
+}
+
+#[test]
+fn config_init_writes_the_default_and_show_reads_it_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("robot.toml");
+    trimule().args(["config", "init"]).arg(&path).assert().success();
+    let written = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(written, trimule::DEFAULT_ROBOT_TOML);
+    trimule()
+        .args(["config", "init"])
+        .arg(&path)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("--force"));
+
+    // An edited configuration changes the answer; `config show` reports it.
+    std::fs::write(&path, written.replace("d_w_mm = 350.0", "d_w_mm = 300.0")).unwrap();
+    trimule()
+        .arg("--robot")
+        .arg(&path)
+        .args(["config", "show"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("d_w_mm = 300.0"));
+    let mu = |robot: Option<&std::path::Path>| {
+        let mut cmd = trimule();
+        if let Some(p) = robot {
+            cmd.arg("--robot").arg(p);
+        }
+        let out = cmd.arg("ik").write_stdin(POSES).assert().success().get_output().stdout.clone();
+        parse_csv(std::str::from_utf8(&out).unwrap()).1[0][9]
+    };
+    assert!((mu(None) - mu(Some(&path)) * 350.0 / 300.0).abs() > 1e-6);
+
+    std::fs::write(&path, "[geometry]\nd_w = 1.0\n").unwrap();
+    trimule()
+        .arg("--robot")
+        .arg(&path)
+        .args(["config", "show"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("robot.toml").and(predicate::str::contains("d_w")));
+}
+
+#[test]
+fn help_explains_units_and_conventions() {
+    trimule().args(["ik", "--help"]).assert().success().stdout(
+        predicate::str::contains("from spindle to tip")
+            .and(predicate::str::contains("x,y,z,wx,wy,wz")),
+    );
+}

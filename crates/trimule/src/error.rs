@@ -1,0 +1,109 @@
+use thiserror::Error;
+
+/// Errors of the kinematics: inverse, forward, and the checks on their inputs and outputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// An input component is NaN or infinite.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// The tool axis has zero length and cannot be normalised.
+    #[error("the tool axis has zero length")]
+    ZeroAxis,
+    /// The tool axis coincides with the singular axis: C, Q and B4 are collinear and the C
+    /// axis angle and the legs have no unique solution (Sec. 2.3).
+    #[error(
+        "singular pose: the tool axis lies on the singular axis (|n x w| = {sin_eps:.3e}); the C axis and the legs have no unique solution"
+    )]
+    Singular {
+        /// `|n x w|`, the sine of the angle between the two axes.
+        sin_eps: f64,
+    },
+    /// The pose puts the wrist centre where the passive limb cannot reach.
+    #[error("out of reach: {reason}")]
+    Unreachable {
+        /// What is wrong with the pose.
+        reason: String,
+    },
+    /// A leg is outside its stroke.
+    #[error("leg {leg} would be {length_mm:.3} mm, outside its stroke [{min_mm}, {max_mm}] mm")]
+    StrokeExceeded {
+        /// Leg number, 1 to 3.
+        leg: usize,
+        /// The length the pose needs, mm.
+        length_mm: f64,
+        /// The shortest the leg can be, mm.
+        min_mm: f64,
+        /// The longest the leg can be, mm.
+        max_mm: f64,
+    },
+    /// Newton's method for forward kinematics did not reach the tolerance.
+    #[error(
+        "forward kinematics did not converge after {iterations} iterations (leg residual {residual_mm:.3e} mm)"
+    )]
+    NotConverged {
+        /// Iterations taken.
+        iterations: usize,
+        /// The largest leg-length residual at the last iterate, mm.
+        residual_mm: f64,
+    },
+}
+
+/// Errors in a robot configuration.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The TOML text does not parse or has unknown or missing keys.
+    #[error("{0}")]
+    Toml(String),
+    /// A value is out of its range.
+    #[error("{key} = {value}: {reason}")]
+    Invalid {
+        /// The TOML key, with its table.
+        key: &'static str,
+        /// The value found.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+}
+
+/// A text input that does not parse: where (line, and column where known) and what was
+/// expected. File names are added by the caller, which knows them.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("line {line}{}: {message}", column.as_ref().map(|c| format!(", column {c}")).unwrap_or_default())]
+pub struct ParseError {
+    /// 1-based line number.
+    pub line: u64,
+    /// The column: a 1-based character position or a CSV column name.
+    pub column: Option<String>,
+    /// What was expected and what was found.
+    pub message: String,
+}
+
+impl ParseError {
+    /// A parse error at a line, with no column.
+    ///
+    /// ```
+    /// let e = trimule::ParseError::at_line(3, "empty record");
+    /// assert_eq!(e.to_string(), "line 3: empty record");
+    /// ```
+    #[must_use]
+    pub fn at_line(line: u64, message: impl Into<String>) -> Self {
+        Self { line, column: None, message: message.into() }
+    }
+
+    /// A parse error at a line and column.
+    ///
+    /// ```
+    /// let e = trimule::ParseError::at(3, "wx", "expected a number, found \"a\"");
+    /// assert_eq!(e.to_string(), "line 3, column wx: expected a number, found \"a\"");
+    /// ```
+    #[must_use]
+    pub fn at(line: u64, column: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { line, column: Some(column.into()), message: message.into() }
+    }
+}

@@ -1,0 +1,36 @@
+//! Non-singular tool paths for hybrid machining robots with an A/C wrist, starting with the
+//! TriMule.
+//!
+//! The crate follows the paper *Inverse Kinematics of a 5-Axis Hybrid Robot with Non-singular
+//! Tool Path Generation* section by section; functions that implement an equation cite it.
+//! Conventions (NOTES.md): millimetres and radians; the tool axis `w` points from the spindle
+//! to the tool tip, so CAM axes (tip to spindle) are negated on the way in.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use trimule::{Pose, Robot, TriMule};
+//!
+//! let robot = TriMule::default();
+//! // The paper's Section 4 arc at theta = 1 degree, in {R0}.
+//! let theta = 1f64.to_radians();
+//! let tip = Vector3::new(0.0, 1000.0 * theta.sin(), 1350.0 + 1000.0 * (1.0 - theta.cos()));
+//! let axis = Vector3::new(0.0, -theta.sin(), theta.cos());
+//! let ik = robot.inverse(&Pose::new(tip, axis))?;
+//! assert!((ik.joints.q2 - ik.joints.q3).abs() < 1e-9); // the y0-z0 plane is symmetric
+//! # Ok::<(), trimule::KinematicsError>(())
+//! ```
+
+mod config;
+mod error;
+mod formats;
+mod robot;
+mod trimule;
+
+pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
+pub use error::{ConfigError, KinematicsError, ParseError};
+pub use formats::{NumericRow, read_numeric_csv};
+pub use robot::{
+    ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,
+    precession_nutation,
+};
+pub use trimule::{ForwardSettings, Geometry, PassiveLimb, Stroke, TaskWorkspace, TriMule};

@@ -1,0 +1,100 @@
+mod floating_frame;
+mod joints;
+mod pose;
+
+pub use floating_frame::{cone_angle, floating_frame, precession_nutation};
+pub use joints::{Joint, JointLimits, Joints};
+pub use pose::Pose;
+
+use nalgebra::{Unit, Vector3};
+
+use crate::KinematicsError;
+
+/// The result of inverse kinematics: the actuated joints plus what a robot needs beyond
+/// them (the passive limb, for the TriMule) and the singularity measures of the pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution<P> {
+    /// The five actuated joints.
+    pub joints: Joints,
+    /// The passive joints that go with them; they seed the next forward kinematics.
+    pub passive: P,
+    /// `eps = arccos(w . n)`, the angle between the tool axis and the singular axis, rad (Eq. 29).
+    pub eps: f64,
+    /// `mu = d_w / |r_Q|`, how far the singular axis turns per unit turn of the tool axis (Eq. 25).
+    pub mu: f64,
+}
+
+/// The result of forward kinematics, with its convergence record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForwardSolution<P> {
+    /// The tool pose.
+    pub pose: Pose,
+    /// The passive joints found.
+    pub passive: P,
+    /// Newton iterations taken (0 when the seed already satisfied the tolerance).
+    pub iterations: usize,
+    /// The largest leg-length residual at the solution, mm.
+    pub residual_mm: f64,
+}
+
+/// A hybrid robot with an A/C wrist: what the tool path and motion code need of it.
+///
+/// The TriMule ([`crate::TriMule`]) is the first implementation. Another mechanism (a
+/// Tricept-like one, say) only has to provide these methods; nothing in the path or motion
+/// code looks beyond them.
+pub trait Robot {
+    /// Passive joint state: the output of inverse kinematics that seeds forward kinematics.
+    type Passive: Copy + std::fmt::Debug + PartialEq;
+
+    /// Inverse kinematics: pose to joints.
+    ///
+    /// # Errors
+    /// A singular, unreachable or non-finite pose. The stroke is not checked here; see
+    /// [`Robot::check_stroke`].
+    fn inverse(&self, pose: &Pose) -> Result<Solution<Self::Passive>, KinematicsError>;
+
+    /// Forward kinematics: joints to pose, by iteration from `seed`.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NotConverged`] and non-finite joints.
+    fn forward(
+        &self,
+        joints: &Joints,
+        seed: &Self::Passive,
+    ) -> Result<ForwardSolution<Self::Passive>, KinematicsError>;
+
+    /// A documented seed for forward kinematics when no previous configuration is known.
+    fn home(&self) -> Self::Passive;
+
+    /// The singular axis `n` of a pose (Eq. 22): singularity occurs when the tool axis
+    /// coincides with it.
+    ///
+    /// # Errors
+    /// A pose whose singular axis is undefined.
+    fn singular_axis(&self, pose: &Pose) -> Result<Unit<Vector3<f64>>, KinematicsError>;
+
+    /// `mu`, the ratio of the singular axis's rotation to the tool axis's (Eq. 25).
+    fn mu(&self, pose: &Pose) -> f64;
+
+    /// The joint speed and acceleration limits.
+    fn limits(&self) -> &JointLimits;
+
+    /// Checks that the legs are within their stroke.
+    ///
+    /// # Errors
+    /// [`KinematicsError::StrokeExceeded`] naming the first leg outside its stroke.
+    fn check_stroke(&self, joints: &Joints) -> Result<(), KinematicsError>;
+
+    /// Inverse kinematics followed by the stroke check.
+    ///
+    /// # Errors
+    /// Those of [`Robot::inverse`] and [`Robot::check_stroke`].
+    fn inverse_within_stroke(
+        &self,
+        pose: &Pose,
+    ) -> Result<Solution<Self::Passive>, KinematicsError> {
+        let solution = self.inverse(pose)?;
+        self.check_stroke(&solution.joints)?;
+        Ok(solution)
+    }
+}
