@@ -26,6 +26,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    Paper(commands::paper::Args),
     Ik(commands::ik::Args),
     Fk(commands::fk::Args),
     #[command(subcommand)]
@@ -40,6 +41,7 @@ fn main() -> ExitCode {
     .expect("the report handler is set once");
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Paper(args) => commands::paper::run(&cli, args),
         Command::Ik(args) => commands::ik::run(&cli, args),
         Command::Fk(args) => commands::fk::run(&cli, args),
         Command::Config(command) => commands::config::run(&cli, command),

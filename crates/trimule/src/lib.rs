@@ -23,14 +23,22 @@
 mod config;
 mod error;
 mod formats;
+mod path;
 mod robot;
+mod spline;
 mod trimule;
 
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
-pub use error::{ConfigError, KinematicsError, ParseError};
+pub use error::{ConfigError, KinematicsError, ParseError, PathError, SplineError};
 pub use formats::{NumericRow, read_numeric_csv};
+pub use path::{
+    AxisRotation, Correction, CorrectionMethod, CorrectionSettings, KnotSpan, PAPER_FIGURES,
+    PATH_DEGREE, PaperCase, PaperFigures, PathSample, RotationAxisRule, SingularDomain, ToolPath,
+    WorkpieceFrame, correct_path, covering_knot_span, singular_domains,
+};
 pub use robot::{
     ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,
     precession_nutation,
 };
+pub use spline::{BSpline, Interpolation, MAX_DEGREE, averaged_knots, centripetal_parameters};
 pub use trimule::{ForwardSettings, Geometry, PassiveLimb, Stroke, TaskWorkspace, TriMule};

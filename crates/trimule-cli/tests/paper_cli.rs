@@ -1,0 +1,89 @@
+//! `trimule paper`: the Section 4 case from the outside.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn trimule() -> Command {
+    Command::cargo_bin("trimule").unwrap()
+}
+
+#[test]
+fn json_has_the_papers_keys_and_values() {
+    let out = trimule()
+        .args(["paper", "--format", "json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let d = &v["singular_domain"];
+    for key in ["f", "g", "u_f", "u_g", "theta_min_deg", "theta_max_deg"] {
+        assert!(d[key].is_number(), "singular_domain.{key}");
+    }
+    assert_eq!((d["f"].as_u64(), d["g"].as_u64()), (Some(4976), Some(5024)));
+    let k = &v["knots"];
+    assert_eq!((k["a"].as_u64(), k["b"].as_u64()), (Some(51), Some(53)));
+    assert!((k["u_a"].as_f64().unwrap() - 0.49).abs() < 1e-12);
+    assert!((k["u_b"].as_f64().unwrap() - 0.51).abs() < 1e-12);
+    let cps: Vec<u64> = v["modified_control_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
+    assert_eq!(cps, (48..=53).collect::<Vec<_>>());
+    let f = |key: &str| v[key].as_f64().unwrap_or_else(|| panic!("{key}"));
+    assert!((f("mu") - 0.35).abs() < 1e-9);
+    assert!((f("eps_w") - 1e-3 / 1.35).abs() < 1e-12);
+    assert!(f("min_eps_before") < 1e-12);
+    assert!(f("min_eps_after") > 1e-3);
+    assert!((f("min_eps_after_mu0") - 1.35e-3).abs() < 1e-5);
+    assert!((f("mu_max") - 0.3525).abs() < 5e-5 && (f("mu_min") - 0.2183).abs() < 5e-5);
+}
+
+#[test]
+fn table_shows_ours_beside_the_papers() {
+    trimule().arg("paper").assert().success().stdout(
+        predicate::str::contains("4976, 5024")
+            .and(predicate::str::contains("4978, 5022"))
+            .and(predicate::str::contains("51, 53"))
+            .and(predicate::str::contains("Notes")),
+    );
+}
+
+#[test]
+fn csv_holds_figure_7s_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fig7.csv");
+    trimule().args(["paper", "--samples", "2000", "--csv"]).arg(&path).assert().success();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("u,x,y,z,wx,wy,wz,eps,wx_new,wy_new,wz_new,eps_new"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 2001);
+    assert!(rows.iter().any(|r| r[7] <= 1e-3), "the original path enters the cone");
+    assert!(rows.iter().all(|r| r[11] > 1e-3), "the corrected path stays out of it");
+    // Positions never change: the CSV carries them once, and the new axes are unit vectors.
+    assert!(rows.iter().all(|r| (r[8].hypot(r[9]).hypot(r[10]) - 1.0).abs() < 1e-12));
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    trimule()
+        .args(["paper", "--eps-threshold", "0"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("[eps]"));
+    trimule()
+        .args(["paper", "--samples", "0"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("m >= 1"));
+    trimule()
+        .args(["paper", "--tool-radius=-1"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("--tool-radius"));
+}

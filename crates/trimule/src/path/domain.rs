@@ -1,0 +1,107 @@
+use std::ops::RangeInclusive;
+
+use crate::PathSample;
+
+/// A run of consecutive samples inside the singular cone, `eps_k <= [eps]` for `f <= k <= g`
+/// (Eq. 29), with its most singular sample `d` (Eq. 30).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SingularDomain {
+    /// First sample index in the domain.
+    pub f: usize,
+    /// Last sample index in the domain.
+    pub g: usize,
+    /// The sample of smallest `eps` (Eq. 30).
+    pub d: usize,
+    /// `u_f*`.
+    pub u_f: f64,
+    /// `u_g*`.
+    pub u_g: f64,
+    /// `u_d*`.
+    pub u_d: f64,
+    /// `eps(u_d*)`, rad.
+    pub eps_min: f64,
+}
+
+/// Every singular domain along a sampled path (Eq. 29), in order of `u`.
+///
+/// ```
+/// use nalgebra::{Unit, Vector3};
+/// use trimule::{PathSample, Pose, singular_domains};
+/// let sample = |u: f64, eps: f64| PathSample {
+///     u, eps, mu: 0.3, n: Vector3::z_axis(),
+///     pose: Pose::from_unit(Vector3::zeros(), Vector3::z_axis()),
+/// };
+/// let samples = [sample(0.0, 0.1), sample(0.5, 0.0005), sample(1.0, 0.1)];
+/// let domains = singular_domains(&samples, 1e-3);
+/// assert_eq!((domains[0].f, domains[0].g, domains[0].d), (1, 1, 1));
+/// ```
+#[must_use]
+pub fn singular_domains(samples: &[PathSample], eps_threshold: f64) -> Vec<SingularDomain> {
+    let mut domains = Vec::new();
+    let mut k = 0;
+    while k < samples.len() {
+        if samples[k].eps > eps_threshold {
+            k += 1;
+            continue;
+        }
+        let f = k;
+        let mut d = k;
+        while k < samples.len() && samples[k].eps <= eps_threshold {
+            if samples[k].eps < samples[d].eps {
+                d = k;
+            }
+            k += 1;
+        }
+        let g = k - 1;
+        domains.push(SingularDomain {
+            f,
+            g,
+            d,
+            u_f: samples[f].u,
+            u_g: samples[g].u,
+            u_d: samples[d].u,
+            eps_min: samples[d].eps,
+        });
+    }
+    domains
+}
+
+/// The minimum run of knots `u_a .. u_b` that includes `[u_f*, u_g*]` (Sec. 3.2, step 2), and
+/// the control points `a - p ..= b` it selects (Eq. 31, with NOTES.md's index reading).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KnotSpan {
+    /// Index of the last knot at or before `u_f*`.
+    pub a: usize,
+    /// Index of the first knot at or after `u_g*`.
+    pub b: usize,
+    /// `u_a`.
+    pub u_a: f64,
+    /// `u_b`.
+    pub u_b: f64,
+    /// Control points `a - p ..= min(b, n)`: at the end of the path `b = n + 1`, which names
+    /// no control point, so the range stops at the last one.
+    pub control_points: RangeInclusive<usize>,
+}
+
+/// The knot span covering `[u_f, u_g]` in a clamped knot vector of degree `degree`.
+///
+/// A domain that touches the start of the path gets `a = p` (the last of the `p + 1` zero
+/// knots) and so starts at control point 0; one that touches the end gets `b = n + 1`.
+///
+/// ```
+/// // Cubic knots of the paper's arc: u_i = (i - 2)/100 inside, n = 100.
+/// let mut knots = vec![0.0; 4];
+/// knots.extend((4..=100).map(|i| (i as f64 - 2.0) / 100.0));
+/// knots.extend([1.0; 4]);
+/// let span = trimule::covering_knot_span(&knots, 3, 0.4978, 0.5022);
+/// assert_eq!((span.a, span.b), (51, 53));
+/// assert_eq!(span.control_points, 48..=53);
+/// ```
+#[must_use]
+pub fn covering_knot_span(knots: &[f64], degree: usize, u_f: f64, u_g: f64) -> KnotSpan {
+    let p = degree;
+    let n = knots.len() - p - 2;
+    let a = p + knots[p + 1..=n].partition_point(|&k| k <= u_f);
+    let b = p + 1 + knots[p + 1..=n + 1].partition_point(|&k| k < u_g);
+    KnotSpan { a, b, u_a: knots[a], u_b: knots[b], control_points: a - p..=b.min(n) }
+}

@@ -1,0 +1,13 @@
+mod correction;
+mod domain;
+mod paper_case;
+mod toolpath;
+mod workpiece;
+
+pub use correction::{
+    AxisRotation, Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, correct_path,
+};
+pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
+pub use paper_case::{PAPER_FIGURES, PaperCase, PaperFigures};
+pub use toolpath::{PATH_DEGREE, PathSample, ToolPath};
+pub use workpiece::WorkpieceFrame;

@@ -1,0 +1,210 @@
+use nalgebra::{Unit, Vector3};
+
+use crate::{BSpline, Interpolation, KinematicsError, PathError, Pose, Robot, cone_angle};
+
+/// A tool path as two cubic B-splines on one parameter `u in [0, 1]` (Eq. 17): the tool tip
+/// `r_C(u)` and the tool axis `w(u)`, interpolating CAM poses at centripetal parameters of the
+/// tips (Eqs. 19-21).
+///
+/// `w(u)` is a spline of vectors, not of unit vectors; the path's axis at `u` is `w(u)`
+/// normalised, which is what the singular axis (Eq. 22), `eps` (Eq. 29) and inverse kinematics
+/// use.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToolPath {
+    params: Vec<f64>,
+    tip: BSpline,
+    axis: BSpline,
+}
+
+/// The path's degree, as in the paper (G2 continuity).
+pub const PATH_DEGREE: usize = 3;
+
+/// One sample of a path: parameter, pose, singular axis `n` (Eq. 22), `eps` (Eq. 29), `mu`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathSample {
+    /// Path parameter.
+    pub u: f64,
+    /// Tool pose at `u`.
+    pub pose: Pose,
+    /// Singular axis at `u`.
+    pub n: Unit<Vector3<f64>>,
+    /// Angle between tool axis and singular axis, rad.
+    pub eps: f64,
+    /// `mu = d_w / |r_Q|`.
+    pub mu: f64,
+}
+
+impl ToolPath {
+    /// Interpolates CAM poses (robot frame) with cubic B-splines (Eqs. 19-21).
+    ///
+    /// # Errors
+    /// Fewer than four poses, or two consecutive poses with the same tip (the centripetal
+    /// parameters of Eq. 20 need distinct tips).
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{Pose, ToolPath};
+    /// let poses: Vec<Pose> = (0..5)
+    ///     .map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::new(0.1, 0.0, 1.0)))
+    ///     .collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert!((path.tip_at(path.params()[3]) - poses[3].tip()).norm() < 1e-12);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn interpolate(poses: &[Pose]) -> Result<Self, PathError> {
+        let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
+        let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
+        let fit = Interpolation::centripetal(&tips, PATH_DEGREE)?;
+        Ok(Self { tip: fit.fit(&tips)?, axis: fit.fit(&axes)?, params: fit.params().to_vec() })
+    }
+
+    /// The parameters `u_bar_k` of the CAM poses.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert_eq!(path.params().len(), 4);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// The tool tip spline `r_C(u)`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert_eq!(path.tip_spline().degree(), 3);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn tip_spline(&self) -> &BSpline {
+        &self.tip
+    }
+
+    /// The tool axis spline `w(u)`, before normalisation.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert_eq!(path.axis_spline().control_points().len(), 4);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn axis_spline(&self) -> &BSpline {
+        &self.axis
+    }
+
+    /// The same path with another axis spline on the same knots.
+    ///
+    /// # Errors
+    /// [`PathError::Spline`] when the axis spline's knots differ from the tip spline's.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// let same = path.with_axis_spline(path.axis_spline().clone())?;
+    /// assert_eq!(same, path);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn with_axis_spline(&self, axis: BSpline) -> Result<Self, PathError> {
+        if axis.knots() != self.tip.knots() || axis.degree() != self.tip.degree() {
+            return Err(PathError::Spline(crate::SplineError::InvalidKnots {
+                reason: "the axis spline must share the tip spline's knots".into(),
+            }));
+        }
+        Ok(Self { params: self.params.clone(), tip: self.tip.clone(), axis })
+    }
+
+    /// The tool tip `r_C(u)`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert!((path.tip_at(1.0) - Vector3::new(3.0, 0.0, 1400.0)).norm() < 1e-12);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn tip_at(&self, u: f64) -> Vector3<f64> {
+        self.tip.evaluate(u)
+    }
+
+    /// The pose at `u`: tip and normalised axis.
+    ///
+    /// # Errors
+    /// [`PathError::Kinematics`] where `w(u)` vanishes (axes that turn through 180 degrees
+    /// between two CAM points).
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert!((path.pose_at(0.5)?.axis().z - 1.0).abs() < 1e-12);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn pose_at(&self, u: f64) -> Result<Pose, PathError> {
+        Pose::try_new(self.tip.evaluate(u), self.axis.evaluate(u))
+            .map_err(|source| PathError::Kinematics { u, source })
+    }
+
+    /// The path sampled at `m + 1` evenly spaced parameters `u_k = k/m` (Eq. 28), with the
+    /// singular axis `n(u)` (Eq. 22) and `eps(u)` (Eq. 29) at each.
+    ///
+    /// # Errors
+    /// [`PathError::InvalidSettings`] for `m = 0`; [`PathError::Kinematics`] where the pose or
+    /// its singular axis is undefined.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath, TriMule};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::new(0.0, 0.1, 1.0))).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// let samples = path.sample(&TriMule::default(), 10)?;
+    /// assert_eq!(samples.len(), 11);
+    /// assert!(samples.iter().all(|s| s.eps > 0.05));
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn sample<R: Robot>(&self, robot: &R, m: usize) -> Result<Vec<PathSample>, PathError> {
+        if m == 0 {
+            return Err(PathError::InvalidSettings {
+                reason: "at least one segment (m >= 1)".into(),
+            });
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let mf = m as f64;
+        (0..=m)
+            .map(|k| {
+                #[allow(clippy::cast_precision_loss)]
+                let u = k as f64 / mf;
+                self.sample_at(robot, u)
+            })
+            .collect()
+    }
+
+    /// One sample at `u`.
+    ///
+    /// # Errors
+    /// As [`ToolPath::sample`].
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath, TriMule};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// let s = path.sample_at(&TriMule::default(), 0.0)?;
+    /// assert!(s.eps < 1e-12); // the tool points straight at B4 from (0, 0, 1400)
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn sample_at<R: Robot>(&self, robot: &R, u: f64) -> Result<PathSample, PathError> {
+        let pose = self.pose_at(u)?;
+        let n = robot
+            .singular_axis(&pose)
+            .map_err(|source: KinematicsError| PathError::Kinematics { u, source })?;
+        Ok(PathSample { u, pose, n, eps: cone_angle(&pose.axis(), &n), mu: robot.mu(&pose) })
+    }
+}

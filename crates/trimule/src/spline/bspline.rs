@@ -1,0 +1,248 @@
+use nalgebra::Vector3;
+
+use crate::SplineError;
+
+/// The highest degree supported; basis functions live in fixed-size arrays of this size + 1.
+pub const MAX_DEGREE: usize = 7;
+
+/// A B-spline curve in 3-D: `C(u) = sum_i N_{i,p}(u) Q_i` (Eq. 17) over a clamped knot vector
+/// `u_0 = ... = u_p < ... < u_{n+1} = ... = u_{n+p+1}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BSpline {
+    degree: usize,
+    knots: Vec<f64>,
+    control_points: Vec<Vector3<f64>>,
+}
+
+impl BSpline {
+    /// A curve from its degree, knots and control points.
+    ///
+    /// # Errors
+    /// [`SplineError::InvalidKnots`] unless there are `n + p + 2` finite, non-decreasing knots
+    /// for `n + 1 >= p + 1` control points, clamped at both ends, with `1 <= p <= MAX_DEGREE`.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::BSpline;
+    /// // A quadratic Bezier arc.
+    /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    ///     vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
+    /// assert_eq!(c.evaluate(0.5), Vector3::new(1.0, 0.5, 0.0));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    pub fn try_new(
+        degree: usize,
+        knots: Vec<f64>,
+        control_points: Vec<Vector3<f64>>,
+    ) -> Result<Self, SplineError> {
+        let invalid = |reason: &str| Err(SplineError::InvalidKnots { reason: reason.to_owned() });
+        if degree == 0 || degree > MAX_DEGREE {
+            return invalid("the degree must be between 1 and 7");
+        }
+        if control_points.len() < degree + 1 {
+            return invalid("a curve of degree p needs at least p + 1 control points");
+        }
+        if knots.len() != control_points.len() + degree + 1 {
+            return invalid("n + 1 control points of degree p need n + p + 2 knots");
+        }
+        if !knots.iter().all(|k| k.is_finite()) || knots.windows(2).any(|w| w[1] < w[0]) {
+            return invalid("knots must be finite and non-decreasing");
+        }
+        let last = knots.len() - 1;
+        if knots[..=degree].iter().any(|&k| k != knots[0])
+            || knots[last - degree..].iter().any(|&k| k != knots[last])
+            || knots[0] == knots[last]
+        {
+            return invalid("the knot vector must be clamped (p + 1 equal knots at each end)");
+        }
+        if !control_points.iter().all(|q| q.iter().all(|c| c.is_finite())) {
+            return invalid("control points must be finite");
+        }
+        Ok(Self { degree, knots, control_points })
+    }
+
+    /// The degree `p`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// assert_eq!(c.degree(), 1);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The knots `u_0 ..= u_{n+p+1}`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// assert_eq!(c.knots(), &[0.0, 0.0, 1.0, 1.0]);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The control points `Q_0 ..= Q_n`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// assert_eq!(c.control_points().len(), 2);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn control_points(&self) -> &[Vector3<f64>] {
+        &self.control_points
+    }
+
+    /// The same knots with other control points (as many as before).
+    ///
+    /// # Panics
+    /// When the number of control points changes.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// let d = c.with_control_points(vec![Vector3::zeros(), Vector3::y()]);
+    /// assert_eq!(d.evaluate(1.0), Vector3::y());
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn with_control_points(&self, control_points: Vec<Vector3<f64>>) -> Self {
+        assert_eq!(control_points.len(), self.control_points.len(), "control point count changed");
+        Self { degree: self.degree, knots: self.knots.clone(), control_points }
+    }
+
+    /// The parameter domain `[u_p, u_{n+1}]`.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 2.0, 2.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// assert_eq!(c.domain(), (0.0, 2.0));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn domain(&self) -> (f64, f64) {
+        (self.knots[self.degree], self.knots[self.control_points.len()])
+    }
+
+    /// The knot span index `i` with `u_i <= u < u_{i+1}`, `p <= i <= n`; the end of the domain
+    /// belongs to the last span, values outside the domain to the first or last.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 0.5, 1.0, 1.0],
+    ///     vec![Vector3::zeros(), Vector3::x(), Vector3::y()])?;
+    /// assert_eq!((c.find_span(0.2), c.find_span(0.5), c.find_span(1.0)), (1, 2, 2));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn find_span(&self, u: f64) -> usize {
+        let n = self.control_points.len() - 1;
+        let p = self.degree;
+        if u >= self.knots[n + 1] {
+            return n;
+        }
+        if u <= self.knots[p] {
+            return p;
+        }
+        // The last index in p..=n whose knot is <= u.
+        p + self.knots[p + 1..=n].partition_point(|&k| k <= u)
+    }
+
+    /// The `p + 1` basis functions `N_{span-p,p}(u) ..= N_{span,p}(u)` that are non-zero in a
+    /// span, by the triangular form of the Cox-de Boor recurrence (Eq. 18).
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0], vec![Vector3::zeros(); 3])?;
+    /// let n = c.basis_functions(c.find_span(0.5), 0.5);
+    /// assert_eq!(&n[..3], &[0.25, 0.5, 0.25]);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn basis_functions(&self, span: usize, u: f64) -> [f64; MAX_DEGREE + 1] {
+        let p = self.degree;
+        let k = &self.knots;
+        let mut n = [0.0; MAX_DEGREE + 1];
+        let mut left = [0.0; MAX_DEGREE + 1];
+        let mut right = [0.0; MAX_DEGREE + 1];
+        n[0] = 1.0;
+        for j in 1..=p {
+            left[j] = u - k[span + 1 - j];
+            right[j] = k[span + j] - u;
+            let mut saved = 0.0;
+            for r in 0..j {
+                let temp = n[r] / (right[r + 1] + left[j - r]);
+                n[r] = saved + right[r + 1] * temp;
+                saved = left[j - r] * temp;
+            }
+            n[j] = saved;
+        }
+        n
+    }
+
+    /// The point `C(u)` (Eq. 17).
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// assert_eq!(c.evaluate(0.25), Vector3::new(0.25, 0.0, 0.0));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn evaluate(&self, u: f64) -> Vector3<f64> {
+        let span = self.find_span(u);
+        let n = self.basis_functions(span, u);
+        let first = span - self.degree;
+        let mut point = Vector3::zeros();
+        for (r, q) in self.control_points[first..=span].iter().enumerate() {
+            point += n[r] * q;
+        }
+        point
+    }
+
+    /// The derivative curve `C'(u)`, a B-spline of degree `p - 1` on the same knots without
+    /// their first and last, with control points `p (Q_{i+1} - Q_i) / (u_{i+p+1} - u_{i+1})`.
+    ///
+    /// # Errors
+    /// [`SplineError::InvalidKnots`] for a curve of degree 1, whose derivative is piecewise
+    /// constant and has no B-spline of degree 0 here.
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+    ///     vec![Vector3::zeros(), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
+    /// assert_eq!(c.derivative()?.evaluate(0.5), Vector3::new(2.0, 0.0, 0.0));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    pub fn derivative(&self) -> Result<Self, SplineError> {
+        let p = self.degree;
+        if p < 2 {
+            return Err(SplineError::InvalidKnots {
+                reason: "the derivative of a degree-1 curve is not a continuous B-spline".into(),
+            });
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let pf = p as f64;
+        let control_points = self
+            .control_points
+            .windows(2)
+            .enumerate()
+            .map(|(i, q)| {
+                let du = self.knots[i + p + 1] - self.knots[i + 1];
+                if du > 0.0 { (q[1] - q[0]) * (pf / du) } else { Vector3::zeros() }
+            })
+            .collect();
+        Ok(Self {
+            degree: p - 1,
+            knots: self.knots[1..self.knots.len() - 1].to_vec(),
+            control_points,
+        })
+    }
+}

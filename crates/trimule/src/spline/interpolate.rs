@@ -1,0 +1,132 @@
+use nalgebra::Vector3;
+
+use super::banded::BandedLu;
+use crate::{BSpline, SplineError, averaged_knots, centripetal_parameters};
+
+/// Global B-spline interpolation (Eq. 21) at fixed parameters and knots: the collocation
+/// matrix `N_{i,p}(u_bar_k)` is factored once, and every data set sharing the parameters (the
+/// tool tips and the tool axes of one path) is solved against it in `O(n p)`.
+#[derive(Debug, Clone)]
+pub struct Interpolation {
+    degree: usize,
+    params: Vec<f64>,
+    knots: Vec<f64>,
+    lu: BandedLu,
+}
+
+impl Interpolation {
+    /// Centripetal parameters of `points` (Eq. 20), averaged knots (Eq. 19) and the factored
+    /// collocation matrix.
+    ///
+    /// # Errors
+    /// Fewer than `p + 1` points, a repeated consecutive point or a non-finite one, each
+    /// naming the point.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::Interpolation;
+    /// let points: Vec<_> = (0..6).map(|k| Vector3::new(k as f64, (k as f64).sin(), 0.0)).collect();
+    /// let fit = Interpolation::centripetal(&points, 3)?;
+    /// let curve = fit.fit(&points)?;
+    /// assert!((curve.evaluate(fit.params()[2]) - points[2]).norm() < 1e-12);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    pub fn centripetal(points: &[Vector3<f64>], degree: usize) -> Result<Self, SplineError> {
+        if points.len() < degree + 1 {
+            return Err(SplineError::TooFewPoints { count: points.len(), needed: degree + 1 });
+        }
+        let params = centripetal_parameters(points)?;
+        Self::with_params(params, degree)
+    }
+
+    /// Interpolation at given parameters with knots averaged from them (Eq. 19).
+    ///
+    /// # Errors
+    /// [`SplineError::InvalidKnots`] for parameters that are not strictly increasing from 0
+    /// to 1, and the errors of [`averaged_knots`].
+    ///
+    /// ```
+    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.3, 0.6, 1.0], 3)?;
+    /// assert_eq!(fit.knots(), &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0]);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    pub fn with_params(params: Vec<f64>, degree: usize) -> Result<Self, SplineError> {
+        let knots = averaged_knots(&params, degree)?;
+        if params.first() != Some(&0.0)
+            || params.last() != Some(&1.0)
+            || params.windows(2).any(|w| !(w[1] > w[0]))
+        {
+            return Err(SplineError::InvalidKnots {
+                reason: "parameters must increase strictly from 0 to 1".into(),
+            });
+        }
+        // A template curve finds spans and basis functions on these knots.
+        let template =
+            BSpline::try_new(degree, knots.clone(), vec![Vector3::zeros(); params.len()])?;
+        let mut matrix = BandedLu::zeros(params.len(), degree);
+        for (k, &u) in params.iter().enumerate() {
+            let span = template.find_span(u);
+            let basis = template.basis_functions(span, u);
+            for (r, &value) in basis.iter().enumerate().take(degree + 1) {
+                let col = span - degree + r;
+                // Schoenberg-Whitney: with averaged knots every non-zero lies in the band.
+                if col.abs_diff(k) <= degree {
+                    matrix.set(k, col, value);
+                } else if value != 0.0 {
+                    return Err(SplineError::SingularSystem { row: k });
+                }
+            }
+        }
+        Ok(Self { degree, params, knots, lu: matrix.factor()? })
+    }
+
+    /// The data parameters `u_bar_k`.
+    ///
+    /// ```
+    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// assert_eq!(fit.params(), &[0.0, 0.5, 1.0]);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// The knot vector.
+    ///
+    /// ```
+    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// assert_eq!(fit.knots().len(), 6);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The curve through `values[k]` at `u_bar_k` (Eq. 21).
+    ///
+    /// # Errors
+    /// [`SplineError::WrongCount`] when `values` does not have one value per parameter,
+    /// [`SplineError::NonFinite`] for a non-finite value.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// let c = fit.fit(&[Vector3::zeros(), Vector3::y(), Vector3::x()])?;
+    /// assert!((c.evaluate(0.5) - Vector3::y()).norm() < 1e-15);
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    pub fn fit(&self, values: &[Vector3<f64>]) -> Result<BSpline, SplineError> {
+        if values.len() != self.params.len() {
+            return Err(SplineError::WrongCount {
+                count: values.len(),
+                expected: self.params.len(),
+            });
+        }
+        if let Some(index) = values.iter().position(|q| !q.iter().all(|c| c.is_finite())) {
+            return Err(SplineError::NonFinite { index });
+        }
+        BSpline::try_new(self.degree, self.knots.clone(), self.lu.solve(values))
+    }
+}
