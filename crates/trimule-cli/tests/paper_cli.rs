@@ -87,3 +87,44 @@ fn bad_settings_are_errors() {
         .code(1)
         .stderr(predicate::str::contains("--tool-radius"));
 }
+
+#[test]
+fn motion_results_before_and_after_the_correction() {
+    let out = trimule().args(["paper", "--format", "json"]).assert().success().get_output().stdout.clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    for key in ["jump_before", "jump_after"] {
+        for joint in ["q1", "q2", "q3", "theta4", "theta5"] {
+            assert!(v[key][joint].is_number(), "{key}.{joint}");
+        }
+    }
+    let f = |a: &str, b: &str| v[a][b].as_f64().unwrap();
+    assert!((f("jump_before", "theta4") - std::f64::consts::PI).abs() < 0.05);
+    assert!(f("jump_before", "q1") > 80.0);
+    assert!(f("jump_after", "theta4") < 1.0);
+    let before = v["max_deviation_before_mm"].as_f64().unwrap();
+    let after = v["max_deviation_after_mm"].as_f64().unwrap();
+    assert!(after * 10.0 < before, "{before} -> {after}");
+    assert!(v["limit_violations_before"].as_u64().unwrap() > 0);
+    assert!(v["limit_violations_after"].as_u64().unwrap() > 0);
+    assert_eq!(v["jumps_detected_after"].as_u64(), Some(0));
+}
+
+#[test]
+fn trajectory_and_program_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, nc) = (dir.path().join("t.csv"), dir.path().join("p.nc"));
+    trimule().args(["paper", "--trajectory"]).arg(&csv).arg("--program").arg(&nc).assert().success();
+    let csv = std::fs::read_to_string(csv).unwrap();
+    assert!(csv.starts_with("t,q1,q2,q3,theta4,theta5\n"));
+    let rows = csv.lines().count() - 1;
+    let nc = std::fs::read_to_string(nc).unwrap();
+    assert!(nc.starts_with("%\n(trimule "));
+    assert!(nc.contains("(  d_w_mm = 350.0)"), "the robot configuration is in the header");
+    assert_eq!(nc.lines().filter(|l| l.contains(" G01 ")).count(), rows);
+    // Different feeds give different cycle times.
+    let slow = trimule().args(["paper", "--format", "json", "--feed", "10"]).assert().success().get_output().stdout.clone();
+    let v: serde_json::Value = serde_json::from_slice(&slow).unwrap();
+    assert!(v["cycle_time_s"].as_f64().unwrap() > 17.0);
+    trimule().args(["paper", "--period=0"]).assert().code(1).stderr(predicate::str::contains("period"));
+    trimule().args(["paper", "--sim-period", "0.02"]).assert().code(1).stderr(predicate::str::contains("simulation period"));
+}

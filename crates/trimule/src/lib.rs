@@ -23,14 +23,23 @@
 mod config;
 mod error;
 mod formats;
+mod motion;
 mod path;
 mod robot;
 mod spline;
 mod trimule;
 
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
-pub use error::{ConfigError, KinematicsError, ParseError, PathError, SplineError};
-pub use formats::{NumericRow, read_numeric_csv};
+pub use error::{ConfigError, KinematicsError, MotionError, ParseError, PathError, SplineError};
+pub use formats::{
+    NumericRow, ProgramSettings, parse_joint_program, read_numeric_csv, write_joint_program,
+    write_trajectory_csv,
+};
+pub use motion::{
+    ArcLength, Deviation, FeedProfile, JointJump, JointPeak, LimitKind, LimitReport,
+    LimitViolation, MotionRun, PathState, Periods, Simulation, Trajectory, TrajectorySample,
+    Trapezoid, check_joint_limits, joint_trajectory, run_motion, sample_times, simulate_machining,
+};
 pub use path::{
     AxisRotation, Correction, CorrectionMethod, CorrectionSettings, KnotSpan, PAPER_FIGURES,
     PATH_DEGREE, PaperCase, PaperFigures, PathSample, RotationAxisRule, SingularDomain, ToolPath,

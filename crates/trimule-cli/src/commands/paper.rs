@@ -8,12 +8,13 @@ use miette::{IntoDiagnostic, Result, miette};
 use nalgebra::Vector3;
 use serde_json::json;
 use trimule::{
-    Correction, CorrectionMethod, CorrectionSettings, PAPER_FIGURES, PaperCase, PathError,
-    TaskWorkspace, TriMule, correct_path,
+    ArcLength, Correction, CorrectionMethod, CorrectionSettings, MotionRun, PAPER_FIGURES,
+    PaperCase, PassiveLimb, PathError, Periods, ProgramSettings, TaskWorkspace, ToolPath,
+    Trapezoid, TriMule, correct_path, run_motion, write_joint_program, write_trajectory_csv,
 };
 
 use crate::Cli;
-use crate::io::{robot, write_file, write_stdout};
+use crate::io::{robot_config, write_file, write_stdout};
 
 /// Reproduce the paper's Section 4 simulation and print our numbers beside the paper's.
 ///
@@ -45,6 +46,24 @@ pub(crate) struct Args {
     /// u,x,y,z,wx,wy,wz,eps,wx_new,wy_new,wz_new,eps_new.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Programmed feed F of the trapezoidal profile, mm/s.
+    #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]
+    feed: f64,
+    /// Path acceleration A of the trapezoidal profile, mm/s^2.
+    #[arg(long, default_value_t = 200.0, value_name = "MM_PER_S2")]
+    accel: f64,
+    /// Interpolation period of the joint commands, s.
+    #[arg(long, default_value_t = 0.01, value_name = "S")]
+    period: f64,
+    /// Period of the machining-error simulation (joints interpolated linearly, FK), s.
+    #[arg(long, default_value_t = 0.001, value_name = "S")]
+    sim_period: f64,
+    /// Write the corrected path's joint trajectory as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
+    #[arg(long, value_name = "FILE")]
+    trajectory: Option<PathBuf>,
+    /// Write the corrected path's joint NC program (G01 blocks, legs in mm, C and A in degrees).
+    #[arg(long, value_name = "FILE")]
+    program: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -70,16 +89,50 @@ struct Results {
     /// The robot's d_w, mm.
     d_w: f64,
     workspace: TaskWorkspace,
+    /// Constant-feed motion of the original and the corrected path (Figs. 8-9).
+    motion_before: MotionRun<PassiveLimb>,
+    motion_after: MotionRun<PassiveLimb>,
 }
 
 pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     if !(args.tool_radius.is_finite() && args.tool_radius > 0.0) {
         return Err(miette!("--tool-radius must be a positive number of millimetres"));
     }
-    let robot = robot(cli)?;
+    let config = robot_config(cli)?;
+    let robot = TriMule::from_config(&config);
     let results = compute(&robot, args).map_err(|e| miette!("{e}"))?;
     if let Some(path) = &args.csv {
         write_file(path, &fig7_csv(&results))?;
+    }
+    let samples: Vec<(f64, trimule::Joints)> =
+        results.motion_after.trajectory.samples.iter().map(|s| (s.t, s.solution.joints)).collect();
+    if let Some(path) = &args.trajectory {
+        write_file(path, &write_trajectory_csv(&samples))?;
+    }
+    if let Some(path) = &args.program {
+        let joints: Vec<_> = samples.iter().map(|(_, j)| *j).collect();
+        let mut header = vec![
+            format!(
+                "trimule {}: joint program of the paper's Section 4 arc, corrected",
+                env!("CARGO_PKG_VERSION")
+            ),
+            format!(
+                "one block every {} s; feed {} mm/s, acceleration {} mm/s^2",
+                args.period, args.feed, args.accel
+            ),
+            "U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned(),
+            "robot configuration:".to_owned(),
+        ];
+        header.extend(
+            config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
+        );
+        write_file(
+            path,
+            &write_joint_program(
+                &joints,
+                &ProgramSettings { header, ..ProgramSettings::default() },
+            ),
+        )?;
     }
     let text = match args.format {
         PaperFormat::Table => table(&results, args.tool_radius),
@@ -94,7 +147,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn compute(robot: &TriMule, args: &Args) -> Result<Results, PathError> {
+fn compute(robot: &TriMule, args: &Args) -> Result<Results, Box<dyn std::error::Error>> {
     let case = PaperCase::default();
     let path = case.tool_path()?;
     let settings = CorrectionSettings {
@@ -110,8 +163,17 @@ fn compute(robot: &TriMule, args: &Args) -> Result<Results, PathError> {
     let min_eps_eq26_only = match correct_path(robot, &path, &single) {
         Ok(c) => c.min_eps_after(),
         Err(PathError::NotResolved { eps_min, .. }) => eps_min,
-        Err(e) => return Err(e),
+        Err(e) => return Err(e.into()),
     };
+    let periods = Periods { control: args.period, simulation: args.sim_period };
+    let constant_feed =
+        |p: &ToolPath| -> Result<MotionRun<PassiveLimb>, Box<dyn std::error::Error>> {
+            let arc = ArcLength::new(p.tip_spline())?;
+            let profile = Trapezoid::try_new(arc.length(), args.feed, args.accel)?;
+            Ok(run_motion(robot, p, &arc, &profile, periods)?)
+        };
+    let motion_before = constant_feed(&path)?;
+    let motion_after = constant_feed(&with_mu.path)?;
     let at = |p: [f64; 3]| robot.mu_at_wrist_centre(&Vector3::from(p));
     let ws = robot.workspace();
     let (near, far) = (ws.nearest_to_base(), ws.farthest_from_base());
@@ -124,6 +186,8 @@ fn compute(robot: &TriMule, args: &Args) -> Result<Results, PathError> {
         mu_farthest: (far, robot.mu_at_wrist_centre(&far)),
         d_w: robot.geometry().d_w,
         workspace: *ws,
+        motion_before,
+        motion_after,
         with_mu,
         without_mu,
         min_eps_eq26_only,
@@ -175,7 +239,33 @@ fn to_json(r: &Results, tool_radius: f64) -> serde_json::Value {
         "mu_min": r.mu_min_paper_point,
         "mu_workspace_nearest": { "r_p": [r.mu_nearest.0.x, r.mu_nearest.0.y, r.mu_nearest.0.z], "mu": r.mu_nearest.1 },
         "mu_workspace_farthest": { "r_p": [r.mu_farthest.0.x, r.mu_farthest.0.y, r.mu_farthest.0.z], "mu": r.mu_farthest.1 },
+        "jump_before": joint_map(r.motion_before.trajectory.largest_steps()),
+        "jump_after": joint_map(r.motion_after.trajectory.largest_steps()),
+        "jumps_detected_before": r.motion_before.trajectory.jumps.len(),
+        "jumps_detected_after": r.motion_after.trajectory.jumps.len(),
+        "peak_speed_before": joint_map(r.motion_before.limits.peaks.map(|p| p.speed)),
+        "peak_speed_after": joint_map(r.motion_after.limits.peaks.map(|p| p.speed)),
+        "peak_accel_before": joint_map(r.motion_before.limits.peaks.map(|p| p.accel)),
+        "peak_accel_after": joint_map(r.motion_after.limits.peaks.map(|p| p.accel)),
+        "speed_limit": joint_map(r.motion_after.limits.peaks.map(|p| p.speed_limit)),
+        "accel_limit": joint_map(r.motion_after.limits.peaks.map(|p| p.accel_limit)),
+        "limit_violations_before": r.motion_before.limits.samples_in_violation,
+        "limit_violations_after": r.motion_after.limits.samples_in_violation,
+        "max_deviation_before_mm": r.motion_before.simulation.max_tip_deviation().tip_mm,
+        "max_deviation_after_mm": r.motion_after.simulation.max_tip_deviation().tip_mm,
+        "max_axis_deviation_before_rad": r.motion_before.simulation.max_axis_deviation(),
+        "max_axis_deviation_after_rad": r.motion_after.simulation.max_axis_deviation(),
+        "cycle_time_s": r.motion_after.trajectory.samples.last().map_or(0.0, |s| s.t),
     })
+}
+
+/// A JSON object keyed by joint name.
+fn joint_map(values: [f64; 5]) -> serde_json::Value {
+    let mut map = serde_json::Map::new();
+    for (joint, value) in trimule::Joint::ALL.iter().zip(values) {
+        map.insert(joint.name().to_owned(), json!(value));
+    }
+    serde_json::Value::Object(map)
 }
 
 fn table(r: &Results, tool_radius: f64) -> String {
@@ -290,6 +380,63 @@ fn table(r: &Results, tool_radius: f64) -> String {
         format!("{}", p.mu_min),
         "[7]",
     );
+    let (mb, ma) = (&r.motion_before, &r.motion_after);
+    let steps = |m: &MotionRun<PassiveLimb>| {
+        let s = m.trajectory.largest_steps();
+        format!("{:.2}, {:.2}, {:.2} mm; {:.4} rad", s[0], s[1], s[2], s[3])
+    };
+    let ratios = |m: &MotionRun<PassiveLimb>| {
+        m.limits.peaks.iter().map(|p| format!("{:.1}", p.ratio())).collect::<Vec<_>>().join(", ")
+    };
+    let jb = &p.jump_before;
+    row(
+        "largest step q1, q2, q3; theta4, before",
+        steps(mb),
+        format!("{}, {}, {} mm; pi", jb[0], jb[1], jb[2]),
+        "[8]",
+    );
+    row("largest step q1, q2, q3; theta4, after", steps(ma), "smooth".into(), "[10]");
+    row(
+        "jumps detected before / after",
+        format!("{} / {}", mb.trajectory.jumps.len(), ma.trajectory.jumps.len()),
+        "yes / none".into(),
+        "",
+    );
+    row("peak / limit, q1 q2 q3 theta4 theta5, before", ratios(mb), "-".into(), "");
+    row("peak / limit, q1 q2 q3 theta4 theta5, after", ratios(ma), "-".into(), "[10]");
+    row(
+        "samples over a joint limit before / after",
+        format!(
+            "{} / {} of {}",
+            mb.limits.samples_in_violation,
+            ma.limits.samples_in_violation,
+            ma.trajectory.samples.len()
+        ),
+        "-".into(),
+        "",
+    );
+    row(
+        "max tip deviation before, mm (Fig. 9)",
+        format!("{:.2}", mb.simulation.max_tip_deviation().tip_mm),
+        format!("{}", p.max_deviation_before_mm),
+        "[9]",
+    );
+    row(
+        "max tip deviation after, mm (Fig. 9)",
+        format!("{:.4}", ma.simulation.max_tip_deviation().tip_mm),
+        format!("{}", p.max_deviation_after_mm),
+        "[10]",
+    );
+    row(
+        "max tool-axis deviation before / after, rad",
+        format!(
+            "{:.3e} / {:.3e}",
+            mb.simulation.max_axis_deviation(),
+            ma.simulation.max_axis_deviation()
+        ),
+        "-".into(),
+        "",
+    );
     render_table(&mut out, &["quantity", "trimule", "paper", "note"], &rows);
     // To first order n turns by k theta, k = (R_c + d_w)/|r_Q| with |r_Q| = d_w/mu.
     let k = (r.case.arc_radius + r.d_w) * first.mu / r.d_w;
@@ -318,6 +465,19 @@ Notes
 [7] Our reading of Table 2 (docs/conventions.md): a cylinder for P of radius R = {} mm about
     (0, -{}), z0 from H = {} to H + h = {} mm. Fig. 10's second point (0, -790, 1400) lies beyond
     it for the paper's Table 2; our farthest point gives the mu shown.
+[8] v flips as the tool axis crosses the singular axis, so P jumps by 2 d_v = 240 mm and leg 1,
+    across the y0 direction, by {:.1} mm (the paper: 108). With the arc in the y0-z0 plane the
+    mechanism is mirror-symmetric in x0: legs 2 and 3 stay equal and depend on |r_P| only, which is
+    the same on both sides, so they barely move (the paper's 31 mm needs its machine's setup,
+    NOTES.md). theta4 turns by pi.
+[9] The joints jump within one {} s period; interpolated linearly through the jump they swing the
+    tool through a loop off the path. Our forward-kinematics simulation gives {:.1} mm, the paper's
+    UG NX simulator of its machine 118.78 mm.
+[10] At the constant feed the corrected path's C axis still turns through pi in a few tenths of a
+    millimetre of path: {:.2} rad and leg 1 {:.1} mm within one period, up to {:.0} times the joint
+    limits of Section 4. Linear joint interpolation between such samples cuts chords of {:.3} mm.
+    The paper's 0.05 mm was measured on a machine that respects those limits; a feed schedule that
+    keeps the joints within them is what reaches it.
 ",
         1.0 + k,
         bound.to_degrees(),
@@ -332,6 +492,13 @@ Notes
         r.workspace.offset_y,
         r.workspace.distance,
         r.workspace.distance + r.workspace.height,
+        mb.trajectory.largest_steps()[0],
+        r.motion_before.trajectory.period,
+        mb.simulation.max_tip_deviation().tip_mm,
+        ma.trajectory.largest_steps()[3],
+        ma.trajectory.largest_steps()[0],
+        ma.limits.peaks.iter().map(trimule::JointPeak::ratio).fold(0.0, f64::max),
+        ma.simulation.max_tip_deviation().tip_mm,
     );
     out
 }

@@ -1,0 +1,128 @@
+use crate::{Joint, JointLimits, Joints};
+
+/// Which limit a joint broke.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitKind {
+    /// The speed limit.
+    Speed,
+    /// The acceleration limit.
+    Accel,
+}
+
+/// One joint over one limit at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitViolation {
+    /// Sample index.
+    pub index: usize,
+    /// Time, s.
+    pub t: f64,
+    /// The joint.
+    pub joint: Joint,
+    /// Speed or acceleration.
+    pub kind: LimitKind,
+    /// The value needed (mm/s, mm/s², rad/s or rad/s², signed).
+    pub value: f64,
+    /// The limit.
+    pub limit: f64,
+}
+
+/// The largest speed and acceleration of one joint, and its limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointPeak {
+    /// The joint.
+    pub joint: Joint,
+    /// Largest `|speed|`.
+    pub speed: f64,
+    /// Its speed limit.
+    pub speed_limit: f64,
+    /// Largest `|acceleration|`.
+    pub accel: f64,
+    /// Its acceleration limit.
+    pub accel_limit: f64,
+}
+
+impl JointPeak {
+    /// The larger of `speed / speed_limit` and `accel / accel_limit`: above 1, the joint
+    /// cannot follow.
+    ///
+    /// ```
+    /// use trimule::{Joint, JointPeak};
+    /// let p = JointPeak { joint: Joint::Q1, speed: 125.0, speed_limit: 250.0, accel: 3000.0, accel_limit: 2000.0 };
+    /// assert_eq!(p.ratio(), 1.5);
+    /// ```
+    #[must_use]
+    pub fn ratio(&self) -> f64 {
+        (self.speed / self.speed_limit).max(self.accel / self.accel_limit)
+    }
+}
+
+/// Every limit violation of a sampled joint motion and the peak of each joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitReport {
+    /// Every violation, in time order.
+    pub violations: Vec<LimitViolation>,
+    /// Peaks per joint, in [`Joints::to_array`] order.
+    pub peaks: [JointPeak; 5],
+    /// How many samples break at least one limit.
+    pub samples_in_violation: usize,
+}
+
+/// Joint speeds and accelerations of a motion sampled every `period` seconds, by finite
+/// differences, against the limits.
+///
+/// The speed at sample `k` is `(q_k - q_{k-1})/T`, the speed the axis must hold through the
+/// period that ends there; the acceleration is `(q_{k+1} - 2 q_k + q_{k-1})/T^2`. The motion is
+/// taken to be at rest before the first sample and after the last, as a trajectory from rest
+/// to rest is, so starting and stopping count too. Values that exceed a limit by less than
+/// `1e-9` of it are rounding, not violations.
+///
+/// ```
+/// use trimule::{Joints, LimitsConfig, check_joint_limits};
+/// let limits = LimitsConfig::default().to_joint_limits();
+/// // Leg 1 moves 3 mm in one 10 ms period: 300 mm/s against 250.
+/// let joints = [Joints::default(), Joints { q1: 3.0, ..Joints::default() }];
+/// let report = check_joint_limits(&joints, 0.01, &limits);
+/// assert!(report.violations.iter().any(|v| v.value == 300.0));
+/// ```
+#[must_use]
+pub fn check_joint_limits(joints: &[Joints], period: f64, limits: &JointLimits) -> LimitReport {
+    let q: Vec<[f64; 5]> = joints.iter().map(Joints::to_array).collect();
+    let mut peaks: [JointPeak; 5] = std::array::from_fn(|j| JointPeak {
+        joint: Joint::ALL[j],
+        speed: 0.0,
+        speed_limit: limits.speed[j],
+        accel: 0.0,
+        accel_limit: limits.accel[j],
+    });
+    let mut violations = Vec::new();
+    let mut samples_in_violation = 0;
+    let at = |k: isize| q[k.clamp(0, q.len() as isize - 1) as usize];
+    for k in 0..q.len() {
+        let ki = k as isize;
+        let (prev, here, next) = (at(ki - 1), at(ki), at(ki + 1));
+        let mut any = false;
+        for joint in Joint::ALL {
+            let j = joint.index();
+            let speed = (here[j] - prev[j]) / period;
+            let accel = (next[j] - 2.0 * here[j] + prev[j]) / (period * period);
+            for (kind, value, limit) in [
+                (LimitKind::Speed, speed, limits.speed[j]),
+                (LimitKind::Accel, accel, limits.accel[j]),
+            ] {
+                let peak = match kind {
+                    LimitKind::Speed => &mut peaks[j].speed,
+                    LimitKind::Accel => &mut peaks[j].accel,
+                };
+                *peak = peak.max(value.abs());
+                if value.abs() > limit * (1.0 + 1e-9) {
+                    any = true;
+                    #[allow(clippy::cast_precision_loss)]
+                    let t = k as f64 * period;
+                    violations.push(LimitViolation { index: k, t, joint, kind, value, limit });
+                }
+            }
+        }
+        samples_in_violation += usize::from(any);
+    }
+    LimitReport { violations, peaks, samples_in_violation }
+}

@@ -1,0 +1,13 @@
+mod arclength;
+mod limits;
+mod profile;
+mod run;
+mod simulate;
+mod trajectory;
+
+pub use arclength::ArcLength;
+pub use limits::{JointPeak, LimitKind, LimitReport, LimitViolation, check_joint_limits};
+pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
+pub use run::{MotionRun, Periods, run_motion};
+pub use simulate::{Deviation, Simulation, simulate_machining};
+pub use trajectory::{JointJump, Trajectory, TrajectorySample, joint_trajectory};

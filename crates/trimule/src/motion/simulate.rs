@@ -1,0 +1,214 @@
+use nalgebra::Vector3;
+
+use crate::{ArcLength, BSpline, Joints, MotionError, Robot, ToolPath, Trajectory, cone_angle};
+
+/// The deviation of the simulated tool from the nominal path at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deviation {
+    /// Time, s.
+    pub t: f64,
+    /// Distance from the simulated tool tip to the nearest point of the tip spline, mm.
+    pub tip_mm: f64,
+    /// Angle between the simulated tool axis and the path's axis at that nearest point, rad.
+    pub axis_rad: f64,
+    /// The nearest point's path parameter.
+    pub u: f64,
+    /// The simulated tool tip, mm.
+    pub tip: Vector3<f64>,
+}
+
+/// The machining-error simulation of Section 4: what the tool does between the controller's
+/// samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// Simulation period, s.
+    pub period: f64,
+    /// The deviation at every simulated instant.
+    pub deviations: Vec<Deviation>,
+    /// The most Newton iterations any forward kinematics took.
+    pub max_fk_iterations: usize,
+}
+
+impl Simulation {
+    /// The instant of largest tip deviation.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let robot = TriMule::default();
+    /// # let path = PaperCase::default().tool_path()?;
+    /// # let arc = ArcLength::new(path.tip_spline())?;
+    /// # let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+    /// # let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+    /// let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?;
+    /// assert!(sim.max_tip_deviation().tip_mm > 10.0); // the uncorrected path's singular jump
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn max_tip_deviation(&self) -> Deviation {
+        *self
+            .deviations
+            .iter()
+            .max_by(|a, b| a.tip_mm.total_cmp(&b.tip_mm))
+            .expect("a simulation has at least one instant")
+    }
+
+    /// The largest tool-axis deviation, rad.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let robot = TriMule::default();
+    /// # let path = PaperCase::default().tool_path()?;
+    /// # let arc = ArcLength::new(path.tip_spline())?;
+    /// # let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+    /// # let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+    /// let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?;
+    /// assert!(sim.max_axis_deviation() > 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn max_axis_deviation(&self) -> f64 {
+        self.deviations.iter().map(|d| d.axis_rad).fold(0.0, f64::max)
+    }
+}
+
+/// Section 4's simulation: the joint samples are interpolated linearly at `sim_period` (1 ms
+/// in the paper), each instant's pose is found by forward kinematics seeded from the
+/// previous instant, and the tool tip is compared with the nominal tip spline by nearest-point
+/// projection, the tool axis with the path's axis there.
+///
+/// The nearest point is searched for along the path within twice the distance to the point
+/// the profile was commanding, plus one sample's travel (the path is taken not to fold back
+/// on itself within that distance), by a scan every 50 um refined by Newton's method on
+/// `C'(u) . (C(u) - p) = 0`.
+///
+/// # Errors
+/// [`MotionError::InvalidSettings`] for a simulation period that is not positive or longer
+/// than the trajectory's; [`MotionError::Kinematics`] when forward kinematics does not converge.
+///
+/// ```
+/// use trimule::*;
+/// let robot = TriMule::default();
+/// let case = PaperCase::default();
+/// let path = correct_path(&robot, &case.tool_path()?, &CorrectionSettings::default())?.path;
+/// let arc = ArcLength::new(path.tip_spline())?;
+/// let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+/// let after = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+/// let sim = simulate_machining(&robot, &path, &arc, &after, 0.001)?;
+/// assert!(sim.max_tip_deviation().tip_mm < 5.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn simulate_machining<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    trajectory: &Trajectory<R::Passive>,
+    sim_period: f64,
+) -> Result<Simulation, MotionError> {
+    let period = trajectory.period;
+    if !(sim_period.is_finite() && sim_period > 0.0 && sim_period <= period) {
+        return Err(MotionError::InvalidSettings {
+            reason: format!(
+                "simulation period {sim_period} s must be positive and at most {period} s"
+            ),
+        });
+    }
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let steps = ((period / sim_period).round() as usize).max(1);
+    let projector = Projector::new(path.tip_spline())?;
+    let samples = &trajectory.samples;
+    let Some(first) = samples.first() else {
+        return Err(MotionError::InvalidSettings { reason: "an empty trajectory".into() });
+    };
+    let mut seed = first.solution.passive;
+    let mut deviations = Vec::with_capacity(samples.len() * steps);
+    let mut max_fk_iterations = 0;
+    let mut instant =
+        |t: f64, joints: &Joints, s_hint: f64, reach: f64| -> Result<(), MotionError> {
+            let fk = robot
+                .forward(joints, &seed)
+                .map_err(|source| MotionError::Kinematics { t, source })?;
+            seed = fk.passive;
+            max_fk_iterations = max_fk_iterations.max(fk.iterations);
+            let tip = fk.pose.tip();
+            let u = projector.nearest(arc_length, &tip, s_hint, reach);
+            let axis = path.pose_at(u).map_err(|source| MotionError::Path { t, source })?.axis();
+            deviations.push(Deviation {
+                t,
+                tip_mm: (path.tip_at(u) - tip).norm(),
+                axis_rad: cone_angle(&fk.pose.axis(), &axis),
+                u,
+                tip,
+            });
+            Ok(())
+        };
+    instant(first.t, &first.solution.joints, first.state.s, 0.0)?;
+    for pair in samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let (qa, qb) = (a.solution.joints.to_array(), b.solution.joints.to_array());
+        let travel = (b.state.s - a.state.s).abs();
+        for step in 1..=steps {
+            #[allow(clippy::cast_precision_loss)]
+            let alpha = step as f64 / steps as f64;
+            let joints =
+                Joints::from_array(std::array::from_fn(|j| qa[j] + alpha * (qb[j] - qa[j])));
+            let s_hint = a.state.s + alpha * (b.state.s - a.state.s);
+            instant(a.t + alpha * period, &joints, s_hint, travel)?;
+        }
+    }
+    Ok(Simulation { period: sim_period, deviations, max_fk_iterations })
+}
+
+/// Nearest-point projection onto a curve.
+struct Projector<'a> {
+    curve: &'a BSpline,
+    d1: BSpline,
+    d2: BSpline,
+}
+
+impl<'a> Projector<'a> {
+    fn new(curve: &'a BSpline) -> Result<Self, MotionError> {
+        let d1 = curve.derivative()?;
+        let d2 = d1.derivative()?;
+        Ok(Self { curve, d1, d2 })
+    }
+
+    /// The parameter of the point of the curve nearest `p`, searching the arc lengths within
+    /// `2 |p - C(s_hint)| + reach` of `s_hint`.
+    fn nearest(&self, arc: &ArcLength, p: &Vector3<f64>, s_hint: f64, reach: f64) -> f64 {
+        let u_hint = arc.u_at(s_hint);
+        let window = 2.0 * (self.curve.evaluate(u_hint) - p).norm() + reach;
+        let (s_lo, s_hi) = ((s_hint - window).max(0.0), (s_hint + window).min(arc.length()));
+        let (u_lo, u_hi) = (arc.u_at(s_lo), arc.u_at(s_hi));
+        // A scan every 50 um (at most 2000 points) brackets the minimum for Newton.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let count = (((s_hi - s_lo) / 0.05).ceil() as usize).clamp(8, 2000);
+        let mut best = (u_hint, (self.curve.evaluate(u_hint) - p).norm_squared());
+        for k in 0..=count {
+            #[allow(clippy::cast_precision_loss)]
+            let u = u_lo + (u_hi - u_lo) * k as f64 / count as f64;
+            let d = (self.curve.evaluate(u) - p).norm_squared();
+            if d < best.1 {
+                best = (u, d);
+            }
+        }
+        let (u0, u1) = self.curve.domain();
+        let mut u = best.0;
+        for _ in 0..30 {
+            let r = self.curve.evaluate(u) - p;
+            let (c1, c2) = (self.d1.evaluate(u), self.d2.evaluate(u));
+            let f = c1.dot(&r);
+            let df = c2.dot(&r) + c1.norm_squared();
+            if !(df > 0.0) {
+                break;
+            }
+            let next = (u - f / df).clamp(u0, u1);
+            let done = (next - u).abs() < 1e-15;
+            u = next;
+            if done {
+                break;
+            }
+        }
+        // Newton may only improve on the scan.
+        if (self.curve.evaluate(u) - p).norm_squared() <= best.1 { u } else { best.0 }
+    }
+}
