@@ -90,7 +90,13 @@ fn bad_settings_are_errors() {
 
 #[test]
 fn motion_results_before_and_after_the_correction() {
-    let out = trimule().args(["paper", "--format", "json"]).assert().success().get_output().stdout.clone();
+    let out = trimule()
+        .args(["paper", "--format", "json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     for key in ["jump_before", "jump_after"] {
         for joint in ["q1", "q2", "q3", "theta4", "theta5"] {
@@ -113,7 +119,13 @@ fn motion_results_before_and_after_the_correction() {
 fn trajectory_and_program_files() {
     let dir = tempfile::tempdir().unwrap();
     let (csv, nc) = (dir.path().join("t.csv"), dir.path().join("p.nc"));
-    trimule().args(["paper", "--trajectory"]).arg(&csv).arg("--program").arg(&nc).assert().success();
+    trimule()
+        .args(["paper", "--trajectory"])
+        .arg(&csv)
+        .arg("--program")
+        .arg(&nc)
+        .assert()
+        .success();
     let csv = std::fs::read_to_string(csv).unwrap();
     assert!(csv.starts_with("t,q1,q2,q3,theta4,theta5\n"));
     let rows = csv.lines().count() - 1;
@@ -122,9 +134,59 @@ fn trajectory_and_program_files() {
     assert!(nc.contains("(  d_w_mm = 350.0)"), "the robot configuration is in the header");
     assert_eq!(nc.lines().filter(|l| l.contains(" G01 ")).count(), rows);
     // Different feeds give different cycle times.
-    let slow = trimule().args(["paper", "--format", "json", "--feed", "10"]).assert().success().get_output().stdout.clone();
+    let slow = trimule()
+        .args(["paper", "--format", "json", "--feed", "10"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
     let v: serde_json::Value = serde_json::from_slice(&slow).unwrap();
     assert!(v["cycle_time_s"].as_f64().unwrap() > 17.0);
-    trimule().args(["paper", "--period=0"]).assert().code(1).stderr(predicate::str::contains("period"));
-    trimule().args(["paper", "--sim-period", "0.02"]).assert().code(1).stderr(predicate::str::contains("simulation period"));
+    trimule()
+        .args(["paper", "--period=0"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("period"));
+    trimule()
+        .args(["paper", "--sim-period", "0.02"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("simulation period"));
+}
+
+#[test]
+fn scheduled_motion_stays_within_the_limits() {
+    let out = trimule().args(["paper", "--format", "json"]).assert().success().get_output().stdout.clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let s = &v["scheduled"];
+    assert_eq!(s["limit_violations"].as_u64(), Some(0));
+    for joint in ["q1", "q2", "q3", "theta4", "theta5"] {
+        assert!(s["peak_ratio"][joint].as_f64().unwrap() <= 1.0, "{joint}");
+    }
+    assert!(s["cycle_time_s"].as_f64().unwrap() > v["cycle_time_s"].as_f64().unwrap());
+    assert!(s["min_feed_mm_s"].as_f64().unwrap() < 1.0);
+    assert!(s["max_deviation_mm"].as_f64().unwrap() <= 0.05);
+}
+
+#[test]
+fn sweep_trades_surface_error_for_cycle_time() {
+    let out = trimule()
+        .args(["paper", "--sweep-threshold", "--sweep-values", "0.0005,0.002,0.008", "--format", "json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let rows = v["sweep"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    let col = |k: &str| rows.iter().map(|r| r[k].as_f64().unwrap()).collect::<Vec<_>>();
+    let (e, t, f) = (col("surface_error_mm"), col("cycle_time_s"), col("min_feed_mm_s"));
+    assert!(e[0] < e[1] && e[1] < e[2], "a wider cone tilts the tool more");
+    assert!(t[0] > t[1] && t[1] > t[2], "a narrower cone makes the C axis turn faster, so the feed drops");
+    assert!(f[0] < f[1] && f[1] < f[2]);
+    assert!(rows.iter().all(|r| r["limit_violations"].as_u64() == Some(0)));
+    trimule().args(["paper", "--sweep-threshold"]).assert().success().stdout(predicate::str::contains("cycle time, s"));
+    trimule().args(["paper", "--limit-fraction", "1.5"]).assert().code(1).stderr(predicate::str::contains("--limit-fraction"));
 }

@@ -36,14 +36,15 @@ pub use formats::{
     write_trajectory_csv,
 };
 pub use motion::{
-    ArcLength, Deviation, FeedProfile, JointJump, JointPeak, LimitKind, LimitReport,
-    LimitViolation, MotionRun, PathState, Periods, Simulation, Trajectory, TrajectorySample,
-    Trapezoid, check_joint_limits, joint_trajectory, run_motion, sample_times, simulate_machining,
+    ArcLength, Deviation, FeedProfile, GridPoint, JointJump, JointPeak, LimitKind, LimitReport,
+    LimitViolation, MotionRun, PathState, Periods, Schedule, ScheduleLimits, ScheduleSettings,
+    Simulation, Trajectory, TrajectorySample, Trapezoid, check_joint_limits, joint_trajectory,
+    run_motion, sample_times, schedule_feed, simulate_machining, time_optimal_schedule,
 };
 pub use path::{
     AxisRotation, Correction, CorrectionMethod, CorrectionSettings, KnotSpan, PAPER_FIGURES,
     PATH_DEGREE, PaperCase, PaperFigures, PathSample, RotationAxisRule, SingularDomain, ToolPath,
-    WorkpieceFrame, correct_path, covering_knot_span, singular_domains,
+    WorkpieceFrame, correct_path, covering_knot_span, singular_domains, surface_error,
 };
 pub use robot::{
     ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,

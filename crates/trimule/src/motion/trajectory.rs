@@ -141,7 +141,7 @@ pub fn joint_trajectory<R: Robot>(
 }
 
 /// The angle `2 pi k` away from `angle` that is nearest `reference`.
-fn unwrap_near(angle: f64, reference: f64) -> f64 {
+pub(crate) fn unwrap_near(angle: f64, reference: f64) -> f64 {
     angle + TAU * ((reference - angle + PI) / TAU).floor()
 }
 

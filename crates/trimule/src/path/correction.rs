@@ -168,6 +168,18 @@ impl Correction {
     }
 }
 
+/// The machined surface error caused by turning the tool axis by `eps_w` (Eq. 36):
+/// `e = r sin(eps_w)` for an end mill of radius `r`, in the unit of `r`.
+///
+/// ```
+/// let e = trimule::surface_error(10.0, 1e-3 / 1.35);
+/// assert!((e - 10.0 * 1e-3 / 1.35).abs() < 1e-9);
+/// ```
+#[must_use]
+pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
+    tool_radius * eps_w.sin()
+}
+
 fn min_eps(samples: &[PathSample]) -> f64 {
     samples.iter().map(|s| s.eps).fold(f64::INFINITY, f64::min)
 }

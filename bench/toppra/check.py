@@ -1,0 +1,70 @@
+"""Independent check of trimule's feed schedule with the toppra package (Pham and Pham).
+
+Reads the paper's corrected arc on trimule's grid (s, q1..q5, from the `schedule_grid`
+example), gives toppra the same path as a cubic spline of the joints over s, with the arc
+length s itself as a sixth coordinate so that the feed F and path acceleration A become its
+velocity and acceleration limits, and the same joint limits. Prints both traversal times and
+both compute times.
+"""
+
+import csv
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import toppra as ta
+import toppra.algorithm as algo
+import toppra.constraint as constraint
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def main() -> int:
+    grid_csv = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/tmp/trimule-schedule-grid.csv")
+    ours = json.loads(
+        subprocess.run(
+            ["cargo", "run", "--quiet", "--release", "-p", "trimule", "--example", "schedule_grid", "--", str(grid_csv)],
+            cwd=ROOT, check=True, capture_output=True, text=True,
+        ).stdout
+    )
+    with grid_csv.open() as f:
+        rows = [[float(v) for v in row] for row in list(csv.reader(f))[1:]]
+    data = np.array(rows)
+    s, q = data[:, 0], data[:, 1:]
+    # The sixth coordinate is s itself: |ds/dt| <= F, |d2s/dt2| <= A.
+    qs = np.column_stack([q, s])
+    frac = ours["limit_fraction"]
+    vmax = np.array([v * frac for v in ours["speed"]] + [ours["feed"]])
+    amax = np.array([a * frac for a in ours["accel"]] + [ours["path_accel"]])
+
+    def solve():
+        path = ta.SplineInterpolator(s, qs)
+        velocity = constraint.JointVelocityConstraint(np.column_stack([-vmax, vmax]))
+        accel = constraint.JointAccelerationConstraint(np.column_stack([-amax, amax]))
+        instance = algo.TOPPRA([velocity, accel], path, gridpoints=s, parametrizer="ParametrizeConstAccel")
+        return instance.compute_trajectory(0, 0)
+
+    best, trajectory = float("inf"), None
+    for _ in range(3):
+        start = time.perf_counter()
+        trajectory = solve()
+        best = min(best, time.perf_counter() - start)
+    theirs = trajectory.duration
+    print(json.dumps({
+        "grid_points": len(s),
+        "trimule_duration_s": ours["duration_s"],
+        "toppra_duration_s": theirs,
+        "duration_ratio": ours["duration_s"] / theirs,
+        "trimule_compute_s": ours["compute_s"],
+        "toppra_compute_s": best,
+        "speedup": best / ours["compute_s"],
+    }, indent=2))
+    ok = abs(ours["duration_s"] / theirs - 1.0) <= 0.01 and best / ours["compute_s"] >= 10.0
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

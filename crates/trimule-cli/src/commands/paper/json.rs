@@ -1,0 +1,89 @@
+//! `trimule paper --format json`.
+
+use serde_json::json;
+
+use trimule::surface_error;
+
+use super::{Results, theta_deg};
+
+pub(super) fn to_json(r: &Results, tool_radius: f64) -> serde_json::Value {
+    let c = &r.with_mu;
+    let Some(domain) = c.domains.first() else {
+        return json!({ "singular_domain": null, "min_eps_before": c.min_eps_before() });
+    };
+    let first = &c.rotations[0];
+    let mut path = json!({
+        "eps_threshold": r.settings.eps_threshold,
+        "samples": r.settings.samples,
+        "singular_domains": c.domains.len(),
+        "singular_domain": {
+            "f": domain.f, "g": domain.g, "d": domain.d,
+            "u_f": domain.u_f, "u_g": domain.u_g, "u_d": domain.u_d,
+            "theta_min_deg": theta_deg(r, domain.f), "theta_max_deg": theta_deg(r, domain.g),
+        },
+        "knots": { "a": first.span.a, "b": first.span.b, "u_a": first.span.u_a, "u_b": first.span.u_b },
+        "modified_control_points": c.modified_control_points(),
+        "mu": first.mu,
+        "s": [first.s.x, first.s.y, first.s.z],
+        "s_rule": format!("{:?}", first.rule),
+        "eps_w": first.angle,
+        "eps_w_used": c.rotation_used(),
+        "correction_passes": c.rotations.iter().map(|x| x.pass).max().map_or(0, |p| p + 1),
+        "min_eps_before": c.min_eps_before(),
+        "min_eps_after_eq26_only": r.min_eps_eq26_only,
+        "min_eps_after": c.min_eps_after(),
+        "min_eps_after_mu0": r.without_mu.min_eps_after(),
+        "eps_w_mu0": r.without_mu.rotation_used(),
+        "tool_radius_mm": tool_radius,
+        "surface_error_mm": surface_error(tool_radius, c.rotation_used()),
+        "surface_error_mu0_mm": surface_error(tool_radius, r.without_mu.rotation_used()),
+        "mu_max": r.mu_max_paper_point,
+        "mu_min": r.mu_min_paper_point,
+        "mu_workspace_nearest": { "r_p": [r.mu_nearest.0.x, r.mu_nearest.0.y, r.mu_nearest.0.z], "mu": r.mu_nearest.1 },
+        "mu_workspace_farthest": { "r_p": [r.mu_farthest.0.x, r.mu_farthest.0.y, r.mu_farthest.0.z], "mu": r.mu_farthest.1 },
+    });
+    // json! recurses once per key: the motion keys go in a second object.
+    let motion = json!({
+        "jump_before": joint_map(r.motion_before.trajectory.largest_steps()),
+        "jump_after": joint_map(r.motion_after.trajectory.largest_steps()),
+        "jumps_detected_before": r.motion_before.trajectory.jumps.len(),
+        "jumps_detected_after": r.motion_after.trajectory.jumps.len(),
+        "peak_speed_before": joint_map(r.motion_before.limits.peaks.map(|p| p.speed)),
+        "peak_speed_after": joint_map(r.motion_after.limits.peaks.map(|p| p.speed)),
+        "peak_accel_before": joint_map(r.motion_before.limits.peaks.map(|p| p.accel)),
+        "peak_accel_after": joint_map(r.motion_after.limits.peaks.map(|p| p.accel)),
+        "speed_limit": joint_map(r.motion_after.limits.peaks.map(|p| p.speed_limit)),
+        "accel_limit": joint_map(r.motion_after.limits.peaks.map(|p| p.accel_limit)),
+        "limit_violations_before": r.motion_before.limits.samples_in_violation,
+        "limit_violations_after": r.motion_after.limits.samples_in_violation,
+        "max_deviation_before_mm": r.motion_before.simulation.max_tip_deviation().tip_mm,
+        "max_deviation_after_mm": r.motion_after.simulation.max_tip_deviation().tip_mm,
+        "max_axis_deviation_before_rad": r.motion_before.simulation.max_axis_deviation(),
+        "max_axis_deviation_after_rad": r.motion_after.simulation.max_axis_deviation(),
+        "cycle_time_s": super::cycle_time(&r.motion_after),
+        "scheduled": {
+            "cycle_time_s": r.scheduled.cycle_time(),
+            "min_feed_mm_s": r.scheduled.min_feed,
+            "max_deviation_mm": r.scheduled.motion.simulation.max_tip_deviation().tip_mm,
+            "max_axis_deviation_rad": r.scheduled.motion.simulation.max_axis_deviation(),
+            "limit_violations": r.scheduled.motion.limits.samples_in_violation,
+            "peak_ratio": joint_map(r.scheduled.motion.limits.peaks.map(|p| p.ratio())),
+            "limit_fraction": r.limit_fraction,
+            "grid_points": r.scheduled.grid_points,
+        },
+    });
+    let (Some(object), serde_json::Value::Object(more)) = (path.as_object_mut(), motion) else {
+        unreachable!("both are JSON objects");
+    };
+    object.extend(more);
+    path
+}
+
+/// A JSON object keyed by joint name.
+pub(super) fn joint_map(values: [f64; 5]) -> serde_json::Value {
+    let mut map = serde_json::Map::new();
+    for (joint, value) in trimule::Joint::ALL.iter().zip(values) {
+        map.insert(joint.name().to_owned(), json!(value));
+    }
+    serde_json::Value::Object(map)
+}

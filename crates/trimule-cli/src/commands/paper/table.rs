@@ -1,0 +1,310 @@
+//! `trimule paper`'s table: ours beside the paper's, with notes.
+
+use std::fmt::Write as _;
+
+use trimule::{MotionRun, PAPER_FIGURES, PassiveLimb};
+
+use trimule::surface_error;
+
+use super::{Results, theta_deg};
+
+pub(super) fn table(r: &Results, tool_radius: f64) -> String {
+    let c = &r.with_mu;
+    let p = &PAPER_FIGURES;
+    let thr = r.settings.eps_threshold;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "The paper's Section 4 case: arc R_c = {} mm, {} deg, {} CAM points; [eps] = {thr:e} rad, m = {}.\n",
+        r.case.arc_radius,
+        r.case.central_angle.to_degrees(),
+        r.case.segments + 1,
+        r.settings.samples
+    );
+    let Some(domain) = c.domains.first() else {
+        let _ =
+            writeln!(out, "No singular domain: min eps = {:.4e} rad > [eps].", c.min_eps_before());
+        return out;
+    };
+    let first = &c.rotations[0];
+    let cps = c.modified_control_points();
+    let mut rows: Vec<[String; 4]> = Vec::new();
+    let mut row = |q: &str, ours: String, paper: String, note: &str| {
+        rows.push([q.to_owned(), ours, paper, note.to_owned()]);
+    };
+    row("singular domains found", c.domains.len().to_string(), "1".into(), "");
+    row("f, g (Eq. 29)", format!("{}, {}", domain.f, domain.g), format!("{}, {}", p.f, p.g), "[1]");
+    row(
+        "u_f*, u_g*",
+        format!("{:.4}, {:.4}", domain.u_f, domain.u_g),
+        format!("{}, {}", p.u_f, p.u_g),
+        "[1]",
+    );
+    row(
+        "theta range, deg",
+        format!("{:+.4} .. {:+.4}", theta_deg(r, domain.f), theta_deg(r, domain.g)),
+        format!("-{0} .. +{0}", p.theta_max_deg),
+        "[1]",
+    );
+    row("most singular sample d, u_d*", format!("{}, {:.4}", domain.d, domain.u_d), "-".into(), "");
+    row("a, b", format!("{}, {}", first.span.a, first.span.b), format!("{}, {}", p.a, p.b), "");
+    row(
+        "u_a, u_b",
+        format!("{:.4}, {:.4}", first.span.u_a, first.span.u_b),
+        format!("{}, {}", p.u_a, p.u_b),
+        "",
+    );
+    row(
+        "control points modified (Eq. 31)",
+        format!("{}..={} ({})", cps[0], cps[cps.len() - 1], cps.len()),
+        format!("a-p..b = {}..={}", p.a - 3, p.b),
+        "",
+    );
+    row("mu at u_d (Eq. 32)", format!("{:.4}", first.mu), "-".into(), "[2]");
+    row("s rule", format!("{:?}", first.rule), "Eq. 33".into(), "[3]");
+    row("eps_w = [eps]/(1+mu) (Eq. 26), rad", format!("{:.4e}", first.angle), "-".into(), "[1]");
+    row("min eps before, rad", format!("{:.3e}", c.min_eps_before()), "~0".into(), "");
+    row(
+        "min eps after Eq. 26 alone, rad",
+        format!("{:.9e}", r.min_eps_eq26_only),
+        "> [eps]".into(),
+        "[4]",
+    );
+    row("eps_w used after the check, rad", format!("{:.4e}", c.rotation_used()), "-".into(), "[4]");
+    row("min eps after, with mu, rad", format!("{:.6e}", c.min_eps_after()), "> [eps]".into(), "");
+    row(
+        "min eps after, mu = 0 (ref. [8]), rad",
+        format!("{:.6e}", r.without_mu.min_eps_after()),
+        "> [eps]".into(),
+        "[5]",
+    );
+    row(
+        &format!("surface error e = r sin eps_w (Eq. 36), r = {tool_radius} mm, um"),
+        format!("{:.3}", 1e3 * surface_error(tool_radius, c.rotation_used())),
+        "-".into(),
+        "[6]",
+    );
+    row(
+        "  same with mu = 0, um",
+        format!("{:.3}", 1e3 * surface_error(tool_radius, r.without_mu.rotation_used())),
+        "-".into(),
+        "[6]",
+    );
+    row(
+        "mu_max at r_P = (0, 0, 1000) (Fig. 10)",
+        format!("{:.4}", r.mu_max_paper_point),
+        format!("{}", p.mu_max),
+        "",
+    );
+    row(
+        "mu_min at r_P = (0, -790, 1400) (Fig. 10)",
+        format!("{:.4}", r.mu_min_paper_point),
+        format!("{}", p.mu_min),
+        "",
+    );
+    row(
+        "mu at our workspace's nearest r_P",
+        format!(
+            "{:.4} at ({}, {}, {})",
+            r.mu_nearest.1, r.mu_nearest.0.x, r.mu_nearest.0.y, r.mu_nearest.0.z
+        ),
+        format!("{}", p.mu_max),
+        "[7]",
+    );
+    row(
+        "mu at our workspace's farthest r_P",
+        format!(
+            "{:.4} at ({}, {}, {})",
+            r.mu_farthest.1, r.mu_farthest.0.x, r.mu_farthest.0.y, r.mu_farthest.0.z
+        ),
+        format!("{}", p.mu_min),
+        "[7]",
+    );
+    let (mb, ma) = (&r.motion_before, &r.motion_after);
+    let steps = |m: &MotionRun<PassiveLimb>| {
+        let s = m.trajectory.largest_steps();
+        format!("{:.2}, {:.2}, {:.2} mm; {:.4} rad", s[0], s[1], s[2], s[3])
+    };
+    let ratios = |m: &MotionRun<PassiveLimb>| {
+        m.limits.peaks.iter().map(|p| format!("{:.1}", p.ratio())).collect::<Vec<_>>().join(", ")
+    };
+    let jb = &p.jump_before;
+    row(
+        "largest step q1, q2, q3; theta4, before",
+        steps(mb),
+        format!("{}, {}, {} mm; pi", jb[0], jb[1], jb[2]),
+        "[8]",
+    );
+    row("largest step q1, q2, q3; theta4, after", steps(ma), "smooth".into(), "[10]");
+    row(
+        "jumps detected before / after",
+        format!("{} / {}", mb.trajectory.jumps.len(), ma.trajectory.jumps.len()),
+        "yes / none".into(),
+        "",
+    );
+    row("peak / limit, q1 q2 q3 theta4 theta5, before", ratios(mb), "-".into(), "");
+    row("peak / limit, q1 q2 q3 theta4 theta5, after", ratios(ma), "-".into(), "[10]");
+    row(
+        "samples over a joint limit before / after",
+        format!(
+            "{} / {} of {}",
+            mb.limits.samples_in_violation,
+            ma.limits.samples_in_violation,
+            ma.trajectory.samples.len()
+        ),
+        "-".into(),
+        "",
+    );
+    row(
+        "max tip deviation before, mm (Fig. 9)",
+        format!("{:.2}", mb.simulation.max_tip_deviation().tip_mm),
+        format!("{}", p.max_deviation_before_mm),
+        "[9]",
+    );
+    row(
+        "max tip deviation after, mm (Fig. 9)",
+        format!("{:.4}", ma.simulation.max_tip_deviation().tip_mm),
+        format!("{}", p.max_deviation_after_mm),
+        "[10]",
+    );
+    row(
+        "max tool-axis deviation before / after, rad",
+        format!(
+            "{:.3e} / {:.3e}",
+            mb.simulation.max_axis_deviation(),
+            ma.simulation.max_axis_deviation()
+        ),
+        "-".into(),
+        "",
+    );
+    let sc = &r.scheduled;
+    row(
+        "cycle time, constant feed / scheduled, s",
+        format!("{:.3} / {:.3}", super::cycle_time(ma), sc.cycle_time()),
+        "-".into(),
+        "[11]",
+    );
+    row("lowest feed, scheduled, mm/s", format!("{:.4}", sc.min_feed), "-".into(), "[11]");
+    row(
+        "peak / limit, q1 q2 q3 theta4 theta5, scheduled",
+        ratios(&sc.motion),
+        "<= 1".into(),
+        "[11]",
+    );
+    row(
+        "samples over a joint limit, scheduled",
+        format!(
+            "{} of {}",
+            sc.motion.limits.samples_in_violation,
+            sc.motion.trajectory.samples.len()
+        ),
+        "0".into(),
+        "",
+    );
+    row(
+        "max tip deviation, scheduled, mm",
+        format!("{:.4}", sc.motion.simulation.max_tip_deviation().tip_mm),
+        format!("{}", p.max_deviation_after_mm),
+        "[11]",
+    );
+    render_table(&mut out, &["quantity", "trimule", "paper", "note"], &rows);
+    // To first order n turns by k theta, k = (R_c + d_w)/|r_Q| with |r_Q| = d_w/mu.
+    let k = (r.case.arc_radius + r.d_w) * first.mu / r.d_w;
+    let bound = thr / (1.0 + k);
+    let half_u = bound / r.case.central_angle;
+    let _ = write!(
+        out,
+        "
+Notes
+[1] To first order the tool axis turns by theta and the singular axis by (R_c + d_w) theta / |r_Q|
+    = {k:.3} theta the other way, so eps = {:.3} |theta| and the domain is |theta| <= {:.4} deg,
+    u in [{:.5}, {:.5}]. The paper prints two figures that cannot both hold
+    (NOTES.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
+    u_g* = 0.5022, which mean +-0.022 deg. The knot span a..b is the same either way.
+[2] d_w / |r_Q| with |r_Q| = {:.1} mm at the most singular sample. Fig. 10's 0.3525 is for
+    r_P = (0, 0, 1000), a different point (|r_Q| = sqrt(|r_P|^2 - d_v^2) = {:.1} mm).
+[3] eps(u_d) = {:.1e} rad <= [eps] 10^-2, so s comes from Eq. 33: along the tool axis's motion,
+    which moves the axis sideways past the singular axis instead of along its own track (Eq. 32's
+    s = n x w is undefined there).
+[4] Eq. 26 is first order: it lands eps_new on [eps] at the worst sample only to first order
+    (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
+    turns the control points of that tiny domain by the shortfall plus 10^-3 [eps] (NOTES.md).
+[5] Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
+    then turns back by mu [eps] as well, overshooting to (1 + mu) [eps].
+[6] The paper gives no end-mill radius; {tool_radius} mm is our assumption (--tool-radius).
+[7] Our reading of Table 2 (docs/conventions.md): a cylinder for P of radius R = {} mm about
+    (0, -{}), z0 from H = {} to H + h = {} mm. Fig. 10's second point (0, -790, 1400) lies beyond
+    it for the paper's Table 2; our farthest point gives the mu shown.
+[8] v flips as the tool axis crosses the singular axis, so P jumps by 2 d_v = 240 mm and leg 1,
+    across the y0 direction, by {:.1} mm (the paper: 108). With the arc in the y0-z0 plane the
+    mechanism is mirror-symmetric in x0: legs 2 and 3 stay equal and depend on |r_P| only, which is
+    the same on both sides, so they barely move (the paper's 31 mm needs its machine's setup,
+    NOTES.md). theta4 turns by pi.
+[9] The joints jump within one {} s period; interpolated linearly through the jump they swing the
+    tool through a loop off the path. Our forward-kinematics simulation gives {:.1} mm, the paper's
+    UG NX simulator of its machine 118.78 mm.
+[10] At the constant feed the corrected path's C axis still turns through pi in a few tenths of a
+    millimetre of path: {:.2} rad and leg 1 {:.1} mm within one period, up to {:.0} times the joint
+    limits of Section 4. Linear joint interpolation between such samples cuts chords of {:.3} mm.
+    The paper's 0.05 mm was measured on a machine that respects those limits; a feed schedule that
+    keeps the joints within them is what reaches it.
+[11] trimule's feed schedule: the time-optimal feed along the corrected path with every joint
+    within {} of its speed and acceleration limits, F and A (TOPP-RA on {} grid points, dense
+    where the joints move fast). The C axis's speed limit binds at the singular pass; elsewhere
+    the feed is F.
+",
+        1.0 + k,
+        bound.to_degrees(),
+        0.5 - half_u,
+        0.5 + half_u,
+        first.angle.to_degrees(),
+        r.d_w / first.mu,
+        r.d_w / r.mu_max_paper_point,
+        domain.eps_min,
+        thr - r.min_eps_eq26_only,
+        r.workspace.radius,
+        r.workspace.offset_y,
+        r.workspace.distance,
+        r.workspace.distance + r.workspace.height,
+        mb.trajectory.largest_steps()[0],
+        r.motion_before.trajectory.period,
+        mb.simulation.max_tip_deviation().tip_mm,
+        ma.trajectory.largest_steps()[3],
+        ma.trajectory.largest_steps()[0],
+        ma.limits.peaks.iter().map(trimule::JointPeak::ratio).fold(0.0, f64::max),
+        ma.simulation.max_tip_deviation().tip_mm,
+        r.limit_fraction,
+        sc.grid_points,
+    );
+    out
+}
+
+pub(super) fn render_table<const N: usize>(
+    out: &mut String,
+    header: &[&str; N],
+    rows: &[[String; N]],
+) {
+    let mut widths = header.map(|h| h.chars().count());
+    for row in rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |out: &mut String, cells: [&str; N]| {
+        let mut text = String::new();
+        for (k, (cell, w)) in cells.iter().zip(widths).enumerate() {
+            if k + 1 == N {
+                text.push_str(cell);
+            } else {
+                let _ = write!(text, "{cell:<w$}  ");
+            }
+        }
+        let _ = writeln!(out, "{}", text.trim_end());
+    };
+    line(out, *header);
+    let rule: Vec<String> = widths.iter().map(|w| "-".repeat(*w)).collect();
+    line(out, std::array::from_fn(|k| rule[k].as_str()));
+    for row in rows {
+        line(out, std::array::from_fn(|k| row[k].as_str()));
+    }
+}

@@ -1,0 +1,170 @@
+use crate::{
+    ArcLength, GridPoint, Joints, MotionError, Robot, Schedule, ScheduleLimits, ToolPath,
+    time_optimal_schedule,
+};
+
+/// Settings of the joint-limited feed schedule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScheduleSettings {
+    /// Programmed feed `F`, mm/s.
+    pub feed: f64,
+    /// Path acceleration `A`, mm/s².
+    pub path_accel: f64,
+    /// Longest grid step along the path, mm.
+    pub max_step_mm: f64,
+    /// Largest change of a leg between grid points, mm.
+    pub leg_resolution_mm: f64,
+    /// Largest change of a wrist angle between grid points, rad.
+    pub angle_resolution_rad: f64,
+    /// Step of the central differences that give `q'(s)` and `q''(s)`, mm.
+    pub derivative_step_mm: f64,
+    /// The fraction of each joint limit planned for; below 1 it leaves room for the
+    /// discretisation and for the controller.
+    pub limit_fraction: f64,
+}
+
+impl Default for ScheduleSettings {
+    /// The paper's `F = 20 mm/s` and `A = 200 mm/s^2`; grid steps of at most 0.1 mm, 0.02 mm
+    /// of leg and 0.5 mrad of wrist; derivatives over 1 um; 99 % of each limit, because on
+    /// this grid the sampled motion exceeds the planned limits by up to about 0.6 % (the
+    /// constraints hold at the grid points, not between them; the excess shrinks in proportion
+    /// to the grid step).
+    fn default() -> Self {
+        Self {
+            feed: 20.0,
+            path_accel: 200.0,
+            max_step_mm: 0.1,
+            leg_resolution_mm: 0.02,
+            angle_resolution_rad: 5e-4,
+            derivative_step_mm: 1e-3,
+            limit_fraction: 0.99,
+        }
+    }
+}
+
+/// The fastest feed along `path` that keeps every joint within its speed and acceleration
+/// limits, the feed within `F` and the path acceleration within `A`, from rest to rest
+/// (TOPP-RA, [`time_optimal_schedule`]), and the grid it was computed on.
+///
+/// The grid is adaptive: from each point the next is as far as the joint derivatives there
+/// allow (`|q'| ds` and `|q''| ds^2 / 2` within the resolutions, and at most `max_step_mm`),
+/// halved again when the derivatives at the new point would have asked for less than half.
+/// Near the singular axis, where the C axis and the legs move fastest, it gets dense by
+/// itself. The derivatives are central differences of inverse kinematics along the arc length.
+///
+/// # Errors
+/// [`MotionError::Kinematics`] where a pose along the path has no inverse kinematics (a
+/// singular path must be corrected first); [`MotionError::InvalidSettings`].
+///
+/// ```
+/// use trimule::*;
+/// let robot = TriMule::default();
+/// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+/// let arc = ArcLength::new(path.tip_spline())?;
+/// let (schedule, _grid) = schedule_feed(&robot, &path, &arc, &ScheduleSettings::default())?;
+/// assert!(schedule.duration() > arc.length() / 20.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn schedule_feed<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+) -> Result<(Schedule, Vec<GridPoint>), MotionError> {
+    let resolution = [
+        settings.leg_resolution_mm,
+        settings.leg_resolution_mm,
+        settings.leg_resolution_mm,
+        settings.angle_resolution_rad,
+        settings.angle_resolution_rad,
+    ];
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !(resolution.iter().all(|&r| positive(r))
+        && positive(settings.max_step_mm)
+        && positive(settings.derivative_step_mm)
+        && positive(settings.limit_fraction))
+    {
+        return Err(MotionError::InvalidSettings {
+            reason: "grid resolutions, steps and the limit fraction must be positive".into(),
+        });
+    }
+    let length = arc_length.length();
+    let derivatives =
+        |s: f64| joint_derivatives(robot, path, arc_length, s, settings.derivative_step_mm);
+    let step_for = |p: &GridPoint| {
+        (0..5).fold(settings.max_step_mm, |step, j| {
+            let by_speed = resolution[j] / p.dq[j].abs();
+            let by_curvature = (2.0 * resolution[j] / p.ddq[j].abs()).sqrt();
+            step.min(by_speed).min(by_curvature)
+        })
+    };
+    // Below this a step makes no progress in double precision along the path.
+    let min_step = (length * 1e-12).max(1e-9);
+    let mut grid = vec![derivatives(0.0)?];
+    while grid[grid.len() - 1].s < length {
+        let here = grid[grid.len() - 1];
+        let mut step = step_for(&here).max(min_step);
+        let next = loop {
+            let candidate = derivatives((here.s + step).min(length))?;
+            if step <= min_step || step_for(&candidate) >= 0.5 * step {
+                break candidate;
+            }
+            step *= 0.5;
+        };
+        grid.push(next);
+    }
+    let limits = robot.limits();
+    let limits = ScheduleLimits {
+        speed: limits.speed.map(|v| v * settings.limit_fraction),
+        accel: limits.accel.map(|a| a * settings.limit_fraction),
+        feed: settings.feed,
+        path_accel: settings.path_accel,
+    };
+    let schedule = time_optimal_schedule(&grid, &limits)?;
+    Ok((schedule, grid))
+}
+
+/// Joint values at arc length `s`, with the wrist angles on the branch nearest `reference`.
+fn joints_at<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    s: f64,
+    reference: Option<&Joints>,
+) -> Result<[f64; 5], MotionError> {
+    let u = arc_length.u_at(s);
+    let pose = path.pose_at(u).map_err(|source| MotionError::Path { t: f64::NAN, source })?;
+    let mut joints = robot
+        .inverse(&pose)
+        .map_err(|source| MotionError::Kinematics { t: f64::NAN, source })?
+        .joints;
+    if let Some(r) = reference {
+        joints.theta4 = crate::motion::trajectory::unwrap_near(joints.theta4, r.theta4);
+        joints.theta5 = crate::motion::trajectory::unwrap_near(joints.theta5, r.theta5);
+    }
+    Ok(joints.to_array())
+}
+
+/// `q'(s)` and `q''(s)` by central differences over `h`, one-sided at the ends of the path.
+fn joint_derivatives<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    s: f64,
+    h: f64,
+) -> Result<GridPoint, MotionError> {
+    let length = arc_length.length();
+    let h = h.min(0.25 * length);
+    // Centre the three-point stencil inside the path.
+    let centre = s.clamp(h, length - h);
+    let q0 = joints_at(robot, path, arc_length, centre, None)?;
+    let reference = Joints::from_array(q0);
+    let qm = joints_at(robot, path, arc_length, centre - h, Some(&reference))?;
+    let qp = joints_at(robot, path, arc_length, centre + h, Some(&reference))?;
+    // At the ends the stencil is shifted by `offset`; the first derivative is taken at s
+    // itself from the quadratic through the three points.
+    let offset = s - centre;
+    let ddq: [f64; 5] = std::array::from_fn(|j| (qp[j] - 2.0 * q0[j] + qm[j]) / (h * h));
+    let dq: [f64; 5] = std::array::from_fn(|j| (qp[j] - qm[j]) / (2.0 * h) + ddq[j] * offset);
+    Ok(GridPoint { s, dq, ddq })
+}

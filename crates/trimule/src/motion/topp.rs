@@ -1,0 +1,287 @@
+//! Time-optimal path parameterisation by reachability analysis (TOPP-RA: H. Pham and
+//! Q.-C. Pham, "A New Approach to Time-Optimal Path Parameterization Based on Reachability
+//! Analysis", IEEE T-RO 34(3), 2018).
+//!
+//! Along a grid `s_0 < ... < s_N` of arc length, the state is `x = s-dot^2` and the control
+//! `u = s-ddot`, constant on each segment, so `x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i`. At each
+//! grid point (collocation) every constraint is linear in `(u, x)`:
+//! joint speed `|q'_j| sqrt(x) <= v_j`, i.e. `x <= (v_j / q'_j)^2`; joint acceleration
+//! `|q'_j u + q''_j x| <= a_j`; feed `x <= F^2`; path acceleration `|u| <= A`.
+//!
+//! A backward pass computes the controllable sets `K_i`: the `x_i` from which rest at `s_N` can
+//! still be reached; a forward pass from rest then takes at every stage the largest `u` that
+//! keeps `x_{i+1}` in `K_{i+1}`. Pham and Pham prove this greedy pass time-optimal for the
+//! discretised problem. Each one-stage set is an interval found exactly: `u` is eliminated
+//! by pairing every lower bound on it with every upper bound (Fourier-Motzkin), which leaves
+//! linear bounds on `x`.
+//!
+//! Switch points of the velocity-limit curve (where a joint's speed or acceleration limit
+//! takes over from another, and the "dynamic singularities" where `q'_j = 0` with
+//! `q''_j != 0`) need no special treatment here: they are where `K_i`'s upper end changes
+//! form, and the backward pass carries them back to the stages that must start braking.
+
+use crate::{FeedProfile, MotionError, PathState};
+
+/// One grid point of a path for scheduling: arc length and the joints' first and second
+/// derivatives with respect to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPoint {
+    /// Arc length, mm.
+    pub s: f64,
+    /// `dq/ds` per joint (mm/mm, rad/mm).
+    pub dq: [f64; 5],
+    /// `d^2q/ds^2` per joint (mm/mm², rad/mm²).
+    pub ddq: [f64; 5],
+}
+
+/// The limits a schedule must respect.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScheduleLimits {
+    /// Joint speed limits.
+    pub speed: [f64; 5],
+    /// Joint acceleration limits.
+    pub accel: [f64; 5],
+    /// Programmed feed `F`, mm/s.
+    pub feed: f64,
+    /// Path acceleration `A`, mm/s².
+    pub path_accel: f64,
+}
+
+/// Linear bounds `u >= a x + b` (lower) and `u <= a x + b` (upper) at one stage, plus a plain
+/// upper bound on `x`.
+struct Stage {
+    lower: [(f64, f64); 7],
+    upper: [(f64, f64); 7],
+    count_lower: usize,
+    count_upper: usize,
+    x_max: f64,
+}
+
+impl Stage {
+    fn new(point: &GridPoint, limits: &ScheduleLimits) -> Self {
+        let mut stage = Self {
+            lower: [(0.0, 0.0); 7],
+            upper: [(0.0, 0.0); 7],
+            count_lower: 0,
+            count_upper: 0,
+            x_max: limits.feed * limits.feed,
+        };
+        stage.push_lower(0.0, -limits.path_accel);
+        stage.push_upper(0.0, limits.path_accel);
+        for j in 0..5 {
+            let (d1, d2, a) = (point.dq[j], point.ddq[j], limits.accel[j]);
+            if d1 != 0.0 {
+                stage.x_max = stage.x_max.min((limits.speed[j] / d1).powi(2));
+                // -a <= d1 u + d2 x <= a, divided by d1 (which flips the bounds when d1 < 0).
+                let (lo, hi, slope) = (-a / d1, a / d1, -d2 / d1);
+                if d1 > 0.0 {
+                    stage.push_lower(slope, lo);
+                    stage.push_upper(slope, hi);
+                } else {
+                    stage.push_lower(slope, hi);
+                    stage.push_upper(slope, lo);
+                }
+            } else if d2 != 0.0 {
+                stage.x_max = stage.x_max.min(a / d2.abs());
+            }
+        }
+        stage
+    }
+
+    fn push_lower(&mut self, a: f64, b: f64) {
+        self.lower[self.count_lower] = (a, b);
+        self.count_lower += 1;
+    }
+
+    fn push_upper(&mut self, a: f64, b: f64) {
+        self.upper[self.count_upper] = (a, b);
+        self.count_upper += 1;
+    }
+
+    /// The interval of `x` for which some `u` meets every bound, with `x + 2 delta u` in
+    /// `[next_lo, next_hi]`. Never empty: `x = u = 0` meets every bound when `next_lo = 0`.
+    fn controllable(&self, delta: f64, next_lo: f64, next_hi: f64) -> (f64, f64) {
+        let k = 0.5 / delta;
+        let reach_lower = (-k, next_lo * k);
+        let reach_upper = (-k, next_hi * k);
+        let (mut lo, mut hi) = (0.0f64, self.x_max);
+        let lowers = self.lower[..self.count_lower].iter().chain(std::iter::once(&reach_lower));
+        for &(a, b) in lowers {
+            let uppers = self.upper[..self.count_upper].iter().chain(std::iter::once(&reach_upper));
+            for &(c, d) in uppers {
+                // a x + b <= c x + d  <=>  (a - c) x <= d - b.
+                let (slope, room) = (a - c, d - b);
+                if slope > 0.0 {
+                    hi = hi.min(room / slope);
+                } else if slope < 0.0 {
+                    lo = lo.max(room / slope);
+                }
+            }
+        }
+        (lo, hi.max(lo))
+    }
+
+    /// The largest `u` at `x` within the bounds and with `x + 2 delta u <= next_hi`.
+    fn greatest_u(&self, x: f64, delta: f64, next_hi: f64) -> f64 {
+        let reach = (next_hi - x) / (2.0 * delta);
+        self.upper[..self.count_upper].iter().fold(reach, |u, &(a, b)| u.min(a * x + b))
+    }
+}
+
+/// A time-optimal feed profile along a grid: `s-dot^2` at each grid point, constant path
+/// acceleration between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    s: Vec<f64>,
+    x: Vec<f64>,
+    t: Vec<f64>,
+}
+
+/// Computes the time-optimal schedule of a path grid from rest to rest (TOPP-RA).
+///
+/// # Errors
+/// [`MotionError::InvalidSettings`] for fewer than two grid points, arc lengths that do not
+/// increase, non-finite derivatives, or limits that are not positive.
+///
+/// ```
+/// use trimule::{GridPoint, ScheduleLimits, time_optimal_schedule, FeedProfile};
+/// // 100 mm along which no joint moves: the schedule is the trapezoid of F and A.
+/// let grid: Vec<GridPoint> = (0..=1000)
+///     .map(|k| GridPoint { s: k as f64 * 0.1, dq: [0.0; 5], ddq: [0.0; 5] })
+///     .collect();
+/// let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+/// let schedule = time_optimal_schedule(&grid, &limits)?;
+/// assert!((schedule.duration() - (100.0 / 20.0 + 20.0 / 200.0)).abs() < 1e-3);
+/// # Ok::<(), trimule::MotionError>(())
+/// ```
+pub fn time_optimal_schedule(
+    grid: &[GridPoint],
+    limits: &ScheduleLimits,
+) -> Result<Schedule, MotionError> {
+    let invalid = |reason: String| Err(MotionError::InvalidSettings { reason });
+    if grid.len() < 2 {
+        return invalid("a schedule needs at least two grid points".into());
+    }
+    if grid.windows(2).any(|w| !(w[1].s > w[0].s)) {
+        return invalid("grid arc lengths must increase".into());
+    }
+    if grid.iter().any(|p| !p.dq.iter().chain(&p.ddq).all(|v| v.is_finite())) {
+        return invalid("joint derivatives must be finite".into());
+    }
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !(limits.speed.iter().chain(&limits.accel).all(|&v| positive(v))
+        && positive(limits.feed)
+        && positive(limits.path_accel))
+    {
+        return invalid("every limit must be finite and positive".into());
+    }
+    let stages: Vec<Stage> = grid.iter().map(|p| Stage::new(p, limits)).collect();
+    let n = grid.len() - 1;
+
+    // Backward pass: controllable sets, ending at rest.
+    let mut sets = vec![(0.0, 0.0); n + 1];
+    for i in (0..n).rev() {
+        let delta = grid[i + 1].s - grid[i].s;
+        sets[i] = stages[i].controllable(delta, sets[i + 1].0, sets[i + 1].1);
+    }
+
+    // Forward pass: from rest, the largest admissible step at each stage.
+    let mut x = vec![0.0; n + 1];
+    let mut t = vec![0.0; n + 1];
+    for i in 0..n {
+        let delta = grid[i + 1].s - grid[i].s;
+        let u = stages[i].greatest_u(x[i], delta, sets[i + 1].1);
+        // Rounding may leave the step a hair outside K_{i+1}; it is clamped back in.
+        x[i + 1] = (x[i] + 2.0 * delta * u).clamp(sets[i + 1].0, sets[i + 1].1);
+        let speeds = x[i].sqrt() + x[i + 1].sqrt();
+        t[i + 1] = t[i] + if speeds > 0.0 { 2.0 * delta / speeds } else { f64::INFINITY };
+    }
+    x[n] = 0.0;
+    if !t[n].is_finite() {
+        return invalid(
+            "the path cannot be traversed: a joint's limits stop the motion inside it".into(),
+        );
+    }
+    Ok(Schedule { s: grid.iter().map(|p| p.s).collect(), x, t })
+}
+
+impl Schedule {
+    /// Arc length of each grid point, mm.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let grid: Vec<GridPoint> = (0..=10).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &limits)?;
+    /// assert_eq!(schedule.grid_s().len(), 11);
+    /// # Ok::<(), trimule::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn grid_s(&self) -> &[f64] {
+        &self.s
+    }
+
+    /// The feed `s-dot` at each grid point, mm/s.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let grid: Vec<GridPoint> = (0..=10).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &limits)?;
+    /// assert_eq!(schedule.feeds()[0], 0.0);
+    /// assert!(schedule.feeds().iter().all(|&f| f <= 20.0 + 1e-9));
+    /// # Ok::<(), trimule::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn feeds(&self) -> Vec<f64> {
+        self.x.iter().map(|x| x.sqrt()).collect()
+    }
+
+    /// The lowest feed on `[s_a, s_b]`, mm/s: with `s_a` past the start ramp and `s_b` before
+    /// the stop ramp, how far the joint limits slow the tool.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let grid: Vec<GridPoint> = (0..=100).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &limits)?;
+    /// assert!((schedule.min_feed_between(10.0, 90.0) - 20.0).abs() < 1e-9);
+    /// # Ok::<(), trimule::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn min_feed_between(&self, s_a: f64, s_b: f64) -> f64 {
+        self.s
+            .iter()
+            .zip(&self.x)
+            .filter(|(s, _)| (s_a..=s_b).contains(*s))
+            .map(|(_, x)| x.sqrt())
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+impl FeedProfile for Schedule {
+    fn length(&self) -> f64 {
+        self.s[self.s.len() - 1] - self.s[0]
+    }
+
+    fn duration(&self) -> f64 {
+        self.t[self.t.len() - 1]
+    }
+
+    fn state_at(&self, t: f64) -> PathState {
+        let n = self.s.len() - 1;
+        if t <= 0.0 {
+            return PathState { s: 0.0, feed: 0.0, accel: 0.0 };
+        }
+        if t >= self.t[n] {
+            return PathState { s: self.length(), feed: 0.0, accel: 0.0 };
+        }
+        let i = self.t.partition_point(|&ti| ti <= t) - 1;
+        let delta = self.s[i + 1] - self.s[i];
+        let u = (self.x[i + 1] - self.x[i]) / (2.0 * delta);
+        let (v0, tau) = (self.x[i].sqrt(), t - self.t[i]);
+        let s =
+            (self.s[i] - self.s[0] + v0 * tau + 0.5 * u * tau * tau).min(self.s[i + 1] - self.s[0]);
+        PathState { s, feed: v0 + u * tau, accel: u }
+    }
+}
