@@ -4,7 +4,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Unit, Vector3};
-use trimule::{Pose, Robot, TriMule, precession_nutation};
+use trimule::{Pose, PoseSlices, Robot, TriMule, precession_nutation};
 
 /// Poses with Q on a grid through the workspace and the tool 1 to 30 degrees off its
 /// singular axis.
@@ -40,6 +40,14 @@ fn kinematics(c: &mut Criterion) {
             }
         });
     });
+    let column = |f: &dyn Fn(&Pose) -> f64| poses.iter().map(f).collect::<Vec<f64>>();
+    let (x, y, z) = (column(&|p| p.tip().x), column(&|p| p.tip().y), column(&|p| p.tip().z));
+    let (wx, wy, wz) = (column(&|p| p.axis().x), column(&|p| p.axis().y), column(&|p| p.axis().z));
+    let slices = PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz };
+    let mut out = trimule::InverseBatch::default();
+    group.bench_function("ik_batch_per_pose", |b| {
+        b.iter(|| robot.inverse_batch_into(black_box(slices), &mut out).unwrap());
+    });
     // Along a path: each FK seeded from the previous sample's passive limb, the way the
     // machining-error simulation uses it (neighbouring poses here are a few millimetres apart).
     group.bench_function("fk_per_pose_seeded_from_previous", |b| {
@@ -58,6 +66,43 @@ fn kinematics(c: &mut Criterion) {
         });
     });
     group.finish();
+
+    // Many poses over the threads of the machine (2 here).
+    let many = poses_soa(200_000);
+    let slices = many.slices();
+    let mut group = c.benchmark_group("kinematics_parallel");
+    group.throughput(Throughput::Elements(200_000));
+    group.sample_size(20);
+    group.bench_function("ik_batch_one_thread", |b| {
+        b.iter(|| robot.inverse_batch(black_box(slices)).unwrap())
+    });
+    group.bench_function("ik_batch_all_threads", |b| {
+        b.iter(|| robot.inverse_batch_parallel(black_box(slices)).unwrap());
+    });
+    group.finish();
+}
+
+/// Poses as one vector per coordinate.
+struct Soa([Vec<f64>; 6]);
+
+impl Soa {
+    fn slices(&self) -> PoseSlices<'_> {
+        let [x, y, z, wx, wy, wz] = &self.0;
+        PoseSlices { x, y, z, wx, wy, wz }
+    }
+}
+
+fn poses_soa(count: usize) -> Soa {
+    let poses = poses(count);
+    let column = |f: &dyn Fn(&Pose) -> f64| poses.iter().map(f).collect::<Vec<f64>>();
+    Soa([
+        column(&|p| p.tip().x),
+        column(&|p| p.tip().y),
+        column(&|p| p.tip().z),
+        column(&|p| p.axis().x),
+        column(&|p| p.axis().y),
+        column(&|p| p.axis().z),
+    ])
 }
 
 criterion_group!(benches, kinematics);

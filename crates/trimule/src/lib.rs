@@ -51,4 +51,7 @@ pub use robot::{
     precession_nutation,
 };
 pub use spline::{BSpline, Interpolation, MAX_DEGREE, averaged_knots, centripetal_parameters};
-pub use trimule::{ForwardSettings, Geometry, PassiveLimb, Stroke, TaskWorkspace, TriMule};
+pub use trimule::{
+    BatchError, ForwardSettings, Geometry, InverseBatch, PassiveLimb, PoseSlices, Stroke,
+    TaskWorkspace, TriMule, fast_atan2,
+};

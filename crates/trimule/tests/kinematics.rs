@@ -282,3 +282,88 @@ fn default_stroke_covers_the_workspace() {
     assert!(count > 10_000, "{count}");
     assert!(lo - s.leg_min >= 45.0 && s.leg_max - hi >= 45.0, "legs {lo}..{hi}, stroke {s:?}");
 }
+
+/// The batch inverse gives the scalar inverse's answers, pose by pose, to a few ulp.
+#[test]
+fn batch_inverse_matches_the_scalar_inverse() {
+    let robot = TriMule::default();
+    let mut poses = Vec::new();
+    for k in 0..2000 {
+        let t = f64::from(k) / 2000.0;
+        let r_q = Vector3::new(
+            400.0 * (7.0 * t).sin(),
+            -190.0 + 400.0 * (5.0 * t).cos(),
+            1050.0 + 200.0 * t,
+        );
+        let pose = pose_about_axis(
+            &Unit::new_normalize(r_q),
+            r_q.norm(),
+            13.0 * t,
+            (0.01 + 29.0 * t).to_radians(),
+        );
+        poses.push(pose);
+    }
+    let column = |f: &dyn Fn(&Pose) -> f64| poses.iter().map(f).collect::<Vec<f64>>();
+    let (x, y, z) = (column(&|p| p.tip().x), column(&|p| p.tip().y), column(&|p| p.tip().z));
+    // Axes of other lengths are normalised, as Pose::try_new does.
+    let (wx, wy, wz) = (
+        column(&|p| 3.0 * p.axis().x),
+        column(&|p| 3.0 * p.axis().y),
+        column(&|p| 3.0 * p.axis().z),
+    );
+    let batch = robot
+        .inverse_batch(trimule::PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz })
+        .unwrap();
+    for (k, pose) in poses.iter().enumerate() {
+        let s = robot.inverse(pose).unwrap();
+        let expected = [
+            s.joints.q1,
+            s.joints.q2,
+            s.joints.q3,
+            s.passive.q4,
+            s.passive.theta1,
+            s.passive.theta2,
+            s.joints.theta4,
+            s.joints.theta5,
+            s.eps,
+            s.mu,
+        ];
+        let got = [
+            batch.q1[k],
+            batch.q2[k],
+            batch.q3[k],
+            batch.q4[k],
+            batch.theta1[k],
+            batch.theta2[k],
+            batch.theta4[k],
+            batch.theta5[k],
+            batch.eps[k],
+            batch.mu[k],
+        ];
+        // Rounding in v = n_perp / |n x w| is amplified by 1 / sin(eps) near the singular axis.
+        let tolerance = 1e-13 + 1e-15 / s.eps.sin();
+        for (e, g) in expected.iter().zip(got) {
+            assert!((e - g).abs() <= tolerance * e.abs().max(1.0), "pose {k}: {e} vs {g}");
+        }
+    }
+    // The first failing pose is named with the scalar inverse's reason.
+    let mut wz_bad = wz.clone();
+    wz_bad[7] = f64::NAN;
+    let err = robot
+        .inverse_batch(trimule::PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz_bad })
+        .unwrap_err();
+    assert_eq!(err.index, 7);
+    assert_eq!(err.source, KinematicsError::NonFinite { what: "tool axis" });
+    let singular = trimule::PoseSlices {
+        x: &[0.0],
+        y: &[0.0],
+        z: &[1350.0],
+        wx: &[0.0],
+        wy: &[0.0],
+        wz: &[1.0],
+    };
+    assert!(matches!(
+        robot.inverse_batch(singular).unwrap_err().source,
+        KinematicsError::Singular { .. }
+    ));
+}

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Geometry, LimbFrame, PassiveLimb};
+use super::{Geometry, LimbFrame, PassiveLimb, fast_atan2};
 use crate::{Joints, KinematicsError, Pose, Solution};
 
 /// Below this `|n x w|` the pose is treated as exactly singular: `v` (Eq. 5) is then decided
@@ -79,17 +79,17 @@ pub(super) fn inverse(g: &Geometry, pose: &Pose) -> Result<Solution<PassiveLimb>
     let (s1, c1) = (-m / c2, n / c2);
     let limb = LimbFrame::new(s1, c1, l, c2);
     // Eq. 9.
-    let theta1 = (-m).atan2(n);
-    let theta2 = l.atan2(c2);
+    let theta1 = fast_atan2(-m, n);
+    let theta2 = fast_atan2(l, c2);
     // Eqs. 10-12: M = R_{3,4}^T [u v w]; theta4 = atan2(M21, M11), theta5 = atan2(M32, M33).
-    let theta4 = limb.s24.dot(&frame.u).atan2(limb.x34.dot(&frame.u));
-    let theta5 = limb.s34.dot(&frame.v).atan2(limb.s34.dot(&w));
+    let theta4 = fast_atan2(limb.s24.dot(&frame.u), limb.x34.dot(&frame.u));
+    let theta5 = fast_atan2(limb.s34.dot(&frame.v), limb.s34.dot(&w));
     // Eq. 15.
     let [l1, l2, l3] = limb.leg_vectors(g, q4);
     Ok(Solution {
         joints: Joints { q1: l1.norm(), q2: l2.norm(), q3: l3.norm(), theta4, theta5 },
         passive: PassiveLimb { theta1, theta2, q4 },
-        eps: frame.sin_eps.atan2(frame.cos_eps),
+        eps: fast_atan2(frame.sin_eps, frame.cos_eps),
         mu: g.d_w / frame.r_q_norm,
     })
 }

@@ -1,7 +1,11 @@
+mod atan2;
+mod batch;
 mod forward;
 mod geometry;
 mod inverse;
 
+pub use atan2::fast_atan2;
+pub use batch::{BatchError, InverseBatch, PoseSlices};
 pub use geometry::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
 
 use nalgebra::{Unit, Vector3};
