@@ -28,7 +28,12 @@ mod trimule;
 
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
 pub use error::{ConfigError, KinematicsError, ParseError};
-pub use formats::{NumericRow, read_numeric_csv};
+pub use formats::{
+    AxisChange, AxisSource, Circle, ClPoint, ClProgram, ClsfFile, Cntrl,
+    DEFAULT_CHORD_TOLERANCE_MM, Feed, FeedRate, FeedUnit, Frame, Goto, Move, Msys, NumericRow,
+    Operation, ProgramOptions, Record, RecordKind, Tldata, ToolPath, UnexpandedCurve, Units,
+    WriteError, WriteSummary, parse_clsf, read_cl_csv, read_numeric_csv,
+};
 pub use robot::{
     ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,
     precession_nutation,

@@ -1,0 +1,153 @@
+//! The program-level view of a cutter-location file: operations, continuous moves, and CL
+//! points in millimetres in the program frame. CLSF and CSV tool paths both read into it.
+
+use std::ops::Range;
+
+use nalgebra::Vector3;
+
+/// A tool path as operations of continuous moves over one flat list of CL points.
+///
+/// The points of all operations lie in `points`, in file order; operations and moves hold
+/// ranges into it, so a million-point path is one allocation. Positions are in millimetres
+/// in the program frame (the parent of every `MSYS`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ClProgram {
+    /// Every CL point, in order.
+    pub points: Vec<ClPoint>,
+    /// The operations, in order.
+    pub operations: Vec<Operation>,
+}
+
+impl ClProgram {
+    /// The points of a move (or of any range of this program's points).
+    ///
+    /// ```
+    /// use trimule::parse_clsf;
+    /// let file = parse_clsf(b"GOTO/0,0,0\nGOTO/1,0,0\nRAPID\nGOTO/1,0,5\nGOTO/2,0,5\n")?;
+    /// let program = file.program(&Default::default())?;
+    /// let moves = &program.operations[0].moves;
+    /// assert_eq!(moves.len(), 2);
+    /// let second = program.points_of(&moves[1].points);
+    /// assert!(second[0].rapid && !second[1].rapid);
+    /// assert_eq!(second[1].position.x, 2.0);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn points_of(&self, range: &Range<usize>) -> &[ClPoint] {
+        self.points.get(range.clone()).unwrap_or_default()
+    }
+}
+
+/// One operation: a `TOOL PATH` ... `END-OF-PATH` block, or the points of a file that has
+/// none.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Operation {
+    /// The `TOOL PATH` name; `None` for points outside any `TOOL PATH`.
+    pub name: Option<String>,
+    /// Index of the `TOOL PATH` record, if any.
+    pub record: Option<usize>,
+    /// 1-based line where the operation starts.
+    pub line: u64,
+    /// The tool diameter from the `TLDATA` in effect, mm.
+    pub tool_diameter: Option<f64>,
+    /// The tool's lower (corner) radius from a `TLDATA/MILL`, mm.
+    pub corner_radius: Option<f64>,
+    /// Its points, a range of [`ClProgram::points`].
+    pub points: Range<usize>,
+    /// Its continuous moves, in order.
+    pub moves: Vec<Move>,
+}
+
+impl Operation {
+    /// The end-mill radius `r` for surface-error estimates: half the `TLDATA` diameter.
+    ///
+    /// ```
+    /// use trimule::parse_clsf;
+    /// let text = b"TOOL PATH/P1,TOOL,EM\nTLDATA/MILL,32.0000,5.0000,75.0000,0.0000,0.0000\nGOTO/0,0,0\nEND-OF-PATH\n";
+    /// let program = parse_clsf(text)?.program(&Default::default())?;
+    /// assert_eq!(program.operations[0].tool_radius(), Some(16.0));
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn tool_radius(&self) -> Option<f64> {
+        self.tool_diameter.map(|d| d / 2.0)
+    }
+}
+
+/// A continuous move: points joined by cutting motion. A move that follows a `RAPID` starts
+/// with the rapid's end point (marked [`ClPoint::rapid`]): the motion to it is not cutting,
+/// the motion from it is.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Move {
+    /// Its points, a range of [`ClProgram::points`].
+    pub points: Range<usize>,
+    /// NURBS curves of the move that are not expanded into points, in order.
+    pub curves: Vec<UnexpandedCurve>,
+}
+
+/// A `NURBS/` curve reported as it is written, not evaluated into points.
+///
+/// It runs from [`UnexpandedCurve::start`], the tool position before it, which is the point
+/// [`UnexpandedCurve::after`] unless another curve came between; the next point of the move
+/// comes after it. Control points are in mm in the program frame; knots are as written.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct UnexpandedCurve {
+    /// Index of the `NURBS/` record.
+    pub record: usize,
+    /// Its line.
+    pub line: u64,
+    /// Index in [`ClProgram::points`] of the last point before the curve.
+    pub after: usize,
+    /// Where the curve starts, mm, program frame.
+    pub start: Vector3<f64>,
+    /// The `KNOT/` values, in order.
+    pub knots: Vec<f64>,
+    /// The `CNTRL/` points, mm, program frame.
+    pub control_points: Vec<Vector3<f64>>,
+    /// The `CNTRL/` weights, when every control point has one.
+    pub weights: Option<Vec<f64>>,
+}
+
+/// Where a point's tool axis comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum AxisSource {
+    /// Written on the point's own record.
+    Written,
+    /// Kept from an earlier record (a 3-number `GOTO`, or an arc point).
+    Inherited,
+    /// No axis was written before: the default `(0, 0, 1)` of the frame.
+    Default,
+}
+
+/// A feed, converted to millimetres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Feed {
+    /// mm/min.
+    PerMinute(f64),
+    /// mm per spindle revolution.
+    PerRevolution(f64),
+}
+
+/// One cutter-location point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClPoint {
+    /// Index of its record: the `GOTO`, or the `CIRCLE` for a point generated on an arc (for
+    /// a CSV path, the data row, counting from 0).
+    pub record: usize,
+    /// 1-based line of that record.
+    pub line: u64,
+    /// Tool tip, mm, program frame.
+    pub position: Vector3<f64>,
+    /// CAM tool axis `(i, j, k)`, from the tip toward the spindle, in the program frame, not
+    /// negated and not normalised (CAM systems write unit vectors).
+    pub axis: Vector3<f64>,
+    /// Whether the axis was written on this point's record.
+    pub axis_source: AxisSource,
+    /// The feed in effect (also for rapid points, where it does not apply).
+    pub feed: Option<Feed>,
+    /// The motion to this point is a rapid: it starts a move and is itself not cutting.
+    pub rapid: bool,
+    /// Generated on a `CIRCLE` arc for analysis; it has no record of its own and is never
+    /// written back.
+    pub generated: bool,
+}

@@ -1,0 +1,198 @@
+//! NX CLSF / APT cutter-location text: records, the program-level view, and the writer.
+//!
+//! # Design
+//!
+//! - **Records borrow the text.** [`parse_clsf`] keeps the input and gives every record its
+//!   exact bytes as a `&str` into it, its first line and its parsed numbers. Records laid
+//!   end to end are the file, so an unchanged file is written back byte for byte.
+//! - **Memory.** A [`Record`] is 88 bytes on a 64-bit target whatever its text (a `&str`,
+//!   the line, and a [`RecordKind`] of 64 bytes: a `GOTO`'s six numbers inline, the rare big
+//!   kinds boxed); a `GOTO` line of NX text is about 40 to 60 bytes more in the input, which
+//!   stays borrowed, and a [`crate::ClPoint`] of the program view another 88. A
+//!   1,000,000-GOTO file therefore needs about 88 MB of records, 88 MB of points and its own
+//!   size in text (the measurement is in the crate's `clsf_memory` test).
+//! - **Empty input is an error.** A file with no records, or only blank lines, gives
+//!   "no records": there is nothing to machine, and an empty file is more likely a failed
+//!   export than an intended one.
+//! - **Frames.** `MSYS` sets the frame of the coordinates that follow (until the next
+//!   `MSYS`, across operations); the program view maps them to its parent, `p = o + R p'`,
+//!   and tool axes by `R` alone ([`Frame`]). The writer maps changed axes back by `R^T`.
+//! - **Tool axes.** A 3-number `GOTO` keeps the last written `i,j,k` numbers, read in the
+//!   current frame; before any, the axis is `(0,0,1)` of the frame. Axes are never negated
+//!   (CAM convention: from the tip toward the spindle).
+//! - **Units.** `UNITS/INCHES` makes the program view convert lengths (positions, `MSYS`
+//!   origins, arc radii, `TLDATA`, `CNTRL`) and inch feeds to millimetres; the records keep
+//!   the numbers as written.
+//! - **Feeds.** `FEDRAT` is modal across the file. A bare number is per minute in the file's
+//!   units.
+//! - **CIRCLE.** The program view expands each arc into points at a chord tolerance
+//!   ([`ProgramOptions`], default 0.01 mm), marked generated, between the arc's start (the
+//!   tool position) and its end `GOTO`, which stays an ordinary point, so the end is exact.
+//!   The tool travels clockwise about the `CIRCLE` axis, as in every NX reference file. The
+//!   generated points are for analysis only: the `CIRCLE` record and its `GOTO` are written
+//!   back unchanged, and generated points cannot be changed.
+//! - **NURBS.** `NURBS/`, `KNOT/` and `CNTRL/` are parsed and kept as records, and the
+//!   program view reports each curve unexpanded ([`crate::UnexpandedCurve`]): NX does not
+//!   write the degree, and no reference defines how to complete the knot vector, so
+//!   evaluating the curve would be a guess.
+//! - **Writer number format.** A changed axis is written with the decimals of the fields it
+//!   replaces; a 3-number `GOTO` that gains an axis copies the decimals of the original axis
+//!   in effect (the last 6-number `GOTO`), else of the file's first 6-number `GOTO`, else 7.
+//!   No field gets fewer than 4 decimals, and `-0.000` is written `0.000`.
+
+mod arc;
+mod frame;
+mod lexer;
+mod number;
+mod program;
+mod records;
+mod writer;
+
+use std::io::Write;
+
+pub use frame::Frame;
+pub use program::{DEFAULT_CHORD_TOLERANCE_MM, ProgramOptions};
+pub use records::{
+    Circle, Cntrl, FeedRate, FeedUnit, Goto, Msys, Record, RecordKind, Tldata, ToolPath, Units,
+};
+pub use writer::{AxisChange, WriteError, WriteSummary};
+
+pub(crate) use records::MIN_AXIS_LENGTH;
+
+use crate::ParseError;
+use crate::formats::cl_program::ClProgram;
+
+/// A parsed CLSF / APT cutter-location file: its text and its records.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClsfFile<'a> {
+    text: &'a str,
+    records: Vec<Record<'a>>,
+}
+
+/// Parses CLSF / APT text into records.
+///
+/// Lines may end in LF or CRLF, the last one with or without a line ending. A record whose
+/// line ends in `$` continues on the next line; `$$` starts a comment.
+///
+/// # Errors
+/// [`ParseError`] with the line and the 1-based character column of the first problem:
+/// text that is not UTF-8 or holds control characters, a field that is not a finite number,
+/// a record with the wrong count of numbers, a zero tool axis, a `$` continuation at the end
+/// of the file, or an input with no records at all.
+///
+/// ```
+/// use trimule::{RecordKind, parse_clsf};
+/// let file = parse_clsf(b"RAPID\r\nGOTO/1.0,2.0,3.0,0,0,1\r\n")?;
+/// assert_eq!(file.records().len(), 2);
+/// let RecordKind::Goto(g) = &file.records()[1].kind else { unreachable!() };
+/// assert_eq!(g.position.y, 2.0);
+/// assert_eq!(file.records()[1].raw, "GOTO/1.0,2.0,3.0,0,0,1\r\n");
+/// let err = parse_clsf(b"GOTO/1.0,2.x,3.0\n").unwrap_err();
+/// assert_eq!(err.to_string(), "line 1, column 10: GOTO: expected a number for y, found \"2.x\"");
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn parse_clsf(bytes: &[u8]) -> Result<ClsfFile<'_>, ParseError> {
+    let text = lexer::check_utf8(bytes)?;
+    // One record per line at most: reserving that avoids doubling the vector while it grows.
+    let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+    let mut records = Vec::with_capacity(lines.min(bytes.len() / 2 + 1));
+    for lexed in lexer::Lexer::new(text, 1) {
+        let lexed = lexed?;
+        let kind = records::parse_record(&lexed)?;
+        records.push(Record { raw: lexed.raw, line: lexed.line, kind });
+    }
+    if records.iter().all(|r| matches!(r.kind, RecordKind::Blank)) {
+        return Err(ParseError::at_line(
+            1,
+            "empty input: no records (expected CLSF/APT text such as GOTO/x,y,z)",
+        ));
+    }
+    records.shrink_to_fit();
+    Ok(ClsfFile { text, records })
+}
+
+impl<'a> ClsfFile<'a> {
+    /// The records, in file order.
+    ///
+    /// ```
+    /// let file = trimule::parse_clsf(b"$$ hello\nEND-OF-PATH")?;
+    /// assert_eq!(file.records()[1].line, 2);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn records(&self) -> &[Record<'a>] {
+        &self.records
+    }
+
+    /// The whole text, as parsed.
+    ///
+    /// ```
+    /// let file = trimule::parse_clsf(b"RAPID\n")?;
+    /// assert_eq!(file.text(), "RAPID\n");
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn text(&self) -> &'a str {
+        self.text
+    }
+
+    /// The program-level view: operations, moves split at RAPIDs, CL points in mm in the
+    /// program frame, `CIRCLE` arcs expanded at the options' chord tolerance, NURBS curves
+    /// reported unexpanded.
+    ///
+    /// # Errors
+    /// [`ParseError`] for a program that does not hold together: a `CIRCLE` not followed by
+    /// the `GOTO` of its end point, or whose points are off the circle, an arc or curve with
+    /// no start point, `KNOT/` or `CNTRL/` outside a NURBS, a `TOOL PATH` without its
+    /// `END-OF-PATH`, or arcs that would need more than 4,000,000 points.
+    ///
+    /// ```
+    /// use trimule::{AxisSource, parse_clsf};
+    /// let text = b"MSYS/10,0,0,0,1,0,1,0,0\nGOTO/1,2,3,0,0,1\nGOTO/1,2,4\n";
+    /// let program = parse_clsf(text)?.program(&Default::default())?;
+    /// let p = &program.points[1];
+    /// assert_eq!((p.position.x, p.position.y, p.position.z), (12.0, 1.0, -4.0));
+    /// assert_eq!((p.axis.z, p.axis_source), (-1.0, AxisSource::Inherited));
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    pub fn program(&self, options: &ProgramOptions) -> Result<ClProgram, ParseError> {
+        program::build(&self.records, options)
+    }
+
+    /// Writes the file back with the tool axes of some `GOTO`s changed.
+    ///
+    /// Records not changed are written byte for byte, with one exception that keeps the
+    /// program's meaning: a 3-number `GOTO` right after a changed one (with nothing but
+    /// unchanged 3-number `GOTO`s between) would inherit the new axis, so it is given its
+    /// original axis explicitly, copied as written ([`WriteSummary::restored`] lists them).
+    /// A changed `GOTO` keeps its spelling, spacing, trailing text and line ending; only its
+    /// `i,j,k` fields are replaced, or appended after `z` for a 3-number one.
+    ///
+    /// # Errors
+    /// [`WriteError`] when a change names a record that does not exist or is not a `GOTO`,
+    /// when changes are not in increasing record order, when an axis is zero or not finite
+    /// (all checked before anything is written), and when the output fails.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{AxisChange, parse_clsf};
+    /// let file = parse_clsf(b"GOTO/1.0,2.0,3.0,0.0000000,0.0000000,1.0000000\r\nGOTO/1.5,2.0,3.0\r\n")?;
+    /// let mut out = Vec::new();
+    /// let axis = Vector3::new(0.0, 0.6, 0.8);
+    /// let summary = file.write(&[AxisChange { record: 0, axis }], &mut out).unwrap();
+    /// assert_eq!(
+    ///     String::from_utf8(out).unwrap(),
+    ///     "GOTO/1.0,2.0,3.0,0.0000000,0.6000000,0.8000000\r\n\
+    ///      GOTO/1.5,2.0,3.0,0.0000000,0.0000000,1.0000000\r\n"
+    /// );
+    /// assert_eq!(summary.restored, vec![1]);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    pub fn write(
+        &self,
+        changes: &[AxisChange],
+        out: impl Write,
+    ) -> Result<WriteSummary, WriteError> {
+        writer::write(self.text, &self.records, changes, out)
+    }
+}

@@ -1,0 +1,475 @@
+//! Builds the program-level view of parsed CLSF records: operations, moves split at RAPIDs,
+//! CL points in mm in the program frame, arcs expanded, NURBS reported.
+
+use nalgebra::Vector3;
+
+use crate::ParseError;
+use crate::formats::cl_program::{
+    AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve,
+};
+
+use super::arc::{Arc, ArcError, interior_points};
+use super::frame::Frame;
+use super::records::{Circle, FeedRate, FeedUnit, Record, RecordKind, Units};
+
+/// The chord tolerance used when none is given, mm.
+pub const DEFAULT_CHORD_TOLERANCE_MM: f64 = 0.01;
+
+/// At most this many points are generated on arcs in one program, so that a tiny tolerance
+/// or a damaged file cannot exhaust memory (4e6 points are about 350 MB).
+pub(crate) const MAX_GENERATED_POINTS: usize = 4_000_000;
+
+/// Settings of the program-level view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProgramOptions {
+    chord_tolerance: f64,
+}
+
+impl Default for ProgramOptions {
+    fn default() -> Self {
+        Self { chord_tolerance: DEFAULT_CHORD_TOLERANCE_MM }
+    }
+}
+
+impl ProgramOptions {
+    /// Options with the chord tolerance for `CIRCLE` expansion, mm; `None` unless it is
+    /// finite and positive.
+    ///
+    /// ```
+    /// use trimule::ProgramOptions;
+    /// assert_eq!(ProgramOptions::with_chord_tolerance(0.002).unwrap().chord_tolerance(), 0.002);
+    /// assert!(ProgramOptions::with_chord_tolerance(0.0).is_none());
+    /// assert_eq!(ProgramOptions::default().chord_tolerance(), 0.01);
+    /// ```
+    #[must_use]
+    pub fn with_chord_tolerance(mm: f64) -> Option<Self> {
+        (mm.is_finite() && mm > 0.0).then_some(Self { chord_tolerance: mm })
+    }
+
+    /// The largest distance allowed between an arc and the chords that replace it, mm.
+    ///
+    /// ```
+    /// assert_eq!(trimule::ProgramOptions::default().chord_tolerance(), 0.01);
+    /// ```
+    #[must_use]
+    pub fn chord_tolerance(&self) -> f64 {
+        self.chord_tolerance
+    }
+}
+
+/// A NURBS being collected from its `KNOT/` and `CNTRL/` records.
+struct OpenCurve {
+    curve: UnexpandedCurve,
+    weights: Vec<f64>,
+    last_record_line: u64,
+}
+
+struct OpenOperation {
+    op: Operation,
+    /// Opened by a `TOOL PATH`, so an `END-OF-PATH` must close it.
+    named: bool,
+    /// The current move: where its points start, and its curves.
+    current: Option<Move>,
+}
+
+struct Builder<'r> {
+    records: &'r [Record<'r>],
+    tolerance: f64,
+    points: Vec<ClPoint>,
+    operations: Vec<Operation>,
+    open: Option<OpenOperation>,
+    frame: Frame,
+    units: Units,
+    /// The last axis written, as written (file frame): 3-number GOTOs keep these numbers.
+    axis: Option<Vector3<f64>>,
+    feed: Option<Feed>,
+    tool_diameter: Option<f64>,
+    corner_radius: Option<f64>,
+    rapid: bool,
+    circle: Option<(usize, Circle)>,
+    curve: Option<OpenCurve>,
+    /// The tool position, mm, program frame: the last point or the end of the last curve.
+    position: Option<Vector3<f64>>,
+    generated: usize,
+}
+
+/// Builds the program view of `records`.
+pub(crate) fn build(
+    records: &[Record<'_>],
+    options: &ProgramOptions,
+) -> Result<ClProgram, ParseError> {
+    let gotos = records.iter().filter(|r| matches!(r.kind, RecordKind::Goto(_))).count();
+    let mut b = Builder {
+        records,
+        tolerance: options.chord_tolerance,
+        points: Vec::with_capacity(gotos),
+        operations: Vec::new(),
+        open: None,
+        frame: Frame::identity(),
+        units: Units::Millimetres,
+        axis: None,
+        feed: None,
+        tool_diameter: None,
+        corner_radius: None,
+        rapid: false,
+        circle: None,
+        curve: None,
+        position: None,
+        generated: 0,
+    };
+    for (index, record) in records.iter().enumerate() {
+        b.record(index, record)?;
+    }
+    b.finish()
+}
+
+impl Builder<'_> {
+    fn record(&mut self, index: usize, record: &Record<'_>) -> Result<(), ParseError> {
+        let line = record.line;
+        match &record.kind {
+            RecordKind::Comment(_)
+            | RecordKind::Blank
+            | RecordKind::Other(_)
+            | RecordKind::Multax(_) => {}
+            RecordKind::Fedrat(f) => self.feed = Some(self.feed_of(*f)),
+            RecordKind::Tldata(t) => {
+                let scale = self.units.to_mm();
+                self.tool_diameter = t.diameter().map(|d| d * scale);
+                self.corner_radius = if t.tool_type.eq_ignore_ascii_case("MILL") {
+                    t.numbers.get(1).map(|r| r * scale)
+                } else {
+                    None
+                };
+                if let Some(open) = &mut self.open {
+                    open.op.tool_diameter = self.tool_diameter;
+                    open.op.corner_radius = self.corner_radius;
+                }
+            }
+            RecordKind::Goto(g) => {
+                self.close_curve()?;
+                let scale = self.units.to_mm();
+                let position = self.frame.point_to_parent(&(g.position * scale));
+                let (file_axis, axis_source) = match (g.axis, self.axis) {
+                    (Some(a), _) => (a, AxisSource::Written),
+                    (None, Some(a)) => (a, AxisSource::Inherited),
+                    (None, None) => (Vector3::z(), AxisSource::Default),
+                };
+                self.axis = Some(file_axis);
+                let axis = self.frame.axis_to_parent(&file_axis);
+                let point = ClPoint {
+                    record: index,
+                    line,
+                    position,
+                    axis,
+                    axis_source,
+                    feed: self.feed,
+                    rapid: std::mem::take(&mut self.rapid),
+                    generated: false,
+                };
+                if let Some((circle_index, circle)) = self.circle.take() {
+                    self.arc(circle_index, &circle, &point)?;
+                }
+                self.push(point, line);
+            }
+            RecordKind::Rapid => {
+                self.no_pending_circle(line)?;
+                self.close_curve()?;
+                self.rapid = true;
+            }
+            RecordKind::Msys(m) => {
+                self.no_pending_circle(line)?;
+                self.frame = m.frame().scaled(self.units.to_mm());
+            }
+            RecordKind::Units(u) => {
+                self.no_pending_circle(line)?;
+                self.units = *u;
+            }
+            RecordKind::ToolPath(t) => {
+                self.no_pending_circle(line)?;
+                self.close_curve()?;
+                if let Some(open) = self.open.as_ref().filter(|o| o.named) {
+                    return Err(ParseError::at_line(
+                        line,
+                        format!(
+                            "TOOL PATH/{} starts before the END-OF-PATH of TOOL PATH/{} (line {})",
+                            t.name,
+                            open.op.name.as_deref().unwrap_or_default(),
+                            open.op.line
+                        ),
+                    ));
+                }
+                self.close_operation();
+                self.open_operation(Some(t.name.to_string()), Some(index), line, true);
+            }
+            RecordKind::EndOfPath => {
+                self.no_pending_circle(line)?;
+                self.close_curve()?;
+                self.close_operation();
+            }
+            RecordKind::Circle(c) => {
+                if self.rapid {
+                    return Err(ParseError::at_line(
+                        line,
+                        "CIRCLE after RAPID: a rapid move cannot be an arc; expected a GOTO",
+                    ));
+                }
+                self.no_pending_circle(line)?;
+                self.close_curve()?;
+                if self.position.is_none() || !self.in_move() {
+                    return Err(ParseError::at_line(
+                        line,
+                        "CIRCLE has no start point: expected a GOTO before it in the operation",
+                    ));
+                }
+                self.circle = Some((index, **c));
+            }
+            RecordKind::Nurbs => {
+                if self.rapid {
+                    return Err(ParseError::at_line(
+                        line,
+                        "NURBS/ after RAPID: a rapid move cannot be a curve; expected a GOTO",
+                    ));
+                }
+                self.no_pending_circle(line)?;
+                self.close_curve()?;
+                let (Some(start), true) = (self.position, self.in_move()) else {
+                    return Err(ParseError::at_line(
+                        line,
+                        "NURBS/ has no start point: expected a GOTO before it in the operation",
+                    ));
+                };
+                self.curve = Some(OpenCurve {
+                    curve: UnexpandedCurve {
+                        record: index,
+                        line,
+                        after: self.points.len() - 1,
+                        start,
+                        ..UnexpandedCurve::default()
+                    },
+                    weights: Vec::new(),
+                    last_record_line: line,
+                });
+            }
+            RecordKind::Knot(knots) => {
+                self.no_pending_circle(line)?;
+                let Some(open) = &mut self.curve else {
+                    return Err(ParseError::at_line(
+                        line,
+                        "KNOT/ outside a NURBS: expected NURBS/ before it",
+                    ));
+                };
+                for &k in knots.iter() {
+                    if let Some(&last) = open.curve.knots.last().filter(|&&last| k < last) {
+                        return Err(ParseError::at_line(
+                            line,
+                            format!("KNOT/: knot values must not decrease, but {k} follows {last}"),
+                        ));
+                    }
+                    open.curve.knots.push(k);
+                }
+                open.last_record_line = line;
+            }
+            RecordKind::Cntrl(c) => {
+                self.no_pending_circle(line)?;
+                let p = self.frame.point_to_parent(&(c.point * self.units.to_mm()));
+                let Some(open) = &mut self.curve else {
+                    return Err(ParseError::at_line(
+                        line,
+                        "CNTRL/ outside a NURBS: expected NURBS/ before it",
+                    ));
+                };
+                open.curve.control_points.push(p);
+                open.weights.extend(c.weight);
+                open.last_record_line = line;
+            }
+        }
+        Ok(())
+    }
+
+    fn in_move(&self) -> bool {
+        self.open.as_ref().is_some_and(|o| o.current.is_some())
+    }
+
+    fn feed_of(&self, f: FeedRate) -> Feed {
+        match f.unit {
+            FeedUnit::MmPerMinute => Feed::PerMinute(f.value),
+            FeedUnit::MmPerRevolution => Feed::PerRevolution(f.value),
+            FeedUnit::InchPerMinute => Feed::PerMinute(f.value * 25.4),
+            FeedUnit::InchPerRevolution => Feed::PerRevolution(f.value * 25.4),
+            FeedUnit::Unspecified => Feed::PerMinute(f.value * self.units.to_mm()),
+        }
+    }
+
+    fn no_pending_circle(&self, line: u64) -> Result<(), ParseError> {
+        match self.circle {
+            Some((index, _)) => Err(ParseError::at_line(
+                line,
+                format!(
+                    "CIRCLE at line {} is not followed by the GOTO of its end point",
+                    self.records[index].line
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn arc(&mut self, index: usize, circle: &Circle, end: &ClPoint) -> Result<(), ParseError> {
+        let line = self.records[index].line;
+        // `position` was checked when the CIRCLE was read.
+        let Some(start) = self.position else { return Ok(()) };
+        let arc = Arc {
+            center: self.frame.point_to_parent(&(circle.center * self.units.to_mm())),
+            axis: self.frame.axis_to_parent(&circle.axis),
+            radius: circle.radius * self.units.to_mm(),
+        };
+        let budget = MAX_GENERATED_POINTS - self.generated;
+        let points = interior_points(&arc, &start, &end.position, self.tolerance, budget)
+            .map_err(|e| match e {
+                ArcError::OffCircle { which, distance } => ParseError::at_line(
+                    line,
+                    format!(
+                        "CIRCLE: the arc's {which} point is {distance:.4} mm off the circle of radius {}",
+                        circle.radius
+                    ),
+                ),
+                ArcError::TooManyPoints { needed } => ParseError::at_line(
+                    line,
+                    format!(
+                        "CIRCLE: expanding arcs at a chord tolerance of {} mm needs more than \
+                         {MAX_GENERATED_POINTS} points ({needed} for this one): use a larger tolerance",
+                        self.tolerance
+                    ),
+                ),
+            })?;
+        self.generated += points.len();
+        let template = self.points.last().copied();
+        for position in points {
+            let axis = template.map_or(end.axis, |p| p.axis);
+            self.push(
+                ClPoint {
+                    record: index,
+                    line,
+                    position,
+                    axis,
+                    axis_source: AxisSource::Inherited,
+                    feed: end.feed,
+                    rapid: false,
+                    generated: true,
+                },
+                line,
+            );
+        }
+        Ok(())
+    }
+
+    fn push(&mut self, point: ClPoint, line: u64) {
+        if self.open.is_none() {
+            self.open_operation(None, None, line, false);
+        }
+        let index = self.points.len();
+        if let Some(open) = &mut self.open {
+            if point.rapid
+                && let Some(done) = open.current.take()
+            {
+                open.op.moves.push(done);
+            }
+            open.current.get_or_insert_with(|| Move { points: index..index, curves: Vec::new() });
+        }
+        self.position = Some(point.position);
+        self.points.push(point);
+        if let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) {
+            m.points.end = index + 1;
+        }
+    }
+
+    fn open_operation(
+        &mut self,
+        name: Option<String>,
+        record: Option<usize>,
+        line: u64,
+        named: bool,
+    ) {
+        let start = self.points.len();
+        self.open = Some(OpenOperation {
+            op: Operation {
+                name,
+                record,
+                line,
+                tool_diameter: self.tool_diameter,
+                corner_radius: self.corner_radius,
+                points: start..start,
+                moves: Vec::new(),
+            },
+            named,
+            current: None,
+        });
+    }
+
+    fn close_operation(&mut self) {
+        if let Some(mut open) = self.open.take() {
+            if let Some(m) = open.current.take() {
+                open.op.moves.push(m);
+            }
+            open.op.points.end = self.points.len();
+            self.operations.push(open.op);
+        }
+    }
+
+    fn close_curve(&mut self) -> Result<(), ParseError> {
+        let Some(OpenCurve { mut curve, weights, last_record_line }) = self.curve.take() else {
+            return Ok(());
+        };
+        if curve.knots.is_empty() || curve.control_points.is_empty() {
+            return Err(ParseError::at_line(
+                last_record_line,
+                format!(
+                    "NURBS/ at line {} ends without {}: expected KNOT/ and CNTRL/ records",
+                    curve.line,
+                    if curve.knots.is_empty() { "KNOT/ values" } else { "CNTRL/ points" }
+                ),
+            ));
+        }
+        if !weights.is_empty() {
+            if weights.len() != curve.control_points.len() {
+                return Err(ParseError::at_line(
+                    last_record_line,
+                    format!(
+                        "NURBS/ at line {}: {} of {} CNTRL/ points have a weight: expected all or none",
+                        curve.line,
+                        weights.len(),
+                        curve.control_points.len()
+                    ),
+                ));
+            }
+            curve.weights = Some(weights);
+        }
+        self.position = curve.control_points.last().copied();
+        if let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) {
+            m.curves.push(curve);
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<ClProgram, ParseError> {
+        let last_line = self.records.last().map_or(1, |r| r.line);
+        if let Some((index, _)) = self.circle {
+            return Err(ParseError::at_line(
+                self.records[index].line,
+                "CIRCLE is not followed by the GOTO of its end point: the file ends",
+            ));
+        }
+        self.close_curve()?;
+        if let Some(open) = self.open.as_ref().filter(|o| o.named) {
+            return Err(ParseError::at_line(
+                last_line,
+                format!(
+                    "the file ends inside TOOL PATH/{} (line {}): expected END-OF-PATH; the file may be truncated",
+                    open.op.name.as_deref().unwrap_or_default(),
+                    open.op.line
+                ),
+            ));
+        }
+        self.close_operation();
+        Ok(ClProgram { points: self.points, operations: self.operations })
+    }
+}
