@@ -41,7 +41,10 @@ fn five_axis_operations_moves_frames_and_feeds() {
         .iter()
         .map(|m| p.points_of(&m.points).iter().map(|q| q.record).collect())
         .collect();
-    assert_eq!(starts, [vec![12], vec![14, 16, 17, 18, 19, 21, 23, 24], vec![27], vec![29, 30, 31], vec![33]]);
+    assert_eq!(
+        starts,
+        [vec![12], vec![14, 16, 17, 18, 19, 21, 23, 24], vec![27], vec![29, 30, 31], vec![33]]
+    );
     for m in &side.moves {
         let pts = p.points_of(&m.points);
         assert!(pts[0].rapid && pts[1..].iter().all(|q| !q.rapid));
@@ -78,12 +81,21 @@ fn circles_are_expanded_and_nurbs_reported() {
     let pts = p.points_of(&cut.points);
     let generated: Vec<&ClPoint> = pts.iter().filter(|q| q.generated).collect();
     assert!(generated.iter().all(|q| q.record == 46 || q.record == 48));
-    assert!(generated.iter().all(|q| (q.position - Vector3::new(0.0, 0.0, 5.0)).norm() - 10.0 < 1e-9));
+    assert!(
+        generated.iter().all(|q| (q.position - Vector3::new(0.0, 0.0, 5.0)).norm() - 10.0 < 1e-9)
+    );
     // Quarter arcs of radius 10 at 0.01 mm: half-angle acos(1 - 0.001), 18 chords each.
     assert_eq!(generated.len(), 2 * 17);
     // The first arc runs clockwise about +z from +x: through x > 0, y < 0.
-    assert!(generated.iter().filter(|q| q.record == 46).all(|q| q.position.x > 0.0 && q.position.y < 0.0));
-    assert!(generated.iter().all(|q| q.axis_source == AxisSource::Inherited && q.axis == Vector3::z()));
+    assert!(
+        generated
+            .iter()
+            .filter(|q| q.record == 46)
+            .all(|q| q.position.x > 0.0 && q.position.y < 0.0)
+    );
+    assert!(
+        generated.iter().all(|q| q.axis_source == AxisSource::Inherited && q.axis == Vector3::z())
+    );
 
     assert_eq!(cut.curves.len(), 1);
     let c = &cut.curves[0];
@@ -109,7 +121,11 @@ fn check_arc(pts: &[ClPoint], center: Vector3<f64>, axis: Vector3<f64>, r: f64, 
         assert!((a.norm() - r).abs() < 1e-9 && (b.norm() - r).abs() < 1e-9);
         // Sagitta of the chord: the arc's farthest point from it.
         let half = a.angle(&b) / 2.0;
-        assert!(r * (1.0 - half.cos()) <= tol * (1.0 + 1e-9), "chord error {}", r * (1.0 - half.cos()));
+        assert!(
+            r * (1.0 - half.cos()) <= tol * (1.0 + 1e-9),
+            "chord error {}",
+            r * (1.0 - half.cos())
+        );
         assert!(a.cross(&b).dot(&axis) < 0.0, "clockwise about the axis");
     }
 }
@@ -129,13 +145,25 @@ fn arc_chord_error_is_within_tolerance_and_ends_are_exact() {
         assert_eq!(pts[written[2]].position, Vector3::new(0.0, -50.0, -4.0));
         assert_eq!(pts[written[3]].position, Vector3::new(10.0, -40.0, -4.0));
         check_arc(&pts[written[0]..=written[1]], Vector3::zeros(), Vector3::z(), 50.0, tol);
-        check_arc(&pts[written[2]..=written[3]], Vector3::new(0.0, -40.0, -4.0), -Vector3::z(), 10.0, tol);
+        check_arc(
+            &pts[written[2]..=written[3]],
+            Vector3::new(0.0, -40.0, -4.0),
+            -Vector3::z(),
+            10.0,
+            tol,
+        );
         // The second arc ends where it starts in plan: a full helical turn, going down evenly.
         let helix = &pts[written[1]..=written[2]];
         check_arc(helix, Vector3::zeros(), Vector3::z(), 50.0, tol);
         let turn: f64 = helix
             .windows(2)
-            .map(|w| Vector3::new(w[0].position.x, w[0].position.y, 0.0).angle(&Vector3::new(w[1].position.x, w[1].position.y, 0.0)))
+            .map(|w| {
+                Vector3::new(w[0].position.x, w[0].position.y, 0.0).angle(&Vector3::new(
+                    w[1].position.x,
+                    w[1].position.y,
+                    0.0,
+                ))
+            })
             .sum();
         assert!((turn - std::f64::consts::TAU).abs() < 1e-9);
         let dz: Vec<f64> = helix.windows(2).map(|w| w[1].position.z - w[0].position.z).collect();
@@ -155,7 +183,9 @@ fn inches_become_millimetres() {
     let q = of_record(&p, 6);
     assert!(close(&q.position, &Vector3::new(50.8, 0.0, 25.4), 1e-12));
     assert!(matches!(q.feed, Some(Feed::PerMinute(f)) if (f - 508.0).abs() < 1e-9));
-    assert!(matches!(of_record(&p, 8).feed, Some(Feed::PerRevolution(f)) if (f - 0.1016).abs() < 1e-12));
+    assert!(
+        matches!(of_record(&p, 8).feed, Some(Feed::PerRevolution(f)) if (f - 0.1016).abs() < 1e-12)
+    );
     let end = of_record(&p, 11);
     assert!(matches!(end.feed, Some(Feed::PerMinute(f)) if (f - 254.0).abs() < 1e-9));
     let arc: Vec<&ClPoint> = p.points.iter().filter(|q| q.generated).collect();
@@ -198,7 +228,11 @@ fn msys_forward_and_inverse_round_trip() {
     }
     // Z = X x Y, so (0,0,1) in the frame is the cross product.
     let z = frame.axis_to_parent(&Vector3::z());
-    assert!(close(&z, &Vector3::new(c, -s, 0.0).cross(&Vector3::new(-s * 0.8, -c * 0.8, 0.6)), 1e-15));
+    assert!(close(
+        &z,
+        &Vector3::new(c, -s, 0.0).cross(&Vector3::new(-s * 0.8, -c * 0.8, 0.6)),
+        1e-15
+    ));
 
     // Mapping each program point back by its record's MSYS gives the file's own numbers.
     let text = fixture("five_axis.cls");
@@ -237,8 +271,11 @@ fn reference_files_give_consistent_programs() {
     let moves: usize = ust.operations.iter().map(|o| o.moves.len()).sum();
     assert_eq!(moves, 38);
     let distinct = {
-        let mut axes: Vec<[i64; 3]> =
-            ust.points.iter().map(|q| [0, 1, 2].map(|k| (q.axis[k] * 1e7).round() as i64)).collect();
+        let mut axes: Vec<[i64; 3]> = ust
+            .points
+            .iter()
+            .map(|q| [0, 1, 2].map(|k| (q.axis[k] * 1e7).round() as i64))
+            .collect();
         axes.sort_unstable();
         axes.dedup();
         axes.len()
@@ -255,7 +292,8 @@ fn reference_files_give_consistent_programs() {
     assert!(cutcom.points.iter().any(|q| q.generated));
 
     let nurbs = program(&read("nx-nurbs.clsf"), &options);
-    let curves: Vec<_> = nurbs.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
+    let curves: Vec<_> =
+        nurbs.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
     assert_eq!(curves.len(), 70);
     assert_eq!(curves.iter().map(|c| c.control_points.len()).sum::<usize>(), 1413);
 
@@ -290,5 +328,8 @@ fn nx_arcs_turn_clockwise_about_their_axis() {
             }
         }
     }
-    assert!(arcs >= 100 && tangent * 10 >= arcs * 9, "{tangent} of {arcs} arcs continue their line");
+    assert!(
+        arcs >= 100 && tangent * 10 >= arcs * 9,
+        "{tangent} of {arcs} arcs continue their line"
+    );
 }

@@ -48,7 +48,10 @@ fn every_record_kind_of_the_five_axis_fixture() {
     let RecordKind::Msys(m) = &r[2].kind else { panic!() };
     assert_eq!(m.origin, Vector3::new(100.0, 50.0, 20.0));
     assert_eq!((m.x_axis, m.y_axis), (Vector3::y(), Vector3::x()));
-    assert_eq!(r[3].kind, RecordKind::Comment(" hand-written fixture: tilted axis in a rotated frame"));
+    assert_eq!(
+        r[3].kind,
+        RecordKind::Comment(" hand-written fixture: tilted axis in a rotated frame")
+    );
     assert_eq!(r[4].kind, RecordKind::Units(Units::Millimetres));
     assert_eq!(r[6].kind, RecordKind::Other("LOAD".into()));
     assert_eq!(r[6].raw, "LOAD/TOOL,3,ADJUST,3 \n");
@@ -56,14 +59,26 @@ fn every_record_kind_of_the_five_axis_fixture() {
     assert_eq!(r[11].kind, RecordKind::Rapid);
     assert_eq!(
         r[12].kind,
-        RecordKind::Goto(Goto { position: Vector3::new(0.0, 0.0, -60.0), axis: Some(-Vector3::z()) })
+        RecordKind::Goto(Goto {
+            position: Vector3::new(0.0, 0.0, -60.0),
+            axis: Some(-Vector3::z())
+        })
     );
-    assert_eq!(r[14].kind, RecordKind::Goto(Goto { position: Vector3::new(0.0, 0.0, -12.0), axis: None }));
-    assert_eq!(r[15].kind, RecordKind::Fedrat(FeedRate { value: 300.0, unit: FeedUnit::MmPerMinute }));
+    assert_eq!(
+        r[14].kind,
+        RecordKind::Goto(Goto { position: Vector3::new(0.0, 0.0, -12.0), axis: None })
+    );
+    assert_eq!(
+        r[15].kind,
+        RecordKind::Fedrat(FeedRate { value: 300.0, unit: FeedUnit::MmPerMinute })
+    );
     // A GOTO continued with `$` is one record over two lines, numbered by its first.
     let RecordKind::Goto(g) = r[21].kind else { panic!() };
     assert_eq!(g.axis, Some(Vector3::new(0.0, 0.7071068, -0.7071068)));
-    assert_eq!((r[21].line, r[21].raw), (22, "GOTO/20.0000,0.0000,-10.0000,$\n  0.0000000,0.7071068,-0.7071068\n"));
+    assert_eq!(
+        (r[21].line, r[21].raw),
+        (22, "GOTO/20.0000,0.0000,-10.0000,$\n  0.0000000,0.7071068,-0.7071068\n")
+    );
     assert_eq!(r[22].line, 24);
     assert!(r[23].raw.ends_with("-10.0000   \n"), "trailing spaces are kept");
     // A `$$` after a record is a comment, not part of the record.
@@ -88,9 +103,18 @@ fn crlf_lines_feeds_and_a_continued_msys() {
     let RecordKind::Msys(m) = &r[4].kind else { panic!() };
     assert_eq!((m.origin.z, m.y_axis), (10.0, Vector3::y()));
     assert_eq!((r[4].line, r[5].line), (5, 8));
-    assert_eq!(r[5].kind, RecordKind::Fedrat(FeedRate { value: 250.0, unit: FeedUnit::Unspecified }));
-    assert_eq!(r[7].kind, RecordKind::Fedrat(FeedRate { value: 120.5, unit: FeedUnit::MmPerMinute }));
-    assert_eq!(r[9].kind, RecordKind::Fedrat(FeedRate { value: 0.05, unit: FeedUnit::MmPerRevolution }));
+    assert_eq!(
+        r[5].kind,
+        RecordKind::Fedrat(FeedRate { value: 250.0, unit: FeedUnit::Unspecified })
+    );
+    assert_eq!(
+        r[7].kind,
+        RecordKind::Fedrat(FeedRate { value: 120.5, unit: FeedUnit::MmPerMinute })
+    );
+    assert_eq!(
+        r[9].kind,
+        RecordKind::Fedrat(FeedRate { value: 0.05, unit: FeedUnit::MmPerRevolution })
+    );
     assert!(r.iter().take(13).all(|r| r.raw.ends_with("\r\n")));
     assert_eq!(r[13].raw, "END-OF-PATH", "the last line has no line ending");
 }
@@ -114,8 +138,22 @@ fn inch_feeds_and_other_records() {
     assert_eq!(
         drill,
         [
-            "ToolPath", "Tldata", "Comment", "Other", "Rapid", "Goto", "Fedrat", "Other", "Goto",
-            "Goto", "Goto", "Other", "Rapid", "Goto", "Other", "EndOfPath"
+            "ToolPath",
+            "Tldata",
+            "Comment",
+            "Other",
+            "Rapid",
+            "Goto",
+            "Fedrat",
+            "Other",
+            "Goto",
+            "Goto",
+            "Goto",
+            "Other",
+            "Rapid",
+            "Goto",
+            "Other",
+            "EndOfPath"
         ]
     );
     let file = fixture("drill.cls");
@@ -126,9 +164,13 @@ fn inch_feeds_and_other_records() {
 
 #[test]
 fn blank_lines_bom_spacing_and_case() {
-    let file = parse_clsf("\u{feff}goto / 1 , 2 , 3\n\n   \nRapid\ntool path/x\n".as_bytes()).unwrap();
+    let file =
+        parse_clsf("\u{feff}goto / 1 , 2 , 3\n\n   \nRapid\ntool path/x\n".as_bytes()).unwrap();
     let r = file.records();
-    assert_eq!(r[0].kind, RecordKind::Goto(Goto { position: Vector3::new(1.0, 2.0, 3.0), axis: None }));
+    assert_eq!(
+        r[0].kind,
+        RecordKind::Goto(Goto { position: Vector3::new(1.0, 2.0, 3.0), axis: None })
+    );
     assert_eq!((r[1].kind.clone(), r[2].kind.clone()), (RecordKind::Blank, RecordKind::Blank));
     assert_eq!(r[3].kind, RecordKind::Rapid);
     assert!(matches!(&r[4].kind, RecordKind::ToolPath(t) if t.name == "x" && t.tool.is_none()));
@@ -191,5 +233,11 @@ fn reference_files_hold_what_their_readme_says() {
     assert_eq!(count("goto-tool_path_data3.txt", &goto6), 76);
     assert_eq!(count("nx-nurbs.clsf", &|k| matches!(k, RecordKind::Nurbs)), 70);
     assert_eq!(count("nx-nurbs.clsf", &|k| matches!(k, RecordKind::Cntrl(_))), 1413);
-    assert_eq!(count("nx-4_SVERL_63_N2.cls", &|k| matches!(k, RecordKind::Other(w) if w == "CYCLE" || w == "FROM" || w == "GOHOME")), 2);
+    assert_eq!(
+        count(
+            "nx-4_SVERL_63_N2.cls",
+            &|k| matches!(k, RecordKind::Other(w) if w == "CYCLE" || w == "FROM" || w == "GOHOME")
+        ),
+        2
+    );
 }

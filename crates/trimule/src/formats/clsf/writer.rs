@@ -27,7 +27,8 @@ pub struct AxisChange {
     /// [`crate::ClPoint`]).
     pub record: usize,
     /// The axis `(i, j, k)`, from the tip toward the spindle, in the program frame (the
-    /// frame of [`crate::ClProgram`]); any non-zero length, written normalised.
+    /// frame of [`crate::ClProgram`]). It is written as given when its length is within
+    /// 1e-3 of 1, so an axis read from the file comes back digit for digit, else normalised.
     pub axis: Vector3<f64>,
 }
 
@@ -160,6 +161,13 @@ fn format_axis(axis: &Vector3<f64>, decimals: [usize; 3]) -> [String; 3] {
     })
 }
 
+/// The axis as given when it is unit length within 1e-3, else normalised: an axis read from
+/// a file with 5 decimals is up to about 1e-5 off unit length, and must come back digit for
+/// digit when written unchanged.
+fn unit_enough(axis: Vector3<f64>) -> Vector3<f64> {
+    if (axis.norm() - 1.0).abs() <= 1e-3 { axis } else { axis.normalize() }
+}
+
 fn values(texts: &[String; 3]) -> [f64; 3] {
     texts.clone().map(|t| parse_number(&t).unwrap_or(f64::NAN))
 }
@@ -230,7 +238,7 @@ pub(crate) fn write(
                 if let Some(change) = pending.next_if(|c| c.record == index)
                     && let Some(text) = w.goto(index)
                 {
-                    let axis = frame.axis_from_parent(&change.axis).normalize();
+                    let axis = unit_enough(frame.axis_from_parent(&change.axis));
                     let (new, spliced) = if g.axis.is_some() {
                         let d = text.axis_decimals().unwrap_or([DEFAULT_AXIS_DECIMALS; 3]);
                         let new = format_axis(&axis, d);
