@@ -35,6 +35,8 @@ fn kinds(text: &[u8]) -> Vec<String> {
 }
 
 #[test]
+// The fixture's 7-decimal digits are the value under test, not an approximation of 1/sqrt(2).
+#[allow(clippy::approx_constant)]
 fn every_record_kind_of_the_five_axis_fixture() {
     let text = fixture("five_axis.cls");
     let file = parse_clsf(&text).unwrap();

@@ -326,11 +326,18 @@ impl<'a> Parser<'_, 'a> {
         }
         if !allowed.contains(&count) {
             let (line, column) = self.lexed.position(self.st.end());
-            let column = (column.parse::<usize>().unwrap_or(0) + 1).to_string();
             return Err(ParseError::at(
                 line,
                 column,
-                format!("{what} with {count} number{}: expected {expected}", plural(count)),
+                format!(
+                    "{what} with {count} number{}: expected {expected}{}",
+                    plural(count),
+                    if count > 0 && allowed.iter().all(|&a| a != count) && count < N {
+                        "; is the record cut short?"
+                    } else {
+                        ""
+                    }
+                ),
             ));
         }
         Ok((values, count))
@@ -503,7 +510,6 @@ impl<'a> Parser<'_, 'a> {
         }
         if count < 7 {
             let (line, column) = self.lexed.position(self.st.end());
-            let column = (column.parse::<usize>().unwrap_or(0) + 1).to_string();
             return Err(ParseError::at(
                 line,
                 column,
