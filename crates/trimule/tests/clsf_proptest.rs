@@ -101,7 +101,9 @@ fn exercise(bytes: &[u8], seed: u64) {
         .records()
         .iter()
         .enumerate()
-        .filter(|(n, r)| matches!(r.kind, RecordKind::Goto(_)) && (*n as u64 + seed) % 2 == 0)
+        .filter(|(n, r)| {
+            matches!(r.kind, RecordKind::Goto(_)) && (*n as u64 + seed).is_multiple_of(2)
+        })
         .map(|(n, _)| {
             let t = (n as f64) * 0.37 + seed as f64;
             AxisChange { record: n, axis: Vector3::new(t.sin(), t.cos(), 1.5) }
