@@ -5,12 +5,15 @@
 //! - **Records borrow the text.** [`parse_clsf`] keeps the input and gives every record its
 //!   exact bytes as a `&str` into it, its first line and its parsed numbers. Records laid
 //!   end to end are the file, so an unchanged file is written back byte for byte.
-//! - **Memory.** A [`Record`] is 88 bytes on a 64-bit target whatever its text (a `&str`,
-//!   the line, and a [`RecordKind`] of 64 bytes: a `GOTO`'s six numbers inline, the rare big
-//!   kinds boxed); a `GOTO` line of NX text is about 40 to 60 bytes more in the input, which
-//!   stays borrowed, and a [`crate::ClPoint`] of the program view another 88. A
-//!   1,000,000-GOTO file therefore needs about 88 MB of records, 88 MB of points and its own
-//!   size in text (the measurement is in the crate's `clsf_memory` test).
+//! - **Memory.** A [`Record`] is 80 bytes on a 64-bit target whatever its text: a `&str`
+//!   into the input (16), its line (8), and a [`RecordKind`] of 56 (a `GOTO`'s six numbers
+//!   inline, with the axis's `Option` tag doubling as the kind's; the rare big kinds
+//!   boxed). The records vector is reserved once from the line count, so it does not
+//!   overshoot. The input stays borrowed (an NX 6-number `GOTO` line is about 61 bytes),
+//!   and a [`crate::ClPoint`] of the program view is 88 bytes, all points in one vector.
+//!   Measured on a generated 1,000,000-GOTO file (61 MB; test `clsf_memory`, release):
+//!   80 B of records and 88 B of points per `GOTO`, 229 B per `GOTO` with the text, a
+//!   peak of 227 MB for the whole process; parsing took 0.7 s, the program view 0.07 s.
 //! - **Empty input is an error.** A file with no records, or only blank lines, gives
 //!   "no records": there is nothing to machine, and an empty file is more likely a failed
 //!   export than an intended one.
