@@ -161,6 +161,10 @@ const CORPUS: &[(&str, &str)] = &[
         "nurbs_without_start.cls",
         "line 1: NURBS/ has no start point: expected a GOTO before it in the operation",
     ),
+    (
+        "position_out_of_range.cls",
+        "line 2: GOTO: the position is out of range once mapped through MSYS and UNITS",
+    ),
     ("rapid_with_parameter.cls", "line 1, column 7: RAPID takes no parameters"),
     (
         "tldata_negative_diameter.cls",

@@ -206,7 +206,16 @@ fn bare_gotos_are_one_unnamed_operation() {
     let drill = program(&fixture("drill.cls"), &ProgramOptions::default());
     // FROM sets no point: the first GOTO has the default axis.
     assert_eq!(drill.points[0].axis_source, AxisSource::Default);
-    assert_eq!(drill.operations[0].moves.len(), 2);
+    // Each hole of the CYCLE is its own move, reached by positioning; GOHOME ends the last.
+    let moves: Vec<Vec<(usize, bool)>> = drill.operations[0]
+        .moves
+        .iter()
+        .map(|m| drill.points_of(&m.points).iter().map(|q| (q.record, q.rapid)).collect())
+        .collect();
+    assert_eq!(
+        moves,
+        [vec![(5, true)], vec![(8, true)], vec![(9, true)], vec![(10, true)], vec![(13, true)]]
+    );
 }
 
 #[test]

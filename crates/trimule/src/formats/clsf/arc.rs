@@ -46,7 +46,8 @@ pub(crate) fn interior_points(
     let (rs, re) = (sp.norm(), ep.norm());
     let allowed = radius_tolerance(arc.radius);
     for (which, r) in [("start", rs), ("end", re)] {
-        if (r - arc.radius).abs() > allowed || r < 1e-9 {
+        // Written so that a NaN (from coordinates near the f64 limit) fails too.
+        if !((r - arc.radius).abs() <= allowed && r >= 1e-9) {
             return Err(ArcError::OffCircle { which, distance: (r - arc.radius).abs() });
         }
     }

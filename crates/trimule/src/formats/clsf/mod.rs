@@ -26,12 +26,17 @@
 //! - **Units.** `UNITS/INCHES` makes the program view convert lengths (positions, `MSYS`
 //!   origins, arc radii, `TLDATA`, `CNTRL`) and inch feeds to millimetres; the records keep
 //!   the numbers as written.
+//! - **Moves.** A RAPID `GOTO` ends the current move and starts the next one. `GOHOME/`
+//!   and `FROM/` (kept as other records) end the move too, since the tool leaves the path;
+//!   between `CYCLE/...` and `CYCLE/OFF` every `GOTO` is a hole reached by positioning, so
+//!   each starts its own move, marked rapid.
 //! - **Feeds.** `FEDRAT` is modal across the file. A bare number is per minute in the file's
 //!   units.
 //! - **CIRCLE.** The program view expands each arc into points at a chord tolerance
 //!   ([`ProgramOptions`], default 0.01 mm), marked generated, between the arc's start (the
 //!   tool position) and its end `GOTO`, which stays an ordinary point, so the end is exact.
-//!   The tool travels clockwise about the `CIRCLE` axis, as in every NX reference file. The
+//!   The tool travels clockwise about the `CIRCLE` axis, as in every NX reference file, and
+//!   the generated points keep the tool axis of the arc's start. The
 //!   generated points are for analysis only: the `CIRCLE` record and its `GOTO` are written
 //!   back unchanged, and generated points cannot be changed.
 //! - **NURBS.** `NURBS/`, `KNOT/` and `CNTRL/` are parsed and kept as records, and the

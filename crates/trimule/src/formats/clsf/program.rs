@@ -86,6 +86,8 @@ struct Builder<'r> {
     tool_diameter: Option<f64>,
     corner_radius: Option<f64>,
     rapid: bool,
+    /// Between `CYCLE/...` and `CYCLE/OFF`.
+    in_cycle: bool,
     circle: Option<(usize, Circle)>,
     curve: Option<OpenCurve>,
     /// The tool position, mm, program frame: the last point or the end of the last curve.
@@ -112,6 +114,7 @@ pub(crate) fn build(
         tool_diameter: None,
         corner_radius: None,
         rapid: false,
+        in_cycle: false,
         circle: None,
         curve: None,
         position: None,
@@ -127,10 +130,22 @@ impl Builder<'_> {
     fn record(&mut self, index: usize, record: &Record<'_>) -> Result<(), ParseError> {
         let line = record.line;
         match &record.kind {
-            RecordKind::Comment(_)
-            | RecordKind::Blank
-            | RecordKind::Other(_)
-            | RecordKind::Multax(_) => {}
+            RecordKind::Comment(_) | RecordKind::Blank | RecordKind::Multax(_) => {}
+            RecordKind::Other(word) => {
+                if word.eq_ignore_ascii_case("GOHOME") || word.eq_ignore_ascii_case("FROM") {
+                    // The tool leaves the path for a place this view does not track.
+                    self.no_pending_circle(line)?;
+                    self.close_curve()?;
+                    self.close_move();
+                    self.rapid = false;
+                    self.position = None;
+                } else if word.eq_ignore_ascii_case("CYCLE") {
+                    let off = record.raw.split_once('/').is_some_and(|(_, p)| {
+                        p.trim_start().get(..3).is_some_and(|w| w.eq_ignore_ascii_case("OFF"))
+                    });
+                    self.in_cycle = !off;
+                }
+            }
             RecordKind::Fedrat(f) => self.feed = Some(self.feed_of(*f)),
             RecordKind::Tldata(t) => {
                 let scale = self.units.to_mm();
@@ -149,6 +164,12 @@ impl Builder<'_> {
                 self.close_curve()?;
                 let scale = self.units.to_mm();
                 let position = self.frame.point_to_parent(&(g.position * scale));
+                if !position.iter().all(|v| v.is_finite()) {
+                    return Err(ParseError::at_line(
+                        line,
+                        "GOTO: the position is out of range once mapped through MSYS and UNITS",
+                    ));
+                }
                 let (file_axis, axis_source) = match (g.axis, self.axis) {
                     (Some(a), _) => (a, AxisSource::Written),
                     (None, Some(a)) => (a, AxisSource::Inherited),
@@ -163,7 +184,8 @@ impl Builder<'_> {
                     axis,
                     axis_source,
                     feed: self.feed,
-                    rapid: std::mem::take(&mut self.rapid),
+                    // In a canned cycle each GOTO is a hole, reached by positioning.
+                    rapid: std::mem::take(&mut self.rapid) || self.in_cycle,
                     generated: false,
                 };
                 if let Some((circle_index, circle)) = self.circle.take() {
@@ -403,6 +425,14 @@ impl Builder<'_> {
             named,
             current: None,
         });
+    }
+
+    fn close_move(&mut self) {
+        if let Some(open) = &mut self.open
+            && let Some(m) = open.current.take()
+        {
+            open.op.moves.push(m);
+        }
     }
 
     fn close_operation(&mut self) {
