@@ -122,6 +122,19 @@ fn crlf_lines_feeds_and_a_continued_msys() {
 }
 
 #[test]
+fn line_endings_do_not_change_what_records_say() {
+    let (lf, crlf) = (fixture("five_axis.cls"), fixture("five_axis_crlf.cls"));
+    let (lf, crlf) = (parse_clsf(&lf).unwrap(), parse_clsf(&crlf).unwrap());
+    assert_eq!(lf.records().len(), crlf.records().len());
+    for (a, b) in lf.records().iter().zip(crlf.records()) {
+        assert_eq!((a.line, &a.kind), (b.line, &b.kind));
+        assert_eq!(a.raw.replace('\n', ""), b.raw.replace("\r\n", ""));
+    }
+    let options = trimule::ProgramOptions::default();
+    assert_eq!(lf.program(&options).unwrap(), crlf.program(&options).unwrap());
+}
+
+#[test]
 fn inch_feeds_and_other_records() {
     let r = kinds(&fixture("inches.cls"));
     assert_eq!(r[0], "Units");
@@ -204,7 +217,7 @@ fn every_fixture_round_trips_byte_for_byte() {
             n += 1;
         }
     }
-    assert_eq!(n, 6);
+    assert_eq!(n, 7);
 }
 
 #[test]

@@ -222,3 +222,15 @@ fn bad_changes_are_refused_before_anything_is_written() {
     }
     assert!(matches!(file.write(&[], Broken), Err(WriteError::Io(_))));
 }
+
+#[test]
+fn crlf_and_lf_files_change_alike() {
+    let changes = [
+        AxisChange { record: 19, axis: Vector3::new(0.1, 0.0, 0.99).normalize() },
+        AxisChange { record: 21, axis: Vector3::new(0.0, 0.1, 0.99).normalize() },
+    ];
+    let (lf, _) = written(&fixture("five_axis.cls"), &changes);
+    let (crlf, restored) = written(&fixture("five_axis_crlf.cls"), &changes);
+    assert_eq!(restored, [23]);
+    assert_eq!(crlf, lf.trim_end_matches('\n').replace('\n', "\r\n"));
+}
