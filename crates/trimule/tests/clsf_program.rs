@@ -318,7 +318,7 @@ fn nx_arcs_turn_clockwise_about_their_axis() {
         return;
     }
     // Where a line runs into an arc, the arc's first chord continues the line: the test that
-    // fixes the sense of rotation (all 110 arcs entered from a line, counterclockwise none).
+    // fixes the sense of rotation (in the reference files, all 110 arcs entered from a line).
     let (mut arcs, mut tangent) = (0, 0);
     for name in ["nx-3_PAZ_125_N2.cls", "nx-cutcom.clsf"] {
         let p = program(&std::fs::read(dir.join(name)).unwrap(), &ProgramOptions::default());

@@ -100,11 +100,15 @@ pub(crate) fn build(
     records: &[Record<'_>],
     options: &ProgramOptions,
 ) -> Result<ClProgram, ParseError> {
-    let gotos = records.iter().filter(|r| matches!(r.kind, RecordKind::Goto(_))).count();
+    let count = |f: fn(&RecordKind<'_>) -> bool| records.iter().filter(|r| f(&r.kind)).count();
+    let gotos = count(|k| matches!(k, RecordKind::Goto(_)));
+    // An arc at the default tolerance gives some tens of points; reserving for that keeps
+    // the points vector from doubling past what it needs, and it is trimmed at the end.
+    let circles = count(|k| matches!(k, RecordKind::Circle(_)));
     let mut b = Builder {
         records,
         tolerance: options.chord_tolerance,
-        points: Vec::with_capacity(gotos),
+        points: Vec::with_capacity(gotos + 16 * circles),
         operations: Vec::new(),
         open: None,
         frame: Frame::identity(),
@@ -500,6 +504,7 @@ impl Builder<'_> {
             ));
         }
         self.close_operation();
+        self.points.shrink_to_fit();
         Ok(ClProgram { points: self.points, operations: self.operations })
     }
 }

@@ -303,8 +303,8 @@ impl<'a> Parser<'_, 'a> {
         })
     }
 
-    /// Reads exactly `names.len()` numbers, or fewer when `min` allows; reports a wrong count
-    /// with the counts the record may have.
+    /// Reads up to `N` numbers; a count not in `allowed` is an error that names the counts
+    /// the record may have (`expected`).
     fn numbers<const N: usize>(
         &self,
         what: &str,
