@@ -32,8 +32,11 @@ mod trimule;
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
 pub use error::{ConfigError, KinematicsError, MotionError, ParseError, PathError, SplineError};
 pub use formats::{
-    NumericRow, ProgramSettings, parse_joint_program, read_numeric_csv, write_joint_program,
-    write_trajectory_csv,
+    AxisChange, AxisSource, Circle, ClPoint, ClProgram, ClsfFile, Cntrl,
+    DEFAULT_CHORD_TOLERANCE_MM, Feed, FeedRate, FeedUnit, Frame, Goto, Move, Msys, NumericRow,
+    Operation, ProgramOptions, ProgramSettings, Record, RecordKind, Tldata, ToolPathHeader,
+    UnexpandedCurve, Units, WriteError, WriteSummary, parse_clsf, parse_joint_program, read_cl_csv,
+    read_numeric_csv, write_joint_program, write_trajectory_csv,
 };
 pub use motion::{
     ArcLength, Deviation, FeedProfile, GridPoint, JointJump, JointPeak, LimitKind, LimitReport,

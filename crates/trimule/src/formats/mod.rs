@@ -1,6 +1,16 @@
+mod cl_csv;
+mod cl_program;
+mod clsf;
 mod joint_program;
 mod numeric_csv;
 
+pub use cl_csv::read_cl_csv;
+pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve};
+pub use clsf::{
+    AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
+    Goto, Msys, ProgramOptions, Record, RecordKind, Tldata, ToolPathHeader, Units, WriteError,
+    WriteSummary, parse_clsf,
+};
 pub use joint_program::{
     ProgramSettings, parse_joint_program, write_joint_program, write_trajectory_csv,
 };
