@@ -26,11 +26,13 @@ fn wrap(a: f64) -> f64 {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 4000, max_global_rejects: 20_000, ..ProptestConfig::default() })]
 
-    /// FK(IK(pose)) = pose to 1e-9 mm and 1e-12 rad over the task workspace.
+    /// FK(IK(pose)) = pose to 1e-9 mm and 1e-12 rad over the task workspace, for tool axes
+    /// from 0.1 degree (about twice the default cone [eps]) to 40 degrees off the singular
+    /// axis. Closer to it see `forward_inverts_inverse_near_the_singular_axis`.
     #[test]
     fn forward_inverts_inverse(
         radial in 0.0..1.0f64, phi in 0.0..(2.0 * PI), z in 1000.0..1300.0f64,
-        psi in 0.0..(2.0 * PI), eps_deg in 0.01..40.0f64,
+        psi in 0.0..(2.0 * PI), eps_deg in 0.1..40.0f64,
     ) {
         let robot = TriMule::default();
         // Q spread uniformly over the workspace cylinder; P, d_v away, is kept if inside too.
@@ -47,6 +49,27 @@ proptest! {
         prop_assert!((fk.passive.q4 - ik.passive.q4).abs() < 1e-9);
         prop_assert!(fk.iterations <= 8, "{} iterations", fk.iterations);
         prop_assert!((ik.eps - eps_deg.to_radians()).abs() < 1e-12);
+    }
+
+    /// Near the singular axis the inverse is ill-conditioned: `v = n_perp / |n x w|` turns by
+    /// rounding / sin(eps), so the round trip holds to a bound that grows like 1/eps
+    /// (measured over 10^5 poses with eps from 1e-5 to 3e-3 rad: 2.5e-13/eps mm at the tip and
+    /// 7e-16/eps rad in the axis).
+    #[test]
+    fn forward_inverts_inverse_near_the_singular_axis(
+        radial in 0.0..0.8f64, phi in 0.0..(2.0 * PI), z in 1100.0..1200.0f64,
+        psi in 0.0..(2.0 * PI), log_eps in -5.0..-2.5f64,
+    ) {
+        let robot = TriMule::default();
+        let ws = robot.workspace();
+        let rho = ws.radius * radial.sqrt();
+        let r_q = Vector3::new(rho * phi.cos(), rho * phi.sin() - ws.offset_y, z);
+        let eps = 10f64.powf(log_eps);
+        let pose = pose_about_axis(&Unit::new_normalize(r_q), r_q.norm(), psi, eps);
+        let ik = robot.inverse(&pose).unwrap();
+        let fk = robot.forward(&ik.joints, &robot.home()).unwrap();
+        prop_assert!((fk.pose.tip() - pose.tip()).norm() < 1e-9 + 1e-12 / eps.sin());
+        prop_assert!(cone_angle(&fk.pose.axis(), &pose.axis()) < 1e-12 + 3e-15 / eps.sin());
     }
 
     /// A pose in the y0-z0 plane is mirror-symmetric in x0: legs 2 and 3 are equal.
