@@ -252,3 +252,20 @@ fn singular_axis_turns_back_by_mu_times_the_tool_axis() {
         assert!((growth - (1.0 + robot.mu(&pose) * eps.cos())).abs() < 1e-5, "{growth}");
     }
 }
+
+/// Without kept samples the correction scans in constant memory and reaches the same result.
+#[test]
+fn correction_without_samples_is_the_same_correction() {
+    let robot = TriMule::default();
+    let path = PaperCase::default().tool_path().unwrap();
+    let kept = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap();
+    let lean = correct_path(&robot, &path, &CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() }).unwrap();
+    assert!(lean.samples_before.is_empty() && lean.samples_after.is_empty());
+    assert_eq!(lean.path, kept.path);
+    assert_eq!(lean.rotations, kept.rotations);
+    assert_eq!(lean.domains, kept.domains);
+    assert_eq!(lean.min_eps_before(), kept.min_eps_before());
+    assert_eq!(lean.min_eps_after(), kept.min_eps_after());
+    let from_samples = kept.samples_after.iter().map(|s| s.eps).fold(f64::INFINITY, f64::min);
+    assert_eq!(kept.min_eps_after(), from_samples);
+}

@@ -1,9 +1,7 @@
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use crate::{
-    KnotSpan, PathError, PathSample, Robot, SingularDomain, ToolPath, covering_knot_span,
-    singular_domains,
-};
+use super::domain::DomainTracker;
+use crate::{KnotSpan, PathError, PathSample, Robot, SingularDomain, ToolPath, covering_knot_span};
 
 /// How the tool axis's rotation angle is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -30,11 +28,15 @@ pub struct CorrectionSettings {
     pub max_passes: usize,
     /// Extra rotation of each refinement pass, as a fraction of `[eps]`.
     pub refine_margin: f64,
+    /// Keep every sample of the path before and after (for plots and Fig. 7's data). Without
+    /// them the correction scans the path in constant memory, as a file of a million points
+    /// needs.
+    pub keep_samples: bool,
 }
 
 impl Default for CorrectionSettings {
     /// `[eps] = 10^-3` rad (the paper, after its reference [7]), `m = 10^4`, the paper's
-    /// method, at most 10 passes, refinement margin `10^-3 [eps]`.
+    /// method, at most 10 passes, refinement margin `10^-3 [eps]`, samples kept.
     fn default() -> Self {
         Self {
             eps_threshold: 1e-3,
@@ -42,6 +44,7 @@ impl Default for CorrectionSettings {
             method: CorrectionMethod::VariableSingularAxis,
             max_passes: 10,
             refine_margin: 1e-3,
+            keep_samples: true,
         }
     }
 }
@@ -91,10 +94,12 @@ pub struct Correction {
     pub domains: Vec<SingularDomain>,
     /// Every rotation made, in order.
     pub rotations: Vec<AxisRotation>,
-    /// The original path's samples.
+    /// The original path's samples, when [`CorrectionSettings::keep_samples`] is set.
     pub samples_before: Vec<PathSample>,
-    /// The corrected path's samples: every `eps` is above `[eps]`.
+    /// The corrected path's samples, every `eps` above `[eps]`, when kept.
     pub samples_after: Vec<PathSample>,
+    min_eps_before: f64,
+    min_eps_after: f64,
 }
 
 impl Correction {
@@ -109,7 +114,7 @@ impl Correction {
     /// ```
     #[must_use]
     pub fn min_eps_before(&self) -> f64 {
-        min_eps(&self.samples_before)
+        self.min_eps_before
     }
 
     /// The smallest `eps` along the corrected path.
@@ -123,7 +128,7 @@ impl Correction {
     /// ```
     #[must_use]
     pub fn min_eps_after(&self) -> f64 {
-        min_eps(&self.samples_after)
+        self.min_eps_after
     }
 
     /// The axis control points that were rotated, in order.
@@ -180,10 +185,6 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
     tool_radius * eps_w.sin()
 }
 
-fn min_eps(samples: &[PathSample]) -> f64 {
-    samples.iter().map(|s| s.eps).fold(f64::INFINITY, f64::min)
-}
-
 /// Non-singular tool path generation (Sec. 3.2): samples the path (Eq. 28), finds every
 /// singular domain (Eqs. 29-30), and rotates the axis control points `a - p ..= b` of each
 /// about `s` (Eqs. 31-33) by `[eps]/(1 + mu)` (Eq. 26), or by `[eps]` with
@@ -191,12 +192,14 @@ fn min_eps(samples: &[PathSample]) -> f64 {
 /// `E + eps_w [s x]` is its first-order form.
 ///
 /// Then it checks: Eq. 26 is first order, so the new path is sampled again and any sample
-/// still at or inside the cone starts a refinement pass, which turns the control points of
-/// that (small) domain by the shortfall, `([eps] - eps_min)/(1 + mu)` plus `refine_margin [eps]`.
+/// still at or inside the cone starts a refinement pass, which turns the control points of that
+/// (small) domain by the shortfall, `([eps] - eps_min)/(1 + mu)` plus `refine_margin [eps]`.
 /// Domains whose control-point ranges overlap are merged into one rotation about the axis of
 /// their most singular sample; a domain that touches an end of the path rotates the first or
 /// last control points, so the end pose's axis changes too. Control points outside the
-/// rotated ranges, and every sample outside their support, are left bit for bit unchanged.
+/// rotated ranges, and every sample outside their support, are left bit for bit unchanged,
+/// so a refinement pass samples only the supports of the control points just rotated; a last
+/// pass over the whole path confirms the result.
 ///
 /// # Errors
 /// [`PathError::NotResolved`] when `max_passes` passes leave a sample in the cone;
@@ -225,12 +228,15 @@ pub fn correct_path<R: Robot>(
     if !(settings.refine_margin.is_finite() && settings.refine_margin > 0.0) {
         return Err(PathError::InvalidSettings { reason: "refine_margin must be positive".into() });
     }
+    let m = settings.samples;
+    if m == 0 {
+        return Err(PathError::InvalidSettings { reason: "at least one segment (m >= 1)".into() });
+    }
     let degree = path.axis_spline().degree();
-    let samples_before = path.sample(robot, settings.samples)?;
-    let domains_before = singular_domains(&samples_before, threshold);
+    let before = Scanner::new(robot, path, m, threshold).scan(0..=m, settings.keep_samples)?;
+    let (domains_before, min_eps_before) = (before.domains.clone(), before.min_eps);
 
     let mut current = path.clone();
-    let mut samples = samples_before.clone();
     let mut domains = domains_before.clone();
     let mut rotations = Vec::new();
     let mut pass = 0;
@@ -244,10 +250,12 @@ pub fn correct_path<R: Robot>(
                 eps_min: worst.eps_min,
             });
         }
+        let scanner = Scanner::new(robot, &current, m, threshold);
         let mut control_points = current.axis_spline().control_points().to_vec();
+        let mut rotated = Vec::new();
         for (domain, span) in merged_domains(&domains, current.axis_spline().knots(), degree) {
-            let at = &samples[domain.d];
-            let (s, rule) = rotation_axis(&samples, domain.d, threshold);
+            let at = scanner.sample(domain.d)?;
+            let (s, rule) = rotation_axis(&scanner, &at, domain.d, threshold)?;
             let mu = match settings.method {
                 CorrectionMethod::VariableSingularAxis => at.mu,
                 CorrectionMethod::FixedSingularAxis => 0.0,
@@ -262,21 +270,101 @@ pub fn correct_path<R: Robot>(
             for q in &mut control_points[span.control_points.clone()] {
                 *q = rotation * *q;
             }
+            rotated.push(span.control_points.clone());
             rotations.push(AxisRotation { pass, domain, span, mu: at.mu, s, rule, angle });
         }
         current =
             current.with_axis_spline(current.axis_spline().with_control_points(control_points))?;
-        samples = current.sample(robot, settings.samples)?;
-        domains = singular_domains(&samples, threshold);
+        // Only the supports of the rotated control points can have changed.
+        let scanner = Scanner::new(robot, &current, m, threshold);
+        domains = Vec::new();
+        for range in rotated {
+            let knots = current.axis_spline().knots();
+            let (lo, hi) = (knots[*range.start()], knots[*range.end() + degree + 1]);
+            domains.extend(scanner.scan(scanner.index_range(lo, hi), false)?.domains);
+        }
+        domains.sort_by(|a, b| a.f.cmp(&b.f));
+        domains.dedup_by(|a, b| a.f == b.f);
         pass += 1;
+    }
+    let after = if rotations.is_empty() {
+        Scan { samples: before.samples.clone(), ..before.clone() }
+    } else {
+        Scanner::new(robot, &current, m, threshold).scan(0..=m, settings.keep_samples)?
+    };
+    if !after.domains.is_empty() {
+        let worst = &after.domains[0];
+        return Err(PathError::NotResolved { passes: pass, u: worst.u_d, eps_min: worst.eps_min });
     }
     Ok(Correction {
         path: current,
         domains: domains_before,
         rotations,
-        samples_before,
-        samples_after: samples,
+        samples_before: before.samples,
+        samples_after: after.samples,
+        min_eps_before,
+        min_eps_after: after.min_eps,
     })
+}
+
+/// Samples a path at `u_k = k/m` one at a time (Eq. 28), so that a long path is scanned in
+/// constant memory.
+struct Scanner<'a, R> {
+    robot: &'a R,
+    path: &'a ToolPath,
+    m: usize,
+    threshold: f64,
+}
+
+/// What a scan of samples found.
+#[derive(Clone)]
+struct Scan {
+    domains: Vec<SingularDomain>,
+    min_eps: f64,
+    samples: Vec<PathSample>,
+}
+
+impl<'a, R: Robot> Scanner<'a, R> {
+    fn new(robot: &'a R, path: &'a ToolPath, m: usize, threshold: f64) -> Self {
+        Self { robot, path, m, threshold }
+    }
+
+    fn u(&self, k: usize) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let u = k as f64 / self.m as f64;
+        u
+    }
+
+    fn sample(&self, k: usize) -> Result<PathSample, PathError> {
+        self.path.sample_at(self.robot, self.u(k))
+    }
+
+    /// The sample indices with `lo <= u_k <= hi`.
+    fn index_range(&self, lo: f64, hi: f64) -> std::ops::RangeInclusive<usize> {
+        #[allow(
+            clippy::cast_precision_loss,
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss
+        )]
+        let (a, b) = ((lo * self.m as f64).floor() as usize, (hi * self.m as f64).ceil() as usize);
+        a.min(self.m)..=b.min(self.m)
+    }
+
+    /// Every singular domain among samples `range` (Eq. 29), and the smallest `eps`.
+    fn scan(&self, range: std::ops::RangeInclusive<usize>, keep: bool) -> Result<Scan, PathError> {
+        let mut scan = Scan { domains: Vec::new(), min_eps: f64::INFINITY, samples: Vec::new() };
+        let mut tracker = DomainTracker::new(self.threshold);
+        for k in range {
+            let sample = self.sample(k)?;
+            scan.min_eps = scan.min_eps.min(sample.eps);
+            tracker.push(k, &sample);
+            if keep {
+                scan.samples.push(sample);
+            }
+        }
+        scan.domains = tracker.finish();
+        Ok(scan)
+    }
 }
 
 /// Domains with their knot spans, merging those whose control-point ranges overlap; a
@@ -312,30 +400,30 @@ fn merged_domains(
 }
 
 /// The rotation axis `s` at the most singular sample `d` (Eqs. 32-33).
-fn rotation_axis(
-    samples: &[PathSample],
+fn rotation_axis<R: Robot>(
+    scanner: &Scanner<'_, R>,
+    at: &PathSample,
     d: usize,
     eps_threshold: f64,
-) -> (Unit<Vector3<f64>>, RotationAxisRule) {
+) -> Result<(Unit<Vector3<f64>>, RotationAxisRule), PathError> {
     const TINY: f64 = 1e-14;
-    let at = &samples[d];
     let w = at.pose.axis().into_inner();
     let n = at.n.into_inner();
     if at.eps > eps_threshold * 1e-2
         && let Some(s) = Unit::try_new(n.cross(&w), TINY)
     {
-        return (s, RotationAxisRule::NormalToAxes);
+        return Ok((s, RotationAxisRule::NormalToAxes));
     }
-    let prev = &samples[d.saturating_sub(1)];
-    let next = &samples[(d + 1).min(samples.len() - 1)];
+    let prev = scanner.sample(d.saturating_sub(1))?;
+    let next = scanner.sample((d + 1).min(scanner.m))?;
     let (w_prev, w_next) = (prev.pose.axis().into_inner(), next.pose.axis().into_inner());
     if let Some(s) = Unit::try_new(n.cross(&w_next.cross(&w_prev)), TINY) {
-        return (s, RotationAxisRule::ToolAxisMotion);
+        return Ok((s, RotationAxisRule::ToolAxisMotion));
     }
     let t = (w_next - next.n.into_inner()) - (w_prev - prev.n.into_inner());
     if let Some(s) = Unit::try_new(t - t.dot(&w) * w, TINY) {
-        return (s, RotationAxisRule::RelativeMotion);
+        return Ok((s, RotationAxisRule::RelativeMotion));
     }
     let helper = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    (Unit::new_normalize(w.cross(&helper)), RotationAxisRule::AnyNormal)
+    Ok((Unit::new_normalize(w.cross(&helper)), RotationAxisRule::AnyNormal))
 }

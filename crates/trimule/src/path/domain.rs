@@ -37,33 +37,54 @@ pub struct SingularDomain {
 /// ```
 #[must_use]
 pub fn singular_domains(samples: &[PathSample], eps_threshold: f64) -> Vec<SingularDomain> {
-    let mut domains = Vec::new();
-    let mut k = 0;
-    while k < samples.len() {
-        if samples[k].eps > eps_threshold {
-            k += 1;
-            continue;
-        }
-        let f = k;
-        let mut d = k;
-        while k < samples.len() && samples[k].eps <= eps_threshold {
-            if samples[k].eps < samples[d].eps {
-                d = k;
-            }
-            k += 1;
-        }
-        let g = k - 1;
-        domains.push(SingularDomain {
-            f,
-            g,
-            d,
-            u_f: samples[f].u,
-            u_g: samples[g].u,
-            u_d: samples[d].u,
-            eps_min: samples[d].eps,
-        });
+    let mut tracker = DomainTracker::new(eps_threshold);
+    for (k, sample) in samples.iter().enumerate() {
+        tracker.push(k, sample);
     }
-    domains
+    tracker.finish()
+}
+
+/// Eq. 29 one sample at a time: collects the runs of samples inside the cone, so that a long
+/// path can be scanned without keeping its samples.
+#[derive(Debug, Clone)]
+pub(crate) struct DomainTracker {
+    threshold: f64,
+    open: Option<SingularDomain>,
+    domains: Vec<SingularDomain>,
+}
+
+impl DomainTracker {
+    pub(crate) fn new(threshold: f64) -> Self {
+        Self { threshold, open: None, domains: Vec::new() }
+    }
+
+    /// Takes sample `k`; samples must come in order of `k`.
+    pub(crate) fn push(&mut self, k: usize, sample: &PathSample) {
+        if sample.eps > self.threshold {
+            self.domains.extend(self.open.take());
+            return;
+        }
+        let domain = self.open.get_or_insert(SingularDomain {
+            f: k,
+            g: k,
+            d: k,
+            u_f: sample.u,
+            u_g: sample.u,
+            u_d: sample.u,
+            eps_min: sample.eps,
+        });
+        domain.g = k;
+        domain.u_g = sample.u;
+        // Eq. 30: the most singular sample of the domain.
+        if sample.eps < domain.eps_min {
+            (domain.d, domain.u_d, domain.eps_min) = (k, sample.u, sample.eps);
+        }
+    }
+
+    pub(crate) fn finish(mut self) -> Vec<SingularDomain> {
+        self.domains.extend(self.open.take());
+        self.domains
+    }
 }
 
 /// The minimum run of knots `u_a .. u_b` that includes `[u_f*, u_g*]` (Sec. 3.2, step 2), and
