@@ -259,7 +259,12 @@ fn correction_without_samples_is_the_same_correction() {
     let robot = TriMule::default();
     let path = PaperCase::default().tool_path().unwrap();
     let kept = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap();
-    let lean = correct_path(&robot, &path, &CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() }).unwrap();
+    let lean = correct_path(
+        &robot,
+        &path,
+        &CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() },
+    )
+    .unwrap();
     assert!(lean.samples_before.is_empty() && lean.samples_after.is_empty());
     assert_eq!(lean.path, kept.path);
     assert_eq!(lean.rotations, kept.rotations);

@@ -275,16 +275,28 @@ pub fn correct_path<R: Robot>(
         }
         current =
             current.with_axis_spline(current.axis_spline().with_control_points(control_points))?;
-        // Only the supports of the rotated control points can have changed.
+        // Only the supports of the rotated control points can have changed; overlapping
+        // supports are scanned as one, so that no domain is cut in two.
         let scanner = Scanner::new(robot, &current, m, threshold);
-        domains = Vec::new();
-        for range in rotated {
-            let knots = current.axis_spline().knots();
-            let (lo, hi) = (knots[*range.start()], knots[*range.end() + degree + 1]);
-            domains.extend(scanner.scan(scanner.index_range(lo, hi), false)?.domains);
+        let knots = current.axis_spline().knots();
+        let mut ranges: Vec<std::ops::RangeInclusive<usize>> = rotated
+            .iter()
+            .map(|r| scanner.index_range(knots[*r.start()], knots[*r.end() + degree + 1]))
+            .collect();
+        ranges.sort_by_key(|r| *r.start());
+        let mut merged: Vec<std::ops::RangeInclusive<usize>> = Vec::new();
+        for r in ranges {
+            match merged.last_mut() {
+                Some(last) if r.start() <= last.end() => {
+                    *last = *last.start()..=*last.end().max(r.end())
+                }
+                _ => merged.push(r),
+            }
         }
-        domains.sort_by(|a, b| a.f.cmp(&b.f));
-        domains.dedup_by(|a, b| a.f == b.f);
+        domains = Vec::new();
+        for range in merged {
+            domains.extend(scanner.scan(range, false)?.domains);
+        }
         pass += 1;
     }
     let after = if rotations.is_empty() {
