@@ -40,6 +40,16 @@ pub enum KinematicsError {
         /// The longest the leg can be, mm.
         max_mm: f64,
     },
+    /// The pose puts the wrist centre outside the task workspace.
+    #[error("the wrist centre ({x:.1}, {y:.1}, {z:.1}) mm is outside the task workspace")]
+    OutsideWorkspace {
+        /// Wrist centre x0, mm.
+        x: f64,
+        /// Wrist centre y0, mm.
+        y: f64,
+        /// Wrist centre z0, mm.
+        z: f64,
+    },
     /// Newton's method for forward kinematics did not reach the tolerance.
     #[error(
         "forward kinematics did not converge after {iterations} iterations (leg residual {residual_mm:.3e} mm)"
@@ -218,4 +228,38 @@ pub enum MotionError {
     /// A spline needed for the motion could not be built.
     #[error(transparent)]
     Spline(#[from] SplineError),
+}
+
+/// Errors of the jobs on a whole cutter-location program, naming the lines concerned.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CamError {
+    /// A CAM point has no pose.
+    #[error("line {line}: {source}")]
+    Point {
+        /// Its line.
+        line: u64,
+        /// Why.
+        source: KinematicsError,
+    },
+    /// A stretch of a move could not be interpolated or corrected.
+    #[error("lines {first_line}-{last_line}: {source}")]
+    Path {
+        /// First line of the stretch.
+        first_line: u64,
+        /// Last line of the stretch.
+        last_line: u64,
+        /// Why.
+        source: PathError,
+    },
+    /// A stretch of a move could not be turned into joint motion.
+    #[error("lines {first_line}-{last_line}: {source}")]
+    Motion {
+        /// First line of the stretch.
+        first_line: u64,
+        /// Last line of the stretch.
+        last_line: u64,
+        /// Why.
+        source: MotionError,
+    },
 }

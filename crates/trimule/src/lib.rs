@@ -20,6 +20,7 @@
 //! # Ok::<(), trimule::KinematicsError>(())
 //! ```
 
+mod cam;
 mod config;
 mod error;
 mod formats;
@@ -29,8 +30,15 @@ mod robot;
 mod spline;
 mod trimule;
 
+pub use cam::{
+    CamSettings, DomainFinding, JumpFinding, LimitSummary, MoveCheck, MoveFix, OperationCheck,
+    PathSegment, PlannedMove, PointFinding, ProgramCheck, ProgramFix, ProgramPlan, auto_placement,
+    check_program, fix_program, joint_rapid, path_segments, plan_program,
+};
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
-pub use error::{ConfigError, KinematicsError, MotionError, ParseError, PathError, SplineError};
+pub use error::{
+    CamError, ConfigError, KinematicsError, MotionError, ParseError, PathError, SplineError,
+};
 pub use formats::{
     AxisChange, AxisSource, Circle, ClPoint, ClProgram, ClsfFile, Cntrl,
     DEFAULT_CHORD_TOLERANCE_MM, Feed, FeedRate, FeedUnit, Frame, Goto, Move, Msys, NumericRow,
@@ -47,7 +55,8 @@ pub use motion::{
 pub use path::{
     AxisRotation, Correction, CorrectionMethod, CorrectionSettings, KnotSpan, PAPER_FIGURES,
     PATH_DEGREE, PaperCase, PaperFigures, PathSample, RotationAxisRule, SingularDomain, ToolPath,
-    WorkpieceFrame, correct_path, covering_knot_span, singular_domains, surface_error,
+    WorkpieceFrame, correct_path, covering_knot_span, find_singular_domains, singular_domains,
+    surface_error,
 };
 pub use robot::{
     ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,

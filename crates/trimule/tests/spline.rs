@@ -139,6 +139,10 @@ fn bad_data_gets_typed_errors() {
     let fit = Interpolation::centripetal(&[p(0.0), p(1.0), p(2.0), p(3.0)], 3).unwrap();
     assert_eq!(fit.fit(&[p(0.0)]).unwrap_err(), SplineError::WrongCount { count: 1, expected: 4 });
     assert!(matches!(
+        BSpline::try_new(8, vec![0.0; 18], vec![Vector3::zeros(); 9]),
+        Err(SplineError::InvalidKnots { .. })
+    ));
+    assert!(matches!(
         BSpline::try_new(3, vec![0.0; 8], vec![Vector3::zeros(); 4]),
         Err(SplineError::InvalidKnots { .. })
     ));

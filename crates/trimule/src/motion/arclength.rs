@@ -14,12 +14,17 @@ const GAUSS_8: [(f64, f64); 8] = [
 
 /// Relative accuracy each piece of the quadrature is refined to.
 const PIECE_TOLERANCE: f64 = 1e-14;
+/// Absolute accuracy that also ends the refinement, mm: a femtometre per piece.
+const PIECE_ABSOLUTE_MM: f64 = 1e-12;
+/// Deepest halving of a knot span (a piece of 2^-24 of it); reached only at kinks of
+/// `|C'|`, where the tool stops and turns back.
+const MAX_DEPTH: u32 = 24;
 
 /// The arc length `s(u)` of a curve and its inverse `u(s)`, so that a feed profile along the
 /// path (mm) maps to the path parameter.
 ///
 /// Each knot span is integrated by adaptive 8-point Gauss-Legendre quadrature of `|C'(u)|`,
-/// halving pieces until two levels agree to `1e-14`; the pieces' ends and cumulative lengths
+/// halving pieces until two levels agree to `1e-14` relative or `1e-12` mm; the pieces' ends and cumulative lengths
 /// are kept, so `s(u)` is one quadrature on a well-resolved piece and `u(s)` a safeguarded
 /// Newton iteration inside one piece.
 #[derive(Debug, Clone)]
@@ -30,10 +35,10 @@ pub struct ArcLength {
 }
 
 impl ArcLength {
-    /// Tabulates the arc length of a curve of degree 2 or more.
+    /// Tabulates the arc length of a curve of degree 1 or more.
     ///
     /// # Errors
-    /// [`SplineError::InvalidKnots`] for a curve of degree 1.
+    /// [`SplineError::InvalidKnots`] for a curve of degree 0.
     ///
     /// ```
     /// use nalgebra::Vector3;
@@ -147,7 +152,8 @@ fn refine(
     let whole = gauss(f, a, b);
     let mid = 0.5 * (a + b);
     let halves = gauss(f, a, mid) + gauss(f, mid, b);
-    if depth >= 40 || (whole - halves).abs() <= PIECE_TOLERANCE * halves.abs().max(1e-300) {
+    let error = (whole - halves).abs();
+    if depth >= MAX_DEPTH || error <= PIECE_TOLERANCE * halves.abs() + PIECE_ABSOLUTE_MM {
         breaks.push(b);
         let total = cumulative.last().copied().unwrap_or(0.0) + halves;
         cumulative.push(total);

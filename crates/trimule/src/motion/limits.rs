@@ -42,6 +42,25 @@ pub struct JointPeak {
 }
 
 impl JointPeak {
+    /// The peaks of a motion that has not moved yet: zero speed and acceleration for every
+    /// joint, with its limits.
+    ///
+    /// ```
+    /// use trimule::{JointPeak, LimitsConfig};
+    /// let peaks = JointPeak::at_rest(&LimitsConfig::default().to_joint_limits());
+    /// assert_eq!((peaks[3].speed, peaks[3].speed_limit), (0.0, 1.5));
+    /// ```
+    #[must_use]
+    pub fn at_rest(limits: &JointLimits) -> [JointPeak; 5] {
+        std::array::from_fn(|j| JointPeak {
+            joint: Joint::ALL[j],
+            speed: 0.0,
+            speed_limit: limits.speed[j],
+            accel: 0.0,
+            accel_limit: limits.accel[j],
+        })
+    }
+
     /// The larger of `speed / speed_limit` and `accel / accel_limit`: above 1, the joint
     /// cannot follow.
     ///
@@ -87,13 +106,7 @@ pub struct LimitReport {
 #[must_use]
 pub fn check_joint_limits(joints: &[Joints], period: f64, limits: &JointLimits) -> LimitReport {
     let q: Vec<[f64; 5]> = joints.iter().map(Joints::to_array).collect();
-    let mut peaks: [JointPeak; 5] = std::array::from_fn(|j| JointPeak {
-        joint: Joint::ALL[j],
-        speed: 0.0,
-        speed_limit: limits.speed[j],
-        accel: 0.0,
-        accel_limit: limits.accel[j],
-    });
+    let mut peaks = JointPeak::at_rest(limits);
     let mut violations = Vec::new();
     let mut samples_in_violation = 0;
     let at = |k: isize| q[k.clamp(0, q.len() as isize - 1) as usize];

@@ -162,13 +162,14 @@ pub fn simulate_machining<R: Robot>(
 struct Projector<'a> {
     curve: &'a BSpline,
     d1: BSpline,
-    d2: BSpline,
+    /// `None` for a polyline, whose second derivative vanishes inside the spans.
+    d2: Option<BSpline>,
 }
 
 impl<'a> Projector<'a> {
     fn new(curve: &'a BSpline) -> Result<Self, MotionError> {
         let d1 = curve.derivative()?;
-        let d2 = d1.derivative()?;
+        let d2 = if d1.degree() > 0 { Some(d1.derivative()?) } else { None };
         Ok(Self { curve, d1, d2 })
     }
 
@@ -195,7 +196,8 @@ impl<'a> Projector<'a> {
         let mut u = best.0;
         for _ in 0..30 {
             let r = self.curve.evaluate(u) - p;
-            let (c1, c2) = (self.d1.evaluate(u), self.d2.evaluate(u));
+            let c1 = self.d1.evaluate(u);
+            let c2 = self.d2.as_ref().map_or_else(Vector3::zeros, |d2| d2.evaluate(u));
             let f = c1.dot(&r);
             let df = c2.dot(&r) + c1.norm_squared();
             if !(df > 0.0) {

@@ -319,6 +319,34 @@ pub fn correct_path<R: Robot>(
     })
 }
 
+/// Every singular domain of a path sampled at `m + 1` parameters (Eqs. 28-30) and the
+/// smallest `eps` found, in constant memory: the samples are not kept.
+///
+/// # Errors
+/// [`PathError::InvalidSettings`] for `m = 0`, and the sampling errors of
+/// [`ToolPath::sample_at`].
+///
+/// ```
+/// use trimule::*;
+/// let path = PaperCase::default().tool_path()?;
+/// let (domains, min_eps) = find_singular_domains(&TriMule::default(), &path, 10_000, 1e-3)?;
+/// assert_eq!((domains.len(), domains[0].d), (1, 5000));
+/// assert!(min_eps < 1e-12);
+/// # Ok::<(), trimule::PathError>(())
+/// ```
+pub fn find_singular_domains<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    m: usize,
+    eps_threshold: f64,
+) -> Result<(Vec<SingularDomain>, f64), PathError> {
+    if m == 0 {
+        return Err(PathError::InvalidSettings { reason: "at least one segment (m >= 1)".into() });
+    }
+    let scan = Scanner::new(robot, path, m, eps_threshold).scan(0..=m, false)?;
+    Ok((scan.domains, scan.min_eps))
+}
+
 /// Samples a path at `u_k = k/m` one at a time (Eq. 28), so that a long path is scanned in
 /// constant memory.
 struct Scanner<'a, R> {

@@ -6,7 +6,7 @@ mod workpiece;
 
 pub use correction::{
     AxisRotation, Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, correct_path,
-    surface_error,
+    find_singular_domains, surface_error,
 };
 pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
 pub use paper_case::{PAPER_FIGURES, PaperCase, PaperFigures};

@@ -52,9 +52,27 @@ impl ToolPath {
     /// # Ok::<(), trimule::PathError>(())
     /// ```
     pub fn interpolate(poses: &[Pose]) -> Result<Self, PathError> {
+        Self::interpolate_with_degree(poses, PATH_DEGREE)
+    }
+
+    /// Interpolates with B-splines of another degree: 1 or 2 for moves of two or three CAM
+    /// points, which a cubic cannot interpolate.
+    ///
+    /// # Errors
+    /// As [`ToolPath::interpolate`], with `degree + 1` poses needed.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{Pose, ToolPath};
+    /// let poses = [Pose::new(Vector3::new(0.0, 0.0, 1400.0), Vector3::z()), Pose::new(Vector3::new(5.0, 0.0, 1400.0), Vector3::z())];
+    /// let line = ToolPath::interpolate_with_degree(&poses, 1)?;
+    /// assert!((line.tip_at(0.5).x - 2.5).abs() < 1e-12);
+    /// # Ok::<(), trimule::PathError>(())
+    /// ```
+    pub fn interpolate_with_degree(poses: &[Pose], degree: usize) -> Result<Self, PathError> {
         let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
         let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
-        let fit = Interpolation::centripetal(&tips, PATH_DEGREE)?;
+        let fit = Interpolation::centripetal(&tips, degree)?;
         Ok(Self { tip: fit.fit(&tips)?, axis: fit.fit(&axes)?, params: fit.params().to_vec() })
     }
 

@@ -85,6 +85,16 @@ pub trait Robot {
     /// [`KinematicsError::StrokeExceeded`] naming the first leg outside its stroke.
     fn check_stroke(&self, joints: &Joints) -> Result<(), KinematicsError>;
 
+    /// Checks that the pose's wrist centre lies in the task workspace.
+    ///
+    /// # Errors
+    /// [`KinematicsError::OutsideWorkspace`], or the reason the pose has no wrist centre.
+    fn check_workspace(&self, pose: &Pose) -> Result<(), KinematicsError>;
+
+    /// Where the tool tip sits at the centre of the task workspace with the tool along +z0:
+    /// the target of an automatic placement of a part.
+    fn placement_target(&self) -> Vector3<f64>;
+
     /// Inverse kinematics followed by the stroke check.
     ///
     /// # Errors

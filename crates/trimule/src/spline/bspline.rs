@@ -19,7 +19,7 @@ impl BSpline {
     ///
     /// # Errors
     /// [`SplineError::InvalidKnots`] unless there are `n + p + 2` finite, non-decreasing knots
-    /// for `n + 1 >= p + 1` control points, clamped at both ends, with `1 <= p <= MAX_DEGREE`.
+    /// for `n + 1 >= p + 1` control points, clamped at both ends, with `p <= MAX_DEGREE`.
     ///
     /// ```
     /// use nalgebra::Vector3;
@@ -36,8 +36,8 @@ impl BSpline {
         control_points: Vec<Vector3<f64>>,
     ) -> Result<Self, SplineError> {
         let invalid = |reason: &str| Err(SplineError::InvalidKnots { reason: reason.to_owned() });
-        if degree == 0 || degree > MAX_DEGREE {
-            return invalid("the degree must be between 1 and 7");
+        if degree > MAX_DEGREE {
+            return invalid("the degree must be at most 7");
         }
         if control_points.len() < degree + 1 {
             return invalid("a curve of degree p needs at least p + 1 control points");
@@ -211,8 +211,7 @@ impl BSpline {
     /// their first and last, with control points `p (Q_{i+1} - Q_i) / (u_{i+p+1} - u_{i+1})`.
     ///
     /// # Errors
-    /// [`SplineError::InvalidKnots`] for a curve of degree 1, whose derivative is piecewise
-    /// constant and has no B-spline of degree 0 here.
+    /// [`SplineError::InvalidKnots`] for a curve of degree 0.
     ///
     /// ```
     /// # use nalgebra::Vector3; use trimule::BSpline;
@@ -223,9 +222,9 @@ impl BSpline {
     /// ```
     pub fn derivative(&self) -> Result<Self, SplineError> {
         let p = self.degree;
-        if p < 2 {
+        if p == 0 {
             return Err(SplineError::InvalidKnots {
-                reason: "the derivative of a degree-1 curve is not a continuous B-spline".into(),
+                reason: "a piecewise constant curve has no derivative curve".into(),
             });
         }
         #[allow(clippy::cast_precision_loss)]

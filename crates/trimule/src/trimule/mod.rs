@@ -173,6 +173,21 @@ impl Robot for TriMule {
         &self.limits
     }
 
+    fn check_workspace(&self, pose: &Pose) -> Result<(), KinematicsError> {
+        let r_p = self.wrist_centre(pose)?;
+        if self.workspace.contains(&r_p) {
+            Ok(())
+        } else {
+            Err(KinematicsError::OutsideWorkspace { x: r_p.x, y: r_p.y, z: r_p.z })
+        }
+    }
+
+    /// The workspace centre `(0, -d, H + h/2)` moved by `d_w` along z0: with the tool along
+    /// z0, the tip is `d_w` beyond Q, and Q is `d_v` from P.
+    fn placement_target(&self) -> Vector3<f64> {
+        self.workspace.centre() + Vector3::new(0.0, 0.0, self.geometry.d_w)
+    }
+
     fn check_stroke(&self, joints: &Joints) -> Result<(), KinematicsError> {
         for (i, &q) in joints.legs().iter().enumerate() {
             if !(self.stroke.leg_min..=self.stroke.leg_max).contains(&q) {

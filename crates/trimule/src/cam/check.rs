@@ -1,0 +1,331 @@
+use crate::{
+    ArcLength, CamError, CamSettings, ClProgram, Feed, Joint, JointPeak, KinematicsError, Robot,
+    ToolPath, Trapezoid, WorkpieceFrame, check_joint_limits, find_singular_domains,
+    joint_trajectory,
+};
+
+use super::segments::{PathSegment, path_segments};
+
+/// A singular domain (Eq. 29) found in a move, by the CAM lines it spans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DomainFinding {
+    /// First line of the CAM points in or around the domain.
+    pub first_line: u64,
+    /// Last line of them.
+    pub last_line: u64,
+    /// `u_f*` on the segment's path.
+    pub u_f: f64,
+    /// `u_g*`.
+    pub u_g: f64,
+    /// The smallest `eps` in the domain, rad.
+    pub eps_min: f64,
+}
+
+/// A CAM point the robot cannot reach as programmed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointFinding {
+    /// Its line.
+    pub line: u64,
+    /// Why: a singular pose, out of reach, a leg beyond its stroke, the wrist centre outside
+    /// the task workspace.
+    pub problem: KinematicsError,
+}
+
+/// A jump of the joint motion at the programmed feed (as at a singular crossing, Fig. 8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JumpFinding {
+    /// The line of the CAM point nearest the jump.
+    pub line: u64,
+    /// Time from the start of the move's stretch, s.
+    pub t: f64,
+    /// The joint.
+    pub joint: Joint,
+    /// Its change in one control period (mm or rad).
+    pub delta: f64,
+}
+
+/// Joint speeds and accelerations of a move at the programmed feed against the limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitSummary {
+    /// Peak of each joint.
+    pub peaks: [JointPeak; 5],
+    /// Control samples over a limit.
+    pub samples_in_violation: usize,
+    /// Control samples in all.
+    pub samples: usize,
+    /// The line of the CAM point nearest the first violation.
+    pub first_violation_line: Option<u64>,
+}
+
+/// What `check` found in one continuous cutting move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoveCheck {
+    /// Index of the move in its operation.
+    pub move_index: usize,
+    /// Line of its first point.
+    pub first_line: u64,
+    /// Line of its last point.
+    pub last_line: u64,
+    /// Its CAM points.
+    pub points: usize,
+    /// Its length along the interpolated tips, mm.
+    pub length_mm: f64,
+    /// The feed the motion was checked at, mm/s.
+    pub feed_mm_s: f64,
+    /// Singular domains.
+    pub domains: Vec<DomainFinding>,
+    /// Points the robot cannot reach as programmed.
+    pub unreachable: Vec<PointFinding>,
+    /// Jumps of the joint motion at the programmed feed.
+    pub jumps: Vec<JumpFinding>,
+    /// Joint limits at the programmed feed; `None` where the motion could not be sampled.
+    pub limits: Option<LimitSummary>,
+    /// Anything else a user should know: splits, stretches that could not be sampled.
+    pub notes: Vec<String>,
+}
+
+impl MoveCheck {
+    /// Whether anything in the move needs attention.
+    ///
+    /// ```
+    /// use trimule::{MoveCheck, CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+    /// let robot = TriMule::default();
+    /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+    /// assert!(!check.operations[0].moves[0].has_problems());
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn has_problems(&self) -> bool {
+        !self.domains.is_empty()
+            || !self.unreachable.is_empty()
+            || !self.jumps.is_empty()
+            || self.limits.as_ref().is_none_or(|l| l.samples_in_violation > 0)
+    }
+}
+
+/// What `check` found in one operation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperationCheck {
+    /// The `TOOL PATH` name.
+    pub name: Option<String>,
+    /// Its line.
+    pub line: u64,
+    /// The end-mill radius from `TLDATA`, mm.
+    pub tool_radius: Option<f64>,
+    /// Its moves.
+    pub moves: Vec<MoveCheck>,
+}
+
+/// What `check` found in a whole program.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgramCheck {
+    /// Per operation.
+    pub operations: Vec<OperationCheck>,
+}
+
+impl ProgramCheck {
+    /// Whether no move needs attention.
+    ///
+    /// ```
+    /// use trimule::{CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+    /// let robot = TriMule::default();
+    /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+    /// assert!(check.is_clean());
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn is_clean(&self) -> bool {
+        self.operations.iter().all(|op| op.moves.iter().all(|m| !m.has_problems()))
+    }
+}
+
+/// The programmed feed of a move in mm/s: its first point's `FEDRAT` per minute, else the
+/// default (a feed per revolution needs a spindle speed the tool does not model).
+pub(crate) fn move_feed(program: &ClProgram, first_point: usize, default: f64) -> f64 {
+    match program.points[first_point].feed {
+        Some(Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
+        _ => default,
+    }
+}
+
+/// Checks a program for the robot, move by move: singular domains (Eq. 29), points out of
+/// reach (singular, beyond the stroke, outside the task workspace), and the joint motion at the
+/// programmed feed with the trapezoidal profile: its jumps and its joint-limit violations.
+///
+/// Problems in the program are findings, not errors; only a point whose pose cannot be
+/// formed at all is an error.
+///
+/// # Errors
+/// [`CamError::Point`].
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0,0,0,0,1\n")?;
+/// let robot = TriMule::default();
+/// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+/// assert_eq!(check.operations[0].moves[0].points, 3);
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn check_program<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+) -> Result<ProgramCheck, CamError> {
+    let segments = path_segments(program, frame)?;
+    let mut operations: Vec<OperationCheck> = program
+        .operations
+        .iter()
+        .map(|op| OperationCheck {
+            name: op.name.clone(),
+            line: op.line,
+            tool_radius: op.tool_radius(),
+            moves: Vec::new(),
+        })
+        .collect();
+    for segment in &segments {
+        let first_point = segment.points[0];
+        let feed = move_feed(program, first_point, settings.default_feed);
+        let moves = &mut operations[segment.operation].moves;
+        if moves.last().is_none_or(|m| m.move_index != segment.move_index) {
+            moves.push(MoveCheck {
+                move_index: segment.move_index,
+                first_line: segment.first_line,
+                last_line: segment.last_line,
+                points: 0,
+                length_mm: 0.0,
+                feed_mm_s: feed,
+                domains: Vec::new(),
+                unreachable: Vec::new(),
+                jumps: Vec::new(),
+                limits: Some(LimitSummary {
+                    peaks: JointPeak::at_rest(robot.limits()),
+                    samples_in_violation: 0,
+                    samples: 0,
+                    first_violation_line: None,
+                }),
+                notes: Vec::new(),
+            });
+        }
+        let check = moves.last_mut().expect("pushed above");
+        check.last_line = segment.last_line;
+        check.points += segment.points.len();
+        if let Some(reason) = segment.break_reason {
+            check.notes.push(format!("split after line {}: {reason}", segment.last_line));
+        }
+        check_segment(robot, program, segment, feed, settings, check)?;
+    }
+    Ok(ProgramCheck { operations })
+}
+
+fn check_segment<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    segment: &PathSegment,
+    feed: f64,
+    settings: &CamSettings,
+    check: &mut MoveCheck,
+) -> Result<(), CamError> {
+    let line = |k: usize| program.points[segment.points[k]].line;
+    for (k, pose) in segment.poses.iter().enumerate() {
+        let problem = robot
+            .inverse_within_stroke(pose)
+            .map(|_| ())
+            .and_then(|()| robot.check_workspace(pose));
+        if let Err(problem) = problem {
+            check.unreachable.push(PointFinding { line: line(k), problem });
+        }
+    }
+    let path = match segment.tool_path() {
+        Ok(Some(path)) => path,
+        Ok(None) => return Ok(()),
+        Err(e) => {
+            check.notes.push(format!(
+                "lines {}-{}: not interpolated: {e}",
+                segment.first_line, segment.last_line
+            ));
+            check.limits = None;
+            return Ok(());
+        }
+    };
+    let m = settings.samples_for(segment.poses.len() - 1);
+    match find_singular_domains(robot, &path, m, settings.correction.eps_threshold) {
+        Ok((domains, _)) => {
+            for d in domains {
+                let (first, last) = lines_around(&path, d.u_f, d.u_g);
+                check.domains.push(DomainFinding {
+                    first_line: line(first),
+                    last_line: line(last),
+                    u_f: d.u_f,
+                    u_g: d.u_g,
+                    eps_min: d.eps_min,
+                });
+            }
+        }
+        Err(e) => check
+            .notes
+            .push(format!("lines {}-{}: not sampled: {e}", segment.first_line, segment.last_line)),
+    }
+    let motion =
+        ArcLength::new(path.tip_spline()).map_err(crate::MotionError::from).and_then(|arc| {
+            check.length_mm += arc.length();
+            let profile = Trapezoid::try_new(arc.length(), feed, settings.path_accel)?;
+            joint_trajectory(robot, &path, &arc, &profile, settings.periods.control)
+        });
+    let trajectory = match motion {
+        Ok(t) => t,
+        Err(e) => {
+            check.notes.push(format!(
+                "lines {}-{}: no joint motion at the programmed feed: {e}",
+                segment.first_line, segment.last_line
+            ));
+            check.limits = None;
+            return Ok(());
+        }
+    };
+    let nearest_line = |u: f64| line(nearest_point(&path, u));
+    for jump in &trajectory.jumps {
+        check.jumps.push(JumpFinding {
+            line: nearest_line(trajectory.samples[jump.index].u),
+            t: jump.t,
+            joint: jump.joint,
+            delta: jump.delta,
+        });
+    }
+    let report = check_joint_limits(&trajectory.joints(), settings.periods.control, robot.limits());
+    if let Some(summary) = check.limits.as_mut() {
+        for (total, peak) in summary.peaks.iter_mut().zip(report.peaks) {
+            total.speed = total.speed.max(peak.speed);
+            total.accel = total.accel.max(peak.accel);
+        }
+        summary.samples_in_violation += report.samples_in_violation;
+        summary.samples += trajectory.samples.len();
+        if summary.first_violation_line.is_none() {
+            summary.first_violation_line =
+                report.violations.first().map(|v| nearest_line(trajectory.samples[v.index].u));
+        }
+    }
+    Ok(())
+}
+
+/// The CAM points (by index in the segment) in `[u_f, u_g]`, or the two around it when none
+/// falls inside.
+fn lines_around(path: &ToolPath, u_f: f64, u_g: f64) -> (usize, usize) {
+    let params = path.params();
+    let first = params.partition_point(|&u| u < u_f);
+    let last = params.partition_point(|&u| u <= u_g);
+    if last > first {
+        (first, last - 1)
+    } else {
+        (first.saturating_sub(1), first.min(params.len() - 1))
+    }
+}
+
+/// The CAM point whose parameter is nearest `u`.
+fn nearest_point(path: &ToolPath, u: f64) -> usize {
+    let params = path.params();
+    let k = params.partition_point(|&p| p < u).min(params.len() - 1);
+    if k > 0 && (u - params[k - 1]).abs() < (params[k] - u).abs() { k - 1 } else { k }
+}

@@ -1,0 +1,128 @@
+use crate::{
+    AxisChange, CamError, CamSettings, ClProgram, CorrectionSettings, Robot, WorkpieceFrame,
+    cone_angle, correct_path, surface_error,
+};
+
+use super::segments::path_segments;
+
+/// What `fix` changed in one stretch of a move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoveFix {
+    /// Index of the operation.
+    pub operation: usize,
+    /// Index of the move in its operation.
+    pub move_index: usize,
+    /// First line of the stretch.
+    pub first_line: u64,
+    /// Last line of the stretch.
+    pub last_line: u64,
+    /// Singular domains found in it.
+    pub domains: usize,
+    /// The largest rotation of any axis control point, rad.
+    pub rotation_used: f64,
+    /// Lines whose tool axis changed.
+    pub changed_lines: Vec<u64>,
+    /// The largest change of a CAM tool axis, rad.
+    pub max_axis_change: f64,
+    /// The surface error of Eq. 36 for the operation's end mill, mm, when `TLDATA` gives it.
+    pub surface_error_mm: Option<f64>,
+    /// Points on `CIRCLE` arcs inside the domain, which have no record to change.
+    pub generated_points_skipped: usize,
+}
+
+/// The corrections of a whole program.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ProgramFix {
+    /// New CAM axes, in increasing record order, for [`crate::ClsfFile::write`].
+    pub changes: Vec<AxisChange>,
+    /// Per corrected stretch.
+    pub moves: Vec<MoveFix>,
+}
+
+/// Corrects every singular domain of a program (Sec. 3) and gives the new CAM tool axes: at
+/// every CAM point within the support of a rotated axis control point the corrected
+/// `w(u_bar_k)`, mapped back to the program frame as a CAM axis (tip to spindle). Positions
+/// never change, nor any axis outside those supports.
+///
+/// # Errors
+/// [`CamError::Path`] for a stretch that cannot be interpolated or corrected, with its lines.
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, fix_program, read_cl_csv, auto_placement};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n4,0,0,0.1,0,1\n")?;
+/// let robot = TriMule::default();
+/// let fix = fix_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+/// assert!(fix.changes.is_empty()); // nowhere near the singular axis
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn fix_program<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+) -> Result<ProgramFix, CamError> {
+    let mut fix = ProgramFix::default();
+    for segment in path_segments(program, frame)? {
+        let Some(path) = segment.tool_path()? else { continue };
+        let correction_settings = CorrectionSettings {
+            samples: settings.samples_for(segment.poses.len() - 1),
+            keep_samples: false,
+            ..settings.correction
+        };
+        let correction =
+            correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+        if correction.rotations.is_empty() {
+            continue;
+        }
+        let corrected = &correction.path;
+        let knots = corrected.axis_spline().knots();
+        let degree = corrected.axis_spline().degree();
+        let last = corrected.axis_spline().control_points().len() - 1;
+        let supports: Vec<(f64, f64, bool)> = correction
+            .rotations
+            .iter()
+            .map(|r| {
+                let (lo, hi) = (*r.span.control_points.start(), *r.span.control_points.end());
+                (knots[lo], knots[hi + degree + 1], hi == last)
+            })
+            .collect();
+        let mut record = MoveFix {
+            operation: segment.operation,
+            move_index: segment.move_index,
+            first_line: segment.first_line,
+            last_line: segment.last_line,
+            domains: correction.domains.len(),
+            rotation_used: correction.rotation_used(),
+            changed_lines: Vec::new(),
+            max_axis_change: 0.0,
+            surface_error_mm: program.operations[segment.operation]
+                .tool_radius()
+                .map(|r| surface_error(r, correction.rotation_used())),
+            generated_points_skipped: 0,
+        };
+        for (k, &u) in corrected.params().iter().enumerate() {
+            // The support is [start, end), and the last control point also reaches u = 1.
+            let inside = supports
+                .iter()
+                .any(|&(start, end, at_end)| u >= start && (u < end || (at_end && u <= end)));
+            if !inside {
+                continue;
+            }
+            let point = &program.points[segment.points[k]];
+            if point.generated {
+                record.generated_points_skipped += 1;
+                continue;
+            }
+            let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
+            let axis = frame.cam_axis(&pose.axis().into_inner());
+            let old = nalgebra::Unit::new_normalize(point.axis);
+            record.max_axis_change =
+                record.max_axis_change.max(cone_angle(&nalgebra::Unit::new_normalize(axis), &old));
+            record.changed_lines.push(point.line);
+            fix.changes.push(AxisChange { record: point.record, axis });
+        }
+        fix.moves.push(record);
+    }
+    fix.changes.sort_by_key(|c| c.record);
+    Ok(fix)
+}

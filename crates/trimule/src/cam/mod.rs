@@ -1,0 +1,64 @@
+//! From a cutter-location program to robot motion: where the part sits, which stretches of
+//! each cutting move one spline can carry, and the three jobs on a whole program: check it,
+//! fix its singular domains, plan the joint motion. No I/O: programs come in parsed and
+//! results go out as data.
+
+mod check;
+mod fix;
+mod placement;
+mod plan;
+mod segments;
+
+pub use check::{
+    DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding,
+    ProgramCheck, check_program,
+};
+pub use fix::{MoveFix, ProgramFix, fix_program};
+pub use placement::auto_placement;
+pub use plan::{PlannedMove, ProgramPlan, joint_rapid, plan_program};
+pub use segments::{PathSegment, path_segments};
+
+use crate::{CorrectionSettings, Periods, ScheduleSettings};
+
+/// Settings shared by [`check_program`], [`fix_program`] and [`plan_program`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CamSettings {
+    /// The correction of Sec. 3 (`[eps]`, method); its `samples` is replaced per path by
+    /// `max(min_samples, samples_per_span x spans)` and its samples are never kept.
+    pub correction: CorrectionSettings,
+    /// Samples of `u` per knot span of a path (the paper's case has 100).
+    pub samples_per_span: usize,
+    /// At least this many segments of `u` per path (the paper's `m = 10^4`).
+    pub min_samples: usize,
+    /// Feed where the file gives none or gives it per revolution, mm/s.
+    pub default_feed: f64,
+    /// Path acceleration of feed profiles, mm/s² (Section 4's 200).
+    pub path_accel: f64,
+    /// Control and simulation periods.
+    pub periods: Periods,
+    /// The joint-limited feed schedule (its `feed` and `path_accel` are set per move).
+    pub schedule: ScheduleSettings,
+}
+
+impl Default for CamSettings {
+    /// The paper's `[eps] = 10^-3` rad and method, 10 samples per span and at least 10^4,
+    /// 20 mm/s where the file gives no feed, 200 mm/s², 10 ms and 1 ms.
+    fn default() -> Self {
+        Self {
+            correction: CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() },
+            samples_per_span: 10,
+            min_samples: 10_000,
+            default_feed: 20.0,
+            path_accel: 200.0,
+            periods: Periods::default(),
+            schedule: ScheduleSettings::default(),
+        }
+    }
+}
+
+impl CamSettings {
+    /// `m` for a path of `spans` knot spans.
+    fn samples_for(&self, spans: usize) -> usize {
+        self.min_samples.max(self.samples_per_span.saturating_mul(spans)).max(1)
+    }
+}

@@ -1,0 +1,214 @@
+use std::f64::consts::TAU;
+
+use crate::{
+    ArcLength, CamError, CamSettings, ClProgram, CorrectionSettings, FeedProfile, JointLimits,
+    Joints, LimitReport, MotionError, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame,
+    check_joint_limits, correct_path, joint_trajectory, sample_times, schedule_feed,
+    simulate_machining,
+};
+
+use super::check::move_feed;
+use super::segments::path_segments;
+
+/// One planned stretch of a cutting move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedMove {
+    /// Index of the operation.
+    pub operation: usize,
+    /// Index of the move in its operation.
+    pub move_index: usize,
+    /// First line of the stretch.
+    pub first_line: u64,
+    /// Last line of the stretch.
+    pub last_line: u64,
+    /// When it starts in the program, s.
+    pub start_t: f64,
+    /// When it ends, s.
+    pub end_t: f64,
+    /// Its length, mm.
+    pub length_mm: f64,
+    /// The programmed feed, mm/s.
+    pub feed_mm_s: f64,
+    /// The lowest feed of the schedule away from the start and stop ramps, mm/s.
+    pub min_feed_mm_s: f64,
+    /// Singular domains corrected in it.
+    pub domains_corrected: usize,
+    /// The largest simulated tip deviation, mm, when the simulation was run.
+    pub max_deviation_mm: Option<f64>,
+}
+
+/// A whole program as joint motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgramPlan {
+    /// The joint commands at the control period, from the first point to the last.
+    pub samples: Vec<(f64, Joints)>,
+    /// The cutting stretches, in order.
+    pub moves: Vec<PlannedMove>,
+    /// How many joint-space rapids join them.
+    pub rapids: usize,
+    /// The joint limits over the whole motion.
+    pub limits: LimitReport,
+}
+
+/// A rapid in joint space from rest to rest: every joint moves along the same normalised
+/// trapezoid, whose speed and acceleration are the largest that keep each joint within its
+/// limits. Samples at `period` after `from`, ending at `to`.
+///
+/// ```
+/// use trimule::{Joints, LimitsConfig, joint_rapid};
+/// let limits = LimitsConfig::default().to_joint_limits();
+/// let to = Joints { q1: 10.0, theta4: 1.0, ..Joints::default() };
+/// let samples = joint_rapid(&Joints::default(), &to, &limits, 0.01);
+/// assert_eq!(samples.last(), Some(&to));
+/// ```
+#[must_use]
+pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64) -> Vec<Joints> {
+    let (a, b) = (from.to_array(), to.to_array());
+    let delta: [f64; 5] = std::array::from_fn(|j| b[j] - a[j]);
+    // The normalised profile s in [0, 1]: joint j moves delta_j s(t).
+    let speed = (0..5).map(|j| limits.speed[j] / delta[j].abs()).fold(f64::INFINITY, f64::min);
+    let accel = (0..5).map(|j| limits.accel[j] / delta[j].abs()).fold(f64::INFINITY, f64::min);
+    if !speed.is_finite() {
+        return Vec::new();
+    }
+    let Ok(profile) = Trapezoid::try_new(1.0, speed, accel) else { return Vec::new() };
+    let Ok(times) = sample_times(&profile, period) else { return Vec::new() };
+    times
+        .iter()
+        .skip(1)
+        .map(|&t| {
+            let s = profile.state_at(t).s;
+            Joints::from_array(std::array::from_fn(|j| a[j] + delta[j] * s))
+        })
+        .collect()
+}
+
+/// Plans a whole program: every stretch of every cutting move corrected (Sec. 3), its feed
+/// scheduled within the joint limits from its programmed feed (TOPP-RA), sampled at the
+/// control period, and joined to the next by a joint-space rapid; `simulate` adds the 1 ms
+/// machining-error simulation of each stretch. The C axis of each stretch is started on the
+/// `2 pi` branch nearest where the previous one ended, so a rapid never turns it needlessly.
+///
+/// # Errors
+/// [`CamError`] naming the lines of a stretch that cannot be corrected, scheduled or sampled
+/// (a point out of reach, say).
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, plan_program, read_cl_csv, auto_placement};
+/// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0.1,0,1,600\n5,0,0,0.1,0,1,600\n10,0,0,0.1,0,1,600\n")?;
+/// let robot = TriMule::default();
+/// let plan = plan_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), false).unwrap();
+/// assert_eq!(plan.moves.len(), 1);
+/// assert!((plan.moves[0].feed_mm_s - 10.0).abs() < 1e-12);
+/// assert_eq!(plan.limits.samples_in_violation, 0);
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn plan_program<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    simulate: bool,
+) -> Result<ProgramPlan, CamError> {
+    let period = settings.periods.control;
+    let mut samples: Vec<(f64, Joints)> = Vec::new();
+    let mut moves = Vec::new();
+    let mut rapids = 0;
+    for segment in path_segments(program, frame)? {
+        let feed = move_feed(program, segment.points[0], settings.default_feed);
+        let Some(path) = segment.tool_path()? else {
+            // A lone point: go there.
+            let joints = robot
+                .inverse_within_stroke(&segment.poses[0])
+                .map_err(|source| CamError::Point { line: segment.first_line, source })?
+                .joints;
+            append_rapid(&mut samples, &mut rapids, joints, robot.limits(), period);
+            continue;
+        };
+        let correction_settings = CorrectionSettings {
+            samples: settings.samples_for(segment.poses.len() - 1),
+            keep_samples: false,
+            ..settings.correction
+        };
+        let correction =
+            correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+        let path = correction.path;
+        let motion = || -> Result<_, MotionError> {
+            let arc = ArcLength::new(path.tip_spline())?;
+            let schedule_settings =
+                ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
+            let (schedule, _) = schedule_feed(robot, &path, &arc, &schedule_settings)?;
+            let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
+            let deviation = if simulate {
+                let sim = simulate_machining(
+                    robot,
+                    &path,
+                    &arc,
+                    &trajectory,
+                    settings.periods.simulation,
+                )?;
+                Some(sim.max_tip_deviation().tip_mm)
+            } else {
+                None
+            };
+            let ramp = feed * feed / (2.0 * settings.path_accel);
+            let min_feed = schedule.min_feed_between(ramp, arc.length() - ramp);
+            Ok((arc.length(), trajectory, deviation, min_feed))
+        };
+        let (length, trajectory, deviation, min_feed) =
+            motion().map_err(|e| segment.motion_error(e))?;
+        let mut joints = trajectory.joints();
+        if let Some(&(_, previous)) = samples.last() {
+            // Start the C and A axes on the branch nearest where the machine is.
+            let turns4 = ((previous.theta4 - joints[0].theta4) / TAU).round();
+            let turns5 = ((previous.theta5 - joints[0].theta5) / TAU).round();
+            for j in &mut joints {
+                j.theta4 += TAU * turns4;
+                j.theta5 += TAU * turns5;
+            }
+            append_rapid(&mut samples, &mut rapids, joints[0], robot.limits(), period);
+        }
+        // The stretch's first sample is where the rapid ended; time runs on from there.
+        let (start_t, skip) = samples.last().map_or((0.0, 0), |(t, _)| (*t, 1));
+        samples.extend(
+            trajectory.samples.iter().zip(&joints).skip(skip).map(|(s, j)| (start_t + s.t, *j)),
+        );
+        moves.push(PlannedMove {
+            operation: segment.operation,
+            move_index: segment.move_index,
+            first_line: segment.first_line,
+            last_line: segment.last_line,
+            start_t,
+            end_t: samples.last().map_or(0.0, |(t, _)| *t),
+            length_mm: length,
+            feed_mm_s: feed,
+            min_feed_mm_s: min_feed,
+            domains_corrected: correction.domains.len(),
+            max_deviation_mm: deviation,
+        });
+    }
+    let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
+    let limits = check_joint_limits(&joints, period, robot.limits());
+    Ok(ProgramPlan { samples, moves, rapids, limits })
+}
+
+/// Appends a joint rapid from the last sample to `to` (or starts the motion at `to`).
+fn append_rapid(
+    samples: &mut Vec<(f64, Joints)>,
+    rapids: &mut usize,
+    to: Joints,
+    limits: &JointLimits,
+    period: f64,
+) {
+    let Some(&(t0, from)) = samples.last() else {
+        samples.push((0.0, to));
+        return;
+    };
+    let steps = joint_rapid(&from, &to, limits, period);
+    if steps.is_empty() {
+        return;
+    }
+    *rapids += 1;
+    #[allow(clippy::cast_precision_loss)]
+    samples.extend(steps.into_iter().enumerate().map(|(k, j)| (t0 + (k + 1) as f64 * period, j)));
+}

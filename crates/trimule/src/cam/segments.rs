@@ -1,0 +1,126 @@
+use crate::{CamError, ClProgram, PATH_DEGREE, Pose, ToolPath, WorkpieceFrame};
+
+/// A stretch of a cutting move that one spline can interpolate: consecutive CAM points with
+/// distinct tips (the centripetal parameters of Eq. 20 need them), in the robot frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSegment {
+    /// Index of the operation in [`ClProgram::operations`].
+    pub operation: usize,
+    /// Index of the move in its operation.
+    pub move_index: usize,
+    /// Indices of the segment's points in [`ClProgram::points`].
+    pub points: Vec<usize>,
+    /// Their poses in {R0}.
+    pub poses: Vec<Pose>,
+    /// Line of its first point.
+    pub first_line: u64,
+    /// Line of its last point.
+    pub last_line: u64,
+    /// Why the segment ends where it does, if not at the end of its move.
+    pub break_reason: Option<&'static str>,
+}
+
+impl PathSegment {
+    /// The segment's tool path: cubic, or of lower degree for two or three points; `None`
+    /// for a single point.
+    ///
+    /// # Errors
+    /// [`CamError::Path`] when the splines cannot be built.
+    ///
+    /// ```
+    /// use trimule::{ClProgram, WorkpieceFrame, path_segments, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0,0,0,0,1\n")?;
+    /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::new(0.0, 0.0, -1400.0) };
+    /// let segments = path_segments(&program, &frame).unwrap();
+    /// assert_eq!(segments[0].tool_path().unwrap().unwrap().tip_spline().degree(), 2);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
+        if self.poses.len() < 2 {
+            return Ok(None);
+        }
+        let degree = PATH_DEGREE.min(self.poses.len() - 1);
+        ToolPath::interpolate_with_degree(&self.poses, degree)
+            .map(Some)
+            .map_err(|source| self.path_error(source))
+    }
+
+    /// A path error on this segment, with its lines.
+    pub(crate) fn path_error(&self, source: crate::PathError) -> CamError {
+        CamError::Path { first_line: self.first_line, last_line: self.last_line, source }
+    }
+
+    /// A motion error on this segment, with its lines.
+    pub(crate) fn motion_error(&self, source: crate::MotionError) -> CamError {
+        CamError::Motion { first_line: self.first_line, last_line: self.last_line, source }
+    }
+}
+
+/// Tips closer than this are one point for the spline.
+const SAME_TIP_MM: f64 = 1e-9;
+
+/// The cutting moves of a program, as spline segments in the robot frame. A move is split
+/// where two consecutive points share a tip (a reorientation in place) and where a curve was
+/// left unexpanded (a `NURBS/`), which the spline would otherwise cut straight across.
+///
+/// # Errors
+/// [`CamError::Point`] for a point whose pose cannot be formed.
+///
+/// ```
+/// use trimule::{WorkpieceFrame, path_segments, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n0,0,0,0,0.1,1\n1,0,0,0,0,1\n")?;
+/// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
+/// let segments = path_segments(&program, &frame).unwrap();
+/// assert_eq!(segments.len(), 2);
+/// assert_eq!(segments[0].break_reason, Some("the tool turns in place"));
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn path_segments(
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+) -> Result<Vec<PathSegment>, CamError> {
+    let mut segments = Vec::new();
+    for (operation, op) in program.operations.iter().enumerate() {
+        for (move_index, mv) in op.moves.iter().enumerate() {
+            let curve_breaks: Vec<usize> = mv.curves.iter().map(|c| c.after).collect();
+            let empty = || PathSegment {
+                operation,
+                move_index,
+                points: Vec::new(),
+                poses: Vec::new(),
+                first_line: 0,
+                last_line: 0,
+                break_reason: None,
+            };
+            let mut current = empty();
+            for index in mv.points.clone() {
+                let point = &program.points[index];
+                let pose = frame
+                    .to_robot(point.position, point.axis)
+                    .map_err(|source| CamError::Point { line: point.line, source })?;
+                let same_tip = current
+                    .poses
+                    .last()
+                    .is_some_and(|last: &Pose| (last.tip() - pose.tip()).norm() < SAME_TIP_MM);
+                if same_tip {
+                    current.break_reason = Some("the tool turns in place");
+                    segments.push(std::mem::replace(&mut current, empty()));
+                }
+                if current.points.is_empty() {
+                    current.first_line = point.line;
+                }
+                current.last_line = point.line;
+                current.points.push(index);
+                current.poses.push(pose);
+                if curve_breaks.contains(&index) {
+                    current.break_reason = Some("an unexpanded NURBS curve follows");
+                    segments.push(std::mem::replace(&mut current, empty()));
+                }
+            }
+            if !current.points.is_empty() {
+                segments.push(current);
+            }
+        }
+    }
+    Ok(segments)
+}
