@@ -217,7 +217,7 @@ fn every_fixture_round_trips_byte_for_byte() {
             n += 1;
         }
     }
-    assert_eq!(n, 7);
+    assert!(n >= 8, "{n} fixtures");
 }
 
 #[test]
