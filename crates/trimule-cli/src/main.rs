@@ -27,6 +27,9 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     Paper(commands::paper::Args),
+    Check(commands::check::Args),
+    Fix(commands::fix::Args),
+    Plan(commands::plan::Args),
     Ik(commands::ik::Args),
     Fk(commands::fk::Args),
     #[command(subcommand)]
@@ -42,6 +45,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Paper(args) => commands::paper::run(&cli, args),
+        Command::Check(args) => commands::check::run(&cli, args),
+        Command::Fix(args) => commands::fix::run(&cli, args),
+        Command::Plan(args) => commands::plan::run(&cli, args),
         Command::Ik(args) => commands::ik::run(&cli, args),
         Command::Fk(args) => commands::fk::run(&cli, args),
         Command::Config(command) => commands::config::run(&cli, command),

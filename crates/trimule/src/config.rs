@@ -1,6 +1,10 @@
 use serde::{Deserialize, Serialize};
 
-use crate::{ConfigError, ForwardSettings, Geometry, JointLimits, Stroke, TaskWorkspace};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+use crate::{
+    ConfigError, ForwardSettings, Geometry, JointLimits, Stroke, TaskWorkspace, WorkpieceFrame,
+};
 
 /// The robot configuration file the command line reads with `--robot`, with its comments:
 /// the paper's TriMule. [`RobotConfig::default`] is the same configuration.
@@ -56,6 +60,64 @@ impl LimitsConfig {
     }
 }
 
+/// Where the part sits relative to the robot (Eq. 34), as written in a configuration file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkpieceConfig {
+    /// `^wR_0`, the orientation of {R0} in the part frame {R_w}, row by row.
+    pub rotation: [[f64; 3]; 3],
+    /// `^w d`, the position of B4 in {R_w}, mm.
+    pub offset_mm: [f64; 3],
+}
+
+impl WorkpieceConfig {
+    /// The paper's Section 4 placement: `diag(-1, 1, -1)` and `(0, 0, 1350)` mm.
+    pub const PAPER: Self = Self {
+        rotation: [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+        offset_mm: [0.0, 0.0, 1350.0],
+    };
+
+    /// The frame, once the rotation is checked to be one.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] for a matrix that is not a rotation to 1e-6, or a
+    /// non-finite offset.
+    ///
+    /// ```
+    /// let frame = trimule::WorkpieceConfig::PAPER.to_frame()?;
+    /// assert_eq!(frame, trimule::PaperCase::default().frame);
+    /// # Ok::<(), trimule::ConfigError>(())
+    /// ```
+    pub fn to_frame(&self) -> Result<WorkpieceFrame, ConfigError> {
+        let r = self.rotation;
+        let m = Matrix3::new(
+            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+        );
+        let error = (m.transpose() * m - Matrix3::identity()).amax();
+        if !(error < 1e-6 && m.determinant() > 0.0) {
+            return Err(ConfigError::Invalid {
+                key: "workpiece.rotation",
+                value: error,
+                reason: "must be a rotation matrix (orthonormal rows, determinant +1)",
+            });
+        }
+        if !self.offset_mm.iter().all(|v| v.is_finite()) {
+            return Err(ConfigError::Invalid {
+                key: "workpiece.offset_mm",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        // The nearest rotation, U V^T of the SVD, absorbs the rounding of the file's digits.
+        let svd = m.svd(true, true);
+        let nearest = svd.u.expect("asked for U") * svd.v_t.expect("asked for V^T");
+        Ok(WorkpieceFrame {
+            rotation: Rotation3::from_matrix_unchecked(nearest),
+            offset: Vector3::from(self.offset_mm),
+        })
+    }
+}
+
 /// A robot configuration: what a TOML file given to `--robot` holds. Every key carries its
 /// unit in its name; unknown keys are rejected.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -71,6 +133,10 @@ pub struct RobotConfig {
     pub workspace: TaskWorkspace,
     /// Newton settings of forward kinematics.
     pub forward_kinematics: ForwardSettings,
+    /// Where the part sits (Eq. 34); without it `check`, `fix` and `plan` place it
+    /// automatically.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workpiece: Option<WorkpieceConfig>,
 }
 
 impl RobotConfig {
@@ -166,6 +232,9 @@ impl RobotConfig {
                 value: s.leg_max,
                 reason: "must be finite and larger than stroke.leg_min_mm",
             });
+        }
+        if let Some(w) = &self.workpiece {
+            w.to_frame()?;
         }
         if self.forward_kinematics.max_iterations == 0 {
             return Err(ConfigError::Invalid {

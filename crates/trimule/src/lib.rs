@@ -35,7 +35,7 @@ pub use cam::{
     PathSegment, PlannedMove, PointFinding, ProgramCheck, ProgramFix, ProgramPlan, auto_placement,
     check_program, fix_program, joint_rapid, path_segments, plan_program,
 };
-pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig};
+pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig, WorkpieceConfig};
 pub use error::{
     CamError, ConfigError, KinematicsError, MotionError, ParseError, PathError, SplineError,
 };
@@ -44,7 +44,7 @@ pub use formats::{
     DEFAULT_CHORD_TOLERANCE_MM, Feed, FeedRate, FeedUnit, Frame, Goto, Move, Msys, NumericRow,
     Operation, ProgramOptions, ProgramSettings, Record, RecordKind, Tldata, ToolPathHeader,
     UnexpandedCurve, Units, WriteError, WriteSummary, parse_clsf, parse_joint_program, read_cl_csv,
-    read_numeric_csv, write_joint_program, write_trajectory_csv,
+    read_numeric_csv, rewrite_cl_csv, write_joint_program, write_trajectory_csv,
 };
 pub use motion::{
     ArcLength, Deviation, FeedProfile, GridPoint, JointJump, JointPeak, LimitKind, LimitReport,

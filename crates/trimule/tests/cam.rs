@@ -19,7 +19,8 @@ fn paper_frame() -> WorkpieceFrame {
 #[test]
 fn check_finds_the_singular_domain_by_its_lines() {
     let robot = TriMule::default();
-    let check = check_program(&robot, &program(ARC), &paper_frame(), &CamSettings::default()).unwrap();
+    let check =
+        check_program(&robot, &program(ARC), &paper_frame(), &CamSettings::default()).unwrap();
     assert!(!check.is_clean());
     let moves = &check.operations[0].moves;
     assert_eq!(moves.len(), 2, "the arc and the retract");
@@ -69,7 +70,10 @@ fn fix_changes_only_the_axes_in_the_domain_and_check_then_finds_none() {
         }
     }
     // Far from the crossing the change is below the file's 7 decimals and the text stays.
-    assert!(!changed.is_empty() && changed.iter().all(|l| m.changed_lines.contains(l)), "{changed:?}");
+    assert!(
+        !changed.is_empty() && changed.iter().all(|l| m.changed_lines.contains(l)),
+        "{changed:?}"
+    );
     assert_eq!(before.lines().count(), after.lines().count());
 
     let check = check_program(&robot, &program(&out), &paper_frame(), &settings).unwrap();
@@ -81,7 +85,8 @@ fn fix_changes_only_the_axes_in_the_domain_and_check_then_finds_none() {
 #[test]
 fn plan_keeps_every_joint_within_its_limits() {
     let robot = TriMule::default();
-    let plan = plan_program(&robot, &program(ARC), &paper_frame(), &CamSettings::default(), true).unwrap();
+    let plan =
+        plan_program(&robot, &program(ARC), &paper_frame(), &CamSettings::default(), true).unwrap();
     assert_eq!(plan.limits.samples_in_violation, 0, "{:?}", plan.limits.violations.first());
     assert_eq!(plan.moves.len(), 1, "the lone retract point is a rapid, not a move");
     assert_eq!(plan.rapids, 1);

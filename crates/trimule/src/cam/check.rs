@@ -21,7 +21,7 @@ pub struct DomainFinding {
     pub eps_min: f64,
 }
 
-/// A CAM point the robot cannot reach as programmed.
+/// A CAM point the robot cannot reach as programmed, or reaches outside its task workspace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointFinding {
     /// Its line.
@@ -74,8 +74,12 @@ pub struct MoveCheck {
     pub feed_mm_s: f64,
     /// Singular domains.
     pub domains: Vec<DomainFinding>,
-    /// Points the robot cannot reach as programmed.
+    /// Points the robot cannot reach as programmed: singular, out of reach, a leg beyond its
+    /// stroke.
     pub unreachable: Vec<PointFinding>,
+    /// Points the robot reaches with its wrist centre outside the task workspace (Table 2),
+    /// the envelope it was designed for. A warning: the legs are within their stroke.
+    pub outside_workspace: Vec<PointFinding>,
     /// Jumps of the joint motion at the programmed feed.
     pub jumps: Vec<JumpFinding>,
     /// Joint limits at the programmed feed; `None` where the motion could not be sampled.
@@ -85,7 +89,9 @@ pub struct MoveCheck {
 }
 
 impl MoveCheck {
-    /// Whether anything in the move needs attention.
+    /// Whether anything in the move needs attention: singular domains, unreachable points,
+    /// jumps, joint limits at the programmed feed (points outside the task workspace are
+    /// warnings, not problems).
     ///
     /// ```
     /// use trimule::{MoveCheck, CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
@@ -151,8 +157,8 @@ pub(crate) fn move_feed(program: &ClProgram, first_point: usize, default: f64) -
 }
 
 /// Checks a program for the robot, move by move: singular domains (Eq. 29), points out of
-/// reach (singular, beyond the stroke, outside the task workspace), and the joint motion at the
-/// programmed feed with the trapezoidal profile: its jumps and its joint-limit violations.
+/// reach (singular, beyond the stroke) or outside the task workspace, and the joint motion at
+/// the programmed feed with the trapezoidal profile: its jumps and its joint-limit violations.
 ///
 /// Problems in the program are findings, not errors; only a point whose pose cannot be
 /// formed at all is an error.
@@ -199,6 +205,7 @@ pub fn check_program<R: Robot>(
                 feed_mm_s: feed,
                 domains: Vec::new(),
                 unreachable: Vec::new(),
+                outside_workspace: Vec::new(),
                 jumps: Vec::new(),
                 limits: Some(LimitSummary {
                     peaks: JointPeak::at_rest(robot.limits()),
@@ -230,12 +237,10 @@ fn check_segment<R: Robot>(
 ) -> Result<(), CamError> {
     let line = |k: usize| program.points[segment.points[k]].line;
     for (k, pose) in segment.poses.iter().enumerate() {
-        let problem = robot
-            .inverse_within_stroke(pose)
-            .map(|_| ())
-            .and_then(|()| robot.check_workspace(pose));
-        if let Err(problem) = problem {
+        if let Err(problem) = robot.inverse_within_stroke(pose) {
             check.unreachable.push(PointFinding { line: line(k), problem });
+        } else if let Err(problem) = robot.check_workspace(pose) {
+            check.outside_workspace.push(PointFinding { line: line(k), problem });
         }
     }
     let path = match segment.tool_path() {

@@ -99,3 +99,84 @@ fn has_feed_column(bytes: &[u8]) -> bool {
         .unwrap_or_default();
     header.split(|&b| b == b',').any(|f| f.trim_ascii() == b"feed")
 }
+
+/// Writes a CSV tool path back with some tool axes changed: every other byte as it was;
+/// in a changed row only the `i`, `j` and `k` fields are replaced, each with as many
+/// decimals as it had (at least 4; 7 for a field written without a point).
+///
+/// `program` is the text's [`read_cl_csv`]; a change's `record` is the row index.
+///
+/// # Errors
+/// [`ParseError`] naming the change whose row does not exist or whose axis is zero or not
+/// finite.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use trimule::{AxisChange, read_cl_csv, rewrite_cl_csv};
+/// let text = "x,y,z,i,j,k\n0,0,0,0.000,0.000,1.000\r\n1,0,0,0,0,1\n";
+/// let program = read_cl_csv(text.as_bytes())?;
+/// let out = rewrite_cl_csv(text, &program, &[AxisChange { record: 0, axis: Vector3::new(0.0, 0.6, 0.8) }])?;
+/// assert_eq!(out, "x,y,z,i,j,k\n0,0,0,0.0000,0.6000,0.8000\r\n1,0,0,0,0,1\n");
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn rewrite_cl_csv(
+    text: &str,
+    program: &ClProgram,
+    changes: &[crate::AxisChange],
+) -> Result<String, ParseError> {
+    let mut lines: Vec<String> = text.split_inclusive('\n').map(str::to_owned).collect();
+    let header = lines.iter().position(|l| !l.trim().is_empty()).unwrap_or(0);
+    let names: Vec<String> = lines
+        .get(header)
+        .map_or(&String::new(), |l| l)
+        .trim_end()
+        .split(',')
+        .map(|f| f.trim().to_owned())
+        .collect();
+    let column = |name: &str| names.iter().position(|n| n == name);
+    let (Some(ci), Some(cj), Some(ck)) = (column("i"), column("j"), column("k")) else {
+        return Err(ParseError::at_line(1, "the header lacks the i, j, k columns"));
+    };
+    for change in changes {
+        let Some(point) = program.points.get(change.record) else {
+            return Err(ParseError::at_line(0, format!("row {} does not exist", change.record)));
+        };
+        let axis = change.axis;
+        let length = axis.norm();
+        if !(length.is_finite() && length > 0.0) {
+            return Err(ParseError::at_line(point.line, "the new tool axis is zero or not finite"));
+        }
+        let axis = if (length - 1.0).abs() <= 1e-3 { axis } else { axis / length };
+        let index = usize::try_from(point.line - 1).unwrap_or(usize::MAX);
+        let Some(line) = lines.get_mut(index) else {
+            return Err(ParseError::at_line(point.line, "no such line"));
+        };
+        let body_len = line.trim_end_matches(['\n', '\r']).len();
+        let ending = line[body_len..].to_owned();
+        let mut fields: Vec<String> = line[..body_len].split(',').map(str::to_owned).collect();
+        for (col, value) in [(ci, axis.x), (cj, axis.y), (ck, axis.z)] {
+            let Some(field) = fields.get_mut(col) else {
+                return Err(ParseError::at(
+                    point.line,
+                    names[col].clone(),
+                    "the row has no such field",
+                ));
+            };
+            *field = replace_number(field, value);
+        }
+        *line = fields.join(",") + &ending;
+    }
+    Ok(lines.concat())
+}
+
+/// `value` in place of the number in `field`, keeping its surrounding spaces and its decimals.
+fn replace_number(field: &str, value: f64) -> String {
+    let trimmed = field.trim();
+    let start = field.len() - field.trim_start().len();
+    let decimals = trimmed.split_once('.').map_or(7, |(_, d)| d.len().max(4));
+    let mut number = format!("{value:.decimals$}");
+    if number.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        number = number.trim_start_matches('-').to_owned();
+    }
+    format!("{}{number}{}", &field[..start], &field[start + trimmed.len()..])
+}

@@ -4,7 +4,7 @@ mod clsf;
 mod joint_program;
 mod numeric_csv;
 
-pub use cl_csv::read_cl_csv;
+pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
 pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve};
 pub use clsf::{
     AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,

@@ -1,0 +1,198 @@
+//! `trimule fix`: the cutter-location file with its singular domains corrected.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use miette::{IntoDiagnostic, Result, miette};
+use serde_json::json;
+use trimule::{ProgramFix, TriMule, check_program, fix_program, read_cl_csv, rewrite_cl_csv};
+
+use super::cam::{CamArgs, Job, Parsed, Placement};
+use super::check::{EXIT_PROBLEMS, ReportFormat};
+use crate::Cli;
+use crate::io::{robot_config, write_file, write_stdout};
+
+/// Correct the singular domains of a cutter-location file (Sec. 3) and write it back.
+///
+/// Only tool axes change, and only at the CAM points inside the support of the rotated
+/// control points of the axis spline; positions never change, and every record that does
+/// not change is written byte for byte (CLSF) or line for line (CSV). The output is checked
+/// again: the summary says whether any singular domain remains.
+///
+/// Exit status: 0 when the output has no singular domain, 3 when one remains, 1 when the
+/// file cannot be read, corrected or written.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Example:\n  trimule fix part.cls -o part-fixed.cls")]
+pub(crate) struct Args {
+    #[command(flatten)]
+    cam: CamArgs,
+    /// Where to write the corrected file (`-` for standard output, the summary then going to
+    /// standard error).
+    #[arg(short, long, value_name = "OUT")]
+    output: PathBuf,
+    /// Output of the summary.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    format: ReportFormat,
+}
+
+pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
+    let job = args.cam.job(robot_config(cli)?)?;
+    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
+    let placement = args.cam.placement(&job, &program)?;
+    let fix = fix_program(&job.robot, &program, &placement.frame, &job.settings)
+        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let (bytes, restored) = match &parsed {
+        Parsed::Clsf(file) => {
+            let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
+            let summary = file
+                .write(&fix.changes, &mut out)
+                .map_err(|e| miette!("{}: {e}", job.input.name))?;
+            (out, summary.restored.len())
+        }
+        Parsed::Csv => {
+            let text = std::str::from_utf8(&job.input.bytes).into_diagnostic()?;
+            let out = rewrite_cl_csv(text, &program, &fix.changes)
+                .map_err(|e| miette!("{}: {e}", job.input.name))?;
+            (out.into_bytes(), 0)
+        }
+    };
+    let remaining = remaining_domains(&job, &args.cam, &bytes, &placement)?;
+    let to_stdout = args.output.as_os_str() == "-";
+    if to_stdout {
+        write_stdout(std::str::from_utf8(&bytes).into_diagnostic()?)?;
+    } else {
+        write_file(&args.output, std::str::from_utf8(&bytes).into_diagnostic()?)?;
+    }
+    let summary = match args.format {
+        ReportFormat::Text => {
+            text_summary(&job.input.name, &args.output, &placement, &fix, restored, remaining)
+        }
+        ReportFormat::Json => {
+            let mut t = serde_json::to_string_pretty(&json_summary(
+                &job.input.name,
+                &placement,
+                &fix,
+                restored,
+                remaining,
+            ))
+            .into_diagnostic()?;
+            t.push('\n');
+            t
+        }
+    };
+    if to_stdout {
+        eprint!("{summary}");
+    } else {
+        write_stdout(&summary)?;
+    }
+    Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(EXIT_PROBLEMS) })
+}
+
+/// Singular domains left in the written file, read back as a user would read it.
+fn remaining_domains(
+    job: &Job,
+    cam: &CamArgs,
+    bytes: &[u8],
+    placement: &Placement,
+) -> Result<usize> {
+    let program = if job.is_csv {
+        read_cl_csv(bytes).map_err(|e| miette!("the corrected file does not read back: {e}"))?
+    } else {
+        let file = trimule::parse_clsf(bytes)
+            .map_err(|e| miette!("the corrected file does not read back: {e}"))?;
+        let options = trimule::ProgramOptions::with_chord_tolerance(cam.chord_tolerance)
+            .ok_or_else(|| miette!("--chord-tolerance must be a positive number"))?;
+        file.program(&options).map_err(|e| miette!("the corrected file does not read back: {e}"))?
+    };
+    let robot: &TriMule = &job.robot;
+    let check = check_program(robot, &program, &placement.frame, &job.settings)
+        .map_err(|e| miette!("{e}"))?;
+    Ok(check.operations.iter().flat_map(|o| &o.moves).map(|m| m.domains.len()).sum())
+}
+
+fn text_summary(
+    name: &str,
+    output: &std::path::Path,
+    placement: &Placement,
+    fix: &ProgramFix,
+    restored: usize,
+    remaining: usize,
+) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{name}: placement {}", placement.describe());
+    if fix.moves.is_empty() {
+        let _ = writeln!(out, "no singular domain: {} written unchanged", output.display());
+        return out;
+    }
+    for m in &fix.moves {
+        let lines = match (m.changed_lines.first(), m.changed_lines.last()) {
+            (Some(a), Some(b)) => format!("{} lines changed ({a}-{b})", m.changed_lines.len()),
+            _ => "no line changed".to_owned(),
+        };
+        let error = m.surface_error_mm.map_or_else(
+            || "no TLDATA radius for Eq. 36".to_owned(),
+            |e| format!("surface error {:.2} um (Eq. 36)", 1e3 * e),
+        );
+        let _ = writeln!(
+            out,
+            "  lines {}-{}: {} singular domain(s); tool axes turned by {:.4} deg at most ({:.3e} rad used); {lines}; {error}",
+            m.first_line,
+            m.last_line,
+            m.domains,
+            m.max_axis_change.to_degrees(),
+            m.rotation_used
+        );
+        if m.generated_points_skipped > 0 {
+            let _ = writeln!(
+                out,
+                "    {} points on CIRCLE arcs left as they are (the arcs are not rewritten)",
+                m.generated_points_skipped
+            );
+        }
+    }
+    if restored > 0 {
+        let _ = writeln!(
+            out,
+            "  {restored} three-number GOTOs after changed ones were given their own axis explicitly"
+        );
+    }
+    let verdict = if remaining == 0 {
+        "checked again: no singular domain remains".to_owned()
+    } else {
+        format!("checked again: {remaining} singular domain(s) remain")
+    };
+    let _ = writeln!(
+        out,
+        "{} axes changed, written to {}; {verdict}",
+        fix.changes.len(),
+        output.display()
+    );
+    out
+}
+
+fn json_summary(
+    name: &str,
+    placement: &Placement,
+    fix: &ProgramFix,
+    restored: usize,
+    remaining: usize,
+) -> serde_json::Value {
+    json!({
+        "file": name,
+        "placement": placement.to_json(),
+        "axes_changed": fix.changes.len(),
+        "restored_gotos": restored,
+        "remaining_singular_domains": remaining,
+        "corrections": fix.moves.iter().map(|m| json!({
+            "first_line": m.first_line,
+            "last_line": m.last_line,
+            "singular_domains": m.domains,
+            "changed_lines": m.changed_lines,
+            "max_axis_change_deg": m.max_axis_change.to_degrees(),
+            "rotation_used_rad": m.rotation_used,
+            "surface_error_mm": m.surface_error_mm,
+            "generated_points_skipped": m.generated_points_skipped,
+        })).collect::<Vec<_>>(),
+    })
+}

@@ -1,0 +1,157 @@
+//! `trimule plan`: a CAM file as joint motion the robot can follow.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use miette::{IntoDiagnostic, Result, miette};
+use serde_json::json;
+use trimule::{
+    JointPeak, ProgramPlan, ProgramSettings, plan_program, write_joint_program,
+    write_trajectory_csv,
+};
+
+use super::cam::{CamArgs, Placement};
+use super::check::ReportFormat;
+use crate::Cli;
+use crate::io::{robot_config, write_file, write_stdout};
+
+/// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
+/// the feed of every move scheduled within every joint's speed and acceleration limits from
+/// its programmed feed (TOPP-RA), the moves joined by joint-space rapids, sampled at the
+/// control period.
+///
+/// Writes the joint NC program (--program) and the trajectory as CSV (--trajectory), and
+/// prints a summary: per move its cycle time, lowest feed and corrections; the peak of every
+/// joint against its limit.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"
+)]
+pub(crate) struct Args {
+    #[command(flatten)]
+    cam: CamArgs,
+    /// Write the joint NC program here (G01 blocks, legs U V W in mm, C and A in degrees).
+    #[arg(long, value_name = "FILE")]
+    program: Option<PathBuf>,
+    /// Write the joint trajectory here as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
+    #[arg(long, value_name = "FILE")]
+    trajectory: Option<PathBuf>,
+    /// Also run the 1 ms machining-error simulation of every move (forward kinematics of the
+    /// interpolated joints) and report its largest tip deviation.
+    #[arg(long)]
+    simulate: bool,
+    /// Output of the summary.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    format: ReportFormat,
+}
+
+pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
+    let job = args.cam.job(robot_config(cli)?)?;
+    let (_, program) = job.parse(args.cam.chord_tolerance)?;
+    let placement = args.cam.placement(&job, &program)?;
+    let plan = plan_program(&job.robot, &program, &placement.frame, &job.settings, args.simulate)
+        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    if let Some(path) = &args.trajectory {
+        write_file(path, &write_trajectory_csv(&plan.samples))?;
+    }
+    if let Some(path) = &args.program {
+        let mut header = vec![
+            format!("trimule {}: joint program of {}", env!("CARGO_PKG_VERSION"), job.input.name),
+            format!(
+                "one block every {} s; feed scheduled within the joint limits",
+                args.cam.period
+            ),
+            format!("placement {}", placement.describe()),
+            "U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned(),
+            "robot configuration:".to_owned(),
+        ];
+        header.extend(
+            job.config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
+        );
+        let joints: Vec<_> = plan.samples.iter().map(|(_, j)| *j).collect();
+        write_file(
+            path,
+            &write_joint_program(
+                &joints,
+                &ProgramSettings { header, ..ProgramSettings::default() },
+            ),
+        )?;
+    }
+    let text = match args.format {
+        ReportFormat::Text => text_summary(&job.input.name, &placement, &plan),
+        ReportFormat::Json => {
+            let mut t =
+                serde_json::to_string_pretty(&json_summary(&job.input.name, &placement, &plan))
+                    .into_diagnostic()?;
+            t.push('\n');
+            t
+        }
+    };
+    write_stdout(&text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cycle_time(plan: &ProgramPlan) -> f64 {
+    plan.samples.last().map_or(0.0, |(t, _)| *t)
+}
+
+fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{name}: placement {}", placement.describe());
+    for m in &plan.moves {
+        let deviation =
+            m.max_deviation_mm.map_or_else(String::new, |d| format!(", max deviation {d:.4} mm"));
+        let corrected = if m.domains_corrected > 0 {
+            format!(", {} singular domain(s) corrected", m.domains_corrected)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            out,
+            "  lines {}-{}: {:.1} mm in {:.2} s, feed {:.2} mm/s, lowest {:.3} mm/s{corrected}{deviation}",
+            m.first_line,
+            m.last_line,
+            m.length_mm,
+            m.end_t - m.start_t,
+            m.feed_mm_s,
+            m.min_feed_mm_s
+        );
+    }
+    let peaks: Vec<String> =
+        plan.limits.peaks.iter().map(|p| format!("{} {:.3}", p.joint, p.ratio())).collect();
+    let _ = writeln!(
+        out,
+        "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; peak / limit: {}; samples over a limit: {}",
+        plan.moves.len(),
+        plan.rapids,
+        plan.samples.len(),
+        cycle_time(plan),
+        peaks.join(", "),
+        plan.limits.samples_in_violation
+    );
+    out
+}
+
+fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_json::Value {
+    json!({
+        "file": name,
+        "placement": placement.to_json(),
+        "cycle_time_s": cycle_time(plan),
+        "samples": plan.samples.len(),
+        "rapids": plan.rapids,
+        "limit_violations": plan.limits.samples_in_violation,
+        "peak_ratio": plan.limits.peaks.iter().map(|p| (p.joint.name().to_owned(), json!(JointPeak::ratio(p)))).collect::<serde_json::Map<_, _>>(),
+        "moves": plan.moves.iter().map(|m| json!({
+            "first_line": m.first_line,
+            "last_line": m.last_line,
+            "start_s": m.start_t,
+            "end_s": m.end_t,
+            "length_mm": m.length_mm,
+            "feed_mm_s": m.feed_mm_s,
+            "min_feed_mm_s": m.min_feed_mm_s,
+            "singular_domains_corrected": m.domains_corrected,
+            "max_deviation_mm": m.max_deviation_mm,
+        })).collect::<Vec<_>>(),
+    })
+}
