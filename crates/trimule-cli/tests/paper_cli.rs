@@ -157,7 +157,13 @@ fn trajectory_and_program_files() {
 
 #[test]
 fn scheduled_motion_stays_within_the_limits() {
-    let out = trimule().args(["paper", "--format", "json"]).assert().success().get_output().stdout.clone();
+    let out = trimule()
+        .args(["paper", "--format", "json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     let s = &v["scheduled"];
     assert_eq!(s["limit_violations"].as_u64(), Some(0));
@@ -172,7 +178,14 @@ fn scheduled_motion_stays_within_the_limits() {
 #[test]
 fn sweep_trades_surface_error_for_cycle_time() {
     let out = trimule()
-        .args(["paper", "--sweep-threshold", "--sweep-values", "0.0005,0.002,0.008", "--format", "json"])
+        .args([
+            "paper",
+            "--sweep-threshold",
+            "--sweep-values",
+            "0.0005,0.002,0.008",
+            "--format",
+            "json",
+        ])
         .assert()
         .success()
         .get_output()
@@ -184,9 +197,20 @@ fn sweep_trades_surface_error_for_cycle_time() {
     let col = |k: &str| rows.iter().map(|r| r[k].as_f64().unwrap()).collect::<Vec<_>>();
     let (e, t, f) = (col("surface_error_mm"), col("cycle_time_s"), col("min_feed_mm_s"));
     assert!(e[0] < e[1] && e[1] < e[2], "a wider cone tilts the tool more");
-    assert!(t[0] > t[1] && t[1] > t[2], "a narrower cone makes the C axis turn faster, so the feed drops");
+    assert!(
+        t[0] > t[1] && t[1] > t[2],
+        "a narrower cone makes the C axis turn faster, so the feed drops"
+    );
     assert!(f[0] < f[1] && f[1] < f[2]);
     assert!(rows.iter().all(|r| r["limit_violations"].as_u64() == Some(0)));
-    trimule().args(["paper", "--sweep-threshold"]).assert().success().stdout(predicate::str::contains("cycle time, s"));
-    trimule().args(["paper", "--limit-fraction", "1.5"]).assert().code(1).stderr(predicate::str::contains("--limit-fraction"));
+    trimule()
+        .args(["paper", "--sweep-threshold"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("cycle time, s"));
+    trimule()
+        .args(["paper", "--limit-fraction", "1.5"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("--limit-fraction"));
 }

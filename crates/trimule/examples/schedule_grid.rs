@@ -14,7 +14,9 @@ use trimule::{
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).ok_or("usage: schedule_grid GRID.csv")?;
     let robot = TriMule::default();
-    let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+    let path =
+        correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?
+            .path;
     let arc = ArcLength::new(path.tip_spline())?;
     let settings = ScheduleSettings::default();
 
@@ -37,11 +39,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if let Some(p) = previous {
             // The same unwrapping as the schedule's derivatives.
             for (value, reference) in [(&mut j.theta4, p.theta4), (&mut j.theta5, p.theta5)] {
-                *value += std::f64::consts::TAU * ((reference - *value + std::f64::consts::PI) / std::f64::consts::TAU).floor();
+                *value += std::f64::consts::TAU
+                    * ((reference - *value + std::f64::consts::PI) / std::f64::consts::TAU).floor();
             }
         }
         previous = Some(j);
-        csv.push_str(&format!("{},{},{},{},{},{}\n", point.s, j.q1, j.q2, j.q3, j.theta4, j.theta5));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            point.s, j.q1, j.q2, j.q3, j.theta4, j.theta5
+        ));
     }
     std::fs::write(&out, csv)?;
     let limits = robot.limits();
