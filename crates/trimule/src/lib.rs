@@ -47,8 +47,10 @@ pub use path::{
     WorkpieceFrame, correct_path, covering_knot_span, singular_domains, surface_error,
 };
 pub use robot::{
-    ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,
-    precession_nutation,
+    ForwardSolution, Joint, JointLimits, Joints, NutationSample, Pose, Robot,
+    SingularNeighbourhood, Solution, cone_angle, floating_frame, precession_nutation,
 };
 pub use spline::{BSpline, Interpolation, MAX_DEGREE, averaged_knots, centripetal_parameters};
-pub use trimule::{ForwardSettings, Geometry, PassiveLimb, Stroke, TaskWorkspace, TriMule};
+pub use trimule::{
+    ForwardSettings, Geometry, MuSample, PassiveLimb, Stroke, TaskWorkspace, TriMule,
+};

@@ -93,6 +93,35 @@ impl<P: Copy> Trajectory<P> {
         }
         largest
     }
+
+    /// The time at which the motion first reaches path parameter `u`, interpolated linearly
+    /// between the two samples around it: where a singular domain's `u_d*` falls in time
+    /// (Figs. 8 and 9). `None` when `u` lies outside the samples' range.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let robot = TriMule::default();
+    /// # let path = PaperCase::default().tool_path()?;
+    /// # let arc = ArcLength::new(path.tip_spline())?;
+    /// # let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+    /// let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+    /// // The arc is symmetric and so is the trapezoid: the middle comes at half the time.
+    /// let end = trajectory.samples.last().unwrap().t;
+    /// assert!((trajectory.time_at(0.5).unwrap() - end / 2.0).abs() < 0.01);
+    /// assert_eq!(trajectory.time_at(1.5), None);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn time_at(&self, u: f64) -> Option<f64> {
+        let first = self.samples.first()?;
+        if u == first.u {
+            return Some(first.t);
+        }
+        self.samples.windows(2).find(|pair| pair[0].u < u && u <= pair[1].u).map(|pair| {
+            let (a, b) = (&pair[0], &pair[1]);
+            a.t + (b.t - a.t) * (u - a.u) / (b.u - a.u)
+        })
+    }
 }
 
 /// Samples a feed profile at `period`, maps each arc length to the path parameter, and
@@ -182,5 +211,26 @@ mod tests {
         assert!((unwrap_near(3.1, -3.1) - (3.1 - TAU)).abs() < 1e-15);
         assert_eq!(unwrap_near(0.5, 0.4), 0.5);
         assert!((unwrap_near(0.1, 4.0 * PI) - (0.1 + 4.0 * PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn time_at_interpolates_between_the_samples_around_u() {
+        let sample = |t: f64, u: f64| TrajectorySample {
+            t,
+            state: PathState { s: u, feed: 0.0, accel: 0.0 },
+            u,
+            pose: Pose::new(nalgebra::Vector3::zeros(), nalgebra::Vector3::z()),
+            solution: Solution { joints: Joints::default(), passive: (), eps: 1.0, mu: 0.3 },
+        };
+        // At rest at the start (two samples at u = 0), then u = 0.2, 0.6, 1.
+        let samples = vec![sample(0.0, 0.0), sample(0.1, 0.0), sample(0.2, 0.2), sample(0.3, 0.6)];
+        let trajectory = Trajectory { period: 0.1, samples, jumps: Vec::new() };
+        assert_eq!(trajectory.time_at(0.0), Some(0.0));
+        assert!((trajectory.time_at(0.4).unwrap() - 0.25).abs() < 1e-15);
+        assert!((trajectory.time_at(0.2).unwrap() - 0.2).abs() < 1e-15);
+        assert_eq!(trajectory.time_at(0.7), None);
+        assert_eq!(trajectory.time_at(-0.1), None);
+        let empty: Trajectory<()> = Trajectory { period: 0.1, samples: vec![], jumps: vec![] };
+        assert_eq!(empty.time_at(0.0), None);
     }
 }

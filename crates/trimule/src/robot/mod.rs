@@ -1,10 +1,12 @@
 mod floating_frame;
 mod joints;
 mod pose;
+mod singular_sweep;
 
 pub use floating_frame::{cone_angle, floating_frame, precession_nutation};
 pub use joints::{Joint, JointLimits, Joints};
 pub use pose::Pose;
+pub use singular_sweep::{NutationSample, SingularNeighbourhood};
 
 use nalgebra::{Unit, Vector3};
 

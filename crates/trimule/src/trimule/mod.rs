@@ -1,8 +1,10 @@
 mod forward;
 mod geometry;
 mod inverse;
+mod mu_map;
 
 pub use geometry::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
+pub use mu_map::MuSample;
 
 use nalgebra::{Unit, Vector3};
 use serde::{Deserialize, Serialize};
