@@ -2,6 +2,9 @@
 
 mod commands;
 mod io;
+mod plots;
+mod progress;
+mod report;
 
 use std::process::ExitCode;
 
@@ -19,6 +22,10 @@ struct Cli {
     /// Robot configuration (TOML); the paper's TriMule when absent. See `trimule config init`.
     #[arg(long, global = true, value_name = "FILE")]
     robot: Option<std::path::PathBuf>,
+
+    /// No progress bars on standard error (they are also hidden when it is not a terminal).
+    #[arg(long, short, global = true)]
+    quiet: bool,
 
     #[command(subcommand)]
     command: Command,

@@ -69,6 +69,46 @@ impl Simulation {
     pub fn max_axis_deviation(&self) -> f64 {
         self.deviations.iter().map(|d| d.axis_rad).fold(0.0, f64::max)
     }
+
+    /// The instant of largest tip deviation in each window of `window` seconds, `[0, window)`
+    /// first: at the control period, the chord error of each period, which Fig. 9 draws
+    /// (every instant at once swings between zero at the commanded samples and the chord
+    /// error between them). A `window` that is not positive gives every instant.
+    ///
+    /// ```
+    /// # use trimule::*;
+    /// # let robot = TriMule::default();
+    /// # let path = PaperCase::default().tool_path()?;
+    /// # let arc = ArcLength::new(path.tip_spline())?;
+    /// # let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+    /// # let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+    /// let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?;
+    /// let peaks = sim.peak_deviations(0.01);
+    /// assert_eq!(peaks.len(), trajectory.samples.len()); // one per period, and the last sample
+    /// assert_eq!(peaks.iter().map(|d| d.tip_mm).fold(0.0, f64::max), sim.max_tip_deviation().tip_mm);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn peak_deviations(&self, window: f64) -> Vec<Deviation> {
+        if !(window > 0.0) {
+            return self.deviations.clone();
+        }
+        let mut peaks: Vec<(i64, Deviation)> = Vec::new();
+        for d in &self.deviations {
+            // Instants sit on multiples of the period: round off the float noise before flooring.
+            #[allow(clippy::cast_possible_truncation)]
+            let k = (d.t / window + 1e-9).floor() as i64;
+            match peaks.last_mut() {
+                Some((last, peak)) if *last == k => {
+                    if d.tip_mm > peak.tip_mm {
+                        *peak = *d;
+                    }
+                }
+                _ => peaks.push((k, *d)),
+            }
+        }
+        peaks.into_iter().map(|(_, d)| d).collect()
+    }
 }
 
 /// Section 4's simulation: the joint samples are interpolated linearly at `sim_period` (1 ms
@@ -210,5 +250,40 @@ impl<'a> Projector<'a> {
         }
         // Newton may only improve on the scan.
         if (self.curve.evaluate(u) - p).norm_squared() <= best.1 { u } else { best.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peak_deviations_keep_the_largest_instant_of_each_window() {
+        // 1 ms instants over three 10 ms periods, deviation 0 at the samples, largest mid-period.
+        let deviations: Vec<Deviation> = (0..=30)
+            .map(|k| {
+                let t = f64::from(k) * 0.001;
+                let phase = f64::from(k % 10);
+                Deviation {
+                    t,
+                    tip_mm: phase * (10.0 - phase) * (1.0 + f64::from(k / 10)),
+                    axis_rad: 0.0,
+                    u: t,
+                    tip: Vector3::zeros(),
+                }
+            })
+            .collect();
+        let sim = Simulation { period: 0.001, deviations, max_fk_iterations: 1 };
+        let peaks = sim.peak_deviations(0.01);
+        let at: Vec<(f64, f64)> = peaks.iter().map(|d| (d.t, d.tip_mm)).collect();
+        assert_eq!(at.len(), 4);
+        for (k, (t, tip)) in at[..3].iter().enumerate() {
+            #[allow(clippy::cast_precision_loss)]
+            let k = k as f64;
+            assert!((t - (0.01 * k + 0.005)).abs() < 1e-12, "{t}");
+            assert_eq!(*tip, 25.0 * (1.0 + k));
+        }
+        assert_eq!(at[3].1, 0.0, "the last sample opens a window of its own");
+        assert_eq!(sim.peak_deviations(0.0).len(), sim.deviations.len());
     }
 }

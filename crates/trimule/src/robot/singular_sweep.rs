@@ -26,7 +26,7 @@ pub struct NutationSample {
     pub psi: f64,
     /// Nutation `eps`, rad; its sign says on which side of `n` the tool axis lies.
     pub eps: f64,
-    /// The joints, `theta4` and `theta5` unwrapped along the curve.
+    /// The joints, `theta4` and `theta5` unwrapped along each side of the singular axis.
     pub joints: Joints,
 }
 
@@ -54,8 +54,9 @@ impl SingularNeighbourhood {
 
     /// One curve of Fig. 4: the joints at precession `psi` for each nutation of `eps` (rad,
     /// in order), by inverse kinematics. A sample exactly on the singular axis, where the
-    /// joints are undefined, is left out; `theta4` and `theta5` take the `2 pi` branch nearest
-    /// the previous sample, so the jump that remains at `eps = 0` is the singularity's own.
+    /// joints are undefined, is left out. On each side of the axis (`eps < 0`, `eps > 0`)
+    /// `theta4` and `theta5` start from their principal values and then take the `2 pi` branch
+    /// nearest the previous sample, so the only jump left is the singularity's own.
     ///
     /// # Errors
     /// Any [`KinematicsError`] other than [`KinematicsError::Singular`] (an unreachable pose, say).
@@ -89,7 +90,9 @@ impl SingularNeighbourhood {
                 Err(KinematicsError::Singular { .. }) => continue,
                 Err(error) => return Err(error),
             };
-            if let Some(previous) = curve.last() {
+            // Each side of the axis starts from the principal angles: across it theta4 turns
+            // by about pi, and either way round is as near, so no branch would be the right one.
+            if let Some(previous) = curve.last().filter(|p| (p.eps < 0.0) == (e < 0.0)) {
                 joints.theta4 = unwrap_near(joints.theta4, previous.joints.theta4);
                 joints.theta5 = unwrap_near(joints.theta5, previous.joints.theta5);
             }

@@ -1,6 +1,7 @@
 //! `trimule paper`: the paper's Section 4 case, end to end, beside the paper's numbers.
 
 mod json;
+mod report;
 mod sweep;
 mod table;
 
@@ -19,6 +20,7 @@ use trimule::{
 
 use crate::Cli;
 use crate::io::{robot_config, write_file, write_stdout};
+use crate::progress::Steps;
 
 /// Reproduce the paper's Section 4 simulation and print our numbers beside the paper's.
 ///
@@ -30,7 +32,7 @@ use crate::io::{robot_config, write_file, write_stdout};
 /// the paper's, a note says why.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  trimule paper\n  trimule paper --format json\n  trimule paper --csv fig7.csv"
+    after_help = "Examples:\n  trimule paper\n  trimule paper --format json\n  trimule paper --csv fig7.csv\n  trimule paper --report report.html"
 )]
 pub(crate) struct Args {
     /// Output: a table for people or one JSON object for programs.
@@ -50,6 +52,11 @@ pub(crate) struct Args {
     /// u,x,y,z,wx,wy,wz,eps,wx_new,wy_new,wz_new,eps_new.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Write a self-contained HTML report: the comparison with its notes, plots of Figs. 4
+    /// and 7-10, the singular domains, the correction, the motions and their joint-limit
+    /// violations, and the robot configuration.
+    #[arg(long, value_name = "FILE")]
+    report: Option<PathBuf>,
     /// Programmed feed F of the trapezoidal profile, mm/s.
     #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]
     feed: f64,
@@ -189,7 +196,9 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let config = robot_config(cli)?;
     let robot = TriMule::from_config(&config);
     if args.sweep_threshold {
-        let rows = sweep::sweep(&robot, args).map_err(|e| miette!("{e}"))?;
+        let steps = Steps::new(cli.quiet, args.sweep_values.len() as u64);
+        let rows = sweep::sweep(&robot, args, &steps).map_err(|e| miette!("{e}"))?;
+        drop(steps);
         let text = match args.format {
             PaperFormat::Table => sweep::table(&rows, args),
             PaperFormat::Json => {
@@ -202,7 +211,15 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         write_stdout(&text)?;
         return Ok(ExitCode::SUCCESS);
     }
-    let results = compute(&robot, args).map_err(|e| miette!("{e}"))?;
+    let steps = Steps::new(cli.quiet, COMPUTE_STEPS + if args.report.is_some() { 2 } else { 0 });
+    let results = compute(&robot, args, &steps).map_err(|e| miette!("{e}"))?;
+    if let Some(path) = &args.report {
+        let html = steps
+            .step("drawing the figures", || report::report(&robot, &results, args, &config))
+            .map_err(|e| miette!("{e}"))?;
+        steps.step("writing the report", || write_file(path, &html))?;
+    }
+    drop(steps);
     if let Some(path) = &args.csv {
         write_file(path, &fig7_csv(&results))?;
     }
@@ -259,7 +276,14 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn compute(robot: &TriMule, args: &Args) -> Result<Results, Box<dyn std::error::Error>> {
+/// The library calls of [`compute`], one progress step each.
+const COMPUTE_STEPS: u64 = 6;
+
+fn compute(
+    robot: &TriMule,
+    args: &Args,
+    steps: &Steps,
+) -> Result<Results, Box<dyn std::error::Error>> {
     let case = PaperCase::default();
     let path = case.tool_path()?;
     let settings = CorrectionSettings {
@@ -267,12 +291,16 @@ fn compute(robot: &TriMule, args: &Args) -> Result<Results, Box<dyn std::error::
         samples: args.samples,
         ..CorrectionSettings::default()
     };
-    let with_mu = correct_path(robot, &path, &settings)?;
+    let with_mu = steps.step("sampling the path and correcting it (Eqs. 28-33)", || {
+        correct_path(robot, &path, &settings)
+    })?;
     let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
-    let without_mu = correct_path(robot, &path, &fixed)?;
+    let without_mu = steps
+        .step("correcting it with mu = 0 (ref. [8])", || correct_path(robot, &path, &fixed))?;
     // One pass only: what Eq. 26 leaves before the check refines it.
     let single = CorrectionSettings { max_passes: 1, ..settings };
-    let min_eps_eq26_only = match correct_path(robot, &path, &single) {
+    let min_eps_eq26_only = match steps.step("Eq. 26 alone", || correct_path(robot, &path, &single))
+    {
         Ok(c) => c.min_eps_after(),
         Err(PathError::NotResolved { eps_min, .. }) => eps_min,
         Err(e) => return Err(e.into()),
@@ -284,9 +312,15 @@ fn compute(robot: &TriMule, args: &Args) -> Result<Results, Box<dyn std::error::
             let profile = Trapezoid::try_new(arc.length(), args.feed, args.accel)?;
             Ok(run_motion(robot, p, &arc, &profile, periods)?)
         };
-    let motion_before = constant_feed(&path)?;
-    let motion_after = constant_feed(&with_mu.path)?;
-    let scheduled = scheduled_motion(robot, &with_mu.path, args)?;
+    let motion_before =
+        steps.step("joint motion and simulation before the correction", || constant_feed(&path))?;
+    let motion_after = steps.step("joint motion and simulation after the correction", || {
+        constant_feed(&with_mu.path)
+    })?;
+    let scheduled = steps
+        .step("scheduling the feed within the joint limits, simulation", || {
+            scheduled_motion(robot, &with_mu.path, args)
+        })?;
     let at = |p: [f64; 3]| robot.mu_at_wrist_centre(&Vector3::from(p));
     let ws = robot.workspace();
     let (near, far) = (ws.nearest_to_base(), ws.farthest_from_base());

@@ -8,6 +8,7 @@ use trimule::{
 };
 
 use super::{Args, scheduled_motion, table::render_table};
+use crate::progress::Steps;
 
 /// One threshold's outcome.
 pub(super) struct SweepRow {
@@ -25,31 +26,39 @@ pub(super) struct SweepRow {
 pub(super) fn sweep(
     robot: &TriMule,
     args: &Args,
+    steps: &Steps,
 ) -> Result<Vec<SweepRow>, Box<dyn std::error::Error>> {
     let path = PaperCase::default().tool_path()?;
     args.sweep_values
         .iter()
         .map(|&eps_threshold| {
-            let settings = CorrectionSettings {
-                eps_threshold,
-                samples: args.samples,
-                ..CorrectionSettings::default()
-            };
-            let corrected = correct_path(robot, &path, &settings)?;
-            let fixed =
-                CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
-            let eps_w_mu0 = correct_path(robot, &path, &fixed)?.rotation_used();
-            let scheduled = scheduled_motion(robot, &corrected.path, args)?;
-            Ok(SweepRow {
-                eps_threshold,
-                eps_w: corrected.rotation_used(),
-                eps_w_mu0,
-                cycle_time: scheduled.cycle_time(),
-                min_feed: scheduled.min_feed,
-                max_deviation: scheduled.motion.simulation.max_tip_deviation().tip_mm,
-                peak_ratio: scheduled.peak_ratio(),
-                violations: scheduled.motion.limits.samples_in_violation,
-            })
+            steps.step(
+                "correcting and scheduling for one [eps]",
+                || -> Result<SweepRow, Box<dyn std::error::Error>> {
+                    let settings = CorrectionSettings {
+                        eps_threshold,
+                        samples: args.samples,
+                        ..CorrectionSettings::default()
+                    };
+                    let corrected = correct_path(robot, &path, &settings)?;
+                    let fixed = CorrectionSettings {
+                        method: CorrectionMethod::FixedSingularAxis,
+                        ..settings
+                    };
+                    let eps_w_mu0 = correct_path(robot, &path, &fixed)?.rotation_used();
+                    let scheduled = scheduled_motion(robot, &corrected.path, args)?;
+                    Ok(SweepRow {
+                        eps_threshold,
+                        eps_w: corrected.rotation_used(),
+                        eps_w_mu0,
+                        cycle_time: scheduled.cycle_time(),
+                        min_feed: scheduled.min_feed,
+                        max_deviation: scheduled.motion.simulation.max_tip_deviation().tip_mm,
+                        peak_ratio: scheduled.peak_ratio(),
+                        violations: scheduled.motion.limits.samples_in_violation,
+                    })
+                },
+            )
         })
         .collect()
 }

@@ -8,23 +8,49 @@ use trimule::surface_error;
 
 use super::{Results, theta_deg};
 
+/// Ours beside the paper's: the heading line, one row per quantity (quantity, trimule, paper,
+/// note mark) and the notes the marks refer to. The text table and the HTML report show it.
+pub(super) struct Comparison {
+    pub(super) heading: String,
+    pub(super) rows: Vec<[String; 4]>,
+    pub(super) notes: Vec<String>,
+}
+
+/// The comparison as the text table of `trimule paper`.
 pub(super) fn table(r: &Results, tool_radius: f64) -> String {
+    let comparison = comparison(r, tool_radius);
+    let mut out = comparison.heading;
+    if comparison.rows.is_empty() {
+        out.push('\n');
+        return out;
+    }
+    out.push_str("\n\n");
+    render_table(&mut out, &["quantity", "trimule", "paper", "note"], &comparison.rows);
+    out.push_str("\nNotes\n");
+    for (k, note) in comparison.notes.iter().enumerate() {
+        let _ = writeln!(out, "[{}] {note}", k + 1);
+    }
+    out
+}
+
+pub(super) fn comparison(r: &Results, tool_radius: f64) -> Comparison {
     let c = &r.with_mu;
     let p = &PAPER_FIGURES;
     let thr = r.settings.eps_threshold;
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "The paper's Section 4 case: arc R_c = {} mm, {} deg, {} CAM points; [eps] = {thr:e} rad, m = {}.\n",
+    let mut heading = format!(
+        "The paper's Section 4 case: arc R_c = {} mm, {} deg, {} CAM points; [eps] = {thr:e} rad, m = {}.",
         r.case.arc_radius,
         r.case.central_angle.to_degrees(),
         r.case.segments + 1,
         r.settings.samples
     );
     let Some(domain) = c.domains.first() else {
-        let _ =
-            writeln!(out, "No singular domain: min eps = {:.4e} rad > [eps].", c.min_eps_before());
-        return out;
+        let _ = write!(
+            heading,
+            "\n\nNo singular domain: min eps = {:.4e} rad > [eps].",
+            c.min_eps_before()
+        );
+        return Comparison { heading, rows: Vec::new(), notes: Vec::new() };
     };
     let first = &c.rotations[0];
     let cps = c.modified_control_points();
@@ -207,76 +233,101 @@ pub(super) fn table(r: &Results, tool_radius: f64) -> String {
         format!("{}", p.max_deviation_after_mm),
         "[11]",
     );
-    render_table(&mut out, &["quantity", "trimule", "paper", "note"], &rows);
+    let notes = notes(r, tool_radius);
+    Comparison { heading, rows, notes }
+}
+
+/// The notes of the comparison, `[1]` first; continuation lines are indented for the terminal.
+fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
+    let c = &r.with_mu;
+    let (domain, first) = (&c.domains[0], &c.rotations[0]);
+    let thr = r.settings.eps_threshold;
+    let (mb, ma, sc) = (&r.motion_before, &r.motion_after, &r.scheduled);
     // To first order n turns by k theta, k = (R_c + d_w)/|r_Q| with |r_Q| = d_w/mu.
     let k = (r.case.arc_radius + r.d_w) * first.mu / r.d_w;
     let bound = thr / (1.0 + k);
     let half_u = bound / r.case.central_angle;
-    let _ = write!(
-        out,
-        "
-Notes
-[1] To first order the tool axis turns by theta and the singular axis by (R_c + d_w) theta / |r_Q|
+    vec![
+        format!(
+            "To first order the tool axis turns by theta and the singular axis by (R_c + d_w) theta / |r_Q|
     = {k:.3} theta the other way, so eps = {:.3} |theta| and the domain is |theta| <= {:.4} deg,
     u in [{:.5}, {:.5}]. The paper prints two figures that cannot both hold
     (NOTES.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
-    u_g* = 0.5022, which mean +-0.022 deg. The knot span a..b is the same either way.
-[2] d_w / |r_Q| with |r_Q| = {:.1} mm at the most singular sample. Fig. 10's 0.3525 is for
-    r_P = (0, 0, 1000), a different point (|r_Q| = sqrt(|r_P|^2 - d_v^2) = {:.1} mm).
-[3] eps(u_d) = {:.1e} rad <= [eps] 10^-2, so s comes from Eq. 33: along the tool axis's motion,
+    u_g* = 0.5022, which mean +-0.022 deg. The knot span a..b is the same either way.",
+            1.0 + k,
+            bound.to_degrees(),
+            0.5 - half_u,
+            0.5 + half_u,
+            first.angle.to_degrees(),
+        ),
+        format!(
+            "d_w / |r_Q| with |r_Q| = {:.1} mm at the most singular sample. Fig. 10's 0.3525 is for
+    r_P = (0, 0, 1000), a different point (|r_Q| = sqrt(|r_P|^2 - d_v^2) = {:.1} mm).",
+            r.d_w / first.mu,
+            r.d_w / r.mu_max_paper_point,
+        ),
+        format!(
+            "eps(u_d) = {:.1e} rad <= [eps] 10^-2, so s comes from Eq. 33: along the tool axis's motion,
     which moves the axis sideways past the singular axis instead of along its own track (Eq. 32's
-    s = n x w is undefined there).
-[4] Eq. 26 is first order: it lands eps_new on [eps] at the worst sample only to first order
+    s = n x w is undefined there).",
+            domain.eps_min,
+        ),
+        format!(
+            "Eq. 26 is first order: it lands eps_new on [eps] at the worst sample only to first order
     (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
-    turns the control points of that tiny domain by the shortfall plus 10^-3 [eps] (NOTES.md).
-[5] Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
-    then turns back by mu [eps] as well, overshooting to (1 + mu) [eps].
-[6] The paper gives no end-mill radius; {tool_radius} mm is our assumption (--tool-radius).
-[7] Our reading of Table 2 (docs/conventions.md): a cylinder for P of radius R = {} mm about
+    turns the control points of that tiny domain by the shortfall plus 10^-3 [eps] (NOTES.md).",
+            thr - r.min_eps_eq26_only,
+        ),
+        "Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
+    then turns back by mu [eps] as well, overshooting to (1 + mu) [eps]."
+            .to_owned(),
+        format!(
+            "The paper gives no end-mill radius; {tool_radius} mm is our assumption (--tool-radius)."
+        ),
+        format!(
+            "Our reading of Table 2 (docs/conventions.md): a cylinder for P of radius R = {} mm about
     (0, -{}), z0 from H = {} to H + h = {} mm. Fig. 10's second point (0, -790, 1400) lies beyond
-    it for the paper's Table 2; our farthest point gives the mu shown.
-[8] v flips as the tool axis crosses the singular axis, so P jumps by 2 d_v = 240 mm and leg 1,
+    it for the paper's Table 2; our farthest point gives the mu shown.",
+            r.workspace.radius,
+            r.workspace.offset_y,
+            r.workspace.distance,
+            r.workspace.distance + r.workspace.height,
+        ),
+        format!(
+            "v flips as the tool axis crosses the singular axis, so P jumps by 2 d_v = 240 mm and leg 1,
     across the y0 direction, by {:.1} mm (the paper: 108). With the arc in the y0-z0 plane the
     mechanism is mirror-symmetric in x0: legs 2 and 3 stay equal and depend on |r_P| only, which is
     the same on both sides, so they barely move (the paper's 31 mm needs its machine's setup,
-    NOTES.md). theta4 turns by pi.
-[9] The joints jump within one {} s period; interpolated linearly through the jump they swing the
+    NOTES.md). theta4 turns by pi.",
+            mb.trajectory.largest_steps()[0],
+        ),
+        format!(
+            "The joints jump within one {} s period; interpolated linearly through the jump they swing the
     tool through a loop off the path. Our forward-kinematics simulation gives {:.1} mm, the paper's
-    UG NX simulator of its machine 118.78 mm.
-[10] At the constant feed the corrected path's C axis still turns through pi in a few tenths of a
+    UG NX simulator of its machine 118.78 mm.",
+            mb.trajectory.period,
+            mb.simulation.max_tip_deviation().tip_mm,
+        ),
+        format!(
+            "At the constant feed the corrected path's C axis still turns through pi in a few tenths of a
     millimetre of path: {:.2} rad and leg 1 {:.1} mm within one period, up to {:.0} times the joint
     limits of Section 4. Linear joint interpolation between such samples cuts chords of {:.3} mm.
     The paper's 0.05 mm was measured on a machine that respects those limits; a feed schedule that
-    keeps the joints within them is what reaches it.
-[11] trimule's feed schedule: the time-optimal feed along the corrected path with every joint
+    keeps the joints within them is what reaches it.",
+            ma.trajectory.largest_steps()[3],
+            ma.trajectory.largest_steps()[0],
+            ma.limits.peaks.iter().map(trimule::JointPeak::ratio).fold(0.0, f64::max),
+            ma.simulation.max_tip_deviation().tip_mm,
+        ),
+        format!(
+            "trimule's feed schedule: the time-optimal feed along the corrected path with every joint
     within {} of its speed and acceleration limits, F and A (TOPP-RA on {} grid points, dense
     where the joints move fast). The C axis's speed limit binds at the singular pass; elsewhere
-    the feed is F.
-",
-        1.0 + k,
-        bound.to_degrees(),
-        0.5 - half_u,
-        0.5 + half_u,
-        first.angle.to_degrees(),
-        r.d_w / first.mu,
-        r.d_w / r.mu_max_paper_point,
-        domain.eps_min,
-        thr - r.min_eps_eq26_only,
-        r.workspace.radius,
-        r.workspace.offset_y,
-        r.workspace.distance,
-        r.workspace.distance + r.workspace.height,
-        mb.trajectory.largest_steps()[0],
-        r.motion_before.trajectory.period,
-        mb.simulation.max_tip_deviation().tip_mm,
-        ma.trajectory.largest_steps()[3],
-        ma.trajectory.largest_steps()[0],
-        ma.limits.peaks.iter().map(trimule::JointPeak::ratio).fold(0.0, f64::max),
-        ma.simulation.max_tip_deviation().tip_mm,
-        r.limit_fraction,
-        sc.grid_points,
-    );
-    out
+    the feed is F.",
+            r.limit_fraction,
+            sc.grid_points,
+        ),
+    ]
 }
 
 pub(super) fn render_table<const N: usize>(

@@ -1,0 +1,47 @@
+//! Progress on standard error for the long steps of a command: one bar over the steps, the
+//! current one named, a spinner that keeps turning while a step runs. Hidden with `--quiet`
+//! or when standard error is not a terminal, so pipes and logs stay clean.
+//!
+//! The bar wraps whole library calls: the library itself reports nothing.
+
+use std::io::IsTerminal as _;
+use std::time::Duration;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// The steps of one command.
+pub(crate) struct Steps {
+    bar: ProgressBar,
+}
+
+impl Steps {
+    /// A bar over `total` steps; hidden when `quiet` or standard error is not a terminal.
+    pub(crate) fn new(quiet: bool, total: u64) -> Self {
+        if quiet || !std::io::stderr().is_terminal() {
+            return Self { bar: ProgressBar::hidden() };
+        }
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} [{bar:24}] {pos}/{len} {msg} ({elapsed})")
+                .expect("the template is valid")
+                .progress_chars("=> "),
+        );
+        bar.enable_steady_tick(Duration::from_millis(120));
+        Self { bar }
+    }
+
+    /// Runs one step under its name.
+    pub(crate) fn step<T>(&self, name: &'static str, run: impl FnOnce() -> T) -> T {
+        self.bar.set_message(name);
+        let result = run();
+        self.bar.inc(1);
+        result
+    }
+}
+
+impl Drop for Steps {
+    /// The bar leaves nothing behind on the terminal, also when a step failed.
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
