@@ -5,6 +5,8 @@ mod io;
 mod plots;
 mod progress;
 mod report;
+#[cfg(test)]
+mod test_fixture;
 
 use std::process::ExitCode;
 

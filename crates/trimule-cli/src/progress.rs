@@ -22,7 +22,7 @@ impl Steps {
         }
         let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template("{spinner} [{bar:24}] {pos}/{len} {msg} ({elapsed})")
+            ProgressStyle::with_template("{spinner} [{bar:24}] {pos}/{len} ({elapsed}) {wide_msg}")
                 .expect("the template is valid")
                 .progress_chars("=> "),
         );

@@ -214,3 +214,37 @@ fn sweep_trades_surface_error_for_cycle_time() {
         .code(1)
         .stderr(predicate::str::contains("--limit-fraction"));
 }
+
+#[test]
+fn report_is_one_self_contained_html_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("report.html");
+    // Standard error is not a terminal here: no progress bar may show.
+    trimule().args(["paper", "--report"]).arg(&path).assert().success().stderr("");
+    let html = std::fs::read_to_string(&path).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert_eq!(html.matches("<svg").count(), 5, "Figs. 4, 7, 8, 9 and 10");
+    for figure in ["Fig. 4", "Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10"] {
+        assert!(html.contains(&format!("<figcaption>{figure}:")), "{figure}");
+    }
+    for section in ["Summary", "Singular domains", "Motion", "Robot configuration"] {
+        assert!(html.contains(&format!("\">{section}</h2>")), "{section}");
+    }
+    assert!(html.contains("<th>paper</th>") && html.contains("d_w_mm = 350.0"));
+    for external in ["<script", "<link", "src=", "@import", "url("] {
+        assert!(!html.contains(external), "{external}");
+    }
+    // The table on standard output is unchanged by the report.
+    trimule()
+        .args(["--quiet", "paper", "--report"])
+        .arg(&path)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("4976, 5024"));
+    trimule()
+        .args(["paper", "--report"])
+        .arg(dir.path().join("missing").join("r.html"))
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("cannot write"));
+}

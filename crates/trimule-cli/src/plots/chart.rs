@@ -161,7 +161,8 @@ impl Panel {
                     if y_hi > y_lo { 0.06 * (y_hi - y_lo) } else { y_lo.abs().max(1.0) * 0.1 };
                 (y_lo - pad, y_hi + pad)
             }
-            Scale::Log { floor } => (floor, (y_hi * 2.0).max(floor * 10.0)),
+            // Two decades at least, or the axis has no tick to label.
+            Scale::Log { floor } => (floor, (y_hi * 2.0).max(floor * 100.0)),
         };
         (widen(x), widen(y))
     }
@@ -382,7 +383,8 @@ where
 
 /// A tick label: short, without float noise, powers of ten on log axes as `1e-3`.
 fn tick(v: f64) -> String {
-    if v == 0.0 {
+    // A tick at zero computed as a sum of steps (-0.15 + 3 x 0.05) comes out as 1e-17 or so.
+    if v.abs() < 1e-12 {
         return "0".into();
     }
     let magnitude = v.abs();
@@ -404,6 +406,7 @@ mod tests {
     #[test]
     fn ticks_are_short() {
         assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(-2.776e-17), "0");
         assert_eq!(tick(0.300_000_000_000_000_04), "0.3");
         assert_eq!(tick(-2.0), "-2");
         assert_eq!(tick(1e-4), "1e-4");

@@ -114,3 +114,156 @@ fn over_time(
     }
     panels
 }
+
+#[cfg(test)]
+mod tests {
+    //! Each figure parsed as XML: its title, axis labels with units, legend entries, and the
+    //! lines or points of its series.
+
+    use super::*;
+    use crate::test_fixture::fixture;
+
+    /// Every text of the SVG, in document order.
+    fn texts(svg: &str) -> Vec<String> {
+        let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        doc.descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|n| n.text().unwrap_or("").trim().to_owned())
+            .collect()
+    }
+
+    fn count(svg: &str, tag: &str) -> usize {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        doc.descendants().filter(|n| n.has_tag_name(tag)).count()
+    }
+
+    fn occurrences(texts: &[String], text: &str) -> usize {
+        texts.iter().filter(|t| *t == text).count()
+    }
+
+    /// The title, the legend (each label once) and each axis label the given number of times.
+    fn assert_labelled(svg: &str, title: &str, legend: &[&str], axes: &[(&str, usize)]) {
+        let texts = texts(svg);
+        assert!(texts.iter().any(|t| t.starts_with(title)), "title {title:?} in {texts:?}");
+        for label in legend {
+            assert_eq!(occurrences(&texts, label), 1, "legend {label:?} in {texts:?}");
+        }
+        for (label, times) in axes {
+            assert_eq!(occurrences(&texts, label), *times, "axis {label:?} in {texts:?}");
+        }
+        // Tick labels are numbers.
+        assert!(texts.iter().filter(|t| t.parse::<f64>().is_ok()).count() >= 8);
+    }
+
+    fn runs() -> Vec<Run<'static>> {
+        let f = fixture();
+        vec![
+            Run { label: "before".into(), motion: &f.before },
+            Run { label: "after".into(), motion: &f.after },
+        ]
+    }
+
+    fn pass() -> Pass {
+        let f = fixture();
+        let r = &f.with_mu.rotations[0];
+        Pass { u_d: r.domain.u_d, span: (r.span.u_a, r.span.u_b) }
+    }
+
+    #[test]
+    fn fig4_has_a_panel_per_joint_and_a_broken_curve_per_precession() {
+        let svg = fig4(&fixture().robot).unwrap();
+        let psi = ["ψ = 0 deg", "ψ = 45 deg", "ψ = 90 deg", "ψ = 135 deg", "ψ = 180 deg"];
+        let axes = [
+            ("nutation ε, deg", 4),
+            ("q1, mm", 1),
+            ("q2, mm", 1),
+            ("q3, mm", 1),
+            ("θ4, deg", 1),
+            ("leg 1", 1),
+            ("C axis", 1),
+        ];
+        assert_labelled(&svg, "Fig. 4", &psi, &axes);
+        // Four panels of five curves in two pieces each, and the five legend samples.
+        assert!(count(&svg, "polyline") >= 4 * 5 * 2 + 5, "{}", count(&svg, "polyline"));
+    }
+
+    #[test]
+    fn fig7_compares_the_cone_angles_with_the_threshold() {
+        let f = fixture();
+        let angles = ConeAngles {
+            before: &f.with_mu.samples_before,
+            with_mu: &f.with_mu.samples_after,
+            without_mu: &f.without_mu.samples_after,
+            threshold: f.settings.eps_threshold,
+        };
+        let d = &f.with_mu.domains[0];
+        let svg = fig7(&angles, (d.u_f - 0.01, d.u_g + 0.01)).unwrap();
+        let legend = [
+            "ε, original path",
+            "ε_new, with μ (Eq. 26)",
+            "ε_new, μ = 0 (ref. [8])",
+            "threshold [ε] = 1 mrad",
+        ];
+        let axes = [("path parameter u* (dimensionless)", 1), ("ε, mrad", 1)];
+        assert_labelled(&svg, "Fig. 7", &legend, &axes);
+        assert!(count(&svg, "polyline") >= 3 + 4);
+    }
+
+    #[test]
+    fn fig8_shows_each_joint_over_the_whole_run_and_around_the_pass() {
+        let runs = runs();
+        let svg = fig8(&runs, Some(&pass())).unwrap();
+        let axes = [
+            ("time t, s", 4),
+            ("time from the pass at u_d*, t − t_d, s", 4),
+            ("q1, mm", 2),
+            ("θ4, deg", 2),
+            ("leg 2, whole run", 1),
+            ("C axis, around the singular pass", 1),
+        ];
+        assert_labelled(&svg, "Fig. 8", &["before", "after"], &axes);
+        assert!(count(&svg, "polyline") >= 8 * 2 + 2);
+        // Without a singular pass, only the whole runs.
+        let svg = fig8(&runs, None).unwrap();
+        assert_labelled(&svg, "Fig. 8", &["before", "after"], &[("time t, s", 4)]);
+        assert_eq!(occurrences(&texts(&svg), "time from the pass at u_d*, t − t_d, s"), 0);
+    }
+
+    #[test]
+    fn fig9_draws_the_deviations_on_a_log_axis() {
+        let svg = fig9(&runs(), Some(&pass())).unwrap();
+        let axes = [("largest tip deviation per period, mm", 2), ("time t, s", 1)];
+        assert_labelled(&svg, "Fig. 9", &["before", "after"], &axes);
+        let texts = texts(&svg);
+        assert!(texts.iter().any(|t| t == "1e-4"), "decades on the y axis: {texts:?}");
+        assert!(count(&svg, "polyline") >= 2 * 2 + 2);
+    }
+
+    #[test]
+    fn fig10_marks_the_papers_extreme_points() {
+        let svg = fig10(&fixture().robot).unwrap();
+        let legend = [
+            "z0 = 1000 mm",
+            "z0 = 1300 mm",
+            "z0 = 1400 mm, beyond the workspace",
+            "paper's case 1: r_P = (0, 0, 1000), μ_max = 0.3525",
+            "paper's case 2: r_P = (0, -790, 1400), μ_min = 0.2183",
+        ];
+        let axes = [("wrist centre y0, mm", 1), ("μ, dimensionless", 1)];
+        assert_labelled(&svg, "Fig. 10", &legend, &axes);
+        // Three marked points, each also in the legend.
+        assert_eq!(count(&svg, "circle"), 6);
+    }
+
+    #[test]
+    fn the_svg_is_drawn_large_and_shown_at_its_nominal_size() {
+        let svg = fig10(&fixture().robot).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let root = doc.root_element();
+        let width: f64 = root.attribute("width").unwrap().parse().unwrap();
+        let view_box: Vec<f64> =
+            root.attribute("viewBox").unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(view_box[2], 2.0 * width);
+    }
+}

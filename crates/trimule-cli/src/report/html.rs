@@ -164,7 +164,7 @@ fn domains(out: &mut String, report: &Report<'_>) {
                 format!("{}..={}", r.span.control_points.start(), r.span.control_points.end()),
                 format!("{:.4}", r.mu),
                 format!("{:?}", r.rule),
-                format!("({:.4}, {:.4}, {:.4})", r.s.x, r.s.y, r.s.z),
+                format!("({}, {}, {})", fixed(r.s.x, 4), fixed(r.s.y, 4), fixed(r.s.z, 4)),
                 format!("{:.4e}", r.angle),
             ]
         }),
@@ -292,6 +292,15 @@ fn table(
     }
 }
 
+/// `value` with `digits` decimals, without the sign of a value that rounds to zero (`-0.0000`).
+fn fixed(value: f64, digits: usize) -> String {
+    let text = format!("{value:.digits$}");
+    match text.strip_prefix('-') {
+        Some(unsigned) if unsigned.bytes().all(|b| b == b'0' || b == b'.') => unsigned.to_owned(),
+        _ => text,
+    }
+}
+
 /// Text for HTML content and attribute values.
 fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
@@ -306,4 +315,113 @@ fn escape(text: &str) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::{Figure, SummaryRow};
+    use crate::test_fixture::fixture;
+
+    fn report(reference: Option<&str>) -> Report<'static> {
+        let hostile = "<b>&\"'</b>";
+        Report {
+            title: format!("title {hostile}"),
+            intro: vec![format!("intro {hostile}")],
+            summary: Summary {
+                reference: reference.map(str::to_owned),
+                rows: vec![SummaryRow {
+                    quantity: format!("quantity {hostile}"),
+                    value: format!("value {hostile}"),
+                    reference: format!("reference {hostile}"),
+                    note: "[2]".into(),
+                }],
+                notes: vec!["first".into(), format!("note {hostile}\n    continued")],
+            },
+            figures: vec![Figure {
+                id: format!("id{hostile}"),
+                caption: format!("caption {hostile}"),
+                svg: "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>".into(),
+            }],
+            eps_threshold: 1e-3,
+            domains: &[],
+            rotations: &[],
+            motions: Vec::new(),
+            robot_toml: format!("robot = \"{hostile}\""),
+        }
+    }
+
+    #[test]
+    fn every_inserted_string_is_escaped_and_the_svg_inlined() {
+        let html = render(&report(Some("paper")));
+        assert!(!html.contains("<b>"), "{html}");
+        let escaped = "&lt;b&gt;&amp;&quot;&#39;&lt;/b&gt;";
+        for what in ["title", "intro", "quantity", "value", "reference", "note", "caption"] {
+            assert!(html.contains(&format!("{what} {escaped}")), "{what}");
+        }
+        assert!(html.contains(&format!("id=\"id{escaped}\"")));
+        assert!(html.contains(&format!("robot = &quot;{escaped}&quot;")));
+        assert!(html.contains("<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>"));
+        // Self-contained: nothing to fetch, nothing to run.
+        for external in ["<script", "<link", "src=", "@import", "url("] {
+            assert!(!html.contains(external), "{external}");
+        }
+    }
+
+    #[test]
+    fn rounded_zeros_lose_their_sign() {
+        assert_eq!(fixed(-1e-17, 4), "0.0000");
+        assert_eq!(fixed(-0.5, 2), "-0.50");
+        assert_eq!(fixed(1.0, 1), "1.0");
+    }
+
+    #[test]
+    fn note_marks_link_to_their_notes() {
+        let html = render(&report(Some("paper")));
+        assert!(html.contains("<a href=\"#note-2\">[2]</a>"));
+        assert!(html.contains("<li id=\"note-2\">note"));
+        assert_eq!(note_link("[x]"), "[x]");
+        assert_eq!(note_link(""), "");
+    }
+
+    #[test]
+    fn without_a_reference_the_summary_has_no_reference_column() {
+        let with = render(&report(Some("paper")));
+        let without = render(&report(None));
+        assert!(with.contains("<th>paper</th>"));
+        assert!(!without.contains("<th>paper</th>") && !without.contains("reference &lt;b"));
+        assert!(without.contains("None: the path needs no correction."));
+    }
+
+    #[test]
+    fn long_tables_are_capped_with_a_count_of_what_was_left_out() {
+        let mut out = String::new();
+        let rows = (0..MAX_ROWS + 5).map(|k| vec![k.to_string()]);
+        table(&mut out, &["k"], rows, MAX_ROWS + 5, "rows");
+        assert_eq!(out.matches("<tr>").count(), MAX_ROWS + 1);
+        assert!(out.contains("… and 5 more rows not shown (45 in all)."));
+        let mut short = String::new();
+        table(&mut short, &["k"], std::iter::once(vec!["1".into()]), 1, "rows");
+        assert!(!short.contains("more"));
+    }
+
+    #[test]
+    fn a_motion_shows_its_peaks_and_violations_and_the_domains_their_correction() {
+        let f = fixture();
+        let model = Report {
+            domains: &f.with_mu.domains,
+            rotations: &f.with_mu.rotations,
+            motions: vec![Run { label: "after".into(), motion: &f.after }],
+            ..report(None)
+        };
+        let html = render(&model);
+        assert!(html.contains("<h3>Joint-limit violations: after</h3>"));
+        let violations = f.after.limits.violations.len();
+        assert!(violations > 0);
+        let shown = html.matches("<td class=\"num\">acceleration</td>").count()
+            + html.matches("<td class=\"num\">speed</td>").count();
+        assert_eq!(shown, violations.min(MAX_ROWS));
+        assert!(html.contains("<td class=\"num\">51, 53</td>"), "the knots a, b");
+        assert!(html.contains("theta4: speed / accel"));
+    }
 }

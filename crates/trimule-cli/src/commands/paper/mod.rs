@@ -55,7 +55,7 @@ pub(crate) struct Args {
     /// Write a self-contained HTML report: the comparison with its notes, plots of Figs. 4
     /// and 7-10, the singular domains, the correction, the motions and their joint-limit
     /// violations, and the robot configuration.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "sweep_threshold")]
     report: Option<PathBuf>,
     /// Programmed feed F of the trapezoidal profile, mm/s.
     #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]

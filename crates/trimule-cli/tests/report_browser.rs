@@ -1,0 +1,273 @@
+//! `trimule paper --report` in a real browser: headless Chromium driven by chromedriver over
+//! WebDriver (plain HTTP on 127.0.0.1). The page must load from a local file with no console
+//! error, and every plot must have a rendered size; a full-page screenshot is written to
+//! `target/tmp/report.png`.
+//!
+//! Skipped, with a message, when Chromium or chromedriver is not installed (Debian:
+//! `apt-get install chromium chromium-driver`). `TRIMULE_CHROMIUM` and `TRIMULE_CHROMEDRIVER`
+//! name other binaries.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use base64::Engine as _;
+use serde_json::{Value, json};
+
+/// The flags the project runs Chromium with: headless, no sandbox (CI runs as root), and
+/// nothing that would reach the network.
+const CHROMIUM_FLAGS: [&str; 9] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+    "--window-size=1280,1000",
+];
+
+#[test]
+fn the_report_renders_in_chromium_without_console_errors() {
+    let Some(browser) = program("TRIMULE_CHROMIUM", &["chromium", "chromium-browser"]) else {
+        skip("Chromium is not installed (apt-get install -y chromium chromium-driver)");
+        return;
+    };
+    let Some(driver) = program("TRIMULE_CHROMEDRIVER", &["chromedriver"]) else {
+        skip("chromedriver is not installed (apt-get install -y chromium-driver)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report.html");
+    let status = Command::new(env!("CARGO_BIN_EXE_trimule"))
+        .args(["--quiet", "paper", "--report"])
+        .arg(&report)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+
+    let driver = Driver::start(&driver);
+    let session = driver.session(&browser, &dir.path().join("profile"));
+    let url = format!("file://{}", report.canonicalize().unwrap().display());
+    session.post("url", &json!({ "url": url }));
+
+    let sizes = session.post(
+        "execute/sync",
+        &json!({
+            "script": "return Array.from(document.querySelectorAll('figure > svg')).map(s => { \
+                       const r = s.getBoundingClientRect(); return [r.width, r.height]; });",
+            "args": [],
+        }),
+    );
+    let sizes: Vec<(f64, f64)> = sizes
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s[0].as_f64().unwrap(), s[1].as_f64().unwrap()))
+        .collect();
+    println!("rendered plot sizes (CSS px): {sizes:?}");
+    assert_eq!(sizes.len(), 5, "Figs. 4, 7, 8, 9 and 10");
+    assert!(sizes.iter().all(|&(w, h)| w > 100.0 && h > 100.0), "{sizes:?}");
+
+    let log = session.post("se/log", &json!({ "type": "browser" }));
+    let entries = log.as_array().unwrap();
+    for entry in entries {
+        println!("console: {entry}");
+    }
+    let errors: Vec<&Value> = entries.iter().filter(|e| e["level"] == "SEVERE").collect();
+    assert!(errors.is_empty(), "console errors: {errors:?}");
+
+    let png = session.full_page_screenshot();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report.png");
+    std::fs::write(&out, &png).unwrap();
+    println!("screenshot: {} ({} bytes)", out.display(), png.len());
+}
+
+/// Says why the test did not run. The test harness swallows what a passing test prints, even
+/// to `std::io::stderr()`, so the message goes to the process's standard error by its device
+/// where there is one.
+fn skip(reason: &str) {
+    let message = format!("report_browser skipped: {reason}");
+    match std::fs::OpenOptions::new().append(true).open("/dev/stderr") {
+        Ok(mut stderr) => {
+            let _ = writeln!(stderr, "{message}");
+        }
+        Err(_) => eprintln!("{message}"),
+    }
+}
+
+/// A program named by an environment variable, or the first of `names` on the `PATH`.
+fn program(variable: &str, names: &[&str]) -> Option<PathBuf> {
+    if let Some(path) = std::env::var_os(variable) {
+        return Some(PathBuf::from(path));
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| names.iter().map(move |name| dir.join(name)))
+        .find(|candidate| candidate.is_file())
+}
+
+/// chromedriver, stopped when dropped.
+struct Driver {
+    child: Child,
+    port: u16,
+}
+
+impl Driver {
+    fn start(program: &Path) -> Self {
+        // A free port: bind one, let it go, hand it to chromedriver.
+        let port = TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+        let child = Command::new(program)
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromedriver starts");
+        let driver = Self { child, port };
+        let deadline = Instant::now() + Duration::from_secs(30);
+        loop {
+            if let Ok((200, status)) = request(port, "GET", "/status", None)
+                && status["value"]["ready"] == true
+            {
+                return driver;
+            }
+            assert!(Instant::now() < deadline, "chromedriver did not get ready in 30 s");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// A new browser session with a fresh profile in `profile`.
+    fn session(&self, browser: &Path, profile: &Path) -> Session<'_> {
+        let mut args: Vec<String> = CHROMIUM_FLAGS.iter().map(|&f| f.to_owned()).collect();
+        args.push(format!("--user-data-dir={}", profile.display()));
+        let capabilities = json!({ "capabilities": { "alwaysMatch": {
+            "browserName": "chrome",
+            "goog:loggingPrefs": { "browser": "ALL" },
+            "goog:chromeOptions": { "binary": browser, "args": args },
+        }}});
+        let value = self.call("POST", "/session", Some(&capabilities));
+        let id = value["sessionId"].as_str().expect("a session id").to_owned();
+        Session { driver: self, id }
+    }
+
+    /// A WebDriver command's `value`; any status but 200 fails the test with the driver's word.
+    fn call(&self, method: &str, path: &str, body: Option<&Value>) -> Value {
+        match request(self.port, method, path, body) {
+            Ok((200, response)) => response["value"].clone(),
+            Ok((status, response)) => panic!("{method} {path}: HTTP {status}: {response}"),
+            Err(e) => panic!("{method} {path}: {e}"),
+        }
+    }
+}
+
+impl Drop for Driver {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A browser session, closed (and its browser quit) when dropped.
+struct Session<'a> {
+    driver: &'a Driver,
+    id: String,
+}
+
+impl Session<'_> {
+    fn post(&self, command: &str, body: &Value) -> Value {
+        self.driver.call("POST", &format!("/session/{}/{command}", self.id), Some(body))
+    }
+
+    /// A PNG of the whole page, beyond the window, through the DevTools protocol.
+    fn full_page_screenshot(&self) -> Vec<u8> {
+        let cdp = |cmd: &str, params: Value| {
+            self.post("goog/cdp/execute", &json!({ "cmd": cmd, "params": params }))
+        };
+        let size = &cdp("Page.getLayoutMetrics", json!({}))["cssContentSize"];
+        let clip =
+            json!({ "x": 0, "y": 0, "width": size["width"], "height": size["height"], "scale": 1 });
+        let shot = cdp(
+            "Page.captureScreenshot",
+            json!({ "format": "png", "captureBeyondViewport": true, "clip": clip }),
+        );
+        base64::engine::general_purpose::STANDARD
+            .decode(shot["data"].as_str().expect("base64 PNG data"))
+            .unwrap()
+    }
+}
+
+impl Drop for Session<'_> {
+    fn drop(&mut self) {
+        let _ = request(self.driver.port, "DELETE", &format!("/session/{}", self.id), None);
+    }
+}
+
+/// One HTTP/1.1 request to 127.0.0.1 with a JSON body: the status and the JSON answer.
+/// chromedriver may keep the connection open, so the body is read by its length.
+fn request(
+    port: u16,
+    method: &str,
+    path: &str,
+    body: Option<&Value>,
+) -> std::io::Result<(u16, Value)> {
+    let mut stream = TcpStream::connect(("127.0.0.1", port))?;
+    stream.set_read_timeout(Some(Duration::from_secs(120)))?;
+    let body = body.map(Value::to_string).unwrap_or_default();
+    write!(
+        stream,
+        "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\
+         Content-Type: application/json; charset=utf-8\r\nContent-Length: {}\r\n\
+         Connection: close\r\n\r\n{body}",
+        body.len()
+    )?;
+    let bad = |what: &str| std::io::Error::new(std::io::ErrorKind::InvalidData, what.to_owned());
+    let mut reader = BufReader::new(stream);
+    let mut line = String::new();
+    reader.read_line(&mut line)?;
+    let status = line.split_whitespace().nth(1).and_then(|s| s.parse().ok());
+    let status = status.ok_or_else(|| bad("no status line"))?;
+    let (mut length, mut chunked) = (None, false);
+    loop {
+        line.clear();
+        reader.read_line(&mut line)?;
+        let header = line.trim_end().to_ascii_lowercase();
+        if header.is_empty() {
+            break;
+        }
+        if let Some(value) = header.strip_prefix("content-length:") {
+            length = value.trim().parse::<usize>().ok();
+        }
+        chunked |= header.starts_with("transfer-encoding:") && header.contains("chunked");
+    }
+    let mut payload = Vec::new();
+    if chunked {
+        loop {
+            line.clear();
+            reader.read_line(&mut line)?;
+            let size = line.trim_end().split(';').next().unwrap_or("");
+            let size = usize::from_str_radix(size, 16).map_err(|_| bad("bad chunk size"))?;
+            let mut chunk = vec![0; size + 2]; // and its CRLF
+            reader.read_exact(&mut chunk)?;
+            if size == 0 {
+                break;
+            }
+            payload.extend_from_slice(&chunk[..size]);
+        }
+    } else if let Some(length) = length {
+        payload.resize(length, 0);
+        reader.read_exact(&mut payload)?;
+    } else {
+        reader.read_to_end(&mut payload)?;
+    }
+    let value = if payload.iter().all(u8::is_ascii_whitespace) {
+        Value::Null
+    } else {
+        serde_json::from_slice(&payload).map_err(|e| bad(&e.to_string()))?
+    };
+    Ok((status, value))
+}
