@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 use trimule::{
-    CorrectionMethod, CorrectionSettings, PaperCase, TriMule, correct_path, surface_error,
+    CorrectionMethod, CorrectionSettings, PaperCase, ToolPath, TriMule, correct_path, surface_error,
 };
 
 use super::{Args, scheduled_motion, table::render_table};
@@ -32,35 +32,39 @@ pub(super) fn sweep(
     args.sweep_values
         .iter()
         .map(|&eps_threshold| {
-            steps.step(
-                "correcting and scheduling for one [eps]",
-                || -> Result<SweepRow, Box<dyn std::error::Error>> {
-                    let settings = CorrectionSettings {
-                        eps_threshold,
-                        samples: args.samples,
-                        ..CorrectionSettings::default()
-                    };
-                    let corrected = correct_path(robot, &path, &settings)?;
-                    let fixed = CorrectionSettings {
-                        method: CorrectionMethod::FixedSingularAxis,
-                        ..settings
-                    };
-                    let eps_w_mu0 = correct_path(robot, &path, &fixed)?.rotation_used();
-                    let scheduled = scheduled_motion(robot, &corrected.path, args)?;
-                    Ok(SweepRow {
-                        eps_threshold,
-                        eps_w: corrected.rotation_used(),
-                        eps_w_mu0,
-                        cycle_time: scheduled.cycle_time(),
-                        min_feed: scheduled.min_feed,
-                        max_deviation: scheduled.motion.simulation.max_tip_deviation().tip_mm,
-                        peak_ratio: scheduled.peak_ratio(),
-                        violations: scheduled.motion.limits.samples_in_violation,
-                    })
-                },
-            )
+            steps.step("correcting and scheduling for one [eps]", || {
+                sweep_row(robot, &path, args, eps_threshold)
+            })
         })
         .collect()
+}
+
+/// The outcome of one threshold.
+fn sweep_row(
+    robot: &TriMule,
+    path: &ToolPath,
+    args: &Args,
+    eps_threshold: f64,
+) -> Result<SweepRow, Box<dyn std::error::Error>> {
+    let settings = CorrectionSettings {
+        eps_threshold,
+        samples: args.samples,
+        ..CorrectionSettings::default()
+    };
+    let corrected = correct_path(robot, path, &settings)?;
+    let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
+    let eps_w_mu0 = correct_path(robot, path, &fixed)?.rotation_used();
+    let scheduled = scheduled_motion(robot, &corrected.path, args)?;
+    Ok(SweepRow {
+        eps_threshold,
+        eps_w: corrected.rotation_used(),
+        eps_w_mu0,
+        cycle_time: scheduled.cycle_time(),
+        min_feed: scheduled.min_feed,
+        max_deviation: scheduled.motion.simulation.max_tip_deviation().tip_mm,
+        peak_ratio: scheduled.peak_ratio(),
+        violations: scheduled.motion.limits.samples_in_violation,
+    })
 }
 
 pub(super) fn table(rows: &[SweepRow], args: &Args) -> String {
