@@ -59,11 +59,11 @@ pub use path::{
     surface_error,
 };
 pub use robot::{
-    ForwardSolution, Joint, JointLimits, Joints, Pose, Robot, Solution, cone_angle, floating_frame,
-    precession_nutation,
+    ForwardSolution, Joint, JointLimits, Joints, NutationSample, Pose, Robot,
+    SingularNeighbourhood, Solution, cone_angle, floating_frame, precession_nutation,
 };
 pub use spline::{BSpline, Interpolation, MAX_DEGREE, averaged_knots, centripetal_parameters};
 pub use trimule::{
-    BatchError, ForwardSettings, Geometry, InverseBatch, PassiveLimb, PoseSlices, Stroke,
+    BatchError, ForwardSettings, Geometry, InverseBatch, MuSample, PassiveLimb, PoseSlices, Stroke,
     TaskWorkspace, TriMule, fast_atan2,
 };

@@ -3,10 +3,12 @@ mod batch;
 mod forward;
 mod geometry;
 mod inverse;
+mod mu_map;
 
 pub use atan2::fast_atan2;
 pub use batch::{BatchError, InverseBatch, PoseSlices};
 pub use geometry::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
+pub use mu_map::MuSample;
 
 use nalgebra::{Unit, Vector3};
 use serde::{Deserialize, Serialize};
