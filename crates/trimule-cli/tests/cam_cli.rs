@@ -1,0 +1,240 @@
+//! `trimule check`, `fix` and `plan` on CAM files, from the outside.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn trimule() -> Command {
+    Command::cargo_bin("trimule").unwrap()
+}
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trimule/tests/fixtures")
+}
+
+fn arc() -> PathBuf {
+    fixtures().join("clsf/paper_arc.cls")
+}
+
+/// The paper's placement, Eq. 34.
+const PAPER: [&str; 4] =
+    ["--workpiece-rotation", "-1,0,0,0,1,0,0,0,-1", "--workpiece-offset", "0,0,1350"];
+
+fn json(cmd: &mut Command) -> (i32, serde_json::Value) {
+    let out = cmd.output().unwrap();
+    let value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: {}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (out.status.code().unwrap(), value)
+}
+
+#[test]
+fn check_reports_the_singular_domain_with_exit_status_3() {
+    let (code, v) = json(trimule().arg("check").arg(arc()).args(PAPER).args(["--format", "json"]));
+    assert_eq!(code, 3);
+    assert_eq!(v["clean"], false);
+    assert_eq!(v["summary"]["singular_domains"], 1);
+    let arc_move = &v["operations"][0]["moves"][0];
+    let domain = &arc_move["singular_domains"][0];
+    assert!(
+        domain["first_line"].as_u64().unwrap() <= 57 && domain["last_line"].as_u64().unwrap() >= 57
+    );
+    assert!(arc_move["joint_jumps"].as_array().unwrap().len() >= 2);
+    assert_eq!(v["placement"]["source"], "given");
+    // The text report names the lines too.
+    trimule().arg("check").arg(arc()).args(PAPER).assert().code(3).stdout(
+        predicate::str::contains("singular domain: lines 57-57")
+            .and(predicate::str::contains("problems found")),
+    );
+}
+
+#[test]
+fn fix_then_check_finds_no_singular_domain() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fixed.cls");
+    let (code, v) = json(
+        trimule().arg("fix").arg(arc()).args(PAPER).arg("-o").arg(&out).args(["--format", "json"]),
+    );
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["remaining_singular_domains"], 0);
+    let lines: Vec<u64> = v["corrections"][0]["changed_lines"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_u64().unwrap())
+        .collect();
+    assert_eq!(lines, (54..=62).collect::<Vec<_>>());
+    assert!(v["corrections"][0]["surface_error_mm"].as_f64().unwrap() < 0.01);
+    let (before, after) =
+        (std::fs::read_to_string(arc()).unwrap(), std::fs::read_to_string(&out).unwrap());
+    for (k, (a, b)) in before.lines().zip(after.lines()).enumerate() {
+        if a != b {
+            assert!(lines.contains(&(k as u64 + 1)), "line {} changed", k + 1);
+        }
+    }
+    let (code, v) = json(trimule().arg("check").arg(&out).args(PAPER).args(["--format", "json"]));
+    assert_eq!(v["summary"]["singular_domains"], 0);
+    assert_eq!(v["summary"]["joint_jumps"], 0);
+    // What remains is the constant feed's joint speeds near the singular pass.
+    assert_eq!(code, 3);
+    assert_eq!(v["summary"]["moves_over_limits"], 1);
+}
+
+#[test]
+fn fix_on_a_clean_file_writes_it_unchanged() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = fixtures().join("clsf/five_axis.cls");
+    let out = dir.path().join("same.cls");
+    trimule()
+        .arg("fix")
+        .arg(&input)
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("written unchanged"));
+    assert_eq!(std::fs::read(&input).unwrap(), std::fs::read(&out).unwrap());
+}
+
+#[test]
+fn csv_paths_are_checked_and_fixed_too() {
+    let dir = tempfile::tempdir().unwrap();
+    // The paper's arc as a CSV path, from the CLSF fixture's GOTOs.
+    let mut csv = String::from("x,y,z,i,j,k,feed\n");
+    for line in std::fs::read_to_string(arc()).unwrap().lines().filter(|l| l.starts_with("GOTO/")) {
+        let numbers: Vec<&str> = line[5..].split(',').collect();
+        if numbers.len() == 6 {
+            csv.push_str(&format!("{},1200\n", numbers.join(",")));
+        }
+    }
+    let input = dir.path().join("arc.csv");
+    std::fs::write(&input, &csv).unwrap();
+    let (code, v) = json(trimule().arg("check").arg(&input).args(PAPER).args(["--format", "json"]));
+    assert_eq!((code, v["summary"]["singular_domains"].as_u64()), (3, Some(1)));
+    let out = dir.path().join("fixed.csv");
+    let (code, v) = json(
+        trimule().arg("fix").arg(&input).args(PAPER).arg("-o").arg(&out).args(["--format", "json"]),
+    );
+    assert_eq!((code, v["remaining_singular_domains"].as_u64()), (0, Some(0)));
+    let fixed = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(fixed.lines().count(), csv.lines().count());
+    assert_eq!(fixed.lines().next(), Some("x,y,z,i,j,k,feed"));
+}
+
+#[test]
+fn plan_writes_a_program_within_the_joint_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (nc, traj) = (dir.path().join("arc.nc"), dir.path().join("arc.csv"));
+    let (code, v) = json(
+        trimule()
+            .arg("plan")
+            .arg(arc())
+            .args(PAPER)
+            .arg("--program")
+            .arg(&nc)
+            .arg("--trajectory")
+            .arg(&traj)
+            .args(["--simulate", "--format", "json"]),
+    );
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["limit_violations"], 0);
+    assert_eq!(v["moves"][0]["singular_domains_corrected"], 1);
+    assert!(v["moves"][0]["max_deviation_mm"].as_f64().unwrap() <= 0.05);
+    for joint in ["q1", "q2", "q3", "theta4", "theta5"] {
+        assert!(v["peak_ratio"][joint].as_f64().unwrap() <= 1.0 + 1e-9, "{joint}");
+    }
+    let program = std::fs::read_to_string(&nc).unwrap();
+    let trajectory = std::fs::read_to_string(&traj).unwrap();
+    assert_eq!(
+        program.lines().filter(|l| l.contains(" G01 ")).count(),
+        trajectory.lines().count() - 1
+    );
+    assert_eq!(v["samples"].as_u64().unwrap() as usize, trajectory.lines().count() - 1);
+    assert!(program.contains("(placement given:"));
+}
+
+#[test]
+fn every_reference_file_is_checked_with_a_documented_status() {
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let Ok(entries) = std::fs::read_dir(&data) else {
+        eprintln!("skipped: no reference data at {}", data.display());
+        return;
+    };
+    let mut checked = 0;
+    for entry in entries {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "md") {
+            continue;
+        }
+        let out = trimule().arg("check").arg(&path).output().unwrap();
+        let code = out.status.code().unwrap();
+        assert!(
+            code == 0 || code == 3,
+            "{}: exit {code}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).contains("placement automatic"));
+        checked += 1;
+    }
+    assert!(checked >= 7);
+}
+
+#[test]
+fn malformed_files_are_errors_with_file_and_line_never_panics() {
+    let mut count = 0;
+    for entry in std::fs::read_dir(fixtures().join("malformed")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')) {
+            continue;
+        }
+        let out = trimule().arg("check").arg(&path).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{}: {stderr}", path.display());
+        assert!(!stderr.contains("panicked"), "{}: {stderr}", path.display());
+        assert!(
+            stderr.contains(&*path.file_name().unwrap().to_string_lossy()),
+            "{}: {stderr}",
+            path.display()
+        );
+        assert!(stderr.contains("line "), "{}: {stderr}", path.display());
+        assert!(out.stdout.is_empty());
+        count += 1;
+    }
+    assert!(count >= 30, "{count} malformed inputs");
+    // A 10 MB line and a file cut off inside a record.
+    let dir = tempfile::tempdir().unwrap();
+    let long = dir.path().join("long.cls");
+    std::fs::write(&long, format!("GOTO/{}1,2,3\n", "9".repeat(10 << 20))).unwrap();
+    trimule().arg("check").arg(&long).assert().code(1).stderr(predicate::str::contains("line 1"));
+}
+
+#[test]
+fn bad_placements_and_settings_are_errors() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["--workpiece-rotation", "1,0,0,0,1,0,0,0,2", "--workpiece-offset", "0,0,0"], "rotation"),
+        (&["--workpiece-rotation", "1,0,0", "--workpiece-offset", "0,0,0"], "9 numbers"),
+        (&["--workpiece-offset", "0,0,0"], "go together"),
+        (&["--eps-threshold", "0"], "--eps-threshold"),
+    ];
+    for (args, message) in cases {
+        trimule()
+            .arg("check")
+            .arg(arc())
+            .args(args)
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(message));
+    }
+    trimule()
+        .args(["check", "/nonexistent.cls"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("cannot read"));
+    assert!(Path::new(&arc()).exists());
+}
