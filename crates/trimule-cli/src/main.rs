@@ -39,6 +39,7 @@ enum Command {
     Check(commands::check::Args),
     Fix(commands::fix::Args),
     Plan(commands::plan::Args),
+    Report(commands::report::Args),
     Ik(commands::ik::Args),
     Fk(commands::fk::Args),
     #[command(subcommand)]
@@ -57,6 +58,7 @@ fn main() -> ExitCode {
         Command::Check(args) => commands::check::run(&cli, args),
         Command::Fix(args) => commands::fix::run(&cli, args),
         Command::Plan(args) => commands::plan::run(&cli, args),
+        Command::Report(args) => commands::report::run(&cli, args),
         Command::Ik(args) => commands::ik::run(&cli, args),
         Command::Fk(args) => commands::fk::run(&cli, args),
         Command::Config(command) => commands::config::run(&cli, command),

@@ -45,3 +45,41 @@ impl Drop for Steps {
         self.bar.finish_and_clear();
     }
 }
+
+/// A bar over the stretches of a CAM program, advanced by the library's job functions.
+pub(crate) struct Stretches {
+    bar: ProgressBar,
+}
+
+impl Stretches {
+    /// A bar for `task`; hidden when `quiet` or standard error is not a terminal.
+    pub(crate) fn new(quiet: bool, task: &'static str) -> Self {
+        if quiet || !std::io::stderr().is_terminal() {
+            return Self { bar: ProgressBar::hidden() };
+        }
+        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:24}] {pos}/{len} stretches ({elapsed}, {eta} left)",
+            )
+            .expect("the template is valid")
+            .progress_chars("=> "),
+        );
+        bar.set_message(task);
+        bar.enable_steady_tick(Duration::from_millis(120));
+        Self { bar }
+    }
+}
+
+impl trimule::Progress for Stretches {
+    fn advance(&self, done: usize, total: usize) {
+        self.bar.set_length(total as u64);
+        self.bar.set_position(done as u64);
+    }
+}
+
+impl Drop for Stretches {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}

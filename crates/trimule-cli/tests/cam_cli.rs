@@ -238,3 +238,17 @@ fn bad_placements_and_settings_are_errors() {
         .stderr(predicate::str::contains("cannot read"));
     assert!(Path::new(&arc()).exists());
 }
+
+#[test]
+fn report_of_a_cam_file_is_one_self_contained_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("arc.html");
+    trimule().arg("report").arg(arc()).args(PAPER).arg("-o").arg(&page).assert().success();
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert_eq!(html.matches("<svg").count(), 4, "Figs. 7, 8, 9 and 10");
+    assert!(html.contains("singular domains (lines)") && html.contains("1 (57)"));
+    for external in ["<script", "<link", "src=", "@import", "url("] {
+        assert!(!html.contains(external), "{external}");
+    }
+}

@@ -32,8 +32,9 @@ mod trimule;
 
 pub use cam::{
     CamSettings, DomainFinding, JumpFinding, LimitSummary, MoveCheck, MoveFix, OperationCheck,
-    PathSegment, PlannedMove, PointFinding, ProgramCheck, ProgramFix, ProgramPlan, auto_placement,
-    check_program, fix_program, joint_rapid, path_segments, plan_program,
+    PathSegment, PlannedMove, PointFinding, ProgramCheck, ProgramFix, ProgramPlan, Progress,
+    auto_placement, check_program, check_program_with, fix_program, fix_program_with, joint_rapid,
+    path_segments, plan_program, plan_program_with,
 };
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig, WorkpieceConfig};
 pub use error::{

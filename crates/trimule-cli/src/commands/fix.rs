@@ -6,12 +6,13 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::{ProgramFix, TriMule, check_program, fix_program, read_cl_csv, rewrite_cl_csv};
+use trimule::{ProgramFix, TriMule, check_program, fix_program_with, read_cl_csv, rewrite_cl_csv};
 
 use super::cam::{CamArgs, Job, Parsed, Placement};
 use super::check::{EXIT_PROBLEMS, ReportFormat};
 use crate::Cli;
 use crate::io::{robot_config, write_file, write_stdout};
+use crate::progress::Stretches;
 
 /// Correct the singular domains of a cutter-location file (Sec. 3) and write it back.
 ///
@@ -40,8 +41,14 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(cli)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let fix = fix_program(&job.robot, &program, &placement.frame, &job.settings)
-        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let fix = fix_program_with(
+        &job.robot,
+        &program,
+        &placement.frame,
+        &job.settings,
+        &Stretches::new(cli.quiet, "correcting"),
+    )
+    .map_err(|e| miette!("{}: {e}", job.input.name))?;
     let (bytes, restored) = match &parsed {
         Parsed::Clsf(file) => {
             let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());

@@ -6,3 +6,4 @@ pub(crate) mod fk;
 pub(crate) mod ik;
 pub(crate) mod paper;
 pub(crate) mod plan;
+pub(crate) mod report;

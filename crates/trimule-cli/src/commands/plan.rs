@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
 use trimule::{
-    JointPeak, ProgramPlan, ProgramSettings, plan_program, write_joint_program,
+    JointPeak, ProgramPlan, ProgramSettings, plan_program_with, write_joint_program,
     write_trajectory_csv,
 };
 
@@ -15,6 +15,7 @@ use super::cam::{CamArgs, Placement};
 use super::check::ReportFormat;
 use crate::Cli;
 use crate::io::{robot_config, write_file, write_stdout};
+use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
 /// the feed of every move scheduled within every joint's speed and acceleration limits from
@@ -50,8 +51,15 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(cli)?)?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let plan = plan_program(&job.robot, &program, &placement.frame, &job.settings, args.simulate)
-        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let plan = plan_program_with(
+        &job.robot,
+        &program,
+        &placement.frame,
+        &job.settings,
+        args.simulate,
+        &Stretches::new(cli.quiet, "planning"),
+    )
+    .map_err(|e| miette!("{}: {e}", job.input.name))?;
     if let Some(path) = &args.trajectory {
         write_file(path, &write_trajectory_csv(&plan.samples))?;
     }

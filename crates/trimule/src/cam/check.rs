@@ -1,6 +1,6 @@
 use crate::{
-    ArcLength, CamError, CamSettings, ClProgram, Feed, Joint, JointPeak, KinematicsError, Robot,
-    ToolPath, Trapezoid, WorkpieceFrame, check_joint_limits, find_singular_domains,
+    ArcLength, CamError, CamSettings, ClProgram, Feed, Joint, JointPeak, KinematicsError, Progress,
+    Robot, ToolPath, Trapezoid, WorkpieceFrame, check_joint_limits, find_singular_domains,
     joint_trajectory,
 };
 
@@ -180,6 +180,35 @@ pub fn check_program<R: Robot>(
     frame: &WorkpieceFrame,
     settings: &CamSettings,
 ) -> Result<ProgramCheck, CamError> {
+    check_program_with(robot, program, frame, settings, &())
+}
+
+/// [`check_program`], telling `progress` after each stretch.
+///
+/// # Errors
+/// As [`check_program`].
+///
+/// ```
+/// use std::cell::Cell;
+/// use trimule::{CamSettings, Progress, TriMule, auto_placement, check_program_with, read_cl_csv};
+/// struct Count(Cell<usize>);
+/// impl Progress for Count {
+///     fn advance(&self, done: usize, _total: usize) { self.0.set(done) }
+/// }
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+/// let robot = TriMule::default();
+/// let count = Count(Cell::new(0));
+/// check_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), &count).unwrap();
+/// assert_eq!(count.0.get(), 1);
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn check_program_with<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    progress: &dyn Progress,
+) -> Result<ProgramCheck, CamError> {
     let segments = path_segments(program, frame)?;
     let mut operations: Vec<OperationCheck> = program
         .operations
@@ -191,7 +220,7 @@ pub fn check_program<R: Robot>(
             moves: Vec::new(),
         })
         .collect();
-    for segment in &segments {
+    for (done, segment) in segments.iter().enumerate() {
         let first_point = segment.points[0];
         let feed = move_feed(program, first_point, settings.default_feed);
         let moves = &mut operations[segment.operation].moves;
@@ -223,6 +252,7 @@ pub fn check_program<R: Robot>(
             check.notes.push(format!("split after line {}: {reason}", segment.last_line));
         }
         check_segment(robot, program, segment, feed, settings, check)?;
+        progress.advance(done + 1, segments.len());
     }
     Ok(ProgramCheck { operations })
 }

@@ -1,6 +1,6 @@
 use crate::{
-    AxisChange, CamError, CamSettings, ClProgram, CorrectionSettings, Robot, WorkpieceFrame,
-    cone_angle, correct_path, surface_error,
+    AxisChange, CamError, CamSettings, ClProgram, CorrectionSettings, Progress, Robot,
+    WorkpieceFrame, cone_angle, correct_path, surface_error,
 };
 
 use super::segments::path_segments;
@@ -61,8 +61,34 @@ pub fn fix_program<R: Robot>(
     frame: &WorkpieceFrame,
     settings: &CamSettings,
 ) -> Result<ProgramFix, CamError> {
+    fix_program_with(robot, program, frame, settings, &())
+}
+
+/// [`fix_program`], telling `progress` after each stretch.
+///
+/// # Errors
+/// As [`fix_program`].
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, auto_placement, fix_program_with, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+/// let robot = TriMule::default();
+/// let fix = fix_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), &()).unwrap();
+/// assert!(fix.moves.is_empty());
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn fix_program_with<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    progress: &dyn Progress,
+) -> Result<ProgramFix, CamError> {
     let mut fix = ProgramFix::default();
-    for segment in path_segments(program, frame)? {
+    let segments = path_segments(program, frame)?;
+    let total = segments.len();
+    for (done, segment) in segments.into_iter().enumerate() {
+        progress.advance(done, total);
         let Some(path) = segment.tool_path()? else { continue };
         let correction_settings = CorrectionSettings {
             samples: settings.samples_for(segment.poses.len() - 1),
@@ -123,6 +149,7 @@ pub fn fix_program<R: Robot>(
         }
         fix.moves.push(record);
     }
+    progress.advance(total, total);
     fix.changes.sort_by_key(|c| c.record);
     Ok(fix)
 }

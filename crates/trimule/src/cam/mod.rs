@@ -11,14 +11,25 @@ mod segments;
 
 pub use check::{
     DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding,
-    ProgramCheck, check_program,
+    ProgramCheck, check_program, check_program_with,
 };
-pub use fix::{MoveFix, ProgramFix, fix_program};
+pub use fix::{MoveFix, ProgramFix, fix_program, fix_program_with};
 pub use placement::auto_placement;
-pub use plan::{PlannedMove, ProgramPlan, joint_rapid, plan_program};
+pub use plan::{PlannedMove, ProgramPlan, joint_rapid, plan_program, plan_program_with};
 pub use segments::{PathSegment, path_segments};
 
 use crate::{CorrectionSettings, Periods, ScheduleSettings};
+
+/// Told how far a job over a whole program has come, so a command line can show progress on
+/// a long file. `()` tells nobody.
+pub trait Progress {
+    /// `done` of `total` stretches of the program are finished.
+    fn advance(&self, done: usize, total: usize);
+}
+
+impl Progress for () {
+    fn advance(&self, _done: usize, _total: usize) {}
+}
 
 /// Settings shared by [`check_program`], [`fix_program`] and [`plan_program`].
 #[derive(Debug, Clone, Copy, PartialEq)]

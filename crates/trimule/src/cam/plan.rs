@@ -2,7 +2,7 @@ use std::f64::consts::TAU;
 
 use crate::{
     ArcLength, CamError, CamSettings, ClProgram, CorrectionSettings, FeedProfile, JointLimits,
-    Joints, LimitReport, MotionError, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame,
+    Joints, LimitReport, MotionError, Progress, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame,
     check_joint_limits, correct_path, joint_trajectory, sample_times, schedule_feed,
     simulate_machining,
 };
@@ -110,11 +110,38 @@ pub fn plan_program<R: Robot>(
     settings: &CamSettings,
     simulate: bool,
 ) -> Result<ProgramPlan, CamError> {
+    plan_program_with(robot, program, frame, settings, simulate, &())
+}
+
+/// [`plan_program`], telling `progress` after each stretch.
+///
+/// # Errors
+/// As [`plan_program`].
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, auto_placement, plan_program_with, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+/// let robot = TriMule::default();
+/// let plan = plan_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), false, &()).unwrap();
+/// assert_eq!(plan.moves.len(), 1);
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn plan_program_with<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    simulate: bool,
+    progress: &dyn Progress,
+) -> Result<ProgramPlan, CamError> {
     let period = settings.periods.control;
     let mut samples: Vec<(f64, Joints)> = Vec::new();
     let mut moves = Vec::new();
     let mut rapids = 0;
-    for segment in path_segments(program, frame)? {
+    let segments = path_segments(program, frame)?;
+    let total = segments.len();
+    for (done, segment) in segments.into_iter().enumerate() {
+        progress.advance(done, total);
         let feed = move_feed(program, segment.points[0], settings.default_feed);
         let Some(path) = segment.tool_path()? else {
             // A lone point: go there.
@@ -187,6 +214,7 @@ pub fn plan_program<R: Robot>(
             max_deviation_mm: deviation,
         });
     }
+    progress.advance(total, total);
     let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
     let limits = check_joint_limits(&joints, period, robot.limits());
     Ok(ProgramPlan { samples, moves, rapids, limits })
