@@ -33,8 +33,8 @@ mod trimule;
 pub use cam::{
     CamSettings, DomainFinding, JumpFinding, LimitSummary, MoveCheck, MoveFix, OperationCheck,
     PathSegment, PlannedMove, PointFinding, ProgramCheck, ProgramFix, ProgramPlan, Progress,
-    auto_placement, check_program, check_program_with, fix_program, fix_program_with, joint_rapid,
-    path_segments, plan_program, plan_program_with,
+    auto_placement, check_program, check_program_with, count_singular_domains, fix_program,
+    fix_program_with, joint_rapid, path_segments, plan_program, plan_program_with,
 };
 pub use config::{DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig, WorkpieceConfig};
 pub use error::{

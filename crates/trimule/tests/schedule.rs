@@ -145,3 +145,32 @@ fn papers_corrected_arc_within_every_limit() {
     assert!(fast.duration() <= schedule.duration());
     assert!(robot.limits().speed[3] == 1.5);
 }
+
+/// A grid too coarse for the singular pass lets the 10 ms samples exceed the limits; the
+/// check at the control period refines it there until they do not.
+#[test]
+fn the_check_at_the_control_period_refines_a_coarse_grid() {
+    let robot = TriMule::default();
+    let path = correct_path(
+        &robot,
+        &PaperCase::default().tool_path().unwrap(),
+        &CorrectionSettings::default(),
+    )
+    .unwrap()
+    .path;
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let coarse = ScheduleSettings {
+        angle_resolution_rad: 0.05,
+        leg_resolution_mm: 2.0,
+        max_step_mm: 1.0,
+        ..ScheduleSettings::default()
+    };
+    let unchecked = ScheduleSettings { check_period: None, ..coarse };
+    let (schedule, grid) = schedule_feed(&robot, &path, &arc, &unchecked).unwrap();
+    let run = run_motion(&robot, &path, &arc, &schedule, Periods::default()).unwrap();
+    assert!(run.limits.samples_in_violation > 0, "the coarse grid should miss the peak");
+    let (checked, refined) = schedule_feed(&robot, &path, &arc, &coarse).unwrap();
+    let run = run_motion(&robot, &path, &arc, &checked, Periods::default()).unwrap();
+    assert_eq!(run.limits.samples_in_violation, 0);
+    assert!(refined.len() > grid.len());
+}

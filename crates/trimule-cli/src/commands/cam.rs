@@ -38,9 +38,13 @@ pub(crate) struct CamArgs {
     /// The cone half-angle [eps] of the singular test (Eq. 29), rad.
     #[arg(long, default_value_t = 1e-3, value_name = "RAD")]
     pub(crate) eps_threshold: f64,
-    /// Samples of the path parameter per span between CAM points (at least 10^4 per move).
-    #[arg(long, default_value_t = 10, value_name = "N")]
+    /// Samples of the path parameter per span between CAM points, at least (Eq. 28).
+    #[arg(long, default_value_t = 2, value_name = "N")]
     pub(crate) samples_per_span: usize,
+    /// Samples of the path parameter per millimetre of path, at least: a singular domain
+    /// shorter than their spacing can be missed. At least 10^4 per move in any case.
+    #[arg(long, default_value_t = 20.0, value_name = "N")]
+    pub(crate) samples_per_mm: f64,
     /// Feed where the file gives none (or gives it per revolution), mm/s.
     #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]
     pub(crate) default_feed: f64,
@@ -123,6 +127,7 @@ impl CamArgs {
         positive("accel", self.accel)?;
         positive("period", self.period)?;
         positive("chord-tolerance", self.chord_tolerance)?;
+        positive("samples-per-mm", self.samples_per_mm)?;
         if !(self.limit_fraction > 0.0 && self.limit_fraction <= 1.0) {
             return Err(miette!("--limit-fraction must lie in (0, 1]"));
         }
@@ -139,6 +144,7 @@ impl CamArgs {
                 ..CorrectionSettings::default()
             },
             samples_per_span: self.samples_per_span,
+            samples_per_mm: self.samples_per_mm,
             default_feed: self.default_feed,
             path_accel: self.accel,
             periods: Periods { control: self.period, ..Periods::default() },

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::{ProgramFix, TriMule, check_program, fix_program_with, read_cl_csv, rewrite_cl_csv};
+use trimule::{
+    CamSettings, ProgramFix, count_singular_domains, fix_program_with, read_cl_csv, rewrite_cl_csv,
+};
 
 use super::cam::{CamArgs, Job, Parsed, Placement};
 use super::check::{EXIT_PROBLEMS, ReportFormat};
@@ -18,8 +20,10 @@ use crate::progress::Stretches;
 ///
 /// Only tool axes change, and only at the CAM points inside the support of the rotated
 /// control points of the axis spline; positions never change, and every record that does
-/// not change is written byte for byte (CLSF) or line for line (CSV). The output is checked
-/// again: the summary says whether any singular domain remains.
+/// not change is written byte for byte (CLSF) or line for line (CSV). The output is read back
+/// and checked: if rounding the new axes to the file's decimals left a point in the cone, the
+/// correction is made again with a margin eight times wider (up to three times), and the
+/// summary says whether any singular domain remains.
 ///
 /// Exit status: 0 when the output has no singular domain, 3 when one remains, 1 when the
 /// file cannot be read, corrected or written.
@@ -41,30 +45,46 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(cli)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let fix = fix_program_with(
-        &job.robot,
-        &program,
-        &placement.frame,
-        &job.settings,
-        &Stretches::new(cli.quiet, "correcting"),
-    )
-    .map_err(|e| miette!("{}: {e}", job.input.name))?;
-    let (bytes, restored) = match &parsed {
-        Parsed::Clsf(file) => {
-            let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
-            let summary = file
-                .write(&fix.changes, &mut out)
-                .map_err(|e| miette!("{}: {e}", job.input.name))?;
-            (out, summary.restored.len())
+    // Rounding the new axes to the file's decimals can bring a corrected point back into the
+    // cone: the written file is read back and, if need be, corrected again with a wider margin.
+    let mut settings = job.settings;
+    let mut attempts = 0;
+    let (fix, bytes, restored, remaining) = loop {
+        let fix = fix_program_with(
+            &job.robot,
+            &program,
+            &placement.frame,
+            &settings,
+            &Stretches::new(cli.quiet, "correcting"),
+        )
+        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+        let (bytes, restored) = match &parsed {
+            Parsed::Clsf(file) => {
+                let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
+                let summary = file
+                    .write(&fix.changes, &mut out)
+                    .map_err(|e| miette!("{}: {e}", job.input.name))?;
+                (out, summary.restored.len())
+            }
+            Parsed::Csv => {
+                let text = std::str::from_utf8(&job.input.bytes).into_diagnostic()?;
+                let out = rewrite_cl_csv(text, &program, &fix.changes)
+                    .map_err(|e| miette!("{}: {e}", job.input.name))?;
+                (out.into_bytes(), 0)
+            }
+        };
+        let remaining = if fix.moves.is_empty() {
+            0
+        } else {
+            remaining_domains(&job, &args.cam, &bytes, &placement, &settings)?
+        };
+        if remaining == 0 || attempts == MAX_ATTEMPTS {
+            break (fix, bytes, restored, remaining);
         }
-        Parsed::Csv => {
-            let text = std::str::from_utf8(&job.input.bytes).into_diagnostic()?;
-            let out = rewrite_cl_csv(text, &program, &fix.changes)
-                .map_err(|e| miette!("{}: {e}", job.input.name))?;
-            (out.into_bytes(), 0)
-        }
+        attempts += 1;
+        settings.correction.refine_margin *= 8.0;
     };
-    let remaining = remaining_domains(&job, &args.cam, &bytes, &placement)?;
+    let margin = settings.correction.refine_margin;
     let to_stdout = args.output.as_os_str() == "-";
     if to_stdout {
         write_stdout(std::str::from_utf8(&bytes).into_diagnostic()?)?;
@@ -72,9 +92,15 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         write_file(&args.output, std::str::from_utf8(&bytes).into_diagnostic()?)?;
     }
     let summary = match args.format {
-        ReportFormat::Text => {
-            text_summary(&job.input.name, &args.output, &placement, &fix, restored, remaining)
-        }
+        ReportFormat::Text => text_summary(
+            &job.input.name,
+            &args.output,
+            &placement,
+            &fix,
+            restored,
+            remaining,
+            margin,
+        ),
         ReportFormat::Json => {
             let mut t = serde_json::to_string_pretty(&json_summary(
                 &job.input.name,
@@ -82,6 +108,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
                 &fix,
                 restored,
                 remaining,
+                margin,
             ))
             .into_diagnostic()?;
             t.push('\n');
@@ -96,12 +123,16 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(EXIT_PROBLEMS) })
 }
 
+/// Corrections with a margin eight times wider after a written file failed its check.
+const MAX_ATTEMPTS: usize = 3;
+
 /// Singular domains left in the written file, read back as a user would read it.
 fn remaining_domains(
     job: &Job,
     cam: &CamArgs,
     bytes: &[u8],
     placement: &Placement,
+    settings: &CamSettings,
 ) -> Result<usize> {
     let program = if job.is_csv {
         read_cl_csv(bytes).map_err(|e| miette!("the corrected file does not read back: {e}"))?
@@ -112,10 +143,8 @@ fn remaining_domains(
             .ok_or_else(|| miette!("--chord-tolerance must be a positive number"))?;
         file.program(&options).map_err(|e| miette!("the corrected file does not read back: {e}"))?
     };
-    let robot: &TriMule = &job.robot;
-    let check = check_program(robot, &program, &placement.frame, &job.settings)
-        .map_err(|e| miette!("{e}"))?;
-    Ok(check.operations.iter().flat_map(|o| &o.moves).map(|m| m.domains.len()).sum())
+    count_singular_domains(&job.robot, &program, &placement.frame, settings)
+        .map_err(|e| miette!("{e}"))
 }
 
 fn text_summary(
@@ -125,6 +154,7 @@ fn text_summary(
     fix: &ProgramFix,
     restored: usize,
     remaining: usize,
+    margin: f64,
 ) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{name}: placement {}", placement.describe());
@@ -171,7 +201,7 @@ fn text_summary(
     };
     let _ = writeln!(
         out,
-        "{} axes changed, written to {}; {verdict}",
+        "{} axes changed, written to {}; the corrected path stays {margin:.0e} [eps] beyond the cone; {verdict}",
         fix.changes.len(),
         output.display()
     );
@@ -184,6 +214,7 @@ fn json_summary(
     fix: &ProgramFix,
     restored: usize,
     remaining: usize,
+    margin: f64,
 ) -> serde_json::Value {
     json!({
         "file": name,
@@ -191,6 +222,7 @@ fn json_summary(
         "axes_changed": fix.changes.len(),
         "restored_gotos": restored,
         "remaining_singular_domains": remaining,
+        "refine_margin": margin,
         "corrections": fix.moves.iter().map(|m| json!({
             "first_line": m.first_line,
             "last_line": m.last_line,

@@ -107,7 +107,7 @@ fn featured(
         if longest.is_none_or(|(_, n)| segment.points.len() > n) {
             longest = Some((k, segment.points.len()));
         }
-        let m = settings.min_samples.max(settings.samples_per_span * (segment.points.len() - 1));
+        let m = segment.samples(settings);
         if find_singular_domains(robot, &path, m, settings.correction.eps_threshold)
             .is_ok_and(|(domains, _)| !domains.is_empty())
         {
@@ -119,7 +119,7 @@ fn featured(
     let segment = &segments[k];
     let path = segment.tool_path()?.expect("a stretch of two points or more");
     let correction = CorrectionSettings {
-        samples: settings.min_samples.max(settings.samples_per_span * (segment.points.len() - 1)),
+        samples: segment.samples(settings),
         keep_samples: true,
         ..settings.correction
     };

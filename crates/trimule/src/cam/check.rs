@@ -4,7 +4,7 @@ use crate::{
     joint_trajectory,
 };
 
-use super::segments::{PathSegment, path_segments};
+use super::segments::{PathSegment, map_segments, path_segments};
 
 /// A singular domain (Eq. 29) found in a move, by the CAM lines it spans.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -174,7 +174,7 @@ pub(crate) fn move_feed(program: &ClProgram, first_point: usize, default: f64) -
 /// assert_eq!(check.operations[0].moves[0].points, 3);
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn check_program<R: Robot>(
+pub fn check_program<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
@@ -189,20 +189,20 @@ pub fn check_program<R: Robot>(
 /// As [`check_program`].
 ///
 /// ```
-/// use std::cell::Cell;
+/// use std::sync::atomic::{AtomicUsize, Ordering};
 /// use trimule::{CamSettings, Progress, TriMule, auto_placement, check_program_with, read_cl_csv};
-/// struct Count(Cell<usize>);
+/// struct Count(AtomicUsize);
 /// impl Progress for Count {
-///     fn advance(&self, done: usize, _total: usize) { self.0.set(done) }
+///     fn advance(&self, done: usize, _total: usize) { self.0.fetch_max(done, Ordering::Relaxed); }
 /// }
 /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
 /// let robot = TriMule::default();
-/// let count = Count(Cell::new(0));
+/// let count = Count(AtomicUsize::new(0));
 /// check_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), &count).unwrap();
-/// assert_eq!(count.0.get(), 1);
+/// assert_eq!(count.0.load(Ordering::Relaxed), 1);
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn check_program_with<R: Robot>(
+pub fn check_program_with<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
@@ -210,6 +210,32 @@ pub fn check_program_with<R: Robot>(
     progress: &dyn Progress,
 ) -> Result<ProgramCheck, CamError> {
     let segments = path_segments(program, frame)?;
+    let parts = map_segments(&segments, progress, |segment| {
+        let feed = move_feed(program, segment.points[0], settings.default_feed);
+        let mut part = MoveCheck {
+            move_index: segment.move_index,
+            first_line: segment.first_line,
+            last_line: segment.last_line,
+            points: segment.points.len(),
+            length_mm: 0.0,
+            feed_mm_s: feed,
+            domains: Vec::new(),
+            unreachable: Vec::new(),
+            outside_workspace: Vec::new(),
+            jumps: Vec::new(),
+            limits: Some(LimitSummary {
+                peaks: JointPeak::at_rest(robot.limits()),
+                samples_in_violation: 0,
+                samples: 0,
+                first_violation_line: None,
+            }),
+            notes: Vec::new(),
+        };
+        if let Some(reason) = segment.break_reason {
+            part.notes.push(format!("split after line {}: {reason}", segment.last_line));
+        }
+        check_segment(robot, program, segment, feed, settings, &mut part).map(|()| part)
+    });
     let mut operations: Vec<OperationCheck> = program
         .operations
         .iter()
@@ -220,41 +246,77 @@ pub fn check_program_with<R: Robot>(
             moves: Vec::new(),
         })
         .collect();
-    for (done, segment) in segments.iter().enumerate() {
-        let first_point = segment.points[0];
-        let feed = move_feed(program, first_point, settings.default_feed);
+    for (segment, part) in segments.iter().zip(parts) {
+        let part = part?;
         let moves = &mut operations[segment.operation].moves;
-        if moves.last().is_none_or(|m| m.move_index != segment.move_index) {
-            moves.push(MoveCheck {
-                move_index: segment.move_index,
-                first_line: segment.first_line,
-                last_line: segment.last_line,
-                points: 0,
-                length_mm: 0.0,
-                feed_mm_s: feed,
-                domains: Vec::new(),
-                unreachable: Vec::new(),
-                outside_workspace: Vec::new(),
-                jumps: Vec::new(),
-                limits: Some(LimitSummary {
-                    peaks: JointPeak::at_rest(robot.limits()),
-                    samples_in_violation: 0,
-                    samples: 0,
-                    first_violation_line: None,
-                }),
-                notes: Vec::new(),
-            });
+        match moves.last_mut() {
+            Some(m) if m.move_index == segment.move_index => m.absorb(part),
+            _ => moves.push(part),
         }
-        let check = moves.last_mut().expect("pushed above");
-        check.last_line = segment.last_line;
-        check.points += segment.points.len();
-        if let Some(reason) = segment.break_reason {
-            check.notes.push(format!("split after line {}: {reason}", segment.last_line));
-        }
-        check_segment(robot, program, segment, feed, settings, check)?;
-        progress.advance(done + 1, segments.len());
     }
     Ok(ProgramCheck { operations })
+}
+
+/// Counts the singular domains of a program (Eq. 29), stretch by stretch, without the rest
+/// of [`check_program`]: what `fix` asks of the file it wrote.
+///
+/// # Errors
+/// [`CamError`] for a stretch that cannot be interpolated or sampled.
+///
+/// ```
+/// use trimule::{CamSettings, TriMule, auto_placement, count_singular_domains, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+/// let robot = TriMule::default();
+/// assert_eq!(count_singular_domains(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap(), 0);
+/// # Ok::<(), trimule::ParseError>(())
+/// ```
+pub fn count_singular_domains<R: Robot + Sync>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+) -> Result<usize, CamError> {
+    let segments = path_segments(program, frame)?;
+    map_segments(&segments, &(), |segment| {
+        let Some(path) = segment.tool_path()? else { return Ok(0) };
+        find_singular_domains(
+            robot,
+            &path,
+            segment.samples(settings),
+            settings.correction.eps_threshold,
+        )
+        .map(|(domains, _)| domains.len())
+        .map_err(|e| segment.path_error(e))
+    })
+    .into_iter()
+    .sum()
+}
+
+impl MoveCheck {
+    /// Takes in what a later stretch of the same move found.
+    fn absorb(&mut self, part: MoveCheck) {
+        self.last_line = part.last_line;
+        self.points += part.points;
+        self.length_mm += part.length_mm;
+        self.domains.extend(part.domains);
+        self.unreachable.extend(part.unreachable);
+        self.outside_workspace.extend(part.outside_workspace);
+        self.jumps.extend(part.jumps);
+        self.notes.extend(part.notes);
+        self.limits = match (self.limits.take(), part.limits) {
+            (Some(mut a), Some(b)) => {
+                for (total, peak) in a.peaks.iter_mut().zip(b.peaks) {
+                    total.speed = total.speed.max(peak.speed);
+                    total.accel = total.accel.max(peak.accel);
+                }
+                a.samples_in_violation += b.samples_in_violation;
+                a.samples += b.samples;
+                a.first_violation_line = a.first_violation_line.or(b.first_violation_line);
+                Some(a)
+            }
+            _ => None,
+        };
+    }
 }
 
 fn check_segment<R: Robot>(
@@ -285,7 +347,7 @@ fn check_segment<R: Robot>(
             return Ok(());
         }
     };
-    let m = settings.samples_for(segment.poses.len() - 1);
+    let m = segment.samples(settings);
     match find_singular_domains(robot, &path, m, settings.correction.eps_threshold) {
         Ok((domains, _)) => {
             for d in domains {
@@ -330,18 +392,15 @@ fn check_segment<R: Robot>(
         });
     }
     let report = check_joint_limits(&trajectory.joints(), settings.periods.control, robot.limits());
-    if let Some(summary) = check.limits.as_mut() {
-        for (total, peak) in summary.peaks.iter_mut().zip(report.peaks) {
-            total.speed = total.speed.max(peak.speed);
-            total.accel = total.accel.max(peak.accel);
-        }
-        summary.samples_in_violation += report.samples_in_violation;
-        summary.samples += trajectory.samples.len();
-        if summary.first_violation_line.is_none() {
-            summary.first_violation_line =
-                report.violations.first().map(|v| nearest_line(trajectory.samples[v.index].u));
-        }
-    }
+    check.limits = Some(LimitSummary {
+        peaks: report.peaks,
+        samples_in_violation: report.samples_in_violation,
+        samples: trajectory.samples.len(),
+        first_violation_line: report
+            .violations
+            .first()
+            .map(|v| nearest_line(trajectory.samples[v.index].u)),
+    });
     Ok(())
 }
 

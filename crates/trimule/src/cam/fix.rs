@@ -3,7 +3,7 @@ use crate::{
     WorkpieceFrame, cone_angle, correct_path, surface_error,
 };
 
-use super::segments::path_segments;
+use super::segments::{PathSegment, map_segments, path_segments};
 
 /// What `fix` changed in one stretch of a move.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,7 +55,7 @@ pub struct ProgramFix {
 /// assert!(fix.changes.is_empty()); // nowhere near the singular axis
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn fix_program<R: Robot>(
+pub fn fix_program<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
@@ -77,79 +77,95 @@ pub fn fix_program<R: Robot>(
 /// assert!(fix.moves.is_empty());
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn fix_program_with<R: Robot>(
+pub fn fix_program_with<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
     settings: &CamSettings,
     progress: &dyn Progress,
 ) -> Result<ProgramFix, CamError> {
-    let mut fix = ProgramFix::default();
     let segments = path_segments(program, frame)?;
-    let total = segments.len();
-    for (done, segment) in segments.into_iter().enumerate() {
-        progress.advance(done, total);
-        let Some(path) = segment.tool_path()? else { continue };
-        let correction_settings = CorrectionSettings {
-            samples: settings.samples_for(segment.poses.len() - 1),
-            keep_samples: false,
-            ..settings.correction
-        };
-        let correction =
-            correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
-        if correction.rotations.is_empty() {
-            continue;
+    let fixes = map_segments(&segments, progress, |segment| {
+        fix_segment(robot, program, frame, settings, segment)
+    });
+    let mut fix = ProgramFix::default();
+    for result in fixes {
+        if let Some((record, changes)) = result? {
+            fix.moves.push(record);
+            fix.changes.extend(changes);
         }
-        let corrected = &correction.path;
-        let knots = corrected.axis_spline().knots();
-        let degree = corrected.axis_spline().degree();
-        let last = corrected.axis_spline().control_points().len() - 1;
-        let supports: Vec<(f64, f64, bool)> = correction
-            .rotations
-            .iter()
-            .map(|r| {
-                let (lo, hi) = (*r.span.control_points.start(), *r.span.control_points.end());
-                (knots[lo], knots[hi + degree + 1], hi == last)
-            })
-            .collect();
-        let mut record = MoveFix {
-            operation: segment.operation,
-            move_index: segment.move_index,
-            first_line: segment.first_line,
-            last_line: segment.last_line,
-            domains: correction.domains.len(),
-            rotation_used: correction.rotation_used(),
-            changed_lines: Vec::new(),
-            max_axis_change: 0.0,
-            surface_error_mm: program.operations[segment.operation]
-                .tool_radius()
-                .map(|r| surface_error(r, correction.rotation_used())),
-            generated_points_skipped: 0,
-        };
-        for (k, &u) in corrected.params().iter().enumerate() {
-            // The support is [start, end), and the last control point also reaches u = 1.
-            let inside = supports
-                .iter()
-                .any(|&(start, end, at_end)| u >= start && (u < end || (at_end && u <= end)));
-            if !inside {
-                continue;
-            }
-            let point = &program.points[segment.points[k]];
-            if point.generated {
-                record.generated_points_skipped += 1;
-                continue;
-            }
-            let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
-            let axis = frame.cam_axis(&pose.axis().into_inner());
-            let old = nalgebra::Unit::new_normalize(point.axis);
-            record.max_axis_change =
-                record.max_axis_change.max(cone_angle(&nalgebra::Unit::new_normalize(axis), &old));
-            record.changed_lines.push(point.line);
-            fix.changes.push(AxisChange { record: point.record, axis });
-        }
-        fix.moves.push(record);
     }
-    progress.advance(total, total);
     fix.changes.sort_by_key(|c| c.record);
     Ok(fix)
+}
+
+/// The correction of one stretch and its new CAM axes; `None` when it has no singular
+/// domain.
+fn fix_segment<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    segment: &PathSegment,
+) -> Result<Option<(MoveFix, Vec<AxisChange>)>, CamError> {
+    let Some(path) = segment.tool_path()? else { return Ok(None) };
+    let correction_settings = CorrectionSettings {
+        samples: segment.samples(settings),
+        keep_samples: false,
+        ..settings.correction
+    };
+    let correction =
+        correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+    if correction.rotations.is_empty() {
+        return Ok(None);
+    }
+    let corrected = &correction.path;
+    let knots = corrected.axis_spline().knots();
+    let degree = corrected.axis_spline().degree();
+    let last = corrected.axis_spline().control_points().len() - 1;
+    let supports: Vec<(f64, f64, bool)> = correction
+        .rotations
+        .iter()
+        .map(|r| {
+            let (lo, hi) = (*r.span.control_points.start(), *r.span.control_points.end());
+            (knots[lo], knots[hi + degree + 1], hi == last)
+        })
+        .collect();
+    let mut record = MoveFix {
+        operation: segment.operation,
+        move_index: segment.move_index,
+        first_line: segment.first_line,
+        last_line: segment.last_line,
+        domains: correction.domains.len(),
+        rotation_used: correction.rotation_used(),
+        changed_lines: Vec::new(),
+        max_axis_change: 0.0,
+        surface_error_mm: program.operations[segment.operation]
+            .tool_radius()
+            .map(|r| surface_error(r, correction.rotation_used())),
+        generated_points_skipped: 0,
+    };
+    let mut changes = Vec::new();
+    for (k, &u) in corrected.params().iter().enumerate() {
+        // The support is [start, end), and the last control point also reaches u = 1.
+        let inside = supports
+            .iter()
+            .any(|&(start, end, at_end)| u >= start && (u < end || (at_end && u <= end)));
+        if !inside {
+            continue;
+        }
+        let point = &program.points[segment.points[k]];
+        if point.generated {
+            record.generated_points_skipped += 1;
+            continue;
+        }
+        let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
+        let axis = frame.cam_axis(&pose.axis().into_inner());
+        let old = nalgebra::Unit::new_normalize(point.axis);
+        record.max_axis_change =
+            record.max_axis_change.max(cone_angle(&nalgebra::Unit::new_normalize(axis), &old));
+        record.changed_lines.push(point.line);
+        changes.push(AxisChange { record: point.record, axis });
+    }
+    Ok(Some((record, changes)))
 }

@@ -11,7 +11,7 @@ mod segments;
 
 pub use check::{
     DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding,
-    ProgramCheck, check_program, check_program_with,
+    ProgramCheck, check_program, check_program_with, count_singular_domains,
 };
 pub use fix::{MoveFix, ProgramFix, fix_program, fix_program_with};
 pub use placement::auto_placement;
@@ -21,8 +21,9 @@ pub use segments::{PathSegment, path_segments};
 use crate::{CorrectionSettings, Periods, ScheduleSettings};
 
 /// Told how far a job over a whole program has come, so a command line can show progress on
-/// a long file. `()` tells nobody.
-pub trait Progress {
+/// a long file. `()` tells nobody. Stretches are worked on in parallel, so it is told from
+/// several threads.
+pub trait Progress: Sync {
     /// `done` of `total` stretches of the program are finished.
     fn advance(&self, done: usize, total: usize);
 }
@@ -35,10 +36,13 @@ impl Progress for () {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CamSettings {
     /// The correction of Sec. 3 (`[eps]`, method); its `samples` is replaced per path by
-    /// `max(min_samples, samples_per_span x spans)` and its samples are never kept.
+    /// [`CamSettings::samples_for`] and its samples are never kept.
     pub correction: CorrectionSettings,
-    /// Samples of `u` per knot span of a path (the paper's case has 100).
+    /// At least this many samples of `u` per knot span of a path.
     pub samples_per_span: usize,
+    /// At least this many samples of `u` per millimetre of path: a singular domain narrower
+    /// than their spacing can be missed (the paper's arc, 174.5 mm, has a domain 0.85 mm long).
+    pub samples_per_mm: f64,
     /// At least this many segments of `u` per path (the paper's `m = 10^4`).
     pub min_samples: usize,
     /// Feed where the file gives none or gives it per revolution, mm/s.
@@ -52,12 +56,14 @@ pub struct CamSettings {
 }
 
 impl Default for CamSettings {
-    /// The paper's `[eps] = 10^-3` rad and method, 10 samples per span and at least 10^4,
+    /// The paper's `[eps] = 10^-3` rad and method, 2 samples per span, 20 per mm and at least
+    /// 10^4 per path,
     /// 20 mm/s where the file gives no feed, 200 mm/s², 10 ms and 1 ms.
     fn default() -> Self {
         Self {
             correction: CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() },
-            samples_per_span: 10,
+            samples_per_span: 2,
+            samples_per_mm: 20.0,
             min_samples: 10_000,
             default_feed: 20.0,
             path_accel: 200.0,
@@ -68,8 +74,17 @@ impl Default for CamSettings {
 }
 
 impl CamSettings {
-    /// `m` for a path of `spans` knot spans.
-    fn samples_for(&self, spans: usize) -> usize {
-        self.min_samples.max(self.samples_per_span.saturating_mul(spans)).max(1)
+    /// `m` (Eq. 28) for a path of `spans` knot spans and `length_mm` of chords.
+    ///
+    /// ```
+    /// let settings = trimule::CamSettings::default();
+    /// assert_eq!(settings.samples_for(100, 174.5), 10_000); // the paper's case
+    /// assert_eq!(settings.samples_for(8_000, 400.0), 16_000);
+    /// ```
+    #[must_use]
+    pub fn samples_for(&self, spans: usize, length_mm: f64) -> usize {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let by_length = (self.samples_per_mm * length_mm).ceil().min(1e12) as usize;
+        self.min_samples.max(self.samples_per_span.saturating_mul(spans)).max(by_length).max(1)
     }
 }

@@ -8,7 +8,7 @@ use crate::{
 };
 
 use super::check::move_feed;
-use super::segments::path_segments;
+use super::segments::{PathSegment, map_segments, path_segments};
 
 /// One planned stretch of a cutting move.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,7 +103,7 @@ pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64
 /// assert_eq!(plan.limits.samples_in_violation, 0);
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn plan_program<R: Robot>(
+pub fn plan_program<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
@@ -126,7 +126,7 @@ pub fn plan_program<R: Robot>(
 /// assert_eq!(plan.moves.len(), 1);
 /// # Ok::<(), trimule::ParseError>(())
 /// ```
-pub fn plan_program_with<R: Robot>(
+pub fn plan_program_with<R: Robot + Sync>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
@@ -135,56 +135,22 @@ pub fn plan_program_with<R: Robot>(
     progress: &dyn Progress,
 ) -> Result<ProgramPlan, CamError> {
     let period = settings.periods.control;
+    let segments = path_segments(program, frame)?;
+    // The stretches are planned side by side, then joined in order.
+    let pieces = map_segments(&segments, progress, |segment| {
+        plan_segment(robot, program, settings, simulate, segment)
+    });
     let mut samples: Vec<(f64, Joints)> = Vec::new();
     let mut moves = Vec::new();
     let mut rapids = 0;
-    let segments = path_segments(program, frame)?;
-    let total = segments.len();
-    for (done, segment) in segments.into_iter().enumerate() {
-        progress.advance(done, total);
-        let feed = move_feed(program, segment.points[0], settings.default_feed);
-        let Some(path) = segment.tool_path()? else {
-            // A lone point: go there.
-            let joints = robot
-                .inverse_within_stroke(&segment.poses[0])
-                .map_err(|source| CamError::Point { line: segment.first_line, source })?
-                .joints;
-            append_rapid(&mut samples, &mut rapids, joints, robot.limits(), period);
-            continue;
+    for (segment, piece) in segments.iter().zip(pieces) {
+        let (mut joints, times, planned) = match piece? {
+            Piece::Point(joints) => {
+                append_rapid(&mut samples, &mut rapids, joints, robot.limits(), period);
+                continue;
+            }
+            Piece::Stretch { joints, times, planned } => (joints, times, planned),
         };
-        let correction_settings = CorrectionSettings {
-            samples: settings.samples_for(segment.poses.len() - 1),
-            keep_samples: false,
-            ..settings.correction
-        };
-        let correction =
-            correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
-        let path = correction.path;
-        let motion = || -> Result<_, MotionError> {
-            let arc = ArcLength::new(path.tip_spline())?;
-            let schedule_settings =
-                ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
-            let (schedule, _) = schedule_feed(robot, &path, &arc, &schedule_settings)?;
-            let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
-            let deviation = if simulate {
-                let sim = simulate_machining(
-                    robot,
-                    &path,
-                    &arc,
-                    &trajectory,
-                    settings.periods.simulation,
-                )?;
-                Some(sim.max_tip_deviation().tip_mm)
-            } else {
-                None
-            };
-            let ramp = feed * feed / (2.0 * settings.path_accel);
-            let min_feed = schedule.min_feed_between(ramp, arc.length() - ramp);
-            Ok((arc.length(), trajectory, deviation, min_feed))
-        };
-        let (length, trajectory, deviation, min_feed) =
-            motion().map_err(|e| segment.motion_error(e))?;
-        let mut joints = trajectory.joints();
         if let Some(&(_, previous)) = samples.last() {
             // Start the C and A axes on the branch nearest where the machine is.
             let turns4 = ((previous.theta4 - joints[0].theta4) / TAU).round();
@@ -197,27 +163,86 @@ pub fn plan_program_with<R: Robot>(
         }
         // The stretch's first sample is where the rapid ended; time runs on from there.
         let (start_t, skip) = samples.last().map_or((0.0, 0), |(t, _)| (*t, 1));
-        samples.extend(
-            trajectory.samples.iter().zip(&joints).skip(skip).map(|(s, j)| (start_t + s.t, *j)),
-        );
+        samples.extend(times.iter().zip(&joints).skip(skip).map(|(t, j)| (start_t + t, *j)));
+        let end_t = samples.last().map_or(0.0, |(t, _)| *t);
         moves.push(PlannedMove {
+            start_t,
+            end_t,
+            first_line: segment.first_line,
+            last_line: segment.last_line,
+            ..planned
+        });
+    }
+    let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
+    let limits = check_joint_limits(&joints, period, robot.limits());
+    Ok(ProgramPlan { samples, moves, rapids, limits })
+}
+
+/// One stretch planned on its own: a lone point to go to, or a motion from rest to rest.
+enum Piece {
+    Point(Joints),
+    Stretch { joints: Vec<Joints>, times: Vec<f64>, planned: PlannedMove },
+}
+
+fn plan_segment<R: Robot>(
+    robot: &R,
+    program: &ClProgram,
+    settings: &CamSettings,
+    simulate: bool,
+    segment: &PathSegment,
+) -> Result<Piece, CamError> {
+    let period = settings.periods.control;
+    let feed = move_feed(program, segment.points[0], settings.default_feed);
+    let Some(path) = segment.tool_path()? else {
+        let solution = robot
+            .inverse_within_stroke(&segment.poses[0])
+            .map_err(|source| CamError::Point { line: segment.first_line, source })?;
+        return Ok(Piece::Point(solution.joints));
+    };
+    let correction_settings = CorrectionSettings {
+        samples: segment.samples(settings),
+        keep_samples: false,
+        ..settings.correction
+    };
+    let correction =
+        correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+    let path = correction.path;
+    let motion = || -> Result<_, MotionError> {
+        let arc = ArcLength::new(path.tip_spline())?;
+        let schedule_settings =
+            ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
+        let (schedule, _) = schedule_feed(robot, &path, &arc, &schedule_settings)?;
+        let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
+        let deviation = if simulate {
+            let sim =
+                simulate_machining(robot, &path, &arc, &trajectory, settings.periods.simulation)?;
+            Some(sim.max_tip_deviation().tip_mm)
+        } else {
+            None
+        };
+        let ramp = feed * feed / (2.0 * settings.path_accel);
+        let min_feed = schedule.min_feed_between(ramp, arc.length() - ramp);
+        Ok((arc.length(), trajectory, deviation, min_feed))
+    };
+    let (length, trajectory, deviation, min_feed) =
+        motion().map_err(|e| segment.motion_error(e))?;
+    Ok(Piece::Stretch {
+        joints: trajectory.joints(),
+        times: trajectory.samples.iter().map(|s| s.t).collect(),
+        planned: PlannedMove {
             operation: segment.operation,
             move_index: segment.move_index,
             first_line: segment.first_line,
             last_line: segment.last_line,
-            start_t,
-            end_t: samples.last().map_or(0.0, |(t, _)| *t),
+            start_t: 0.0,
+            end_t: 0.0,
             length_mm: length,
             feed_mm_s: feed,
             min_feed_mm_s: min_feed,
             domains_corrected: correction.domains.len(),
             max_deviation_mm: deviation,
-        });
-    }
-    progress.advance(total, total);
-    let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
-    let limits = check_joint_limits(&joints, period, robot.limits());
-    Ok(ProgramPlan { samples, moves, rapids, limits })
+        },
+    })
 }
 
 /// Appends a joint rapid from the last sample to `to` (or starts the motion at `to`).

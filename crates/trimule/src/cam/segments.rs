@@ -45,6 +45,22 @@ impl PathSegment {
             .map_err(|source| self.path_error(source))
     }
 
+    /// `m` for this segment's path (Eq. 28).
+    ///
+    /// ```
+    /// use trimule::{CamSettings, WorkpieceFrame, path_segments, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1000,0,0,0,0,1\n")?;
+    /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
+    /// let segment = &path_segments(&program, &frame).unwrap()[0];
+    /// assert_eq!(segment.samples(&CamSettings::default()), 20_000);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn samples(&self, settings: &crate::CamSettings) -> usize {
+        let length: f64 = self.poses.windows(2).map(|w| (w[1].tip() - w[0].tip()).norm()).sum();
+        settings.samples_for(self.poses.len().saturating_sub(1), length)
+    }
+
     /// A path error on this segment, with its lines.
     pub(crate) fn path_error(&self, source: crate::PathError) -> CamError {
         CamError::Path { first_line: self.first_line, last_line: self.last_line, source }
@@ -123,4 +139,30 @@ pub fn path_segments(
         }
     }
     Ok(segments)
+}
+
+/// `work` on every segment, on the threads of the rayon pool when the `parallel` feature is
+/// on, the results in segment order; `progress` hears of each finished segment.
+pub(crate) fn map_segments<T: Send>(
+    segments: &[PathSegment],
+    progress: &dyn crate::Progress,
+    work: impl Fn(&PathSegment) -> T + Sync + Send,
+) -> Vec<T> {
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = segments.len();
+    let run = |segment: &PathSegment| {
+        let result = work(segment);
+        let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress.advance(finished, total);
+        result
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        segments.par_iter().map(run).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        segments.iter().map(run).collect()
+    }
 }

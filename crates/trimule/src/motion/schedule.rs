@@ -21,6 +21,14 @@ pub struct ScheduleSettings {
     /// The fraction of each joint limit planned for; below 1 it leaves room for the
     /// discretisation and for the controller.
     pub limit_fraction: f64,
+    /// The control period the schedule is checked at: sampled there, the joints must keep
+    /// within their (full) limits, or the grid is refined around each violation and the
+    /// schedule computed again. `None` skips the check, and so does a `limit_fraction` of 1,
+    /// which leaves no room to meet the limits between grid points.
+    pub check_period: Option<f64>,
+    /// At most this many refinements of the grid; they also stop when the grid has grown
+    /// twentyfold.
+    pub max_refinements: usize,
 }
 
 impl Default for ScheduleSettings {
@@ -28,7 +36,7 @@ impl Default for ScheduleSettings {
     /// of leg and 0.5 mrad of wrist; derivatives over 1 um; 99 % of each limit, because on
     /// this grid the sampled motion exceeds the planned limits by up to about 0.6 % (the
     /// constraints hold at the grid points, not between them; the excess shrinks in proportion
-    /// to the grid step).
+    /// to the grid step); checked at the 10 ms control period, refined up to 6 times.
     fn default() -> Self {
         Self {
             feed: 20.0,
@@ -38,6 +46,8 @@ impl Default for ScheduleSettings {
             angle_resolution_rad: 5e-4,
             derivative_step_mm: 1e-3,
             limit_fraction: 0.99,
+            check_period: Some(0.01),
+            max_refinements: 6,
         }
     }
 }
@@ -82,21 +92,74 @@ pub fn schedule_feed<R: Robot>(
     if !(resolution.iter().all(|&r| positive(r))
         && positive(settings.max_step_mm)
         && positive(settings.derivative_step_mm)
-        && positive(settings.limit_fraction))
+        && positive(settings.limit_fraction)
+        && settings.check_period.is_none_or(positive))
     {
         return Err(MotionError::InvalidSettings {
             reason: "grid resolutions, steps and the limit fraction must be positive".into(),
         });
     }
+    let limits = robot.limits();
+    let planned = ScheduleLimits {
+        speed: limits.speed.map(|v| v * settings.limit_fraction),
+        accel: limits.accel.map(|a| a * settings.limit_fraction),
+        feed: settings.feed,
+        path_accel: settings.path_accel,
+    };
+    // Stretches of the path where the grid is made finer, and by how much.
+    let mut zones: Vec<(f64, f64, f64)> = Vec::new();
+    let mut round = 0;
+    let mut first_size = None;
+    loop {
+        let grid = build_grid(robot, path, arc_length, settings, &resolution, &zones)?;
+        let schedule = time_optimal_schedule(&grid, &planned)?;
+        let size = *first_size.get_or_insert(grid.len());
+        let period = match settings.check_period {
+            Some(p) if settings.limit_fraction < 1.0 => p,
+            _ => return Ok((schedule, grid)),
+        };
+        if round == settings.max_refinements || grid.len() > 20 * size {
+            return Ok((schedule, grid));
+        }
+        let trajectory = crate::joint_trajectory(robot, path, arc_length, &schedule, period)?;
+        let report = crate::check_joint_limits(&trajectory.joints(), period, limits);
+        if report.violations.is_empty() {
+            return Ok((schedule, grid));
+        }
+        let samples = &trajectory.samples;
+        for v in &report.violations {
+            // A stretch a few control periods wide around the violation, four times finer.
+            let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
+            let (lo, hi) = (at(v.index.saturating_sub(3)), at(v.index + 3));
+            zones.push((lo - 1e-3, hi + 1e-3, 0.25));
+        }
+        round += 1;
+    }
+}
+
+/// The adaptive grid: from each point the next is as far as the joint derivatives there
+/// allow, times the refinement factors of the zones it lies in, halved again when the new
+/// point's derivatives would have asked for less than half.
+fn build_grid<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    resolution: &[f64; 5],
+    zones: &[(f64, f64, f64)],
+) -> Result<Vec<GridPoint>, MotionError> {
     let length = arc_length.length();
     let derivatives =
         |s: f64| joint_derivatives(robot, path, arc_length, s, settings.derivative_step_mm);
     let step_for = |p: &GridPoint| {
-        (0..5).fold(settings.max_step_mm, |step, j| {
-            let by_speed = resolution[j] / p.dq[j].abs();
-            let by_curvature = (2.0 * resolution[j] / p.ddq[j].abs()).sqrt();
-            step.min(by_speed).min(by_curvature)
-        })
+        let refined =
+            zones.iter().filter(|z| (z.0..=z.1).contains(&p.s)).map(|z| z.2).product::<f64>();
+        refined
+            * (0..5).fold(settings.max_step_mm, |step, j| {
+                let by_speed = resolution[j] / p.dq[j].abs();
+                let by_curvature = (2.0 * resolution[j] / p.ddq[j].abs()).sqrt();
+                step.min(by_speed).min(by_curvature)
+            })
     };
     // Below this a step makes no progress in double precision along the path.
     let min_step = (length * 1e-12).max(1e-9);
@@ -113,15 +176,7 @@ pub fn schedule_feed<R: Robot>(
         };
         grid.push(next);
     }
-    let limits = robot.limits();
-    let limits = ScheduleLimits {
-        speed: limits.speed.map(|v| v * settings.limit_fraction),
-        accel: limits.accel.map(|a| a * settings.limit_fraction),
-        feed: settings.feed,
-        path_accel: settings.path_accel,
-    };
-    let schedule = time_optimal_schedule(&grid, &limits)?;
-    Ok((schedule, grid))
+    Ok(grid)
 }
 
 /// Joint values at arc length `s`, with the wrist angles on the branch nearest `reference`.

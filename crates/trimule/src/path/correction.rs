@@ -26,7 +26,10 @@ pub struct CorrectionSettings {
     pub method: CorrectionMethod,
     /// How many detect-and-rotate passes may be made before giving up.
     pub max_passes: usize,
-    /// Extra rotation of each refinement pass, as a fraction of `[eps]`.
+    /// How far above `[eps]` the corrected path must stay, as a fraction of `[eps]`: the
+    /// check after the rotation asks `eps_new > [eps] (1 + refine_margin)`, so that rounding
+    /// the new axes to a file's decimals cannot bring them back into the cone. Also the extra
+    /// rotation of each refinement pass.
     pub refine_margin: f64,
     /// Keep every sample of the path before and after (for plots and Fig. 7's data). Without
     /// them the correction scans the path in constant memory, as a file of a million points
@@ -192,8 +195,10 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 /// `E + eps_w [s x]` is its first-order form.
 ///
 /// Then it checks: Eq. 26 is first order, so the new path is sampled again and any sample
-/// still at or inside the cone starts a refinement pass, which turns the control points of that
-/// (small) domain by the shortfall, `([eps] - eps_min)/(1 + mu)` plus `refine_margin [eps]`.
+/// with `eps_new <= [eps] (1 + refine_margin)` starts a refinement pass, which turns the
+/// control points of that (small) domain by the shortfall, `([eps] (1 + refine_margin) -
+/// eps_min)/(1 + mu)` plus `refine_margin [eps]`. Every sample of the result is beyond that
+/// target, "slightly larger than [eps]" as the paper asks.
 /// Domains whose control-point ranges overlap are merged into one rotation about the axis of
 /// their most singular sample; a domain that touches an end of the path rotates the first or
 /// last control points, so the end pose's axis changes too. Control points outside the
@@ -233,6 +238,8 @@ pub fn correct_path<R: Robot>(
         return Err(PathError::InvalidSettings { reason: "at least one segment (m >= 1)".into() });
     }
     let degree = path.axis_spline().degree();
+    // Where the corrected path must stay beyond; the original domains use [eps] itself (Eq. 29).
+    let target = threshold * (1.0 + settings.refine_margin);
     let before = Scanner::new(robot, path, m, threshold).scan(0..=m, settings.keep_samples)?;
     let (domains_before, min_eps_before) = (before.domains.clone(), before.min_eps);
 
@@ -264,7 +271,7 @@ pub fn correct_path<R: Robot>(
             let angle = if pass == 0 {
                 threshold / (1.0 + mu)
             } else {
-                (threshold - domain.eps_min) / (1.0 + mu) + settings.refine_margin * threshold
+                (target - domain.eps_min) / (1.0 + mu) + settings.refine_margin * threshold
             };
             let rotation = Rotation3::from_axis_angle(&s, angle);
             for q in &mut control_points[span.control_points.clone()] {
@@ -277,7 +284,7 @@ pub fn correct_path<R: Robot>(
             current.with_axis_spline(current.axis_spline().with_control_points(control_points))?;
         // Only the supports of the rotated control points can have changed; overlapping
         // supports are scanned as one, so that no domain is cut in two.
-        let scanner = Scanner::new(robot, &current, m, threshold);
+        let scanner = Scanner::new(robot, &current, m, target);
         let knots = current.axis_spline().knots();
         let mut ranges: Vec<std::ops::RangeInclusive<usize>> = rotated
             .iter()
@@ -302,7 +309,7 @@ pub fn correct_path<R: Robot>(
     let after = if rotations.is_empty() {
         Scan { samples: before.samples.clone(), ..before.clone() }
     } else {
-        Scanner::new(robot, &current, m, threshold).scan(0..=m, settings.keep_samples)?
+        Scanner::new(robot, &current, m, target).scan(0..=m, settings.keep_samples)?
     };
     if !after.domains.is_empty() {
         let worst = &after.domains[0];

@@ -168,7 +168,10 @@ impl ToolPath {
     /// # Ok::<(), trimule::PathError>(())
     /// ```
     pub fn pose_at(&self, u: f64) -> Result<Pose, PathError> {
-        Pose::try_new(self.tip.evaluate(u), self.axis.evaluate(u))
+        // The two splines share their knots, so one span search and one basis serve both.
+        let span = self.tip.find_span(u);
+        let basis = self.tip.basis_functions(span, u);
+        Pose::try_new(self.tip.combine(span, &basis), self.axis.combine(span, &basis))
             .map_err(|source| PathError::Kinematics { u, source })
     }
 

@@ -48,8 +48,8 @@ pub fn precession_nutation(n: &Unit<Vector3<f64>>, psi: f64, eps: f64) -> Unit<V
 }
 
 /// The cone angle `eps = arccos(w . n)` between a tool axis and a singular axis (Eq. 29),
-/// computed as `atan2(|n x w|, n . w)`, which keeps full precision near `eps = 0` where
-/// `arccos` loses half the digits.
+/// computed as `atan2(|n x w|, n . w)` (with [`crate::fast_atan2`]), which keeps full
+/// precision near `eps = 0` where `arccos` loses half the digits.
 ///
 /// ```
 /// use nalgebra::{Unit, Vector3};
@@ -59,7 +59,7 @@ pub fn precession_nutation(n: &Unit<Vector3<f64>>, psi: f64, eps: f64) -> Unit<V
 /// ```
 #[must_use]
 pub fn cone_angle(w: &Unit<Vector3<f64>>, n: &Unit<Vector3<f64>>) -> f64 {
-    n.cross(w).norm().atan2(n.dot(w))
+    crate::fast_atan2(n.cross(w).norm(), n.dot(w))
 }
 
 #[cfg(test)]

@@ -198,11 +198,26 @@ impl BSpline {
     #[must_use]
     pub fn evaluate(&self, u: f64) -> Vector3<f64> {
         let span = self.find_span(u);
-        let n = self.basis_functions(span, u);
+        self.combine(span, &self.basis_functions(span, u))
+    }
+
+    /// `sum N_{i,p} Q_i` over a span's basis functions: two curves on the same knots (a tool
+    /// path's tips and axes) share one [`BSpline::find_span`] and one
+    /// [`BSpline::basis_functions`].
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
+    /// let span = c.find_span(0.25);
+    /// assert_eq!(c.combine(span, &c.basis_functions(span, 0.25)), c.evaluate(0.25));
+    /// # Ok::<(), trimule::SplineError>(())
+    /// ```
+    #[must_use]
+    pub fn combine(&self, span: usize, basis: &[f64; MAX_DEGREE + 1]) -> Vector3<f64> {
         let first = span - self.degree;
         let mut point = Vector3::zeros();
         for (r, q) in self.control_points[first..=span].iter().enumerate() {
-            point += n[r] * q;
+            point += basis[r] * q;
         }
         point
     }

@@ -32,17 +32,25 @@ pub(crate) struct Lexed<'a> {
     pub line: u64,
     /// The content: the lines with comments, continuation marks and line endings removed.
     pub content: Cow<'a, str>,
-    /// Where each stretch of `content` came from.
-    pub pieces: Vec<Piece>,
+    /// Where the first stretch of `content` came from.
+    first: Piece,
+    /// Where the stretches of continuation lines came from: empty, and so never allocated,
+    /// for the one-line records that make up nearly every file.
+    more: Vec<Piece>,
     /// The text after `$$` when the whole record is a comment.
     pub comment: Option<&'a str>,
     text: &'a str,
 }
 
 impl Lexed<'_> {
+    /// Where each stretch of `content` came from, in order.
+    pub(crate) fn pieces(&self) -> impl DoubleEndedIterator<Item = &Piece> {
+        std::iter::once(&self.first).chain(&self.more)
+    }
+
     /// The physical line and the 1-based character column of a byte offset in `content`.
     pub(crate) fn position(&self, offset: usize) -> (u64, String) {
-        let Some(piece) = self.pieces.iter().rev().find(|p| p.logical_start <= offset) else {
+        let Some(piece) = self.pieces().rev().find(|p| p.logical_start <= offset) else {
             return (self.line, "1".to_owned());
         };
         let abs = (piece.start + (offset - piece.logical_start)).min(self.text.len());
@@ -59,8 +67,7 @@ impl Lexed<'_> {
     /// The byte ranges of the lexed text that hold `range` of `content`, in order. A range
     /// that crosses a continuation comes back in several parts.
     pub(crate) fn source_ranges(&self, range: Range<usize>) -> Vec<Range<usize>> {
-        self.pieces
-            .iter()
+        self.pieces()
             .filter_map(|p| {
                 let lo = range.start.max(p.logical_start);
                 let hi = range.end.min(p.logical_start + p.len);
@@ -73,8 +80,7 @@ impl Lexed<'_> {
     /// The byte offset in the lexed text just after `offset` bytes of `content`: where text
     /// inserted there goes (before a continuation mark, not after it).
     pub(crate) fn source_offset(&self, offset: usize) -> usize {
-        self.pieces
-            .iter()
+        self.pieces()
             .find(|p| p.logical_start <= offset && offset <= p.logical_start + p.len)
             .map_or(self.raw.len(), |p| p.start + (offset - p.logical_start))
     }
@@ -86,19 +92,22 @@ pub(crate) struct Lexer<'a> {
     pos: usize,
     line: u64,
     failed: bool,
+    /// Whether `text` starts the file, where a byte-order mark may stand.
+    at_file_start: bool,
 }
 
 impl<'a> Lexer<'a> {
-    /// Lexes `text`, whose first line is line `first_line`.
+    /// Lexes `text`, whose first line is line `first_line` of the file.
     pub(crate) fn new(text: &'a str, first_line: u64) -> Self {
-        Self { text, pos: 0, line: first_line, failed: false }
+        Self { text, pos: 0, line: first_line, failed: false, at_file_start: first_line == 1 }
     }
 
     fn next_record(&mut self) -> Result<Lexed<'a>, ParseError> {
         let text = self.text;
         let start = self.pos;
         let first_line = self.line;
-        let mut pieces: Vec<Piece> = Vec::with_capacity(1);
+        let mut first: Option<Piece> = None;
+        let mut more: Vec<Piece> = Vec::new();
         let mut logical = 0;
         let mut comment = None;
         loop {
@@ -114,23 +123,32 @@ impl<'a> Lexer<'a> {
             }
             check_text(body, self.line)?;
             // A byte-order mark is part of the first record's bytes but not of its content.
-            let skip = if line_start == 0 && body.starts_with('\u{feff}') { 3 } else { 0 };
+            let skip = if self.at_file_start && line_start == 0 && body.starts_with('\u{feff}') {
+                3
+            } else {
+                0
+            };
             let body = &body[skip..];
             let code_len = body.find("$$").unwrap_or(body.len());
             let code = &body[..code_len];
-            if pieces.is_empty() && code.trim().is_empty() && code_len < body.len() {
+            if first.is_none() && code.trim().is_empty() && code_len < body.len() {
                 comment = Some(&body[code_len + 2..]);
             }
             let trimmed = code.trim_end();
             let continued = trimmed.ends_with('$');
             let len = if continued { trimmed.len() - 1 } else { code_len };
-            pieces.push(Piece {
+            let piece = Piece {
                 logical_start: logical,
                 start: line_start + skip,
                 len,
                 line: self.line,
                 line_start,
-            });
+            };
+            if first.is_none() {
+                first = Some(piece);
+            } else {
+                more.push(piece);
+            }
             logical += len;
             self.pos = next;
             if had_newline {
@@ -151,12 +169,26 @@ impl<'a> Lexer<'a> {
                 ));
             }
         }
-        let content = if let [p] = pieces.as_slice() {
-            Cow::Borrowed(&text[p.start..p.start + p.len])
+        let first = first.expect("every record has a first line");
+        let content = if more.is_empty() {
+            Cow::Borrowed(&text[first.start..first.start + first.len])
         } else {
-            Cow::Owned(pieces.iter().map(|p| &text[p.start..p.start + p.len]).collect())
+            Cow::Owned(
+                std::iter::once(&first)
+                    .chain(&more)
+                    .map(|p| &text[p.start..p.start + p.len])
+                    .collect(),
+            )
         };
-        Ok(Lexed { raw: &text[start..self.pos], line: first_line, content, pieces, comment, text })
+        Ok(Lexed {
+            raw: &text[start..self.pos],
+            line: first_line,
+            content,
+            first,
+            more,
+            comment,
+            text,
+        })
     }
 }
 
@@ -274,6 +306,14 @@ impl<'c> Statement<'c> {
 /// Describes a field for a message.
 pub(crate) fn quoted(field: &str) -> String {
     format!("\"{}\"", shown(field))
+}
+
+/// Whether the line that ends at byte `newline` of `text` (a `\n`) is continued by a `$`.
+pub(crate) fn continues(text: &str, newline: usize) -> bool {
+    let start = text[..newline].rfind('\n').map_or(0, |p| p + 1);
+    let body = text[start..newline].trim_end_matches('\r');
+    let code = body.find("$$").map_or(body, |c| &body[..c]);
+    code.trim_end().ends_with('$')
 }
 
 #[cfg(test)]

@@ -102,13 +102,9 @@ pub struct ClsfFile<'a> {
 /// ```
 pub fn parse_clsf(bytes: &[u8]) -> Result<ClsfFile<'_>, ParseError> {
     let text = lexer::check_utf8(bytes)?;
-    // One record per line at most: reserving that avoids doubling the vector while it grows.
-    let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
-    let mut records = Vec::with_capacity(lines.min(bytes.len() / 2 + 1));
-    for lexed in lexer::Lexer::new(text, 1) {
-        let lexed = lexed?;
-        let kind = records::parse_record(&lexed)?;
-        records.push(Record { raw: lexed.raw, line: lexed.line, kind });
+    let mut records = Vec::new();
+    for part in parse_chunks(text) {
+        records.extend(part?);
     }
     if records.iter().all(|r| matches!(r.kind, RecordKind::Blank)) {
         return Err(ParseError::at_line(
@@ -116,8 +112,63 @@ pub fn parse_clsf(bytes: &[u8]) -> Result<ClsfFile<'_>, ParseError> {
             "empty input: no records (expected CLSF/APT text such as GOTO/x,y,z)",
         ));
     }
-    records.shrink_to_fit();
     Ok(ClsfFile { text, records })
+}
+
+/// The records of `text` in order, one vector per chunk. A large text is cut into chunks at
+/// line ends that no `$` continues, and the chunks are parsed side by side (with the
+/// `parallel` feature); each knows the line it starts on.
+fn parse_chunks<'a>(text: &'a str) -> Vec<Result<Vec<Record<'a>>, ParseError>> {
+    const CHUNK: usize = 1 << 20;
+    let mut starts = vec![(0, 1u64)];
+    let mut line = 1;
+    let mut from = 0;
+    while text.len() - from > 2 * CHUNK {
+        let mut cut = from + CHUNK;
+        let Some(mut newline) = text[cut..].find('\n').map(|p| cut + p) else { break };
+        while lexer::continues(text, newline) {
+            match text[newline + 1..].find('\n') {
+                Some(p) => newline += 1 + p,
+                None => break,
+            }
+        }
+        cut = newline + 1;
+        if cut >= text.len() {
+            break;
+        }
+        line += text.as_bytes()[from..cut].iter().filter(|&&b| b == b'\n').count() as u64;
+        starts.push((cut, line));
+        from = cut;
+    }
+    let chunks: Vec<(&'a str, u64)> = starts
+        .iter()
+        .enumerate()
+        .map(|(k, &(start, line))| {
+            let end = starts.get(k + 1).map_or(text.len(), |&(e, _)| e);
+            (&text[start..end], line)
+        })
+        .collect();
+    let parse = |&(chunk, first_line): &(&'a str, u64)| -> Result<Vec<Record<'a>>, ParseError> {
+        // One record per line at most: reserving that avoids doubling the vector.
+        let lines = chunk.bytes().filter(|&b| b == b'\n').count() + 1;
+        let mut records = Vec::with_capacity(lines);
+        for lexed in lexer::Lexer::new(chunk, first_line) {
+            let lexed = lexed?;
+            let kind = records::parse_record(&lexed)?;
+            records.push(Record { raw: lexed.raw, line: lexed.line, kind });
+        }
+        records.shrink_to_fit();
+        Ok(records)
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        chunks.par_iter().map(parse).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        chunks.iter().map(parse).collect()
+    }
 }
 
 impl<'a> ClsfFile<'a> {
