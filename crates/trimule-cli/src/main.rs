@@ -25,6 +25,11 @@ struct Cli {
     #[arg(long, global = true, value_name = "FILE")]
     robot: Option<std::path::PathBuf>,
 
+    /// Threads for the work done in parallel (stretches of a CAM file, batches of poses);
+    /// all the machine's cores by default.
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
+
     /// No progress bars on standard error (they are also hidden when it is not a terminal).
     #[arg(long, short, global = true)]
     quiet: bool,
@@ -53,6 +58,13 @@ fn main() -> ExitCode {
     }))
     .expect("the report handler is set once");
     let cli = Cli::parse();
+    if let Some(threads) = cli.threads
+        && (threads == 0
+            || rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().is_err())
+    {
+        eprintln!("error: --threads must be at least 1");
+        return ExitCode::from(io::EXIT_ERROR);
+    }
     let result = match &cli.command {
         Command::Paper(args) => commands::paper::run(&cli, args),
         Command::Check(args) => commands::check::run(&cli, args),

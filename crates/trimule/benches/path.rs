@@ -5,7 +5,10 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use trimule::{CorrectionSettings, Interpolation, PaperCase, TriMule, correct_path};
+use trimule::{
+    ArcLength, CorrectionSettings, Interpolation, PaperCase, ScheduleSettings, TriMule,
+    correct_path, schedule_feed,
+};
 
 /// `count` tool tips along a wavy line, about 0.5 mm apart.
 fn tips(count: usize) -> Vec<Vector3<f64>> {
@@ -51,6 +54,15 @@ fn evaluate_and_sample(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     group.bench_function("correct_paper_case", |b| {
         b.iter(|| black_box(correct_path(&robot, &path, &CorrectionSettings::default()).unwrap()));
+    });
+    let corrected = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap().path;
+    let arc = ArcLength::new(corrected.tip_spline()).unwrap();
+    group.bench_function("schedule_paper_case", |b| {
+        b.iter(|| {
+            black_box(
+                schedule_feed(&robot, &corrected, &arc, &ScheduleSettings::default()).unwrap(),
+            )
+        });
     });
     group.finish();
 }

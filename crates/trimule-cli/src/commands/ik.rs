@@ -4,8 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
-use nalgebra::Vector3;
-use trimule::{Pose, Robot, read_numeric_csv};
+use trimule::{Joints, PoseSlices, Robot, read_numeric_csv};
 
 use crate::Cli;
 use crate::io::{Format, Table, read_input, robot, write_stdout};
@@ -39,16 +38,42 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let input = read_input(args.input.as_deref())?;
     let rows = read_numeric_csv(input.bytes.as_slice(), ["x", "y", "z", "wx", "wy", "wz"])
         .map_err(|e| miette!("{}: {e}", input.name))?;
+    // One column per coordinate for the batch inverse, which runs on every thread.
+    let column = |c: usize| rows.iter().map(|r| r.values[c]).collect::<Vec<f64>>();
+    let cols: Vec<Vec<f64>> = (0..6).map(column).collect();
+    let poses = PoseSlices {
+        x: &cols[0],
+        y: &cols[1],
+        z: &cols[2],
+        wx: &cols[3],
+        wy: &cols[4],
+        wz: &cols[5],
+    };
+    let at = |k: usize, e: &trimule::KinematicsError| {
+        miette!("{}: line {}: {e}", input.name, rows[k].line)
+    };
+    let b = robot.inverse_batch_parallel(poses).map_err(|e| at(e.index, &e.source))?;
     let mut table = Table { columns: COLUMNS, rows: Vec::with_capacity(rows.len()) };
-    for row in rows {
-        let [x, y, z, wx, wy, wz] = row.values;
-        let at = |e: trimule::KinematicsError| miette!("{}: line {}: {e}", input.name, row.line);
-        let pose = Pose::try_new(Vector3::new(x, y, z), Vector3::new(wx, wy, wz)).map_err(at)?;
-        let s = robot.inverse_within_stroke(&pose).map_err(at)?;
-        let j = s.joints;
-        let p = s.passive;
+    for k in 0..rows.len() {
+        let joints = Joints {
+            q1: b.q1[k],
+            q2: b.q2[k],
+            q3: b.q3[k],
+            theta4: b.theta4[k],
+            theta5: b.theta5[k],
+        };
+        robot.check_stroke(&joints).map_err(|e| at(k, &e))?;
         table.rows.push(vec![
-            j.q1, j.q2, j.q3, p.q4, p.theta1, p.theta2, j.theta4, j.theta5, s.eps, s.mu,
+            b.q1[k],
+            b.q2[k],
+            b.q3[k],
+            b.q4[k],
+            b.theta1[k],
+            b.theta2[k],
+            b.theta4[k],
+            b.theta5[k],
+            b.eps[k],
+            b.mu[k],
         ]);
     }
     write_stdout(&table.render(args.format))?;

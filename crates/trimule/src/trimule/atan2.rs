@@ -40,10 +40,11 @@ const SERIES: [[f64; 4]; 4] = {
 pub fn fast_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let (hi, lo) = (ax.max(ay), ax.min(ay));
+    // t = lo/hi and its reduction (sqrt 3 t - 1)/(t + sqrt 3), each with one division.
+    let reduce = lo > TAN_PI_12 * hi;
+    let (num, den) = if reduce { (SQRT_3 * lo - hi, lo + SQRT_3 * hi) } else { (lo, hi) };
     // (0, 0) gives 0, as libm does.
-    let t = if hi > 0.0 { lo / hi } else { 0.0 };
-    let reduce = t > TAN_PI_12;
-    let r = if reduce { (SQRT_3 * t - 1.0) / (t + SQRT_3) } else { t };
+    let r = if den > 0.0 { num / den } else { 0.0 };
     let z = r * r;
     let (z2, z4) = (z * z, z * z * z * z);
     // Not mul_add: without FMA in the baseline x86-64 target it is a slow libm call.

@@ -124,25 +124,30 @@ struct Lane {
 #[inline(always)]
 fn lane(g: &Geometry, p: [f64; 6]) -> Lane {
     let [x, y, z, wx, wy, wz] = p;
-    let w_norm = (wx * wx + wy * wy + wz * wz).sqrt();
-    let (wx, wy, wz) = (wx / w_norm, wy / w_norm, wz / w_norm);
+    // Each normalisation divides once and multiplies: divisions are the slowest lanes.
+    let inv_w = 1.0 / (wx * wx + wy * wy + wz * wz).sqrt();
+    let (wx, wy, wz) = (wx * inv_w, wy * inv_w, wz * inv_w);
     // Eq. 4: r_Q; Eq. 22: n.
     let (qx, qy, qz) = (x - g.d_w * wx, y - g.d_w * wy, z - g.d_w * wz);
     let rq = (qx * qx + qy * qy + qz * qz).sqrt();
-    let (nx, ny, nz) = (qx / rq, qy / rq, qz / rq);
+    let inv_rq = 1.0 / rq;
+    let (nx, ny, nz) = (qx * inv_rq, qy * inv_rq, qz * inv_rq);
     // Eqs. 5-6: v along the part of n normal to w.
     let cos_eps = nx * wx + ny * wy + nz * wz;
     let (px, py, pz) = (nx - cos_eps * wx, ny - cos_eps * wy, nz - cos_eps * wz);
     let sin_eps = (px * px + py * py + pz * pz).sqrt();
-    let (vx, vy, vz) = (px / sin_eps, py / sin_eps, pz / sin_eps);
+    let inv_sin = 1.0 / sin_eps;
+    let (vx, vy, vz) = (px * inv_sin, py * inv_sin, pz * inv_sin);
     let (ux, uy, uz) = (vy * wz - vz * wy, vz * wx - vx * wz, vx * wy - vy * wx);
     // Eqs. 4, 7-8: r_P, q4, s34 = (l, m, n).
     let (rx, ry, rz) = (qx - g.d_v * vx, qy - g.d_v * vy, qz - g.d_v * vz);
     let rp = (rx * rx + ry * ry + rz * rz).sqrt();
     let q4 = rp - g.e;
-    let (l, m, n) = (rx / rp, ry / rp, rz / rp);
+    let inv_rp = 1.0 / rp;
+    let (l, m, n) = (rx * inv_rp, ry * inv_rp, rz * inv_rp);
     let c2 = (m * m + n * n).sqrt();
-    let (s1, c1) = (-m / c2, n / c2);
+    let inv_c2 = 1.0 / c2;
+    let (s1, c1) = (-m * inv_c2, n * inv_c2);
     // Eq. 2: x34 = s24 x s34, s24 = (0, c1, s1).
     let (x34x, x34y, x34z) = (c2, s1 * l, -c1 * l);
     let theta1 = fast_atan2(-m, n);
@@ -167,10 +172,57 @@ fn lane(g: &Geometry, p: [f64; 6]) -> Lane {
 
 /// Poses solved side by side: the inner loops run over fixed-size arrays of this many
 /// lanes, which the compiler maps onto SIMD registers.
-const LANES: usize = 8;
+const LANES: usize = 16;
+
+/// [`solve_lanes`] compiled for AVX-512 or AVX2 where the CPU has them (eight or four poses
+/// per instruction instead of SSE2's two), else as built. All run the same operations in the
+/// same order, without fused multiply-adds, so the results are the same to the bit.
+#[allow(unsafe_code)]
+fn solve_lanes_fastest(
+    g: &Geometry,
+    poses: PoseSlices<'_>,
+    start: usize,
+    out: [&mut [f64]; 10],
+) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: `solve_lanes_avx512` only needs AVX-512F, which the CPU has.
+            return unsafe { solve_lanes_avx512(g, poses, start, out) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `solve_lanes_avx2` only needs AVX2, which the CPU has.
+            return unsafe { solve_lanes_avx2(g, poses, start, out) };
+        }
+    }
+    solve_lanes(g, poses, start, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn solve_lanes_avx512(
+    g: &Geometry,
+    poses: PoseSlices<'_>,
+    start: usize,
+    out: [&mut [f64]; 10],
+) -> Option<usize> {
+    solve_lanes(g, poses, start, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_lanes_avx2(
+    g: &Geometry,
+    poses: PoseSlices<'_>,
+    start: usize,
+    out: [&mut [f64]; 10],
+) -> Option<usize> {
+    solve_lanes(g, poses, start, out)
+}
 
 /// Solves the poses from `start` on into the output columns (as long as the columns), and
 /// returns the index of the first pose that failed.
+#[inline(always)]
 fn solve_lanes(
     g: &Geometry,
     poses: PoseSlices<'_>,
@@ -187,8 +239,12 @@ fn solve_lanes(
         let width = LANES.min(n - done);
         let mut block = [[0.0; LANES]; 6];
         for (b, column) in block.iter_mut().zip(&inputs) {
-            for k in 0..LANES {
-                b[k] = column[done + k.min(width - 1)];
+            if width == LANES {
+                b.copy_from_slice(&column[done..done + LANES]);
+            } else {
+                for (k, lane) in b.iter_mut().enumerate() {
+                    *lane = column[done + k.min(width - 1)];
+                }
             }
         }
         let mut values = [[0.0; LANES]; 10];
@@ -263,7 +319,7 @@ impl TriMule {
         };
         out.resize(n);
         let first_bad =
-            solve_lanes(&self.geometry, poses, 0, out.columns_mut().map(Vec::as_mut_slice));
+            solve_lanes_fastest(&self.geometry, poses, 0, out.columns_mut().map(Vec::as_mut_slice));
         match first_bad {
             None => Ok(()),
             Some(index) => Err(BatchError { index, source: self.scalar_error(poses, index) }),
@@ -306,7 +362,7 @@ impl TriMule {
         let first_bad = chunks
             .into_par_iter()
             .enumerate()
-            .filter_map(|(c, chunk)| solve_lanes(&g, poses, c * CHUNK, chunk))
+            .filter_map(|(c, chunk)| solve_lanes_fastest(&g, poses, c * CHUNK, chunk))
             .min();
         match first_bad {
             None => Ok(out),
@@ -322,6 +378,52 @@ impl TriMule {
             Err(e) => e,
             // Rounding put the pose on the other side of a threshold than the scalar code.
             Ok(_) => KinematicsError::Singular { sin_eps: SINGULAR_SIN_EPS },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The dispatched build gives the plain build's results to the bit.
+    #[test]
+    fn every_build_gives_the_same_bits() {
+        let g = Geometry::default();
+        let n = 1000;
+        let cols: Vec<Vec<f64>> = (0..6)
+            .map(|c| {
+                (0..n)
+                    .map(|k| {
+                        #[allow(clippy::cast_precision_loss)]
+                        let t = k as f64 / n as f64;
+                        match c {
+                            0 => 300.0 * (5.0 * t).sin(),
+                            1 => -190.0 + 300.0 * (3.0 * t).cos(),
+                            2 => 1450.0 + 100.0 * t,
+                            3 => 0.2 * (7.0 * t).sin(),
+                            4 => 0.2 * (11.0 * t).cos(),
+                            _ => 1.0,
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let poses = PoseSlices {
+            x: &cols[0],
+            y: &cols[1],
+            z: &cols[2],
+            wx: &cols[3],
+            wy: &cols[4],
+            wz: &cols[5],
+        };
+        let (mut a, mut b) = (InverseBatch::default(), InverseBatch::default());
+        a.resize(n);
+        b.resize(n);
+        assert_eq!(solve_lanes(&g, poses, 0, a.columns_mut().map(Vec::as_mut_slice)), None);
+        assert_eq!(solve_lanes_fastest(&g, poses, 0, b.columns_mut().map(Vec::as_mut_slice)), None);
+        for (x, y) in a.columns_mut().iter().zip(b.columns_mut().iter()) {
+            assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
         }
     }
 }

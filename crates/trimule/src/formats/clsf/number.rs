@@ -22,6 +22,9 @@ pub(crate) fn parse_number(field: &str) -> Result<f64, NumberError> {
     if field.is_empty() {
         return Err(NumberError::Empty);
     }
+    if let Some(value) = short_decimal(field.as_bytes()) {
+        return Ok(value);
+    }
     if !is_apt_number(field.as_bytes()) {
         let lower = field.trim_start_matches(['+', '-']).to_ascii_lowercase();
         return Err(if matches!(lower.as_str(), "nan" | "inf" | "infinity") {
@@ -35,6 +38,44 @@ pub(crate) fn parse_number(field: &str) -> Result<f64, NumberError> {
         Ok(_) => Err(NumberError::NonFinite),
         Err(_) => Err(NumberError::NotANumber),
     }
+}
+
+/// `10^k` for `k <= 22`, all exact in f64.
+const POWERS_OF_TEN: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The common case, as CAM systems write nearly every number: a sign, at most 15 digits and
+/// a point, no exponent. The digits make an integer below 2^53 and the power of ten is exact,
+/// so their one division rounds correctly (Clinger's fast path), as `f64::from_str` would;
+/// anything else returns `None` for the general parser.
+fn short_decimal(b: &[u8]) -> Option<f64> {
+    let (negative, digits) = match b.first()? {
+        b'-' => (true, &b[1..]),
+        b'+' => (false, &b[1..]),
+        _ => (false, b),
+    };
+    let mut mantissa: u64 = 0;
+    let mut count = 0;
+    let mut decimals = None;
+    for (k, &c) in digits.iter().enumerate() {
+        match c {
+            b'0'..=b'9' => {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                count += 1;
+            }
+            b'.' if decimals.is_none() => decimals = Some(digits.len() - k - 1),
+            _ => return None,
+        }
+    }
+    let decimals = decimals.unwrap_or(0);
+    if count == 0 || count > 15 || decimals >= POWERS_OF_TEN.len() {
+        return None;
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let value = mantissa as f64 / POWERS_OF_TEN[decimals];
+    Some(if negative { -value } else { value })
 }
 
 fn is_apt_number(b: &[u8]) -> bool {
@@ -95,6 +136,58 @@ pub(crate) fn shown(field: &str) -> String {
     match field.char_indices().nth(MAX) {
         None => field.to_owned(),
         Some((cut, _)) => format!("{}...", &field[..cut]),
+    }
+}
+
+#[cfg(test)]
+mod fast_path_tests {
+    use super::*;
+
+    /// The fast path gives `f64::from_str`'s value to the bit, signed zeros included.
+    #[test]
+    fn short_decimals_match_the_standard_parser() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for k in 0..200_000u64 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let digits = 1 + (state >> 60) as usize % 15;
+            let point = (state >> 40) as usize % (digits + 1);
+            let mantissa = (state >> 8) % 10u64.pow(digits as u32);
+            let mut text = format!("{mantissa:0digits$}");
+            if point < digits {
+                text.insert(digits - point, '.');
+            }
+            if k % 3 == 0 {
+                text.insert(0, '-');
+            }
+            let ours = parse_number(&text).unwrap();
+            let std: f64 = text.parse().unwrap();
+            assert_eq!(ours.to_bits(), std.to_bits(), "{text}");
+        }
+        for text in [
+            "0",
+            "-0",
+            "-0.0000",
+            "+1.5",
+            ".5",
+            "5.",
+            "123456789012345",
+            "0.0000000000000000000001",
+            "0.00000000000000000000001",
+        ] {
+            assert_eq!(
+                parse_number(text).unwrap().to_bits(),
+                text.parse::<f64>().unwrap().to_bits(),
+                "{text}"
+            );
+        }
+        assert_eq!(parse_number("1234567890123456.0").unwrap(), 1_234_567_890_123_456.0);
+        assert!(
+            parse_number("1.2.3").is_err()
+                && parse_number("-").is_err()
+                && parse_number(".").is_err()
+        );
     }
 }
 
