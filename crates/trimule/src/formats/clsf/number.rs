@@ -61,7 +61,8 @@ fn short_decimal(b: &[u8]) -> Option<f64> {
     let mut decimals = None;
     for (k, &c) in digits.iter().enumerate() {
         match c {
-            b'0'..=b'9' => {
+            // More than 15 digits leave the fast path before the integer can overflow.
+            b'0'..=b'9' if count < 15 => {
                 mantissa = mantissa * 10 + u64::from(c - b'0');
                 count += 1;
             }
@@ -70,7 +71,7 @@ fn short_decimal(b: &[u8]) -> Option<f64> {
         }
     }
     let decimals = decimals.unwrap_or(0);
-    if count == 0 || count > 15 || decimals >= POWERS_OF_TEN.len() {
+    if count == 0 || decimals >= POWERS_OF_TEN.len() {
         return None;
     }
     #[allow(clippy::cast_precision_loss)]
