@@ -5,7 +5,9 @@ use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
-use trimule::{RobotConfig, TriMule};
+use trimule::{
+    Joints, ProgramSettings, RobotConfig, TriMule, write_joint_program, write_trajectory_csv,
+};
 
 use crate::Cli;
 
@@ -68,6 +70,41 @@ pub(crate) fn write_file(path: &PathBuf, text: &str) -> Result<()> {
     fs::write(path, text)
         .into_diagnostic()
         .wrap_err_with(|| format!("cannot write {}", path.display()))
+}
+
+/// Writes a joint motion where asked: the trajectory as CSV and the joint NC program, whose
+/// header comments carry `about` (what the program is), how to read its address words, and the
+/// robot configuration.
+pub(crate) fn write_motion(
+    trajectory: Option<&PathBuf>,
+    program: Option<&PathBuf>,
+    samples: &[(f64, Joints)],
+    about: Vec<String>,
+    config: &RobotConfig,
+) -> Result<()> {
+    if let Some(path) = trajectory {
+        write_file(path, &write_trajectory_csv(samples))?;
+    }
+    if let Some(path) = program {
+        let mut about = about.into_iter();
+        let title = about.next().unwrap_or_default();
+        let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
+        header.extend(about);
+        header.push("U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned());
+        header.push("robot configuration:".to_owned());
+        header.extend(
+            config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
+        );
+        let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
+        write_file(
+            path,
+            &write_joint_program(
+                &joints,
+                &ProgramSettings { header, ..ProgramSettings::default() },
+            ),
+        )?;
+    }
+    Ok(())
 }
 
 /// Whether an error is a closed pipe on standard output (`trimule ... | head`): a normal end.

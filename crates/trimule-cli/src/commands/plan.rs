@@ -6,15 +6,12 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::{
-    JointPeak, ProgramPlan, ProgramSettings, plan_program_with, write_joint_program,
-    write_trajectory_csv,
-};
+use trimule::{JointPeak, ProgramPlan, plan_program_with};
 
 use super::cam::{CamArgs, Placement};
 use super::check::ReportFormat;
 use crate::Cli;
-use crate::io::{robot_config, write_file, write_stdout};
+use crate::io::{robot_config, write_motion, write_stdout};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -60,32 +57,18 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         &Stretches::new(cli.quiet, "planning"),
     )
     .map_err(|e| miette!("{}: {e}", job.input.name))?;
-    if let Some(path) = &args.trajectory {
-        write_file(path, &write_trajectory_csv(&plan.samples))?;
-    }
-    if let Some(path) = &args.program {
-        let mut header = vec![
-            format!("trimule {}: joint program of {}", env!("CARGO_PKG_VERSION"), job.input.name),
-            format!(
-                "one block every {} s; feed scheduled within the joint limits",
-                args.cam.period
-            ),
-            format!("placement {}", placement.describe()),
-            "U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned(),
-            "robot configuration:".to_owned(),
-        ];
-        header.extend(
-            job.config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
-        );
-        let joints: Vec<_> = plan.samples.iter().map(|(_, j)| *j).collect();
-        write_file(
-            path,
-            &write_joint_program(
-                &joints,
-                &ProgramSettings { header, ..ProgramSettings::default() },
-            ),
-        )?;
-    }
+    let about = vec![
+        format!("joint program of {}", job.input.name),
+        format!("one block every {} s; feed scheduled within the joint limits", args.cam.period),
+        format!("placement {}", placement.describe()),
+    ];
+    write_motion(
+        args.trajectory.as_ref(),
+        args.program.as_ref(),
+        &plan.samples,
+        about,
+        &job.config,
+    )?;
     let text = match args.format {
         ReportFormat::Text => text_summary(&job.input.name, &placement, &plan),
         ReportFormat::Json => {

@@ -1,6 +1,6 @@
 use crate::{
-    AxisChange, CamError, CamSettings, ClProgram, CorrectionSettings, Progress, Robot,
-    WorkpieceFrame, cone_angle, correct_path, surface_error,
+    AxisChange, CamError, CamSettings, ClProgram, Progress, Robot, WorkpieceFrame, cone_angle,
+    surface_error,
 };
 
 use super::segments::{PathSegment, map_segments, path_segments};
@@ -109,13 +109,7 @@ fn fix_segment<R: Robot>(
     segment: &PathSegment,
 ) -> Result<Option<(MoveFix, Vec<AxisChange>)>, CamError> {
     let Some(path) = segment.tool_path()? else { return Ok(None) };
-    let correction_settings = CorrectionSettings {
-        samples: segment.samples(settings),
-        keep_samples: false,
-        ..settings.correction
-    };
-    let correction =
-        correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+    let correction = segment.correct(robot, &path, settings)?;
     if correction.rotations.is_empty() {
         return Ok(None);
     }

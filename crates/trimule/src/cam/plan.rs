@@ -1,10 +1,9 @@
 use std::f64::consts::TAU;
 
 use crate::{
-    ArcLength, CamError, CamSettings, ClProgram, CorrectionSettings, FeedProfile, JointLimits,
-    Joints, LimitReport, MotionError, Progress, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame,
-    check_joint_limits, correct_path, joint_trajectory, sample_times, schedule_feed,
-    simulate_machining,
+    ArcLength, CamError, CamSettings, ClProgram, FeedProfile, JointLimits, Joints, LimitReport,
+    MotionError, Progress, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame, check_joint_limits,
+    joint_trajectory, sample_times, schedule_feed, simulate_machining,
 };
 
 use super::check::move_feed;
@@ -199,13 +198,7 @@ fn plan_segment<R: Robot>(
             .map_err(|source| CamError::Point { line: segment.first_line, source })?;
         return Ok(Piece::Point(solution.joints));
     };
-    let correction_settings = CorrectionSettings {
-        samples: segment.samples(settings),
-        keep_samples: false,
-        ..settings.correction
-    };
-    let correction =
-        correct_path(robot, &path, &correction_settings).map_err(|e| segment.path_error(e))?;
+    let correction = segment.correct(robot, &path, settings)?;
     let path = correction.path;
     let motion = || -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;

@@ -61,6 +61,24 @@ impl PathSegment {
         settings.samples_for(self.poses.len().saturating_sub(1), length)
     }
 
+    /// The segment's path corrected (Sec. 3) at its sampling density, without kept samples.
+    ///
+    /// # Errors
+    /// [`CamError::Path`] when the correction fails.
+    pub(crate) fn correct<R: crate::Robot>(
+        &self,
+        robot: &R,
+        path: &ToolPath,
+        settings: &crate::CamSettings,
+    ) -> Result<crate::Correction, CamError> {
+        let correction = crate::CorrectionSettings {
+            samples: self.samples(settings),
+            keep_samples: false,
+            ..settings.correction
+        };
+        crate::correct_path(robot, path, &correction).map_err(|e| self.path_error(e))
+    }
+
     /// A path error on this segment, with its lines.
     pub(crate) fn path_error(&self, source: crate::PathError) -> CamError {
         CamError::Path { first_line: self.first_line, last_line: self.last_line, source }

@@ -13,13 +13,12 @@ use miette::{IntoDiagnostic, Result, miette};
 use nalgebra::Vector3;
 use trimule::{
     ArcLength, Correction, CorrectionMethod, CorrectionSettings, JointPeak, MotionRun,
-    PAPER_FIGURES, PaperCase, PassiveLimb, PathError, Periods, ProgramSettings, ScheduleSettings,
-    TaskWorkspace, ToolPath, Trapezoid, TriMule, correct_path, run_motion, schedule_feed,
-    write_joint_program, write_trajectory_csv,
+    PAPER_FIGURES, PaperCase, PassiveLimb, PathError, Periods, ScheduleSettings, TaskWorkspace,
+    ToolPath, Trapezoid, TriMule, correct_path, run_motion, schedule_feed,
 };
 
 use crate::Cli;
-use crate::io::{robot_config, write_file, write_stdout};
+use crate::io::{robot_config, write_file, write_motion, write_stdout};
 use crate::progress::Steps;
 
 /// Reproduce the paper's Section 4 simulation and print our numbers beside the paper's.
@@ -229,40 +228,17 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     };
     let samples: Vec<(f64, trimule::Joints)> =
         written.trajectory.samples.iter().map(|s| (s.t, s.solution.joints)).collect();
-    if let Some(path) = &args.trajectory {
-        write_file(path, &write_trajectory_csv(&samples))?;
-    }
-    if let Some(path) = &args.program {
-        let joints: Vec<_> = samples.iter().map(|(_, j)| *j).collect();
-        let mut header = vec![
-            format!(
-                "trimule {}: joint program of the paper's Section 4 arc, corrected",
-                env!("CARGO_PKG_VERSION")
-            ),
-            format!(
-                "one block every {} s; {} feed {} mm/s, acceleration {} mm/s^2",
-                args.period,
-                match args.feed_mode {
-                    FeedMode::Scheduled => "joint-limited schedule of",
-                    FeedMode::Constant => "constant",
-                },
-                args.feed,
-                args.accel
-            ),
-            "U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned(),
-            "robot configuration:".to_owned(),
-        ];
-        header.extend(
-            config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
-        );
-        write_file(
-            path,
-            &write_joint_program(
-                &joints,
-                &ProgramSettings { header, ..ProgramSettings::default() },
-            ),
-        )?;
-    }
+    let feed = match args.feed_mode {
+        FeedMode::Scheduled => {
+            format!("feed scheduled within the joint limits from {} mm/s", args.feed)
+        }
+        FeedMode::Constant => format!("constant feed {} mm/s", args.feed),
+    };
+    let about = vec![
+        "joint program of the paper's Section 4 arc, corrected".to_owned(),
+        format!("one block every {} s; {feed}, acceleration {} mm/s^2", args.period, args.accel),
+    ];
+    write_motion(args.trajectory.as_ref(), args.program.as_ref(), &samples, about, &config)?;
     let text = match args.format {
         PaperFormat::Table => table::table(&results, args.tool_radius),
         PaperFormat::Json => {
