@@ -275,7 +275,9 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
         format!(
             "Eq. 26 is first order: it lands eps_new on [eps] at the worst sample only to first order
     (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
-    turns the control points of that tiny domain by the shortfall plus 10^-3 [eps] (NOTES.md).",
+    turns the control points of that tiny domain by the shortfall to [eps] (1 + 10^-3), which the
+    corrected path must clear so that rounding new axes to a file's digits cannot undo it, plus
+    10^-3 [eps] (NOTES.md).",
             thr - r.min_eps_eq26_only,
         ),
         "Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
