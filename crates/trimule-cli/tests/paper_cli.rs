@@ -7,8 +7,8 @@ fn trimule() -> Command {
     Command::cargo_bin("trimule").unwrap()
 }
 
-#[test]
-fn json_has_the_papers_keys_and_values() {
+/// `trimule paper --format json`, parsed.
+fn paper_json() -> serde_json::Value {
     let out = trimule()
         .args(["paper", "--format", "json"])
         .assert()
@@ -16,7 +16,12 @@ fn json_has_the_papers_keys_and_values() {
         .get_output()
         .stdout
         .clone();
-    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    serde_json::from_slice(&out).unwrap()
+}
+
+#[test]
+fn json_has_the_papers_keys_and_values() {
+    let v = paper_json();
     let d = &v["singular_domain"];
     for key in ["f", "g", "u_f", "u_g", "theta_min_deg", "theta_max_deg"] {
         assert!(d[key].is_number(), "singular_domain.{key}");
@@ -90,14 +95,7 @@ fn bad_settings_are_errors() {
 
 #[test]
 fn motion_results_before_and_after_the_correction() {
-    let out = trimule()
-        .args(["paper", "--format", "json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let v = paper_json();
     for key in ["jump_before", "jump_after"] {
         for joint in ["q1", "q2", "q3", "theta4", "theta5"] {
             assert!(v[key][joint].is_number(), "{key}.{joint}");
@@ -157,14 +155,7 @@ fn trajectory_and_program_files() {
 
 #[test]
 fn scheduled_motion_stays_within_the_limits() {
-    let out = trimule()
-        .args(["paper", "--format", "json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let v = paper_json();
     let s = &v["scheduled"];
     assert_eq!(s["limit_violations"].as_u64(), Some(0));
     for joint in ["q1", "q2", "q3", "theta4", "theta5"] {

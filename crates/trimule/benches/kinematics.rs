@@ -43,7 +43,7 @@ fn kinematics(c: &mut Criterion) {
     let column = |f: &dyn Fn(&Pose) -> f64| poses.iter().map(f).collect::<Vec<f64>>();
     let (x, y, z) = (column(&|p| p.tip().x), column(&|p| p.tip().y), column(&|p| p.tip().z));
     let (wx, wy, wz) = (column(&|p| p.axis().x), column(&|p| p.axis().y), column(&|p| p.axis().z));
-    let slices = PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz };
+    let slices = PoseSlices::from_columns([&x[..], &y, &z, &wx, &wy, &wz]);
     let mut out = trimule::InverseBatch::default();
     group.bench_function("ik_batch_per_pose", |b| {
         b.iter(|| robot.inverse_batch_into(black_box(slices), &mut out).unwrap());
@@ -87,8 +87,7 @@ struct Soa([Vec<f64>; 6]);
 
 impl Soa {
     fn slices(&self) -> PoseSlices<'_> {
-        let [x, y, z, wx, wy, wz] = &self.0;
-        PoseSlices { x, y, z, wx, wy, wz }
+        PoseSlices::from_columns(self.0.each_ref().map(Vec::as_slice))
     }
 }
 

@@ -36,14 +36,7 @@ fn main() {
     // Structure of arrays, as the baseline keeps them.
     let column = |c: usize| poses[c * n..(c + 1) * n].to_vec();
     let cols: Vec<Vec<f64>> = (0..6).map(column).collect();
-    let slices = PoseSlices {
-        x: &cols[0],
-        y: &cols[1],
-        z: &cols[2],
-        wx: &cols[3],
-        wy: &cols[4],
-        wz: &cols[5],
-    };
+    let slices = PoseSlices::from_columns(std::array::from_fn(|c| cols[c].as_slice()));
     let pose_list: Vec<Pose> = (0..n)
         .map(|k| {
             Pose::new(

@@ -41,14 +41,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     // One column per coordinate for the batch inverse, which runs on every thread.
     let column = |c: usize| rows.iter().map(|r| r.values[c]).collect::<Vec<f64>>();
     let cols: Vec<Vec<f64>> = (0..6).map(column).collect();
-    let poses = PoseSlices {
-        x: &cols[0],
-        y: &cols[1],
-        z: &cols[2],
-        wx: &cols[3],
-        wy: &cols[4],
-        wz: &cols[5],
-    };
+    let poses = PoseSlices::from_columns(std::array::from_fn(|c| cols[c].as_slice()));
     let at = |k: usize, e: &trimule::KinematicsError| {
         miette!("{}: line {}: {e}", input.name, rows[k].line)
     };

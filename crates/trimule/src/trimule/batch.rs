@@ -26,7 +26,20 @@ pub struct PoseSlices<'a> {
     pub wz: &'a [f64],
 }
 
-impl PoseSlices<'_> {
+impl<'a> PoseSlices<'a> {
+    /// The six columns `x, y, z, wx, wy, wz`, in that order.
+    ///
+    /// ```
+    /// let columns = [vec![0.0], vec![10.0], vec![1350.0], vec![0.0], vec![0.0], vec![1.0]];
+    /// let poses = trimule::PoseSlices::from_columns(columns.each_ref().map(Vec::as_slice));
+    /// assert_eq!(poses.z, &[1350.0]);
+    /// ```
+    #[must_use]
+    pub fn from_columns(columns: [&'a [f64]; 6]) -> Self {
+        let [x, y, z, wx, wy, wz] = columns;
+        Self { x, y, z, wx, wy, wz }
+    }
+
     /// The number of poses, when every slice has the same length.
     fn len(&self) -> Option<usize> {
         let n = self.x.len();
@@ -409,14 +422,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let poses = PoseSlices {
-            x: &cols[0],
-            y: &cols[1],
-            z: &cols[2],
-            wx: &cols[3],
-            wy: &cols[4],
-            wz: &cols[5],
-        };
+        let poses = PoseSlices::from_columns(std::array::from_fn(|c| cols[c].as_slice()));
         let (mut a, mut b) = (InverseBatch::default(), InverseBatch::default());
         a.resize(n);
         b.resize(n);
