@@ -1,6 +1,6 @@
 //! `trimule check`, `fix` and `plan` on CAM files, from the outside.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use assert_cmd::Command;
 use predicates::prelude::*;
@@ -236,7 +236,6 @@ fn bad_placements_and_settings_are_errors() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains("cannot read"));
-    assert!(Path::new(&arc()).exists());
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use trimule::{
     ArcLength, CorrectionSettings, FeedProfile, GridPoint, PaperCase, Periods, Robot,
-    ScheduleLimits, ScheduleSettings, TriMule, correct_path, run_motion, schedule_feed,
+    ScheduleLimits, ScheduleSettings, ToolPath, TriMule, correct_path, run_motion, schedule_feed,
     time_optimal_schedule,
 };
 
@@ -22,6 +22,20 @@ fn grid(
             GridPoint { s, dq: dq(s), ddq: ddq(s) }
         })
         .collect()
+}
+
+/// The paper's arc after the correction of Sec. 3, and its arc length.
+fn corrected_paper_arc() -> (TriMule, ToolPath, ArcLength) {
+    let robot = TriMule::default();
+    let path = correct_path(
+        &robot,
+        &PaperCase::default().tool_path().unwrap(),
+        &CorrectionSettings::default(),
+    )
+    .unwrap()
+    .path;
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    (robot, path, arc)
 }
 
 const FREE: ScheduleLimits =
@@ -103,15 +117,7 @@ fn bad_grids_and_limits_are_errors() {
 /// the paper's 0.05 mm.
 #[test]
 fn papers_corrected_arc_within_every_limit() {
-    let robot = TriMule::default();
-    let path = correct_path(
-        &robot,
-        &PaperCase::default().tool_path().unwrap(),
-        &CorrectionSettings::default(),
-    )
-    .unwrap()
-    .path;
-    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let (robot, path, arc) = corrected_paper_arc();
     let (schedule, grid) =
         schedule_feed(&robot, &path, &arc, &ScheduleSettings::default()).unwrap();
     let run = run_motion(&robot, &path, &arc, &schedule, Periods::default()).unwrap();
@@ -150,15 +156,7 @@ fn papers_corrected_arc_within_every_limit() {
 /// check at the control period refines it there until they do not.
 #[test]
 fn the_check_at_the_control_period_refines_a_coarse_grid() {
-    let robot = TriMule::default();
-    let path = correct_path(
-        &robot,
-        &PaperCase::default().tool_path().unwrap(),
-        &CorrectionSettings::default(),
-    )
-    .unwrap()
-    .path;
-    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let (robot, path, arc) = corrected_paper_arc();
     let coarse = ScheduleSettings {
         angle_resolution_rad: 0.05,
         leg_resolution_mm: 2.0,

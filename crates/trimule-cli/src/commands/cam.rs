@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use miette::{Result, miette};
 use nalgebra::Matrix3;
 use trimule::{
-    CamSettings, ClProgram, ClsfFile, CorrectionSettings, Periods, ProgramOptions, RobotConfig,
-    ScheduleSettings, TriMule, WorkpieceConfig, WorkpieceFrame, auto_placement, parse_clsf,
-    read_cl_csv,
+    CamSettings, ClProgram, ClsfFile, CorrectionSettings, Periods, ProgramCheck, ProgramOptions,
+    RobotConfig, ScheduleSettings, TriMule, WorkpieceConfig, WorkpieceFrame, auto_placement,
+    check_program_with, parse_clsf, read_cl_csv,
 };
 
 use crate::io::{Input, read_input};
+use crate::progress::Stretches;
 
 /// The input and the settings of the CAM commands.
 #[derive(Debug, clap::Args)]
@@ -195,6 +196,23 @@ pub(crate) enum Parsed<'a> {
 }
 
 impl Job {
+    /// `check_program` with a progress bar, naming the file in any error.
+    pub(crate) fn check(
+        &self,
+        quiet: bool,
+        program: &ClProgram,
+        placement: &Placement,
+    ) -> Result<ProgramCheck> {
+        check_program_with(
+            &self.robot,
+            program,
+            &placement.frame,
+            &self.settings,
+            &Stretches::new(quiet, "checking"),
+        )
+        .map_err(|e| miette!("{}: {e}", self.input.name))
+    }
+
     /// Parses the input into its program, naming the file in any error.
     pub(crate) fn parse(&self, chord_tolerance: f64) -> Result<(Parsed<'_>, ClProgram)> {
         let at = |e: trimule::ParseError| miette!("{}: {e}", self.input.name);

@@ -3,14 +3,13 @@
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
-use miette::{IntoDiagnostic, Result, miette};
+use miette::{IntoDiagnostic, Result};
 use serde_json::json;
-use trimule::{MoveCheck, ProgramCheck, check_program_with};
+use trimule::{MoveCheck, ProgramCheck};
 
 use super::cam::{CamArgs, Placement};
 use crate::Cli;
 use crate::io::{robot_config, write_stdout};
-use crate::progress::Stretches;
 
 /// Exit status of `check` when it found problems.
 pub(crate) const EXIT_PROBLEMS: u8 = 3;
@@ -48,14 +47,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(cli)?)?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let check = check_program_with(
-        &job.robot,
-        &program,
-        &placement.frame,
-        &job.settings,
-        &Stretches::new(cli.quiet, "checking"),
-    )
-    .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let check = job.check(cli.quiet, &program, &placement)?;
     let text = match args.format {
         ReportFormat::Text => {
             text_report(&job.input.name, program.points.len(), &placement, &check)

@@ -7,15 +7,14 @@ use miette::{Result, miette};
 use trimule::{
     ArcLength, CamSettings, ClProgram, Correction, CorrectionMethod, CorrectionSettings, MotionRun,
     PassiveLimb, Periods, ProgramCheck, ScheduleSettings, ToolPath, Trapezoid, TriMule,
-    check_program_with, correct_path, find_singular_domains, path_segments, run_motion,
-    schedule_feed, surface_error,
+    correct_path, find_singular_domains, path_segments, run_motion, schedule_feed, surface_error,
 };
 
 use super::cam::{CamArgs, Placement};
 use crate::Cli;
 use crate::io::{robot_config, write_file};
 use crate::plots::{ConeAngles, Pass, Run, fig7, fig8, fig9, fig10};
-use crate::progress::{Steps, Stretches};
+use crate::progress::Steps;
 use crate::report::{Figure, Report, Summary, SummaryRow, render};
 
 /// Write an HTML report of a cutter-location file: what `check` finds, with the singular
@@ -40,14 +39,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(config.clone())?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let check = check_program_with(
-        &job.robot,
-        &program,
-        &placement.frame,
-        &job.settings,
-        &Stretches::new(cli.quiet, "checking"),
-    )
-    .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let check = job.check(cli.quiet, &program, &placement)?;
     let steps = Steps::new(cli.quiet, 4);
     let featured = steps
         .step("correcting the featured stretch", || {
@@ -129,10 +121,7 @@ fn featured(
         &path,
         &CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction },
     )?;
-    let feed = match program.points[segment.points[0]].feed {
-        Some(trimule::Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
-        _ => settings.default_feed,
-    };
+    let feed = segment.feed(program, settings.default_feed);
     Ok(Some(Featured {
         first_line: segment.first_line,
         last_line: segment.last_line,

@@ -1,5 +1,5 @@
 use crate::{
-    ArcLength, CamError, CamSettings, ClProgram, Feed, Joint, JointPeak, KinematicsError, Progress,
+    ArcLength, CamError, CamSettings, ClProgram, Joint, JointPeak, KinematicsError, Progress,
     Robot, ToolPath, Trapezoid, WorkpieceFrame, check_joint_limits, find_singular_domains,
     joint_trajectory,
 };
@@ -147,15 +147,6 @@ impl ProgramCheck {
     }
 }
 
-/// The programmed feed of a move in mm/s: its first point's `FEDRAT` per minute, else the
-/// default (a feed per revolution needs a spindle speed the tool does not model).
-pub(crate) fn move_feed(program: &ClProgram, first_point: usize, default: f64) -> f64 {
-    match program.points[first_point].feed {
-        Some(Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
-        _ => default,
-    }
-}
-
 /// Checks a program for the robot, move by move: singular domains (Eq. 29), points out of
 /// reach (singular, beyond the stroke) or outside the task workspace, and the joint motion at
 /// the programmed feed with the trapezoidal profile: its jumps and its joint-limit violations.
@@ -211,7 +202,7 @@ pub fn check_program_with<R: Robot + Sync>(
 ) -> Result<ProgramCheck, CamError> {
     let segments = path_segments(program, frame)?;
     let parts = map_segments(&segments, progress, |segment| {
-        let feed = move_feed(program, segment.points[0], settings.default_feed);
+        let feed = segment.feed(program, settings.default_feed);
         let mut part = MoveCheck {
             move_index: segment.move_index,
             first_line: segment.first_line,

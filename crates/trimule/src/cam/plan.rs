@@ -6,7 +6,6 @@ use crate::{
     joint_trajectory, sample_times, schedule_feed, simulate_machining,
 };
 
-use super::check::move_feed;
 use super::segments::{PathSegment, map_segments, path_segments};
 
 /// One planned stretch of a cutting move.
@@ -191,7 +190,7 @@ fn plan_segment<R: Robot>(
     segment: &PathSegment,
 ) -> Result<Piece, CamError> {
     let period = settings.periods.control;
-    let feed = move_feed(program, segment.points[0], settings.default_feed);
+    let feed = segment.feed(program, settings.default_feed);
     let Some(path) = segment.tool_path()? else {
         let solution = robot
             .inverse_within_stroke(&segment.poses[0])

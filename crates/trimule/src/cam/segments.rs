@@ -45,6 +45,24 @@ impl PathSegment {
             .map_err(|source| self.path_error(source))
     }
 
+    /// The programmed feed of the segment in mm/s: its first point's `FEDRAT` per minute,
+    /// else `default` (a feed per revolution needs a spindle speed trimule does not model).
+    ///
+    /// ```
+    /// use trimule::{WorkpieceFrame, path_segments, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,600\n1,0,0,0,0,1,600\n")?;
+    /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
+    /// assert_eq!(path_segments(&program, &frame).unwrap()[0].feed(&program, 20.0), 10.0);
+    /// # Ok::<(), trimule::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn feed(&self, program: &ClProgram, default: f64) -> f64 {
+        match program.points[self.points[0]].feed {
+            Some(crate::Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
+            _ => default,
+        }
+    }
+
     /// `m` for this segment's path (Eq. 28).
     ///
     /// ```

@@ -211,27 +211,24 @@ fn solve_lanes_fastest(
     solve_lanes(g, poses, start, out)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn solve_lanes_avx512(
-    g: &Geometry,
-    poses: PoseSlices<'_>,
-    start: usize,
-    out: [&mut [f64]; 10],
-) -> Option<usize> {
-    solve_lanes(g, poses, start, out)
+/// [`solve_lanes`] built with the CPU features `$features`.
+macro_rules! solve_lanes_with {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        fn $name(
+            g: &Geometry,
+            poses: PoseSlices<'_>,
+            start: usize,
+            out: [&mut [f64]; 10],
+        ) -> Option<usize> {
+            solve_lanes(g, poses, start, out)
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn solve_lanes_avx2(
-    g: &Geometry,
-    poses: PoseSlices<'_>,
-    start: usize,
-    out: [&mut [f64]; 10],
-) -> Option<usize> {
-    solve_lanes(g, poses, start, out)
-}
+solve_lanes_with!(solve_lanes_avx512, "avx512f");
+solve_lanes_with!(solve_lanes_avx2, "avx2");
 
 /// Solves the poses from `start` on into the output columns (as long as the columns), and
 /// returns the index of the first pose that failed.

@@ -128,24 +128,16 @@ pub(super) fn comparison(r: &Results, tool_radius: f64) -> Comparison {
         format!("{}", p.mu_min),
         "",
     );
-    row(
-        "mu at our workspace's nearest r_P",
-        format!(
-            "{:.4} at ({}, {}, {})",
-            r.mu_nearest.1, r.mu_nearest.0.x, r.mu_nearest.0.y, r.mu_nearest.0.z
-        ),
-        format!("{}", p.mu_max),
-        "[7]",
-    );
-    row(
-        "mu at our workspace's farthest r_P",
-        format!(
-            "{:.4} at ({}, {}, {})",
-            r.mu_farthest.1, r.mu_farthest.0.x, r.mu_farthest.0.y, r.mu_farthest.0.z
-        ),
-        format!("{}", p.mu_min),
-        "[7]",
-    );
+    for (which, (at, mu), paper) in
+        [("nearest", r.mu_nearest, p.mu_max), ("farthest", r.mu_farthest, p.mu_min)]
+    {
+        row(
+            &format!("mu at our workspace's {which} r_P"),
+            format!("{mu:.4} at ({}, {}, {})", at.x, at.y, at.z),
+            format!("{paper}"),
+            "[7]",
+        );
+    }
     let (mb, ma) = (&r.motion_before, &r.motion_after);
     let steps = |m: &MotionRun<PassiveLimb>| {
         let s = m.trajectory.largest_steps();
