@@ -4,7 +4,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Unit, Vector3};
-use trimule::{Pose, PoseSlices, Robot, TriMule, precession_nutation};
+use trimule::{Pose, Robot, TriMule};
+use trimule::robot::precession_nutation;
+use trimule::robot::trimule::PoseSlices;
 
 /// Poses with Q on a grid through the workspace and the tool 1 to 30 degrees off its
 /// singular axis.
@@ -44,7 +46,7 @@ fn kinematics(c: &mut Criterion) {
     let (x, y, z) = (column(&|p| p.tip().x), column(&|p| p.tip().y), column(&|p| p.tip().z));
     let (wx, wy, wz) = (column(&|p| p.axis().x), column(&|p| p.axis().y), column(&|p| p.axis().z));
     let slices = PoseSlices::from_columns([&x[..], &y, &z, &wx, &wy, &wz]);
-    let mut out = trimule::InverseBatch::default();
+    let mut out = trimule::robot::trimule::InverseBatch::default();
     group.bench_function("ik_batch_per_pose", |b| {
         b.iter(|| robot.inverse_batch_into(black_box(slices), &mut out).unwrap());
     });

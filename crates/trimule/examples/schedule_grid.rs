@@ -6,10 +6,9 @@
 
 use std::time::Instant;
 
-use trimule::{
-    ArcLength, CorrectionSettings, FeedProfile, PaperCase, Robot, ScheduleSettings, TriMule,
-    correct_path, schedule_feed,
-};
+use trimule::{PaperCase, Robot, TriMule};
+use trimule::motion::{ArcLength, FeedProfile, ScheduleSettings, schedule_feed};
+use trimule::path::{CorrectionSettings, correct_path};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).ok_or("usage: schedule_grid GRID.csv")?;
@@ -32,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (schedule, grid) = result.expect("ran at least once");
 
     let mut csv = String::from("s,q1,q2,q3,theta4,theta5\n");
-    let mut previous: Option<trimule::Joints> = None;
+    let mut previous: Option<trimule::robot::Joints> = None;
     for point in &grid {
         let pose = path.pose_at(arc.u_at(point.s))?;
         let mut j = robot.inverse(&pose)?.joints;

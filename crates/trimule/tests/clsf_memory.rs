@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use trimule::{ClPoint, ProgramOptions, Record, parse_clsf};
+use trimule::formats::{ClPoint, ProgramOptions, Record, parse_clsf};
 
 /// A field of /proc/self/status, in kB.
 fn status_kb(field: &str) -> Option<u64> {

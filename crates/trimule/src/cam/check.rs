@@ -1,8 +1,10 @@
-use crate::{
-    ArcLength, CamError, CamSettings, ClProgram, Joint, JointPeak, KinematicsError, Progress,
-    Robot, ToolPath, Trapezoid, WorkpieceFrame, check_joint_limits, find_singular_domains,
-    joint_trajectory,
-};
+//! `check`: what a program asks of the robot, move by move.
+
+use crate::cam::{CamError, CamJob, CamSettings};
+use crate::formats::ClProgram;
+use crate::motion::{ArcLength, JointPeak, Trapezoid, check_joint_limits, joint_trajectory};
+use crate::path::{ToolPath, find_singular_domains};
+use crate::robot::{Joint, KinematicsError, Robot};
 
 use super::segments::{PathSegment, map_segments, path_segments};
 
@@ -94,12 +96,15 @@ impl MoveCheck {
     /// warnings, not problems).
     ///
     /// ```
-    /// use trimule::{MoveCheck, CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
+    /// use trimule::{CamSettings, TriMule};
+    /// use trimule::cam::{MoveCheck, auto_placement};
+    /// use trimule::formats::read_cl_csv;
+    /// use trimule::check_program;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
     /// let robot = TriMule::default();
     /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
     /// assert!(!check.operations[0].moves[0].has_problems());
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn has_problems(&self) -> bool {
@@ -134,12 +139,15 @@ impl ProgramCheck {
     /// Whether no move needs attention.
     ///
     /// ```
-    /// use trimule::{CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
+    /// use trimule::{CamSettings, TriMule};
+    /// use trimule::cam::auto_placement;
+    /// use trimule::formats::read_cl_csv;
+    /// use trimule::check_program;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
     /// let robot = TriMule::default();
     /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
     /// assert!(check.is_clean());
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn is_clean(&self) -> bool {
@@ -147,59 +155,8 @@ impl ProgramCheck {
     }
 }
 
-/// Checks a program for the robot, move by move: singular domains (Eq. 29), points out of
-/// reach (singular, beyond the stroke) or outside the task workspace, and the joint motion at
-/// the programmed feed with the trapezoidal profile: its jumps and its joint-limit violations.
-///
-/// Problems in the program are findings, not errors; only a point whose pose cannot be
-/// formed at all is an error.
-///
-/// # Errors
-/// [`CamError::Point`].
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, check_program, read_cl_csv, auto_placement};
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0,0,0,0,1\n")?;
-/// let robot = TriMule::default();
-/// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
-/// assert_eq!(check.operations[0].moves[0].points, 3);
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn check_program<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-) -> Result<ProgramCheck, CamError> {
-    check_program_with(robot, program, frame, settings, &())
-}
-
-/// [`check_program`], telling `progress` after each stretch.
-///
-/// # Errors
-/// As [`check_program`].
-///
-/// ```
-/// use std::sync::atomic::{AtomicUsize, Ordering};
-/// use trimule::{CamSettings, Progress, TriMule, auto_placement, check_program_with, read_cl_csv};
-/// struct Count(AtomicUsize);
-/// impl Progress for Count {
-///     fn advance(&self, done: usize, _total: usize) { self.0.fetch_max(done, Ordering::Relaxed); }
-/// }
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
-/// let robot = TriMule::default();
-/// let count = Count(AtomicUsize::new(0));
-/// check_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), &count).unwrap();
-/// assert_eq!(count.0.load(Ordering::Relaxed), 1);
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn check_program_with<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-    progress: &dyn Progress,
-) -> Result<ProgramCheck, CamError> {
+pub(super) fn check_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramCheck, CamError> {
+    let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
     let parts = map_segments(&segments, progress, |segment| {
         let feed = segment.feed(program, settings.default_feed);
@@ -248,25 +205,8 @@ pub fn check_program_with<R: Robot + Sync>(
     Ok(ProgramCheck { operations })
 }
 
-/// Counts the singular domains of a program (Eq. 29), stretch by stretch, without the rest
-/// of [`check_program`]: what `fix` asks of the file it wrote.
-///
-/// # Errors
-/// [`CamError`] for a stretch that cannot be interpolated or sampled.
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, auto_placement, count_singular_domains, read_cl_csv};
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
-/// let robot = TriMule::default();
-/// assert_eq!(count_singular_domains(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap(), 0);
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn count_singular_domains<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-) -> Result<usize, CamError> {
+pub(super) fn count_singular_domains<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<usize, CamError> {
+    let CamJob { robot, program, frame, settings, .. } = *job;
     let segments = path_segments(program, frame)?;
     map_segments(&segments, &(), |segment| {
         let Some(path) = segment.tool_path()? else { return Ok(0) };
@@ -357,7 +297,7 @@ fn check_segment<R: Robot>(
             .push(format!("lines {}-{}: not sampled: {e}", segment.first_line, segment.last_line)),
     }
     let motion =
-        ArcLength::new(path.tip_spline()).map_err(crate::MotionError::from).and_then(|arc| {
+        ArcLength::new(path.tip_spline()).map_err(crate::motion::MotionError::from).and_then(|arc| {
             check.length_mm += arc.length();
             let profile = Trapezoid::try_new(arc.length(), feed, settings.path_accel)?;
             joint_trajectory(robot, &path, &arc, &profile, settings.periods.control)

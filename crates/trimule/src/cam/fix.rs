@@ -1,7 +1,10 @@
-use crate::{
-    AxisChange, CamError, CamSettings, ClProgram, Progress, Robot, WorkpieceFrame, cone_angle,
-    surface_error,
-};
+//! `fix`: every singular domain of a program corrected, as new CAM tool axes at the points
+//! whose axes changed.
+
+use crate::cam::{CamError, CamJob, CamSettings};
+use crate::formats::{AxisChange, ClProgram};
+use crate::path::surface_error;
+use crate::robot::{Robot, WorkpieceFrame, cone_angle};
 
 use super::segments::{PathSegment, map_segments, path_segments};
 
@@ -33,57 +36,14 @@ pub struct MoveFix {
 /// The corrections of a whole program.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ProgramFix {
-    /// New CAM axes, in increasing record order, for [`crate::ClsfFile::write`].
+    /// New CAM axes, in increasing record order, for [`crate::formats::ClsfFile::write`].
     pub changes: Vec<AxisChange>,
     /// Per corrected stretch.
     pub moves: Vec<MoveFix>,
 }
 
-/// Corrects every singular domain of a program (Sec. 3) and gives the new CAM tool axes: at
-/// every CAM point within the support of a rotated axis control point the corrected
-/// `w(u_bar_k)`, mapped back to the program frame as a CAM axis (tip to spindle). Positions
-/// never change, nor any axis outside those supports.
-///
-/// # Errors
-/// [`CamError::Path`] for a stretch that cannot be interpolated or corrected, with its lines.
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, fix_program, read_cl_csv, auto_placement};
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n4,0,0,0.1,0,1\n")?;
-/// let robot = TriMule::default();
-/// let fix = fix_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
-/// assert!(fix.changes.is_empty()); // nowhere near the singular axis
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn fix_program<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-) -> Result<ProgramFix, CamError> {
-    fix_program_with(robot, program, frame, settings, &())
-}
-
-/// [`fix_program`], telling `progress` after each stretch.
-///
-/// # Errors
-/// As [`fix_program`].
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, auto_placement, fix_program_with, read_cl_csv};
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
-/// let robot = TriMule::default();
-/// let fix = fix_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), &()).unwrap();
-/// assert!(fix.moves.is_empty());
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn fix_program_with<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-    progress: &dyn Progress,
-) -> Result<ProgramFix, CamError> {
+pub(super) fn fix_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramFix, CamError> {
+    let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
     let fixes = map_segments(&segments, progress, |segment| {
         fix_segment(robot, program, frame, settings, segment)

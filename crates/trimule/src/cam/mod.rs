@@ -1,38 +1,36 @@
 //! From a cutter-location program to robot motion: where the part sits, which stretches of
-//! each cutting move one spline can carry, and the three jobs on a whole program: check it,
-//! fix its singular domains, plan the joint motion. No I/O: programs come in parsed and
-//! results go out as data.
+//! each cutting move one spline can carry, and the jobs on a whole program ([`CamJob`]):
+//! check it, fix its singular domains, plan the joint motion, study one stretch for a report.
+//! No I/O: programs come in parsed and results go out as data.
+//!
+//! The top layer: uses [`crate::formats`], [`crate::motion`], [`crate::path`] and
+//! [`crate::robot`].
 
 mod check;
+mod error;
 mod fix;
+mod job;
 mod placement;
 mod plan;
 mod segments;
+mod study;
 
 pub use check::{
     DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding,
-    ProgramCheck, check_program, check_program_with, count_singular_domains,
+    ProgramCheck,
 };
-pub use fix::{MoveFix, ProgramFix, fix_program, fix_program_with};
+pub use error::CamError;
+pub use fix::{MoveFix, ProgramFix};
+pub use job::CamJob;
 pub use placement::auto_placement;
-pub use plan::{PlannedMove, ProgramPlan, joint_rapid, plan_program, plan_program_with};
+pub use plan::{PlannedMove, ProgramPlan, joint_rapid};
 pub use segments::{PathSegment, path_segments};
+pub use study::StretchStudy;
 
-use crate::{CorrectionSettings, Periods, ScheduleSettings};
+use crate::motion::{Periods, ScheduleSettings};
+use crate::path::CorrectionSettings;
 
-/// Told how far a job over a whole program has come, so a command line can show progress on
-/// a long file. `()` tells nobody. Stretches are worked on in parallel, so it is told from
-/// several threads.
-pub trait Progress: Sync {
-    /// `done` of `total` stretches of the program are finished.
-    fn advance(&self, done: usize, total: usize);
-}
-
-impl Progress for () {
-    fn advance(&self, _done: usize, _total: usize) {}
-}
-
-/// Settings shared by [`check_program`], [`fix_program`] and [`plan_program`].
+/// Settings shared by the jobs of [`CamJob`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CamSettings {
     /// The correction of Sec. 3 (`[eps]`, method); its `samples` is replaced per path by

@@ -1,6 +1,9 @@
+//! Automatic placement of a part in the task workspace.
+
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
-use crate::{ClProgram, Robot, WorkpieceFrame};
+use crate::formats::ClProgram;
+use crate::robot::{Robot, WorkpieceFrame};
 
 /// A placement of the part that turns its mean CAM tool axis onto the robot's tool axis
 /// along +z0 and centres the bounding box of its CAM points on the robot's
@@ -12,7 +15,9 @@ use crate::{ClProgram, Robot, WorkpieceFrame};
 /// normal to it (its x when y is too close), and x0 completes the frame.
 ///
 /// ```
-/// use trimule::{Robot, TriMule, auto_placement, read_cl_csv};
+/// use trimule::{Robot, TriMule};
+/// use trimule::cam::auto_placement;
+/// use trimule::formats::read_cl_csv;
 /// let program = read_cl_csv(b"x,y,z,i,j,k\n-10,0,0,0,0,1\n10,20,5,0,0,1\n")?;
 /// let robot = TriMule::default();
 /// let frame = auto_placement(&robot, &program);
@@ -20,7 +25,7 @@ use crate::{ClProgram, Robot, WorkpieceFrame};
 /// assert!((centre.tip() - robot.placement_target()).norm() < 1e-9);
 /// assert!((centre.axis().z - 1.0).abs() < 1e-15);
 /// assert_eq!(frame.rotation.matrix()[(0, 0)], -1.0);
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 #[must_use]
 pub fn auto_placement<R: Robot>(robot: &R, program: &ClProgram) -> WorkpieceFrame {

@@ -1,10 +1,11 @@
+//! `plan`: a whole program as one joint motion, stretch by stretch, joined by joint rapids.
+
 use std::f64::consts::TAU;
 
-use crate::{
-    ArcLength, CamError, CamSettings, ClProgram, FeedProfile, JointLimits, Joints, LimitReport,
-    MotionError, Progress, Robot, ScheduleSettings, Trapezoid, WorkpieceFrame, check_joint_limits,
-    joint_trajectory, sample_times, schedule_feed, simulate_machining,
-};
+use crate::cam::{CamError, CamJob, CamSettings};
+use crate::formats::ClProgram;
+use crate::motion::{ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Trapezoid, check_joint_limits, joint_trajectory, sample_times, schedule_feed, simulate_machining};
+use crate::robot::{JointLimits, Joints, Robot};
 
 use super::segments::{PathSegment, map_segments, path_segments};
 
@@ -53,7 +54,9 @@ pub struct ProgramPlan {
 /// limits. Samples at `period` after `from`, ending at `to`.
 ///
 /// ```
-/// use trimule::{Joints, LimitsConfig, joint_rapid};
+/// use trimule::cam::joint_rapid;
+/// use trimule::robot::Joints;
+/// use trimule::robot::trimule::robot::trimule::LimitsConfig;
 /// let limits = LimitsConfig::default().to_joint_limits();
 /// let to = Joints { q1: 10.0, theta4: 1.0, ..Joints::default() };
 /// let samples = joint_rapid(&Joints::default(), &to, &limits, 0.01);
@@ -81,57 +84,8 @@ pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64
         .collect()
 }
 
-/// Plans a whole program: every stretch of every cutting move corrected (Sec. 3), its feed
-/// scheduled within the joint limits from its programmed feed (TOPP-RA), sampled at the
-/// control period, and joined to the next by a joint-space rapid; `simulate` adds the 1 ms
-/// machining-error simulation of each stretch. The C axis of each stretch is started on the
-/// `2 pi` branch nearest where the previous one ended, so a rapid never turns it needlessly.
-///
-/// # Errors
-/// [`CamError`] naming the lines of a stretch that cannot be corrected, scheduled or sampled
-/// (a point out of reach, say).
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, plan_program, read_cl_csv, auto_placement};
-/// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0.1,0,1,600\n5,0,0,0.1,0,1,600\n10,0,0,0.1,0,1,600\n")?;
-/// let robot = TriMule::default();
-/// let plan = plan_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), false).unwrap();
-/// assert_eq!(plan.moves.len(), 1);
-/// assert!((plan.moves[0].feed_mm_s - 10.0).abs() < 1e-12);
-/// assert_eq!(plan.limits.samples_in_violation, 0);
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn plan_program<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-    simulate: bool,
-) -> Result<ProgramPlan, CamError> {
-    plan_program_with(robot, program, frame, settings, simulate, &())
-}
-
-/// [`plan_program`], telling `progress` after each stretch.
-///
-/// # Errors
-/// As [`plan_program`].
-///
-/// ```
-/// use trimule::{CamSettings, TriMule, auto_placement, plan_program_with, read_cl_csv};
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
-/// let robot = TriMule::default();
-/// let plan = plan_program_with(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default(), false, &()).unwrap();
-/// assert_eq!(plan.moves.len(), 1);
-/// # Ok::<(), trimule::ParseError>(())
-/// ```
-pub fn plan_program_with<R: Robot + Sync>(
-    robot: &R,
-    program: &ClProgram,
-    frame: &WorkpieceFrame,
-    settings: &CamSettings,
-    simulate: bool,
-    progress: &dyn Progress,
-) -> Result<ProgramPlan, CamError> {
+pub(super) fn plan_program<R: Robot + Sync>(job: &CamJob<'_, R>, simulate: bool) -> Result<ProgramPlan, CamError> {
+    let CamJob { robot, program, frame, settings, progress } = *job;
     let period = settings.periods.control;
     let segments = path_segments(program, frame)?;
     // The stretches are planned side by side, then joined in order.
@@ -212,8 +166,7 @@ fn plan_segment<R: Robot>(
         } else {
             None
         };
-        let ramp = feed * feed / (2.0 * settings.path_accel);
-        let min_feed = schedule.min_feed_between(ramp, arc.length() - ramp);
+        let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, arc.length());
         Ok((arc.length(), trajectory, deviation, min_feed))
     };
     let (length, trajectory, deviation, min_feed) =

@@ -1,4 +1,9 @@
-use crate::{CamError, ClProgram, PATH_DEGREE, Pose, ToolPath, WorkpieceFrame};
+//! The stretches of each cutting move that one spline can carry, in the robot frame.
+
+use crate::cam::CamError;
+use crate::formats::ClProgram;
+use crate::path::{PATH_DEGREE, ToolPath};
+use crate::robot::{Pose, WorkpieceFrame};
 
 /// A stretch of a cutting move that one spline can interpolate: consecutive CAM points with
 /// distinct tips (the centripetal parameters of Eq. 20 need them), in the robot frame.
@@ -28,12 +33,14 @@ impl PathSegment {
     /// [`CamError::Path`] when the splines cannot be built.
     ///
     /// ```
-    /// use trimule::{ClProgram, WorkpieceFrame, path_segments, read_cl_csv};
+    /// use trimule::cam::path_segments;
+    /// use trimule::formats::{ClProgram, read_cl_csv};
+    /// use trimule::robot::WorkpieceFrame;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0,0,0,0,1\n")?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::new(0.0, 0.0, -1400.0) };
     /// let segments = path_segments(&program, &frame).unwrap();
     /// assert_eq!(segments[0].tool_path().unwrap().unwrap().tip_spline().degree(), 2);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
         if self.poses.len() < 2 {
@@ -49,16 +56,18 @@ impl PathSegment {
     /// else `default` (a feed per revolution needs a spindle speed trimule does not model).
     ///
     /// ```
-    /// use trimule::{WorkpieceFrame, path_segments, read_cl_csv};
+    /// use trimule::cam::path_segments;
+    /// use trimule::formats::read_cl_csv;
+    /// use trimule::robot::WorkpieceFrame;
     /// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,600\n1,0,0,0,0,1,600\n")?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
     /// assert_eq!(path_segments(&program, &frame).unwrap()[0].feed(&program, 20.0), 10.0);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn feed(&self, program: &ClProgram, default: f64) -> f64 {
         match program.points[self.points[0]].feed {
-            Some(crate::Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
+            Some(crate::formats::Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
             _ => default,
         }
     }
@@ -66,15 +75,18 @@ impl PathSegment {
     /// `m` for this segment's path (Eq. 28).
     ///
     /// ```
-    /// use trimule::{CamSettings, WorkpieceFrame, path_segments, read_cl_csv};
+    /// use trimule::CamSettings;
+    /// use trimule::cam::path_segments;
+    /// use trimule::formats::read_cl_csv;
+    /// use trimule::robot::WorkpieceFrame;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1000,0,0,0,0,1\n")?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
     /// let segment = &path_segments(&program, &frame).unwrap()[0];
     /// assert_eq!(segment.samples(&CamSettings::default()), 20_000);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
-    pub fn samples(&self, settings: &crate::CamSettings) -> usize {
+    pub fn samples(&self, settings: &crate::cam::CamSettings) -> usize {
         let length: f64 = self.poses.windows(2).map(|w| (w[1].tip() - w[0].tip()).norm()).sum();
         settings.samples_for(self.poses.len().saturating_sub(1), length)
     }
@@ -83,27 +95,27 @@ impl PathSegment {
     ///
     /// # Errors
     /// [`CamError::Path`] when the correction fails.
-    pub(crate) fn correct<R: crate::Robot>(
+    pub(crate) fn correct<R: crate::robot::Robot>(
         &self,
         robot: &R,
         path: &ToolPath,
-        settings: &crate::CamSettings,
-    ) -> Result<crate::Correction, CamError> {
-        let correction = crate::CorrectionSettings {
+        settings: &crate::cam::CamSettings,
+    ) -> Result<crate::path::Correction, CamError> {
+        let correction = crate::path::CorrectionSettings {
             samples: self.samples(settings),
             keep_samples: false,
             ..settings.correction
         };
-        crate::correct_path(robot, path, &correction).map_err(|e| self.path_error(e))
+        crate::path::correct_path(robot, path, &correction).map_err(|e| self.path_error(e))
     }
 
     /// A path error on this segment, with its lines.
-    pub(crate) fn path_error(&self, source: crate::PathError) -> CamError {
+    pub(crate) fn path_error(&self, source: crate::path::PathError) -> CamError {
         CamError::Path { first_line: self.first_line, last_line: self.last_line, source }
     }
 
     /// A motion error on this segment, with its lines.
-    pub(crate) fn motion_error(&self, source: crate::MotionError) -> CamError {
+    pub(crate) fn motion_error(&self, source: crate::motion::MotionError) -> CamError {
         CamError::Motion { first_line: self.first_line, last_line: self.last_line, source }
     }
 }
@@ -119,13 +131,15 @@ const SAME_TIP_MM: f64 = 1e-9;
 /// [`CamError::Point`] for a point whose pose cannot be formed.
 ///
 /// ```
-/// use trimule::{WorkpieceFrame, path_segments, read_cl_csv};
+/// use trimule::cam::path_segments;
+/// use trimule::formats::read_cl_csv;
+/// use trimule::robot::WorkpieceFrame;
 /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n0,0,0,0,0.1,1\n1,0,0,0,0,1\n")?;
 /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
 /// let segments = path_segments(&program, &frame).unwrap();
 /// assert_eq!(segments.len(), 2);
 /// assert_eq!(segments[0].break_reason, Some("the tool turns in place"));
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn path_segments(
     program: &ClProgram,
@@ -181,7 +195,7 @@ pub fn path_segments(
 /// on, the results in segment order; `progress` hears of each finished segment.
 pub(crate) fn map_segments<T: Send>(
     segments: &[PathSegment],
-    progress: &dyn crate::Progress,
+    progress: &dyn crate::progress::Progress,
     work: impl Fn(&PathSegment) -> T + Sync + Send,
 ) -> Vec<T> {
     let done = std::sync::atomic::AtomicUsize::new(0);

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 use crate::formats::cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, Operation};
 use crate::formats::numeric_csv::read_numeric_csv;
 
@@ -16,18 +16,18 @@ const COLUMNS: [&str; 6] = ["x", "y", "z", "i", "j", "k"];
 /// `record` is its row index from 0.
 ///
 /// # Errors
-/// [`ParseError`] with the line and column name, as [`crate::read_numeric_csv`] gives
+/// [`ParseError`] with the line and column name, as [`crate::formats::read_numeric_csv`] gives
 /// them, and for a zero tool axis, a negative feed, or a file with no rows.
 ///
 /// ```
-/// use trimule::{Feed, read_cl_csv};
+/// use trimule::formats::{Feed, read_cl_csv};
 /// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,500\n1,0,0,0,0.6,0.8,500\n")?;
 /// assert_eq!(program.points.len(), 2);
 /// assert_eq!(program.points[1].axis.y, 0.6);
 /// assert_eq!(program.points[1].feed, Some(Feed::PerMinute(500.0)));
 /// let err = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,0\n").unwrap_err();
 /// assert_eq!(err.to_string(), "line 2, column i: the tool axis (0,0,0) has zero length: expected a direction");
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn read_cl_csv(bytes: &[u8]) -> Result<ClProgram, ParseError> {
     let points = if has_feed_column(bytes) {
@@ -112,17 +112,17 @@ fn has_feed_column(bytes: &[u8]) -> bool {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use trimule::{AxisChange, read_cl_csv, rewrite_cl_csv};
+/// use trimule::formats::{AxisChange, read_cl_csv, rewrite_cl_csv};
 /// let text = "x,y,z,i,j,k\n0,0,0,0.000,0.000,1.000\r\n1,0,0,0,0,1\n";
 /// let program = read_cl_csv(text.as_bytes())?;
 /// let out = rewrite_cl_csv(text, &program, &[AxisChange { record: 0, axis: Vector3::new(0.0, 0.6, 0.8) }])?;
 /// assert_eq!(out, "x,y,z,i,j,k\n0,0,0,0.0000,0.6000,0.8000\r\n1,0,0,0,0,1\n");
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn rewrite_cl_csv(
     text: &str,
     program: &ClProgram,
-    changes: &[crate::AxisChange],
+    changes: &[crate::formats::AxisChange],
 ) -> Result<String, ParseError> {
     let mut lines: Vec<String> = text.split_inclusive('\n').map(str::to_owned).collect();
     let header = lines.iter().position(|l| !l.trim().is_empty()).unwrap_or(0);

@@ -22,7 +22,7 @@ impl ClProgram {
     /// The points of a move (or of any range of this program's points).
     ///
     /// ```
-    /// use trimule::parse_clsf;
+    /// use trimule::formats::parse_clsf;
     /// let file = parse_clsf(b"GOTO/0,0,0\nGOTO/1,0,0\nRAPID\nGOTO/1,0,5\nGOTO/2,0,5\n")?;
     /// let program = file.program(&Default::default())?;
     /// let moves = &program.operations[0].moves;
@@ -30,7 +30,7 @@ impl ClProgram {
     /// let second = program.points_of(&moves[1].points);
     /// assert!(second[0].rapid && !second[1].rapid);
     /// assert_eq!(second[1].position.x, 2.0);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn points_of(&self, range: &Range<usize>) -> &[ClPoint] {
@@ -62,11 +62,11 @@ impl Operation {
     /// The end-mill radius `r` for surface-error estimates: half the `TLDATA` diameter.
     ///
     /// ```
-    /// use trimule::parse_clsf;
+    /// use trimule::formats::parse_clsf;
     /// let text = b"TOOL PATH/P1,TOOL,EM\nTLDATA/MILL,32.0000,5.0000,75.0000,0.0000,0.0000\nGOTO/0,0,0\nEND-OF-PATH\n";
     /// let program = parse_clsf(text)?.program(&Default::default())?;
     /// assert_eq!(program.operations[0].tool_radius(), Some(16.0));
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn tool_radius(&self) -> Option<f64> {

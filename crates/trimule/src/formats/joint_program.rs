@@ -1,6 +1,10 @@
+//! Joint programs (G01 blocks of U V W C A) and joint trajectories as CSV, written and read
+//! back.
+
 use std::fmt::Write as _;
 
-use crate::{Joints, ParseError};
+use crate::formats::ParseError;
+use crate::robot::Joints;
 
 /// How a joint program is written.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -36,7 +40,8 @@ impl Default for ProgramSettings {
 /// one controller period; the period belongs in the header.
 ///
 /// ```
-/// use trimule::{Joints, ProgramSettings, write_joint_program};
+/// use trimule::formats::{ProgramSettings, write_joint_program};
+/// use trimule::robot::Joints;
 /// let joints = [Joints { q1: 700.0, q2: 690.5, q3: 690.5, theta4: std::f64::consts::FRAC_PI_2, theta5: -0.1 }];
 /// let program = write_joint_program(&joints, &ProgramSettings::default());
 /// assert!(program.contains("N10 G01 U700.0000 V690.5000 W690.5000 C90.00000 A-5.72958\n"));
@@ -92,12 +97,13 @@ pub fn write_joint_program(joints: &[Joints], settings: &ProgramSettings) -> Str
 /// [`ParseError`] naming the line of a block with a missing, repeated or unreadable word.
 ///
 /// ```
-/// use trimule::{Joints, ProgramSettings, parse_joint_program, write_joint_program};
+/// use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
+/// use trimule::robot::Joints;
 /// let joints = [Joints { q1: 700.0, q2: 690.5, q3: 690.5, theta4: 1.0, theta5: -0.1 }];
 /// let settings = ProgramSettings::default();
 /// let back = parse_joint_program(&write_joint_program(&joints, &settings), &settings.words)?;
 /// assert!((back[0].theta4 - 1.0).abs() < 1e-6);
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn parse_joint_program(text: &str, words: &[String; 5]) -> Result<Vec<Joints>, ParseError> {
     let mut joints = Vec::new();
@@ -149,7 +155,8 @@ pub fn parse_joint_program(text: &str, words: &[String; 5]) -> Result<Vec<Joints
 /// A sampled joint trajectory as CSV: `t,q1,q2,q3,theta4,theta5` (s, mm, rad), full precision.
 ///
 /// ```
-/// use trimule::{Joints, write_trajectory_csv};
+/// use trimule::formats::write_trajectory_csv;
+/// use trimule::robot::Joints;
 /// let csv = write_trajectory_csv(&[(0.0, Joints::default())]);
 /// assert_eq!(csv, "t,q1,q2,q3,theta4,theta5\n0,0,0,0,0,0\n");
 /// ```

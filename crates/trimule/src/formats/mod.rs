@@ -1,6 +1,13 @@
+//! Files in and out: NX CLSF / APT cutter-location text (parsed, viewed as a program, and
+//! rewritten byte for byte), CSV tool paths and numeric tables, and joint programs and
+//! trajectories. Parsing and formatting only: no file system access.
+//!
+//! Uses [`crate::robot`] (joints) only.
+
 mod cl_csv;
 mod cl_program;
 mod clsf;
+mod error;
 mod joint_program;
 mod numeric_csv;
 
@@ -11,6 +18,7 @@ pub use clsf::{
     Goto, Msys, ProgramOptions, Record, RecordKind, Tldata, ToolPathHeader, Units, WriteError,
     WriteSummary, parse_clsf,
 };
+pub use error::ParseError;
 pub use joint_program::{
     ProgramSettings, parse_joint_program, write_joint_program, write_trajectory_csv,
 };

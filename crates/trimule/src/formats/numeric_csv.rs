@@ -1,6 +1,8 @@
+//! CSV of named numeric columns, each error naming its line and column.
+
 use std::io::Read;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 
 /// One data row of a numeric CSV table: its line in the text and its values in the order of
 /// the columns asked for.
@@ -22,13 +24,13 @@ pub struct NumericRow<const N: usize> {
 /// [`ParseError`] at the first problem.
 ///
 /// ```
-/// use trimule::read_numeric_csv;
+/// use trimule::formats::read_numeric_csv;
 /// let rows = read_numeric_csv("b,a\n2,1\n4,3\n".as_bytes(), ["a", "b"])?;
 /// assert_eq!(rows[1].values, [3.0, 4.0]);
 /// assert_eq!(rows[1].line, 3);
 /// let err = read_numeric_csv("a,b\n1,x\n".as_bytes(), ["a", "b"]).unwrap_err();
 /// assert_eq!(err.to_string(), "line 2, column b: expected a number, found \"x\"");
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn read_numeric_csv<const N: usize, R: Read>(
     mut reader: R,

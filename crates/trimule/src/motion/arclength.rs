@@ -1,4 +1,6 @@
-use crate::{BSpline, SplineError};
+//! Arc length of a B-spline by adaptive Gauss-Legendre quadrature, and its inverse u(s).
+
+use crate::spline::{BSpline, SplineError};
 
 /// 8-point Gauss-Legendre nodes and weights on `[-1, 1]` (exact for polynomials of degree 15).
 const GAUSS_8: [(f64, f64); 8] = [
@@ -42,12 +44,13 @@ impl ArcLength {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::{ArcLength, BSpline};
+    /// use trimule::motion::ArcLength;
+    /// use trimule::spline::BSpline;
     /// let line = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.5, 0.0, 0.0), Vector3::new(3.0, 4.0, 0.0) * 1.0])?;
     /// let s = ArcLength::new(&line)?;
     /// assert!(s.length() > 5.0);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn new(curve: &BSpline) -> Result<Self, SplineError> {
         let derivative = curve.derivative()?;
@@ -69,7 +72,7 @@ impl ArcLength {
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert!((ArcLength::new(&c)?.length() - 2.0).abs() < 1e-14);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn length(&self) -> f64 {
@@ -83,7 +86,7 @@ impl ArcLength {
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert!((ArcLength::new(&c)?.s_at(0.25) - 0.5).abs() < 1e-14);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn s_at(&self, u: f64) -> f64 {
@@ -102,7 +105,7 @@ impl ArcLength {
     /// let table = ArcLength::new(&c)?;
     /// let u = table.u_at(0.7);
     /// assert!((table.s_at(u) - 0.7).abs() < 1e-12);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn u_at(&self, s: f64) -> f64 {

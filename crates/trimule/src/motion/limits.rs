@@ -1,4 +1,6 @@
-use crate::{Joint, JointLimits, Joints};
+//! Joint speeds and accelerations of a trajectory by finite differences, against the limits.
+
+use crate::robot::{Joint, JointLimits, Joints};
 
 /// Which limit a joint broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,7 +48,8 @@ impl JointPeak {
     /// joint, with its limits.
     ///
     /// ```
-    /// use trimule::{JointPeak, LimitsConfig};
+    /// use trimule::motion::JointPeak;
+    /// use trimule::robot::trimule::robot::trimule::LimitsConfig;
     /// let peaks = JointPeak::at_rest(&LimitsConfig::default().to_joint_limits());
     /// assert_eq!((peaks[3].speed, peaks[3].speed_limit), (0.0, 1.5));
     /// ```
@@ -65,7 +68,8 @@ impl JointPeak {
     /// cannot follow.
     ///
     /// ```
-    /// use trimule::{Joint, JointPeak};
+    /// use trimule::motion::JointPeak;
+    /// use trimule::robot::Joint;
     /// let p = JointPeak { joint: Joint::Q1, speed: 125.0, speed_limit: 250.0, accel: 3000.0, accel_limit: 2000.0 };
     /// assert_eq!(p.ratio(), 1.5);
     /// ```
@@ -96,7 +100,9 @@ pub struct LimitReport {
 /// `1e-9` of it are rounding, not violations.
 ///
 /// ```
-/// use trimule::{Joints, LimitsConfig, check_joint_limits};
+/// use trimule::motion::check_joint_limits;
+/// use trimule::robot::Joints;
+/// use trimule::robot::trimule::robot::trimule::LimitsConfig;
 /// let limits = LimitsConfig::default().to_joint_limits();
 /// // Leg 1 moves 3 mm in one 10 ms period: 300 mm/s against 250.
 /// let joints = [Joints::default(), Joints { q1: 3.0, ..Joints::default() }];

@@ -1,16 +1,27 @@
+//! Motion along a tool path: arc length, feed profiles (the paper's trapezoid and the
+//! time-optimal schedule within every joint's limits, TOPP-RA), joint trajectories at the
+//! control period, their limit check, and the machining-error simulation by forward
+//! kinematics (Sec. 4).
+//!
+//! Uses [`crate::path`], [`crate::spline`], [`crate::robot`] and [`crate::math`].
+
 mod arclength;
+mod error;
 mod limits;
 mod profile;
 mod run;
 mod schedule;
 mod simulate;
 mod topp;
-pub(crate) mod trajectory;
+mod trajectory;
 
 pub use arclength::ArcLength;
+pub use error::MotionError;
 pub use limits::{JointPeak, LimitKind, LimitReport, LimitViolation, check_joint_limits};
 pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
-pub use run::{MotionRun, Periods, run_motion};
+pub use run::{
+    MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,
+};
 pub use schedule::{ScheduleSettings, schedule_feed};
 pub use simulate::{Deviation, Simulation, simulate_machining};
 pub use topp::{GridPoint, Schedule, ScheduleLimits, time_optimal_schedule};

@@ -1,4 +1,7 @@
-use crate::MotionError;
+//! Feed profiles along a path: the paper's trapezoid, and the sample times of any profile at
+//! the control period.
+
+use crate::motion::MotionError;
 
 /// Where the tool is along the path at a time: arc length `s` (mm), feed `ds/dt` (mm/s) and
 /// path acceleration (mm/s²).
@@ -43,12 +46,12 @@ impl Trapezoid {
     /// others are positive.
     ///
     /// ```
-    /// use trimule::{FeedProfile, Trapezoid};
+    /// use trimule::motion::{FeedProfile, Trapezoid};
     /// let p = Trapezoid::try_new(174.53, 20.0, 200.0)?;
     /// assert_eq!(p.peak_feed(), 20.0);
     /// assert!((p.duration() - (174.53 / 20.0 + 0.1)).abs() < 1e-12);
     /// assert_eq!(p.state_at(p.duration()).s, 174.53);
-    /// # Ok::<(), trimule::MotionError>(())
+    /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     pub fn try_new(length: f64, feed: f64, accel: f64) -> Result<Self, MotionError> {
         if !(length.is_finite() && length >= 0.0) {
@@ -76,9 +79,9 @@ impl Trapezoid {
     /// The highest feed reached: `F`, or `sqrt(A L)` for a triangle, mm/s.
     ///
     /// ```
-    /// let p = trimule::Trapezoid::try_new(1.0, 20.0, 200.0)?;
+    /// let p = trimule::motion::Trapezoid::try_new(1.0, 20.0, 200.0)?;
     /// assert!((p.peak_feed() - 200f64.sqrt()).abs() < 1e-12);
-    /// # Ok::<(), trimule::MotionError>(())
+    /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     #[must_use]
     pub fn peak_feed(&self) -> f64 {
@@ -123,12 +126,12 @@ impl FeedProfile for Trapezoid {
 /// the samples would not fit in memory.
 ///
 /// ```
-/// use trimule::{Trapezoid, sample_times};
+/// use trimule::motion::{Trapezoid, sample_times};
 /// let p = Trapezoid::try_new(10.0, 20.0, 200.0)?;
 /// let t = sample_times(&p, 0.01)?;
 /// assert_eq!(t[0], 0.0);
 /// assert!(*t.last().unwrap() >= 0.6 - 1e-12);
-/// # Ok::<(), trimule::MotionError>(())
+/// # Ok::<(), trimule::motion::MotionError>(())
 /// ```
 pub fn sample_times(profile: &dyn FeedProfile, period: f64) -> Result<Vec<f64>, MotionError> {
     if !(period.is_finite() && period > 0.0) {

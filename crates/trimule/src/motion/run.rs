@@ -1,7 +1,12 @@
-use crate::{
-    ArcLength, FeedProfile, LimitReport, MotionError, Robot, Simulation, ToolPath, Trajectory,
-    check_joint_limits, joint_trajectory, simulate_machining,
+//! A motion run: a feed profile along a path turned into joints, limit-checked and
+//! simulated, at the paper's constant feed or at the feed scheduled within the joint limits.
+
+use crate::motion::{
+    ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Simulation, Trajectory,
+    Trapezoid, check_joint_limits, joint_trajectory, schedule_feed, simulate_machining,
 };
+use crate::path::ToolPath;
+use crate::robot::Robot;
 
 /// The controller and simulation periods of a motion run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +34,96 @@ pub struct MotionRun<P> {
     pub simulation: Simulation,
 }
 
+impl<P> MotionRun<P> {
+    /// The time of the last sample, s: the cycle time of the motion.
+    ///
+    /// ```
+    /// use trimule::motion::{MotionRun, Periods, constant_feed_motion};
+    /// use trimule::{PaperCase, TriMule};
+    /// let path = PaperCase::default().tool_path()?;
+    /// let run = constant_feed_motion(&TriMule::default(), &path, 20.0, 200.0, Periods::default())?;
+    /// assert!((run.cycle_time() - 8.83).abs() < 0.01); // 174.5 mm at 20 mm/s, 0.1 s ramps
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn cycle_time(&self) -> f64 {
+        self.trajectory.samples.last().map_or(0.0, |s| s.t)
+    }
+}
+
+/// A motion at the feed scheduled within the joint limits, with what the schedule found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduledMotion<P> {
+    /// The motion run at the scheduled feed.
+    pub motion: MotionRun<P>,
+    /// The lowest feed outside the start and stop ramps of the programmed trapezoid, mm/s.
+    pub min_feed: f64,
+    /// Points of the schedule's grid.
+    pub grid_points: usize,
+}
+
+impl<P> ScheduledMotion<P> {
+    /// The largest joint peak as a fraction of its limit.
+    #[must_use]
+    pub fn peak_ratio(&self) -> f64 {
+        self.motion.limits.peaks.iter().map(crate::motion::JointPeak::ratio).fold(0.0, f64::max)
+    }
+}
+
+/// The paper's motion: the trapezoid at `feed` mm/s and `accel` mm/s² along the whole path,
+/// then [`run_motion`].
+///
+/// # Errors
+/// An arc length that cannot be tabulated, a trapezoid out of range, and those of
+/// [`run_motion`].
+///
+/// ```
+/// use trimule::motion::{Periods, constant_feed_motion};
+/// use trimule::{PaperCase, TriMule};
+/// let path = PaperCase::default().tool_path()?;
+/// let run = constant_feed_motion(&TriMule::default(), &path, 20.0, 200.0, Periods::default())?;
+/// assert!(!run.trajectory.jumps.is_empty()); // the C axis turns through pi at the crossing
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn constant_feed_motion<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    feed: f64,
+    accel: f64,
+    periods: Periods,
+) -> Result<MotionRun<R::Passive>, MotionError> {
+    let arc = ArcLength::new(path.tip_spline())?;
+    let profile = Trapezoid::try_new(arc.length(), feed, accel)?;
+    run_motion(robot, path, &arc, &profile, periods)
+}
+
+/// The fastest feed within every joint's limits ([`schedule_feed`]), then [`run_motion`].
+///
+/// # Errors
+/// Those of [`schedule_feed`] and [`run_motion`].
+///
+/// ```
+/// use trimule::motion::{Periods, ScheduleSettings, scheduled_motion};
+/// use trimule::{PaperCase, TriMule};
+/// let path = PaperCase::default().tool_path()?;
+/// let settings = ScheduleSettings { feed: 20.0, path_accel: 200.0, ..ScheduleSettings::default() };
+/// let s = scheduled_motion(&TriMule::default(), &path, &settings, Periods::default())?;
+/// assert!(s.min_feed > 0.0 && s.min_feed <= 20.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn scheduled_motion<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    settings: &ScheduleSettings,
+    periods: Periods,
+) -> Result<ScheduledMotion<R::Passive>, MotionError> {
+    let arc = ArcLength::new(path.tip_spline())?;
+    let (schedule, grid) = schedule_feed(robot, path, &arc, settings)?;
+    let motion = run_motion(robot, path, &arc, &schedule, periods)?;
+    let min_feed = schedule.min_cruise_feed(settings.feed, settings.path_accel, arc.length());
+    Ok(ScheduledMotion { motion, min_feed, grid_points: grid.len() })
+}
+
 /// A path, a feed profile along it and the periods: joint trajectory, limit check and
 /// machining-error simulation in one call.
 ///
@@ -36,7 +131,8 @@ pub struct MotionRun<P> {
 /// Those of [`joint_trajectory`] and [`simulate_machining`].
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::motion::{ArcLength, Periods, Trapezoid, run_motion};
+/// use trimule::{PaperCase, TriMule};
 /// let robot = TriMule::default();
 /// let path = PaperCase::default().tool_path()?;
 /// let arc = ArcLength::new(path.tip_spline())?;

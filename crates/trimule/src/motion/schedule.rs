@@ -1,7 +1,9 @@
-use crate::{
-    ArcLength, GridPoint, Joints, MotionError, Robot, Schedule, ScheduleLimits, ToolPath,
-    time_optimal_schedule,
-};
+//! The feed scheduled within every joint's limits along a path: the TOPP-RA grid built by
+//! inverse kinematics, checked at the control period.
+
+use crate::motion::{ArcLength, GridPoint, MotionError, Schedule, ScheduleLimits, time_optimal_schedule};
+use crate::path::ToolPath;
+use crate::robot::{Joints, Robot};
 
 /// Settings of the joint-limited feed schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,7 +69,9 @@ impl Default for ScheduleSettings {
 /// singular path must be corrected first); [`MotionError::InvalidSettings`].
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
+/// use trimule::path::{CorrectionSettings, correct_path};
 /// let robot = TriMule::default();
 /// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
 /// let arc = ArcLength::new(path.tip_spline())?;
@@ -121,8 +125,8 @@ pub fn schedule_feed<R: Robot>(
         if round == settings.max_refinements || grid.len() > 20 * size {
             return Ok((schedule, grid));
         }
-        let trajectory = crate::joint_trajectory(robot, path, arc_length, &schedule, period)?;
-        let report = crate::check_joint_limits(&trajectory.joints(), period, limits);
+        let trajectory = crate::motion::joint_trajectory(robot, path, arc_length, &schedule, period)?;
+        let report = crate::motion::check_joint_limits(&trajectory.joints(), period, limits);
         if report.violations.is_empty() {
             return Ok((schedule, grid));
         }
@@ -194,8 +198,8 @@ fn joints_at<R: Robot>(
         .map_err(|source| MotionError::Kinematics { t: f64::NAN, source })?
         .joints;
     if let Some(r) = reference {
-        joints.theta4 = crate::motion::trajectory::unwrap_near(joints.theta4, r.theta4);
-        joints.theta5 = crate::motion::trajectory::unwrap_near(joints.theta5, r.theta5);
+        joints.theta4 = crate::math::unwrap_near(joints.theta4, r.theta4);
+        joints.theta5 = crate::math::unwrap_near(joints.theta5, r.theta5);
     }
     Ok(joints.to_array())
 }

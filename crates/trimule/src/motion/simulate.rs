@@ -1,6 +1,12 @@
+//! The machining-error simulation (Fig. 9): joints interpolated at 1 ms, forward kinematics,
+//! distance to the path.
+
 use nalgebra::Vector3;
 
-use crate::{ArcLength, BSpline, Joints, MotionError, Robot, ToolPath, Trajectory, cone_angle};
+use crate::motion::{ArcLength, MotionError, Trajectory};
+use crate::path::ToolPath;
+use crate::robot::{Joints, Robot, cone_angle};
+use crate::spline::BSpline;
 
 /// The deviation of the simulated tool from the nominal path at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,7 +39,8 @@ impl Simulation {
     /// The instant of largest tip deviation.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, simulate_machining};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -55,7 +62,8 @@ impl Simulation {
     /// The largest tool-axis deviation, rad.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, simulate_machining};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -76,7 +84,8 @@ impl Simulation {
     /// error between them). A `window` that is not positive gives every instant.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, simulate_machining};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -126,7 +135,9 @@ impl Simulation {
 /// than the trajectory's; [`MotionError::Kinematics`] when forward kinematics does not converge.
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, simulate_machining};
+/// use trimule::path::{CorrectionSettings, correct_path};
 /// let robot = TriMule::default();
 /// let case = PaperCase::default();
 /// let path = correct_path(&robot, &case.tool_path()?, &CorrectionSettings::default())?.path;

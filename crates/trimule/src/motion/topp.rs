@@ -20,7 +20,7 @@
 //! `q''_j != 0`) need no special treatment here: they are where `K_i`'s upper end changes
 //! form, and the backward pass carries them back to the stages that must start braking.
 
-use crate::{FeedProfile, MotionError, PathState};
+use crate::motion::{FeedProfile, MotionError, PathState};
 
 /// One grid point of a path for scheduling: arc length and the joints' first and second
 /// derivatives with respect to it.
@@ -144,7 +144,7 @@ pub struct Schedule {
 /// increase, non-finite derivatives, or limits that are not positive.
 ///
 /// ```
-/// use trimule::{GridPoint, ScheduleLimits, time_optimal_schedule, FeedProfile};
+/// use trimule::motion::{FeedProfile, GridPoint, ScheduleLimits, time_optimal_schedule};
 /// // 100 mm along which no joint moves: the schedule is the trapezoid of F and A.
 /// let grid: Vec<GridPoint> = (0..=1000)
 ///     .map(|k| GridPoint { s: k as f64 * 0.1, dq: [0.0; 5], ddq: [0.0; 5] })
@@ -152,7 +152,7 @@ pub struct Schedule {
 /// let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
 /// let schedule = time_optimal_schedule(&grid, &limits)?;
 /// assert!((schedule.duration() - (100.0 / 20.0 + 20.0 / 200.0)).abs() < 1e-3);
-/// # Ok::<(), trimule::MotionError>(())
+/// # Ok::<(), trimule::motion::MotionError>(())
 /// ```
 pub fn time_optimal_schedule(
     grid: &[GridPoint],
@@ -209,12 +209,12 @@ impl Schedule {
     /// Arc length of each grid point, mm.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::motion::{GridPoint, MotionError, ScheduleLimits, time_optimal_schedule};
     /// # let grid: Vec<GridPoint> = (0..=10).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
     /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
     /// let schedule = time_optimal_schedule(&grid, &limits)?;
     /// assert_eq!(schedule.grid_s().len(), 11);
-    /// # Ok::<(), trimule::MotionError>(())
+    /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     #[must_use]
     pub fn grid_s(&self) -> &[f64] {
@@ -224,13 +224,13 @@ impl Schedule {
     /// The feed `s-dot` at each grid point, mm/s.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::motion::{GridPoint, MotionError, ScheduleLimits, time_optimal_schedule};
     /// # let grid: Vec<GridPoint> = (0..=10).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
     /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
     /// let schedule = time_optimal_schedule(&grid, &limits)?;
     /// assert_eq!(schedule.feeds()[0], 0.0);
     /// assert!(schedule.feeds().iter().all(|&f| f <= 20.0 + 1e-9));
-    /// # Ok::<(), trimule::MotionError>(())
+    /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     #[must_use]
     pub fn feeds(&self) -> Vec<f64> {
@@ -241,12 +241,12 @@ impl Schedule {
     /// the stop ramp, how far the joint limits slow the tool.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::motion::{GridPoint, MotionError, ScheduleLimits, time_optimal_schedule};
     /// # let grid: Vec<GridPoint> = (0..=100).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
     /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
     /// let schedule = time_optimal_schedule(&grid, &limits)?;
     /// assert!((schedule.min_feed_between(10.0, 90.0) - 20.0).abs() < 1e-9);
-    /// # Ok::<(), trimule::MotionError>(())
+    /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     #[must_use]
     pub fn min_feed_between(&self, s_a: f64, s_b: f64) -> f64 {
@@ -256,6 +256,24 @@ impl Schedule {
             .filter(|(s, _)| (s_a..=s_b).contains(*s))
             .map(|(_, x)| x.sqrt())
             .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The lowest feed outside the start and stop ramps that a trapezoid at `feed` and
+    /// `path_accel` would have on a path of `length`, mm/s: how far the joint limits, and not
+    /// the ramps, slow the tool.
+    ///
+    /// ```
+    /// # use trimule::motion::{GridPoint, ScheduleLimits, time_optimal_schedule};
+    /// # let grid: Vec<GridPoint> = (0..=100).map(|k| GridPoint { s: k as f64, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &limits)?;
+    /// assert!((schedule.min_cruise_feed(20.0, 200.0, 100.0) - 20.0).abs() < 1e-9);
+    /// # Ok::<(), trimule::motion::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn min_cruise_feed(&self, feed: f64, path_accel: f64, length: f64) -> f64 {
+        let ramp = feed * feed / (2.0 * path_accel);
+        self.min_feed_between(ramp, length - ramp)
     }
 }
 

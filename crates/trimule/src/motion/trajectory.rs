@@ -1,9 +1,10 @@
-use std::f64::consts::{PI, TAU};
+//! Joint trajectories: a feed profile along a path sampled at the control period, with the C
+//! and A axes unwrapped and jumps found.
 
-use crate::{
-    ArcLength, FeedProfile, Joint, Joints, MotionError, PathState, Pose, Robot, Solution, ToolPath,
-    sample_times,
-};
+use crate::math::unwrap_near;
+use crate::motion::{ArcLength, FeedProfile, MotionError, PathState, sample_times};
+use crate::path::ToolPath;
+use crate::robot::{Joint, Joints, Pose, Robot, Solution};
 
 /// One controller sample of a joint trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +55,8 @@ impl<P: Copy> Trajectory<P> {
     /// The joint values of every sample.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -72,7 +74,8 @@ impl<P: Copy> Trajectory<P> {
     /// [`Joints::to_array`] order (mm and rad): Fig. 8's jumps when there are any.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -99,7 +102,8 @@ impl<P: Copy> Trajectory<P> {
     /// (Figs. 8 and 9). `None` when `u` lies outside the samples' range.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory};
     /// # let robot = TriMule::default();
     /// # let path = PaperCase::default().tool_path()?;
     /// # let arc = ArcLength::new(path.tip_spline())?;
@@ -134,7 +138,9 @@ impl<P: Copy> Trajectory<P> {
 /// the singular axis, out of reach), with its time.
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, Trapezoid, joint_trajectory};
+/// use trimule::robot::Joint;
 /// let robot = TriMule::default();
 /// let path = PaperCase::default().tool_path()?;
 /// let arc = ArcLength::new(path.tip_spline())?;
@@ -169,11 +175,6 @@ pub fn joint_trajectory<R: Robot>(
     Ok(Trajectory { period, samples, jumps })
 }
 
-/// The angle `2 pi k` away from `angle` that is nearest `reference`.
-pub(crate) fn unwrap_near(angle: f64, reference: f64) -> f64 {
-    angle + TAU * ((reference - angle + PI) / TAU).floor()
-}
-
 fn find_jumps<P>(
     samples: &[TrajectorySample<P>],
     speed_limits: [f64; 5],
@@ -204,14 +205,6 @@ fn find_jumps<P>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn unwrapping_takes_the_nearest_branch() {
-        assert!((unwrap_near(-3.1, 3.1) - (-3.1 + TAU)).abs() < 1e-15);
-        assert!((unwrap_near(3.1, -3.1) - (3.1 - TAU)).abs() < 1e-15);
-        assert_eq!(unwrap_near(0.5, 0.4), 0.5);
-        assert!((unwrap_near(0.1, 4.0 * PI) - (0.1 + 4.0 * PI)).abs() < 1e-12);
-    }
 
     #[test]
     fn time_at_interpolates_between_the_samples_around_u() {

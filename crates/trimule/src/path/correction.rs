@@ -1,7 +1,11 @@
+//! The non-singular correction of Sec. 3.2: rotation of the axis control points of each
+//! singular domain (Eqs. 26, 31-33), checked and refined.
+
 use nalgebra::{Rotation3, Unit, Vector3};
 
 use super::domain::DomainTracker;
-use crate::{KnotSpan, PathError, PathSample, Robot, SingularDomain, ToolPath, covering_knot_span};
+use crate::path::{KnotSpan, PathError, PathSample, SingularDomain, ToolPath, covering_knot_span};
+use crate::robot::Robot;
 
 /// How the tool axis's rotation angle is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -109,11 +113,12 @@ impl Correction {
     /// The smallest `eps` along the original path.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::path::{CorrectionSettings, PathError, correct_path};
     /// let case = PaperCase::default();
     /// let c = correct_path(&TriMule::default(), &case.tool_path()?, &CorrectionSettings::default())?;
     /// assert!(c.min_eps_before() < 1e-3 && c.min_eps_after() > 1e-3);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn min_eps_before(&self) -> f64 {
@@ -123,11 +128,12 @@ impl Correction {
     /// The smallest `eps` along the corrected path.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::path::{CorrectionSettings, PathError, correct_path};
     /// let case = PaperCase::default();
     /// let c = correct_path(&TriMule::default(), &case.tool_path()?, &CorrectionSettings::default())?;
     /// assert!(c.min_eps_after() > CorrectionSettings::default().eps_threshold);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn min_eps_after(&self) -> f64 {
@@ -137,11 +143,12 @@ impl Correction {
     /// The axis control points that were rotated, in order.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::path::{CorrectionSettings, PathError, correct_path};
     /// let case = PaperCase::default();
     /// let c = correct_path(&TriMule::default(), &case.tool_path()?, &CorrectionSettings::default())?;
     /// assert_eq!(c.modified_control_points(), (48..=53).collect::<Vec<_>>());
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn modified_control_points(&self) -> Vec<usize> {
@@ -156,12 +163,13 @@ impl Correction {
     /// rotations' angles): the `eps_w` actually used, rad.
     ///
     /// ```
-    /// # use trimule::*;
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::path::{CorrectionSettings, PathError, correct_path};
     /// let case = PaperCase::default();
     /// let c = correct_path(&TriMule::default(), &case.tool_path()?, &CorrectionSettings::default())?;
     /// // Eq. 26 plus a refinement of about 10^-3 [eps] (see correct_path).
     /// assert!((c.rotation_used() - 1e-3 / 1.35).abs() < 2e-6);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn rotation_used(&self) -> f64 {
@@ -180,7 +188,7 @@ impl Correction {
 /// `e = r sin(eps_w)` for an end mill of radius `r`, in the unit of `r`.
 ///
 /// ```
-/// let e = trimule::surface_error(10.0, 1e-3 / 1.35);
+/// let e = trimule::path::surface_error(10.0, 1e-3 / 1.35);
 /// assert!((e - 10.0 * 1e-3 / 1.35).abs() < 1e-9);
 /// ```
 #[must_use]
@@ -211,13 +219,14 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 /// [`PathError::InvalidSettings`]; the sampling errors of [`ToolPath::sample`].
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::path::{CorrectionSettings, PathError, correct_path};
 /// let robot = TriMule::default();
 /// let path = PaperCase::default().tool_path()?;
 /// let c = correct_path(&robot, &path, &CorrectionSettings::default())?;
 /// assert_eq!(c.domains.len(), 1);
 /// assert_eq!((c.rotations[0].span.a, c.rotations[0].span.b), (51, 53));
-/// # Ok::<(), trimule::PathError>(())
+/// # Ok::<(), trimule::path::PathError>(())
 /// ```
 pub fn correct_path<R: Robot>(
     robot: &R,
@@ -334,12 +343,13 @@ pub fn correct_path<R: Robot>(
 /// [`ToolPath::sample_at`].
 ///
 /// ```
-/// use trimule::*;
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::path::{PathError, find_singular_domains};
 /// let path = PaperCase::default().tool_path()?;
 /// let (domains, min_eps) = find_singular_domains(&TriMule::default(), &path, 10_000, 1e-3)?;
 /// assert_eq!((domains.len(), domains[0].d), (1, 5000));
 /// assert!(min_eps < 1e-12);
-/// # Ok::<(), trimule::PathError>(())
+/// # Ok::<(), trimule::path::PathError>(())
 /// ```
 pub fn find_singular_domains<R: Robot>(
     robot: &R,

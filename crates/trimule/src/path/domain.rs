@@ -1,6 +1,9 @@
+//! Singular domains along a sampled path (Eqs. 29-30) and the knot span of control points that
+//! covers one (Eq. 31).
+
 use std::ops::RangeInclusive;
 
-use crate::PathSample;
+use crate::path::PathSample;
 
 /// A run of consecutive samples inside the singular cone, `eps_k <= [eps]` for `f <= k <= g`
 /// (Eq. 29), with its most singular sample `d` (Eq. 30).
@@ -26,7 +29,8 @@ pub struct SingularDomain {
 ///
 /// ```
 /// use nalgebra::{Unit, Vector3};
-/// use trimule::{PathSample, Pose, singular_domains};
+/// use trimule::Pose;
+/// use trimule::path::{PathSample, singular_domains};
 /// let sample = |u: f64, eps: f64| PathSample {
 ///     u, eps, mu: 0.3, n: Vector3::z_axis(),
 ///     pose: Pose::from_unit(Vector3::zeros(), Vector3::z_axis()),
@@ -114,7 +118,7 @@ pub struct KnotSpan {
 /// let mut knots = vec![0.0; 4];
 /// knots.extend((4..=100).map(|i| (i as f64 - 2.0) / 100.0));
 /// knots.extend([1.0; 4]);
-/// let span = trimule::covering_knot_span(&knots, 3, 0.4978, 0.5022);
+/// let span = trimule::path::covering_knot_span(&knots, 3, 0.4978, 0.5022);
 /// assert_eq!((span.a, span.b), (51, 53));
 /// assert_eq!(span.control_points, 48..=53);
 /// ```

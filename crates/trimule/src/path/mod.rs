@@ -1,14 +1,18 @@
+//! The tool path of Sec. 3: tips and axes interpolated by B-splines, its samples with `eps`
+//! and `mu` (Eqs. 28-29), its singular domains (Eq. 30), and the non-singular correction by
+//! the rotation of axis control points (Eqs. 26, 31-33).
+//!
+//! Uses [`crate::spline`], [`crate::robot`] and [`crate::math`].
+
 mod correction;
 mod domain;
-mod paper_case;
+mod error;
 mod toolpath;
-mod workpiece;
 
 pub use correction::{
     AxisRotation, Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, correct_path,
     find_singular_domains, surface_error,
 };
 pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
-pub use paper_case::{PAPER_FIGURES, PaperCase, PaperFigures};
+pub use error::PathError;
 pub use toolpath::{PATH_DEGREE, PathSample, ToolPath};
-pub use workpiece::WorkpieceFrame;

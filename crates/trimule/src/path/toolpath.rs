@@ -1,6 +1,11 @@
+//! The tool path: tip and axis B-splines through the CAM points on one parameter u, sampled
+//! with `eps` and `mu`.
+
 use nalgebra::{Unit, Vector3};
 
-use crate::{BSpline, Interpolation, KinematicsError, PathError, Pose, Robot, cone_angle};
+use crate::path::PathError;
+use crate::robot::{KinematicsError, Pose, Robot, cone_angle};
+use crate::spline::{BSpline, Interpolation};
 
 /// A tool path as two cubic B-splines on one parameter `u in [0, 1]` (Eq. 17): the tool tip
 /// `r_C(u)` and the tool axis `w(u)`, interpolating CAM poses at centripetal parameters of the
@@ -43,13 +48,14 @@ impl ToolPath {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::{Pose, ToolPath};
+    /// use trimule::Pose;
+    /// use trimule::path::ToolPath;
     /// let poses: Vec<Pose> = (0..5)
     ///     .map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::new(0.1, 0.0, 1.0)))
     ///     .collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert!((path.tip_at(path.params()[3]) - poses[3].tip()).norm() < 1e-12);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn interpolate(poses: &[Pose]) -> Result<Self, PathError> {
         Self::interpolate_with_degree(poses, PATH_DEGREE)
@@ -63,11 +69,12 @@ impl ToolPath {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::{Pose, ToolPath};
+    /// use trimule::Pose;
+    /// use trimule::path::ToolPath;
     /// let poses = [Pose::new(Vector3::new(0.0, 0.0, 1400.0), Vector3::z()), Pose::new(Vector3::new(5.0, 0.0, 1400.0), Vector3::z())];
     /// let line = ToolPath::interpolate_with_degree(&poses, 1)?;
     /// assert!((line.tip_at(0.5).x - 2.5).abs() < 1e-12);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn interpolate_with_degree(poses: &[Pose], degree: usize) -> Result<Self, PathError> {
         let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
@@ -83,7 +90,7 @@ impl ToolPath {
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.params().len(), 4);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn params(&self) -> &[f64] {
@@ -97,7 +104,7 @@ impl ToolPath {
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.tip_spline().degree(), 3);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn tip_spline(&self) -> &BSpline {
@@ -111,7 +118,7 @@ impl ToolPath {
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.axis_spline().control_points().len(), 4);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn axis_spline(&self) -> &BSpline {
@@ -129,11 +136,11 @@ impl ToolPath {
     /// let path = ToolPath::interpolate(&poses)?;
     /// let same = path.with_axis_spline(path.axis_spline().clone())?;
     /// assert_eq!(same, path);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn with_axis_spline(&self, axis: BSpline) -> Result<Self, PathError> {
         if axis.knots() != self.tip.knots() || axis.degree() != self.tip.degree() {
-            return Err(PathError::Spline(crate::SplineError::InvalidKnots {
+            return Err(PathError::Spline(crate::spline::SplineError::InvalidKnots {
                 reason: "the axis spline must share the tip spline's knots".into(),
             }));
         }
@@ -147,7 +154,7 @@ impl ToolPath {
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert!((path.tip_at(1.0) - Vector3::new(3.0, 0.0, 1400.0)).norm() < 1e-12);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
     pub fn tip_at(&self, u: f64) -> Vector3<f64> {
@@ -165,7 +172,7 @@ impl ToolPath {
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert!((path.pose_at(0.5)?.axis().z - 1.0).abs() < 1e-12);
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn pose_at(&self, u: f64) -> Result<Pose, PathError> {
         // The two splines share their knots, so one span search and one basis serve both.
@@ -189,7 +196,7 @@ impl ToolPath {
     /// let samples = path.sample(&TriMule::default(), 10)?;
     /// assert_eq!(samples.len(), 11);
     /// assert!(samples.iter().all(|s| s.eps > 0.05));
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn sample<R: Robot>(&self, robot: &R, m: usize) -> Result<Vec<PathSample>, PathError> {
         if m == 0 {
@@ -219,7 +226,7 @@ impl ToolPath {
     /// let path = ToolPath::interpolate(&poses)?;
     /// let s = path.sample_at(&TriMule::default(), 0.0)?;
     /// assert!(s.eps < 1e-12); // the tool points straight at B4 from (0, 0, 1400)
-    /// # Ok::<(), trimule::PathError>(())
+    /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn sample_at<R: Robot>(&self, robot: &R, u: f64) -> Result<PathSample, PathError> {
         let pose = self.pose_at(u)?;

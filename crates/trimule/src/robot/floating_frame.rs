@@ -1,3 +1,6 @@
+//! The floating frame {R_n} about the singular axis (Eq. 16) and the cone angle between two
+//! axes (Eq. 29).
+
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 /// The floating frame {R_n} of Eq. 16: z along the singular axis `n`, x along `n x z0`
@@ -5,7 +8,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 ///
 /// ```
 /// use nalgebra::{Unit, Vector3};
-/// use trimule::floating_frame;
+/// use trimule::robot::floating_frame;
 /// let n = Unit::new_normalize(Vector3::new(0.15, -0.15, 0.98));
 /// let r = floating_frame(&n);
 /// assert!((r * Vector3::z() - n.into_inner()).norm() < 1e-15);
@@ -34,7 +37,7 @@ pub fn floating_frame(n: &Unit<Vector3<f64>>) -> Rotation3<f64> {
 ///
 /// ```
 /// use nalgebra::{Unit, Vector3};
-/// use trimule::{cone_angle, precession_nutation};
+/// use trimule::robot::{cone_angle, precession_nutation};
 /// let n = Unit::new_normalize(Vector3::new(0.15, -0.15, 0.98));
 /// let w = precession_nutation(&n, 0.3, 0.01);
 /// assert!((cone_angle(&w, &n) - 0.01).abs() < 1e-15);
@@ -48,18 +51,18 @@ pub fn precession_nutation(n: &Unit<Vector3<f64>>, psi: f64, eps: f64) -> Unit<V
 }
 
 /// The cone angle `eps = arccos(w . n)` between a tool axis and a singular axis (Eq. 29),
-/// computed as `atan2(|n x w|, n . w)` (with [`crate::fast_atan2`]), which keeps full
+/// computed as `atan2(|n x w|, n . w)` (with [`crate::math::fast_atan2`]), which keeps full
 /// precision near `eps = 0` where `arccos` loses half the digits.
 ///
 /// ```
 /// use nalgebra::{Unit, Vector3};
 /// let w = Unit::new_normalize(Vector3::new(1e-9, 0.0, 1.0));
-/// let eps = trimule::cone_angle(&w, &Vector3::z_axis());
+/// let eps = trimule::robot::cone_angle(&w, &Vector3::z_axis());
 /// assert!((eps - 1e-9).abs() < 1e-22);
 /// ```
 #[must_use]
 pub fn cone_angle(w: &Unit<Vector3<f64>>, n: &Unit<Vector3<f64>>) -> f64 {
-    crate::fast_atan2(n.cross(w).norm(), n.dot(w))
+    crate::math::fast_atan2(n.cross(w).norm(), n.dot(w))
 }
 
 #[cfg(test)]

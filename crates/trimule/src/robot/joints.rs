@@ -1,3 +1,6 @@
+//! The five actuated joints (three legs, the C and A axes) and their speed and acceleration
+//! limits.
+
 use serde::{Deserialize, Serialize};
 
 /// The five actuated joints of a hybrid robot with an A/C wrist: three telescopic legs
@@ -39,7 +42,7 @@ impl Joint {
     /// The joint's name as used in file headers and JSON keys.
     ///
     /// ```
-    /// assert_eq!(trimule::Joint::Theta4.name(), "theta4");
+    /// assert_eq!(trimule::robot::Joint::Theta4.name(), "theta4");
     /// ```
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -55,7 +58,7 @@ impl Joint {
     /// Index into [`Joints::to_array`].
     ///
     /// ```
-    /// assert_eq!(trimule::Joint::Q3.index(), 2);
+    /// assert_eq!(trimule::robot::Joint::Q3.index(), 2);
     /// ```
     #[must_use]
     pub fn index(self) -> usize {
@@ -65,8 +68,8 @@ impl Joint {
     /// Whether the joint is a telescopic leg (mm) rather than a wrist axis (rad).
     ///
     /// ```
-    /// assert!(trimule::Joint::Q1.is_leg());
-    /// assert!(!trimule::Joint::Theta5.is_leg());
+    /// assert!(trimule::robot::Joint::Q1.is_leg());
+    /// assert!(!trimule::robot::Joint::Theta5.is_leg());
     /// ```
     #[must_use]
     pub fn is_leg(self) -> bool {
@@ -76,7 +79,7 @@ impl Joint {
     /// The unit of the joint's position: `mm` or `rad`.
     ///
     /// ```
-    /// assert_eq!(trimule::Joint::Q2.unit(), "mm");
+    /// assert_eq!(trimule::robot::Joint::Q2.unit(), "mm");
     /// ```
     #[must_use]
     pub fn unit(self) -> &'static str {
@@ -94,7 +97,7 @@ impl Joints {
     /// The joints as `[q1, q2, q3, theta4, theta5]`.
     ///
     /// ```
-    /// let j = trimule::Joints { q1: 1.0, q2: 2.0, q3: 3.0, theta4: 4.0, theta5: 5.0 };
+    /// let j = trimule::robot::Joints { q1: 1.0, q2: 2.0, q3: 3.0, theta4: 4.0, theta5: 5.0 };
     /// assert_eq!(j.to_array(), [1.0, 2.0, 3.0, 4.0, 5.0]);
     /// ```
     #[must_use]
@@ -105,7 +108,7 @@ impl Joints {
     /// The inverse of [`Joints::to_array`].
     ///
     /// ```
-    /// let j = trimule::Joints::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
+    /// let j = trimule::robot::Joints::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
     /// assert_eq!(j.theta4, 4.0);
     /// ```
     #[must_use]
@@ -116,7 +119,7 @@ impl Joints {
     /// One joint's value.
     ///
     /// ```
-    /// use trimule::{Joint, Joints};
+    /// use trimule::robot::{Joint, Joints};
     /// let j = Joints::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
     /// assert_eq!(j.get(Joint::Theta5), 5.0);
     /// ```
@@ -128,7 +131,7 @@ impl Joints {
     /// The three leg lengths `[q1, q2, q3]`.
     ///
     /// ```
-    /// let j = trimule::Joints::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
+    /// let j = trimule::robot::Joints::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
     /// assert_eq!(j.legs(), [1.0, 2.0, 3.0]);
     /// ```
     #[must_use]
@@ -151,7 +154,7 @@ impl JointLimits {
     /// The speed limit of one joint.
     ///
     /// ```
-    /// use trimule::{Joint, JointLimits};
+    /// use trimule::robot::{Joint, JointLimits};
     /// let l = JointLimits { speed: [250.0, 250.0, 250.0, 1.5, 1.3], accel: [2000.0, 2000.0, 2000.0, 9.5, 7.8] };
     /// assert_eq!(l.speed_of(Joint::Theta4), 1.5);
     /// ```
@@ -163,7 +166,7 @@ impl JointLimits {
     /// The acceleration limit of one joint.
     ///
     /// ```
-    /// use trimule::{Joint, JointLimits};
+    /// use trimule::robot::{Joint, JointLimits};
     /// let l = JointLimits { speed: [250.0, 250.0, 250.0, 1.5, 1.3], accel: [2000.0, 2000.0, 2000.0, 9.5, 7.8] };
     /// assert_eq!(l.accel_of(Joint::Theta5), 7.8);
     /// ```

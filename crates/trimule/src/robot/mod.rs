@@ -1,16 +1,25 @@
+//! The robot: what the path and motion layers need of a hybrid robot with an A/C wrist
+//! (the [`Robot`] trait, poses, joints and their limits, the singular axis's floating frame,
+//! the part's placement), and under [`trimule`] the TriMule itself.
+//!
+//! Uses [`crate::math`] only; every layer above may use it.
+
+mod error;
 mod floating_frame;
 mod joints;
 mod pose;
 mod singular_sweep;
+pub mod trimule;
+mod workpiece;
 
+pub use error::KinematicsError;
 pub use floating_frame::{cone_angle, floating_frame, precession_nutation};
 pub use joints::{Joint, JointLimits, Joints};
 pub use pose::Pose;
 pub use singular_sweep::{NutationSample, SingularNeighbourhood};
+pub use workpiece::WorkpieceFrame;
 
 use nalgebra::{Unit, Vector3};
-
-use crate::KinematicsError;
 
 /// The result of inverse kinematics: the actuated joints plus what a robot needs beyond
 /// them (the passive limb, for the TriMule) and the singularity measures of the pose.
@@ -41,7 +50,7 @@ pub struct ForwardSolution<P> {
 
 /// A hybrid robot with an A/C wrist: what the tool path and motion code need of it.
 ///
-/// The TriMule ([`crate::TriMule`]) is the first implementation. Another mechanism (a
+/// The TriMule ([`trimule::TriMule`]) is the first implementation. Another mechanism (a
 /// Tricept-like one, say) only has to provide these methods; nothing in the path or motion
 /// code looks beyond them.
 pub trait Robot {

@@ -1,13 +1,15 @@
+//! A tool pose: the tip and the unit tool axis (spindle to tip) in the robot frame {R0}.
+
 use nalgebra::{Unit, Vector3};
 
-use crate::KinematicsError;
+use crate::robot::KinematicsError;
 
 /// A tool pose in the robot's reference frame {R0}: the tool tip `r_C` (mm) and the unit
 /// tool axis `w`, which points from the spindle toward the tip (NOTES.md: the sign that
 /// makes Eq. 4 put Q between P and C).
 ///
 /// CAM data gives the axis the other way round (tip toward spindle); convert it with
-/// [`Pose::from_cam`] or [`crate::WorkpieceFrame::to_robot`].
+/// [`Pose::from_cam`] or [`crate::robot::WorkpieceFrame::to_robot`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
     tip: Vector3<f64>,
@@ -27,7 +29,7 @@ impl Pose {
     /// let pose = Pose::try_new(Vector3::new(0.0, 0.0, 1350.0), Vector3::new(0.0, 0.0, 2.0))?;
     /// assert_eq!(pose.axis().z, 1.0);
     /// assert!(Pose::try_new(Vector3::zeros(), Vector3::zeros()).is_err());
-    /// # Ok::<(), trimule::KinematicsError>(())
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
     /// ```
     pub fn try_new(tip: Vector3<f64>, axis: Vector3<f64>) -> Result<Self, KinematicsError> {
         if !tip.iter().all(|c| c.is_finite()) {
@@ -78,7 +80,7 @@ impl Pose {
     /// use trimule::Pose;
     /// let pose = Pose::from_cam(Vector3::zeros(), Vector3::new(0.0, 0.0, 1.0))?;
     /// assert_eq!(pose.axis().z, -1.0);
-    /// # Ok::<(), trimule::KinematicsError>(())
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
     /// ```
     pub fn from_cam(tip: Vector3<f64>, cam_axis: Vector3<f64>) -> Result<Self, KinematicsError> {
         Self::try_new(tip, -cam_axis)

@@ -1,7 +1,10 @@
+//! Fig. 4: the joints as the tool axis circles a fixed singular axis by precession and
+//! nutation.
+
 use nalgebra::{Unit, Vector3};
 
-use crate::motion::trajectory::unwrap_near;
-use crate::{Joints, KinematicsError, Pose, Robot, precession_nutation};
+use crate::math::unwrap_near;
+use crate::robot::{Joints, KinematicsError, Pose, Robot, precession_nutation};
 
 /// The neighbourhood of one singular configuration, as Fig. 4 explores it: the point Q held
 /// at `|r_Q|` along the singular axis `n`, the tool axis `w` turned about `n` by precession
@@ -35,7 +38,8 @@ impl SingularNeighbourhood {
     ///
     /// ```
     /// use nalgebra::{Unit, Vector3};
-    /// use trimule::{Robot, SingularNeighbourhood, TriMule};
+    /// use trimule::{Robot, TriMule};
+    /// use trimule::robot::SingularNeighbourhood;
     /// let robot = TriMule::default();
     /// let axis = Unit::new_normalize(Vector3::new(0.15, -0.15, 0.98));
     /// let near = SingularNeighbourhood { axis, r_q: 1000.0, d_w: robot.geometry().d_w };
@@ -43,7 +47,7 @@ impl SingularNeighbourhood {
     /// let n = robot.singular_axis(&pose)?;
     /// assert!((n.into_inner() - axis.into_inner()).norm() < 1e-12);
     /// assert!((robot.inverse(&pose)?.eps - 0.01).abs() < 1e-12);
-    /// # Ok::<(), trimule::KinematicsError>(())
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
     /// ```
     #[must_use]
     pub fn pose(&self, psi: f64, eps: f64) -> Pose {
@@ -63,7 +67,8 @@ impl SingularNeighbourhood {
     ///
     /// ```
     /// use nalgebra::{Unit, Vector3};
-    /// use trimule::{SingularNeighbourhood, TriMule};
+    /// use trimule::TriMule;
+    /// use trimule::robot::SingularNeighbourhood;
     /// let robot = TriMule::default();
     /// let axis = Unit::new_normalize(Vector3::new(0.15, -0.15, 0.98));
     /// let near = SingularNeighbourhood { axis, r_q: 1000.0, d_w: robot.geometry().d_w };
@@ -75,7 +80,7 @@ impl SingularNeighbourhood {
     /// let (a, b) = (curve[1].joints, curve[2].joints);
     /// assert!((b.q1 - a.q1).abs() > 80.0);
     /// assert!(((b.theta4 - a.theta4).abs() - std::f64::consts::PI).abs() < 0.05);
-    /// # Ok::<(), trimule::KinematicsError>(())
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
     /// ```
     pub fn nutation_curve<R: Robot>(
         &self,
@@ -105,7 +110,7 @@ impl SingularNeighbourhood {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::TriMule;
+    use crate::robot::trimule::TriMule;
 
     fn paper_neighbourhood(robot: &TriMule) -> SingularNeighbourhood {
         let axis = Unit::new_normalize(Vector3::new(0.15, -0.15, 0.98));

@@ -6,7 +6,7 @@
 
 use nalgebra::Vector3;
 
-use crate::SplineError;
+use crate::spline::SplineError;
 
 /// An `n x n` matrix with `bandwidth` diagonals on each side of the main one, stored row by
 /// row as `2 bandwidth + 1` entries; after [`BandedLu::factor`] it holds `L` (unit diagonal,

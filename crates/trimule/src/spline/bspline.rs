@@ -1,6 +1,8 @@
+//! A clamped B-spline: De Boor evaluation, basis functions and exact derivative curves.
+
 use nalgebra::Vector3;
 
-use crate::SplineError;
+use crate::spline::SplineError;
 
 /// The highest degree supported; basis functions live in fixed-size arrays of this size + 1.
 pub const MAX_DEGREE: usize = 7;
@@ -23,12 +25,12 @@ impl BSpline {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::BSpline;
+    /// use trimule::spline::BSpline;
     /// // A quadratic Bezier arc.
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert_eq!(c.evaluate(0.5), Vector3::new(1.0, 0.5, 0.0));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn try_new(
         degree: usize,
@@ -64,10 +66,10 @@ impl BSpline {
     /// The degree `p`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// assert_eq!(c.degree(), 1);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn degree(&self) -> usize {
@@ -77,10 +79,10 @@ impl BSpline {
     /// The knots `u_0 ..= u_{n+p+1}`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// assert_eq!(c.knots(), &[0.0, 0.0, 1.0, 1.0]);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn knots(&self) -> &[f64] {
@@ -90,10 +92,10 @@ impl BSpline {
     /// The control points `Q_0 ..= Q_n`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// assert_eq!(c.control_points().len(), 2);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn control_points(&self) -> &[Vector3<f64>] {
@@ -106,11 +108,11 @@ impl BSpline {
     /// When the number of control points changes.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// let d = c.with_control_points(vec![Vector3::zeros(), Vector3::y()]);
     /// assert_eq!(d.evaluate(1.0), Vector3::y());
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn with_control_points(&self, control_points: Vec<Vector3<f64>>) -> Self {
@@ -121,10 +123,10 @@ impl BSpline {
     /// The parameter domain `[u_p, u_{n+1}]`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 2.0, 2.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// assert_eq!(c.domain(), (0.0, 2.0));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn domain(&self) -> (f64, f64) {
@@ -135,11 +137,11 @@ impl BSpline {
     /// belongs to the last span, values outside the domain to the first or last.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 0.5, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::x(), Vector3::y()])?;
     /// assert_eq!((c.find_span(0.2), c.find_span(0.5), c.find_span(1.0)), (1, 2, 2));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn find_span(&self, u: f64) -> usize {
@@ -159,11 +161,11 @@ impl BSpline {
     /// span, by the triangular form of the Cox-de Boor recurrence (Eq. 18).
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0], vec![Vector3::zeros(); 3])?;
     /// let n = c.basis_functions(c.find_span(0.5), 0.5);
     /// assert_eq!(&n[..3], &[0.25, 0.5, 0.25]);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn basis_functions(&self, span: usize, u: f64) -> [f64; MAX_DEGREE + 1] {
@@ -190,10 +192,10 @@ impl BSpline {
     /// The point `C(u)` (Eq. 17).
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// assert_eq!(c.evaluate(0.25), Vector3::new(0.25, 0.0, 0.0));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn evaluate(&self, u: f64) -> Vector3<f64> {
@@ -206,11 +208,11 @@ impl BSpline {
     /// [`BSpline::basis_functions`].
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(1, vec![0.0, 0.0, 1.0, 1.0], vec![Vector3::zeros(), Vector3::x()])?;
     /// let span = c.find_span(0.25);
     /// assert_eq!(c.combine(span, &c.basis_functions(span, 0.25)), c.evaluate(0.25));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn combine(&self, span: usize, basis: &[f64; MAX_DEGREE + 1]) -> Vector3<f64> {
@@ -229,11 +231,11 @@ impl BSpline {
     /// [`SplineError::InvalidKnots`] for a curve of degree 0.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::BSpline;
+    /// # use nalgebra::Vector3; use trimule::spline::BSpline;
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert_eq!(c.derivative()?.evaluate(0.5), Vector3::new(2.0, 0.0, 0.0));
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn derivative(&self) -> Result<Self, SplineError> {
         let p = self.degree;

@@ -1,7 +1,10 @@
+//! Global interpolation of points by a clamped B-spline (Eqs. 19-21), the collocation system
+//! solved banded.
+
 use nalgebra::Vector3;
 
 use super::banded::BandedLu;
-use crate::{BSpline, SplineError, averaged_knots, centripetal_parameters};
+use crate::spline::{BSpline, SplineError, averaged_knots, centripetal_parameters};
 
 /// Global B-spline interpolation (Eq. 21) at fixed parameters and knots: the collocation
 /// matrix `N_{i,p}(u_bar_k)` is factored once, and every data set sharing the parameters (the
@@ -24,12 +27,12 @@ impl Interpolation {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::Interpolation;
+    /// use trimule::spline::Interpolation;
     /// let points: Vec<_> = (0..6).map(|k| Vector3::new(k as f64, (k as f64).sin(), 0.0)).collect();
     /// let fit = Interpolation::centripetal(&points, 3)?;
     /// let curve = fit.fit(&points)?;
     /// assert!((curve.evaluate(fit.params()[2]) - points[2]).norm() < 1e-12);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn centripetal(points: &[Vector3<f64>], degree: usize) -> Result<Self, SplineError> {
         if points.len() < degree + 1 {
@@ -46,9 +49,9 @@ impl Interpolation {
     /// to 1, and the errors of [`averaged_knots`].
     ///
     /// ```
-    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.3, 0.6, 1.0], 3)?;
+    /// let fit = trimule::spline::Interpolation::with_params(vec![0.0, 0.3, 0.6, 1.0], 3)?;
     /// assert_eq!(fit.knots(), &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0]);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn with_params(params: Vec<f64>, degree: usize) -> Result<Self, SplineError> {
         let knots = averaged_knots(&params, degree)?;
@@ -83,9 +86,9 @@ impl Interpolation {
     /// The data parameters `u_bar_k`.
     ///
     /// ```
-    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// let fit = trimule::spline::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
     /// assert_eq!(fit.params(), &[0.0, 0.5, 1.0]);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn params(&self) -> &[f64] {
@@ -95,9 +98,9 @@ impl Interpolation {
     /// The knot vector.
     ///
     /// ```
-    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// let fit = trimule::spline::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
     /// assert_eq!(fit.knots().len(), 6);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]
     pub fn knots(&self) -> &[f64] {
@@ -112,10 +115,10 @@ impl Interpolation {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let fit = trimule::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
+    /// let fit = trimule::spline::Interpolation::with_params(vec![0.0, 0.5, 1.0], 2)?;
     /// let c = fit.fit(&[Vector3::zeros(), Vector3::y(), Vector3::x()])?;
     /// assert!((c.evaluate(0.5) - Vector3::y()).norm() < 1e-15);
-    /// # Ok::<(), trimule::SplineError>(())
+    /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn fit(&self, values: &[Vector3<f64>]) -> Result<BSpline, SplineError> {
         if values.len() != self.params.len() {

@@ -1,6 +1,8 @@
+//! Centripetal parameters (Eq. 20) and averaged knots (Eq. 21) for interpolation.
+
 use nalgebra::Vector3;
 
-use crate::SplineError;
+use crate::spline::SplineError;
 
 /// Centripetal parameters `u_bar_k` of the data points (Eq. 20): cumulative square roots of
 /// the chord lengths, scaled to `[0, 1]`.
@@ -13,9 +15,9 @@ use crate::SplineError;
 /// ```
 /// use nalgebra::Vector3;
 /// let points = [Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(5.0, 0.0, 0.0)];
-/// let u = trimule::centripetal_parameters(&points)?;
+/// let u = trimule::spline::centripetal_parameters(&points)?;
 /// assert_eq!(u, vec![0.0, 1.0 / 3.0, 1.0]); // sqrt(1) : sqrt(4)
-/// # Ok::<(), trimule::SplineError>(())
+/// # Ok::<(), trimule::spline::SplineError>(())
 /// ```
 pub fn centripetal_parameters(points: &[Vector3<f64>]) -> Result<Vec<f64>, SplineError> {
     if points.len() < 2 {
@@ -50,9 +52,9 @@ pub fn centripetal_parameters(points: &[Vector3<f64>]) -> Result<Vec<f64>, Splin
 /// [`SplineError::TooFewPoints`] for fewer than `p + 1` parameters.
 ///
 /// ```
-/// let knots = trimule::averaged_knots(&[0.0, 0.25, 0.5, 0.75, 1.0], 3)?;
+/// let knots = trimule::spline::averaged_knots(&[0.0, 0.25, 0.5, 0.75, 1.0], 3)?;
 /// assert_eq!(knots, vec![0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0]);
-/// # Ok::<(), trimule::SplineError>(())
+/// # Ok::<(), trimule::spline::SplineError>(())
 /// ```
 pub fn averaged_knots(params: &[f64], degree: usize) -> Result<Vec<f64>, SplineError> {
     if params.len() < degree + 1 {

@@ -10,7 +10,7 @@ pub(crate) const ORTHONORMAL_TOLERANCE: f64 = 1e-3;
 /// columns are the frame's X, Y and Z axes.
 ///
 /// CLSF coordinates after `MSYS/ox,oy,oz,xi,xj,xk,yi,yj,yk` are in this frame; the parent is
-/// the program frame that [`crate::ClProgram`] reports in. A point maps as
+/// the program frame that [`crate::formats::ClProgram`] reports in. A point maps as
 /// `p = o + x X + y Y + z Z`, a direction by the rotation alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
@@ -30,7 +30,7 @@ impl Frame {
     /// ```
     /// use nalgebra::Vector3;
     /// let p = Vector3::new(1.0, 2.0, 3.0);
-    /// assert_eq!(trimule::Frame::identity().point_to_parent(&p), p);
+    /// assert_eq!(trimule::formats::Frame::identity().point_to_parent(&p), p);
     /// ```
     #[must_use]
     pub fn identity() -> Self {
@@ -45,7 +45,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::Frame;
+    /// use trimule::formats::Frame;
     /// // X along world Y and Y along world X: Z is world -Z.
     /// let f = Frame::from_axes(Vector3::new(10.0, 0.0, 0.0), Vector3::y(), Vector3::x()).unwrap();
     /// assert_eq!(f.axis_to_parent(&Vector3::z()), -Vector3::z());
@@ -78,7 +78,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::new(1.0, 2.0, 3.0), Vector3::x(), Vector3::y());
+    /// let f = trimule::formats::Frame::from_axes(Vector3::new(1.0, 2.0, 3.0), Vector3::x(), Vector3::y());
     /// assert_eq!(f.unwrap().origin(), Vector3::new(1.0, 2.0, 3.0));
     /// ```
     #[must_use]
@@ -90,7 +90,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
+    /// let f = trimule::formats::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
     /// assert_eq!(f.rotation().matrix().column(2), -Vector3::z());
     /// ```
     #[must_use]
@@ -102,7 +102,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::new(0.0, 0.0, 5.0), Vector3::x(), Vector3::y());
+    /// let f = trimule::formats::Frame::from_axes(Vector3::new(0.0, 0.0, 5.0), Vector3::x(), Vector3::y());
     /// assert_eq!(f.unwrap().point_to_parent(&Vector3::zeros()).z, 5.0);
     /// ```
     #[must_use]
@@ -114,7 +114,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::new(0.0, 0.0, 5.0), Vector3::x(), Vector3::y());
+    /// let f = trimule::formats::Frame::from_axes(Vector3::new(0.0, 0.0, 5.0), Vector3::x(), Vector3::y());
     /// assert_eq!(f.unwrap().point_from_parent(&Vector3::zeros()).z, -5.0);
     /// ```
     #[must_use]
@@ -126,7 +126,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
+    /// let f = trimule::formats::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
     /// assert_eq!(f.axis_to_parent(&Vector3::x()), Vector3::y());
     /// ```
     #[must_use]
@@ -139,7 +139,7 @@ impl Frame {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let f = trimule::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
+    /// let f = trimule::formats::Frame::from_axes(Vector3::zeros(), Vector3::y(), Vector3::x()).unwrap();
     /// assert_eq!(f.axis_from_parent(&-Vector3::z()), Vector3::z());
     /// ```
     #[must_use]

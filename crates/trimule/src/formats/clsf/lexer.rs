@@ -4,7 +4,7 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 
 use super::number::shown;
 

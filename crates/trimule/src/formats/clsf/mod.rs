@@ -10,7 +10,7 @@
 //!   inline, with the axis's `Option` tag doubling as the kind's; the rare big kinds
 //!   boxed). The records vector is reserved once from the line count, so it does not
 //!   overshoot. The input stays borrowed (an NX 6-number `GOTO` line is about 61 bytes),
-//!   and a [`crate::ClPoint`] of the program view is 88 bytes, all points in one vector.
+//!   and a [`crate::formats::ClPoint`] of the program view is 88 bytes, all points in one vector.
 //!   Measured on a generated 1,000,000-GOTO file (61 MB; test `clsf_memory`, release):
 //!   80 B of records and 88 B of points per `GOTO`, 229 B per `GOTO` with the text, a
 //!   peak of 227 MB for the whole process; parsing took 0.7 s, the program view 0.07 s.
@@ -40,7 +40,7 @@
 //!   generated points are for analysis only: the `CIRCLE` record and its `GOTO` are written
 //!   back unchanged, and generated points cannot be changed.
 //! - **NURBS.** `NURBS/`, `KNOT/` and `CNTRL/` are parsed and kept as records, and the
-//!   program view reports each curve unexpanded ([`crate::UnexpandedCurve`]): NX does not
+//!   program view reports each curve unexpanded ([`crate::formats::UnexpandedCurve`]): NX does not
 //!   write the degree, and no reference defines how to complete the knot vector, so
 //!   evaluating the curve would be a guess.
 //! - **Writer number format.** A changed axis is written with the decimals of the fields it
@@ -68,7 +68,7 @@ pub use writer::{AxisChange, WriteError, WriteSummary};
 
 pub(crate) use records::MIN_AXIS_LENGTH;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 use crate::formats::cl_program::ClProgram;
 
 /// A parsed CLSF / APT cutter-location file: its text and its records.
@@ -90,7 +90,7 @@ pub struct ClsfFile<'a> {
 /// of the file, or an input with no records at all.
 ///
 /// ```
-/// use trimule::{RecordKind, parse_clsf};
+/// use trimule::formats::{RecordKind, parse_clsf};
 /// let file = parse_clsf(b"RAPID\r\nGOTO/1.0,2.0,3.0,0,0,1\r\n")?;
 /// assert_eq!(file.records().len(), 2);
 /// let RecordKind::Goto(g) = &file.records()[1].kind else { unreachable!() };
@@ -98,7 +98,7 @@ pub struct ClsfFile<'a> {
 /// assert_eq!(file.records()[1].raw, "GOTO/1.0,2.0,3.0,0,0,1\r\n");
 /// let err = parse_clsf(b"GOTO/1.0,2.x,3.0\n").unwrap_err();
 /// assert_eq!(err.to_string(), "line 1, column 10: GOTO: expected a number for y, found \"2.x\"");
-/// # Ok::<(), trimule::ParseError>(())
+/// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn parse_clsf(bytes: &[u8]) -> Result<ClsfFile<'_>, ParseError> {
     let text = lexer::check_utf8(bytes)?;
@@ -175,9 +175,9 @@ impl<'a> ClsfFile<'a> {
     /// The records, in file order.
     ///
     /// ```
-    /// let file = trimule::parse_clsf(b"$$ hello\nEND-OF-PATH")?;
+    /// let file = trimule::formats::parse_clsf(b"$$ hello\nEND-OF-PATH")?;
     /// assert_eq!(file.records()[1].line, 2);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn records(&self) -> &[Record<'a>] {
@@ -187,9 +187,9 @@ impl<'a> ClsfFile<'a> {
     /// The whole text, as parsed.
     ///
     /// ```
-    /// let file = trimule::parse_clsf(b"RAPID\n")?;
+    /// let file = trimule::formats::parse_clsf(b"RAPID\n")?;
     /// assert_eq!(file.text(), "RAPID\n");
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn text(&self) -> &'a str {
@@ -207,13 +207,13 @@ impl<'a> ClsfFile<'a> {
     /// `END-OF-PATH`, or arcs that would need more than 4,000,000 points.
     ///
     /// ```
-    /// use trimule::{AxisSource, parse_clsf};
+    /// use trimule::formats::{AxisSource, parse_clsf};
     /// let text = b"MSYS/10,0,0,0,1,0,1,0,0\nGOTO/1,2,3,0,0,1\nGOTO/1,2,4\n";
     /// let program = parse_clsf(text)?.program(&Default::default())?;
     /// let p = &program.points[1];
     /// assert_eq!((p.position.x, p.position.y, p.position.z), (12.0, 1.0, -4.0));
     /// assert_eq!((p.axis.z, p.axis_source), (-1.0, AxisSource::Inherited));
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     pub fn program(&self, options: &ProgramOptions) -> Result<ClProgram, ParseError> {
         program::build(&self.records, options)
@@ -235,7 +235,7 @@ impl<'a> ClsfFile<'a> {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::{AxisChange, parse_clsf};
+    /// use trimule::formats::{AxisChange, parse_clsf};
     /// let file = parse_clsf(b"GOTO/1.0,2.0,3.0,0.0000000,0.0000000,1.0000000\r\nGOTO/1.5,2.0,3.0\r\n")?;
     /// let mut out = Vec::new();
     /// let axis = Vector3::new(0.0, 0.6, 0.8);
@@ -246,7 +246,7 @@ impl<'a> ClsfFile<'a> {
     ///      GOTO/1.5,2.0,3.0,0.0000000,0.0000000,1.0000000\r\n"
     /// );
     /// assert_eq!(summary.restored, vec![1]);
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     pub fn write(
         &self,

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 use crate::formats::cl_program::{
     AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve,
 };
@@ -36,7 +36,7 @@ impl ProgramOptions {
     /// finite and positive.
     ///
     /// ```
-    /// use trimule::ProgramOptions;
+    /// use trimule::formats::ProgramOptions;
     /// assert_eq!(ProgramOptions::with_chord_tolerance(0.002).unwrap().chord_tolerance(), 0.002);
     /// assert!(ProgramOptions::with_chord_tolerance(0.0).is_none());
     /// assert_eq!(ProgramOptions::default().chord_tolerance(), 0.01);
@@ -49,7 +49,7 @@ impl ProgramOptions {
     /// The largest distance allowed between an arc and the chords that replace it, mm.
     ///
     /// ```
-    /// assert_eq!(trimule::ProgramOptions::default().chord_tolerance(), 0.01);
+    /// assert_eq!(trimule::formats::ProgramOptions::default().chord_tolerance(), 0.01);
     /// ```
     #[must_use]
     pub fn chord_tolerance(&self) -> f64 {

@@ -4,7 +4,7 @@ use std::borrow::Cow;
 
 use nalgebra::Vector3;
 
-use crate::ParseError;
+use crate::formats::ParseError;
 
 use super::frame::{Frame, ORTHONORMAL_TOLERANCE};
 use super::lexer::{Field, Lexed, Statement, quoted};
@@ -118,11 +118,11 @@ impl Msys {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// use trimule::{RecordKind, parse_clsf};
+    /// use trimule::formats::{RecordKind, parse_clsf};
     /// let file = parse_clsf(b"MSYS/0,0,0,0,1,0,1,0,0\n")?;
     /// let RecordKind::Msys(m) = &file.records()[0].kind else { unreachable!() };
     /// assert_eq!(m.frame().axis_to_parent(&Vector3::z()), -Vector3::z());
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn frame(&self) -> Frame {
@@ -153,11 +153,11 @@ impl Tldata<'_> {
     /// The tool diameter, the first number, in the file's units.
     ///
     /// ```
-    /// use trimule::{RecordKind, parse_clsf};
+    /// use trimule::formats::{RecordKind, parse_clsf};
     /// let file = parse_clsf(b"TLDATA/MILL,12.0000,6.0000,75.0000,0.0000,0.0000\n")?;
     /// let RecordKind::Tldata(t) = &file.records()[0].kind else { unreachable!() };
     /// assert_eq!((t.tool_type.as_ref(), t.diameter()), ("MILL", Some(12.0)));
-    /// # Ok::<(), trimule::ParseError>(())
+    /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
     pub fn diameter(&self) -> Option<f64> {
@@ -203,7 +203,7 @@ impl Units {
     /// Millimetres per unit.
     ///
     /// ```
-    /// assert_eq!(trimule::Units::Inches.to_mm(), 25.4);
+    /// assert_eq!(trimule::formats::Units::Inches.to_mm(), 25.4);
     /// ```
     #[must_use]
     pub fn to_mm(self) -> f64 {

@@ -24,10 +24,10 @@ pub(crate) const DEFAULT_AXIS_DECIMALS: usize = 7;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisChange {
     /// Index of the `GOTO` in [`super::ClsfFile::records`] (the `record` of its
-    /// [`crate::ClPoint`]).
+    /// [`crate::formats::ClPoint`]).
     pub record: usize,
     /// The axis `(i, j, k)`, from the tip toward the spindle, in the program frame (the
-    /// frame of [`crate::ClProgram`]). It is written as given when its length is within
+    /// frame of [`crate::formats::ClProgram`]). It is written as given when its length is within
     /// 1e-3 of 1, so an axis read from the file comes back digit for digit, else normalised.
     pub axis: Vector3<f64>,
 }

@@ -1,0 +1,127 @@
+//! One job on one program: the robot, the program, where the part sits and the settings,
+//! with check, fix, plan and the study of one stretch as its methods.
+
+use crate::cam::{CamError, CamSettings, ProgramCheck, ProgramFix, ProgramPlan, StretchStudy};
+use crate::formats::ClProgram;
+use crate::progress::Progress;
+use crate::robot::{Robot, WorkpieceFrame};
+
+/// A cutter-location program on a robot: `CamJob::new(&robot, &program, &frame, &settings)`,
+/// then [`check`](CamJob::check), [`fix`](CamJob::fix) or [`plan`](CamJob::plan).
+///
+/// ```
+/// use trimule::cam::{CamJob, CamSettings, auto_placement};
+/// use trimule::formats::read_cl_csv;
+/// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0.1,0,1,600\n5,0,0,0.1,0,1,600\n10,0,0,0.1,0,1,600\n")?;
+/// let robot = trimule::TriMule::default();
+/// let frame = auto_placement(&robot, &program);
+/// let settings = CamSettings::default();
+/// let job = CamJob::new(&robot, &program, &frame, &settings);
+/// assert!(job.check().unwrap().is_clean());
+/// assert!(job.fix().unwrap().changes.is_empty()); // nowhere near the singular axis
+/// assert_eq!(job.plan(false).unwrap().moves.len(), 1);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+#[derive(Clone, Copy)]
+pub struct CamJob<'a, R> {
+    pub(super) robot: &'a R,
+    pub(super) program: &'a ClProgram,
+    pub(super) frame: &'a WorkpieceFrame,
+    pub(super) settings: &'a CamSettings,
+    pub(super) progress: &'a dyn Progress,
+}
+
+impl<'a, R: Robot + Sync> CamJob<'a, R> {
+    /// A job that tells nobody of its progress.
+    #[must_use]
+    pub fn new(
+        robot: &'a R,
+        program: &'a ClProgram,
+        frame: &'a WorkpieceFrame,
+        settings: &'a CamSettings,
+    ) -> Self {
+        Self { robot, program, frame, settings, progress: &() }
+    }
+
+    /// The same job, telling `progress` after each stretch of the program.
+    ///
+    /// ```
+    /// use std::sync::atomic::{AtomicUsize, Ordering};
+    /// use trimule::cam::{CamJob, CamSettings, auto_placement};
+    /// use trimule::progress::Progress;
+    /// struct Count(AtomicUsize);
+    /// impl Progress for Count {
+    ///     fn advance(&self, done: usize, _total: usize) { self.0.fetch_max(done, Ordering::Relaxed); }
+    /// }
+    /// let program = trimule::formats::read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
+    /// let robot = trimule::TriMule::default();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let count = Count(AtomicUsize::new(0));
+    /// CamJob::new(&robot, &program, &frame, &settings).with_progress(&count).check().unwrap();
+    /// assert_eq!(count.0.load(Ordering::Relaxed), 1);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn with_progress(self, progress: &'a dyn Progress) -> Self {
+        Self { progress, ..self }
+    }
+
+    /// Checks the program for the robot, move by move: singular domains (Eq. 29), points
+    /// out of reach (singular, beyond the stroke) or outside the task workspace, and the joint
+    /// motion at the programmed feed with the trapezoidal profile: its jumps and its
+    /// joint-limit violations.
+    ///
+    /// Problems in the program are findings, not errors; only a point whose pose cannot be
+    /// formed at all is an error.
+    ///
+    /// # Errors
+    /// [`CamError::Point`].
+    pub fn check(&self) -> Result<ProgramCheck, CamError> {
+        super::check::check_program(self)
+    }
+
+    /// Counts the singular domains of the program (Eq. 29), stretch by stretch, without the
+    /// rest of [`CamJob::check`]: what `fix` asks of the file it wrote.
+    ///
+    /// # Errors
+    /// [`CamError`] for a stretch that cannot be interpolated or sampled.
+    pub fn count_singular_domains(&self) -> Result<usize, CamError> {
+        super::check::count_singular_domains(self)
+    }
+
+    /// Corrects every singular domain of the program (Sec. 3) and gives the new CAM tool
+    /// axes: at every CAM point within the support of a rotated axis control point the
+    /// corrected `w(u_bar_k)`, mapped back to the program frame as a CAM axis (tip to
+    /// spindle). Positions never change, nor any axis outside those supports.
+    ///
+    /// # Errors
+    /// [`CamError::Path`] for a stretch that cannot be interpolated or corrected, with its
+    /// lines.
+    pub fn fix(&self) -> Result<ProgramFix, CamError> {
+        super::fix::fix_program(self)
+    }
+
+    /// Plans the whole program: every stretch of every cutting move corrected (Sec. 3), its
+    /// feed scheduled within the joint limits from its programmed feed (TOPP-RA), sampled at
+    /// the control period, and joined to the next by a joint-space rapid; `simulate` adds the
+    /// 1 ms machining-error simulation of each stretch. The C axis of each stretch is started
+    /// on the `2 pi` branch nearest where the previous one ended, so a rapid never turns it
+    /// needlessly.
+    ///
+    /// # Errors
+    /// [`CamError`] naming the lines of a stretch that cannot be corrected, scheduled or
+    /// sampled (a point out of reach, say).
+    pub fn plan(&self, simulate: bool) -> Result<ProgramPlan, CamError> {
+        super::plan::plan_program(self, simulate)
+    }
+
+    /// The stretch a report features (the first with a singular domain, else the one with the
+    /// most points), corrected both ways with its samples kept, and its motions; `None` for a
+    /// program without a stretch of two points.
+    ///
+    /// # Errors
+    /// [`CamError`] naming the lines of the stretch when it cannot be corrected or planned.
+    pub fn study(&self) -> Result<Option<StretchStudy<R::Passive>>, CamError> {
+        super::study::study(self)
+    }
+}

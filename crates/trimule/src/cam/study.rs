@@ -1,0 +1,90 @@
+//! The stretch a report features: corrected with and without `mu`, its samples kept, and its
+//! motions at the programmed feed before and after the correction and at the scheduled feed.
+
+use crate::cam::{CamError, CamJob};
+use crate::motion::{MotionRun, ScheduleSettings, constant_feed_motion, scheduled_motion};
+use crate::path::{Correction, CorrectionMethod, CorrectionSettings, ToolPath, correct_path, find_singular_domains};
+use crate::robot::Robot;
+
+/// One stretch of a program studied in full (what `trimule report` draws).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StretchStudy<P> {
+    /// Line of its first CL point.
+    pub first_line: u64,
+    /// Line of its last CL point.
+    pub last_line: u64,
+    /// Its tool path as programmed.
+    pub path: ToolPath,
+    /// Its programmed feed, mm/s.
+    pub feed: f64,
+    /// The radius of its operation's tool, mm, where the program gives one.
+    pub tool_radius: Option<f64>,
+    /// The `[eps]` of the correction, rad.
+    pub eps_threshold: f64,
+    /// The paper's correction, samples kept.
+    pub with_mu: Correction,
+    /// Reference [8]'s correction (`mu = 0`), samples kept.
+    pub without_mu: Correction,
+    /// The programmed path at the programmed feed, when it can be sampled at all.
+    pub before: Option<MotionRun<P>>,
+    /// The corrected path at the programmed feed.
+    pub after: MotionRun<P>,
+    /// The corrected path at the feed scheduled within the joint limits.
+    pub scheduled: MotionRun<P>,
+}
+
+/// The first stretch with a singular domain, else the one with the most points.
+pub(super) fn study<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+) -> Result<Option<StretchStudy<R::Passive>>, CamError> {
+    let (robot, settings) = (job.robot, job.settings);
+    let segments = super::path_segments(job.program, job.frame)?;
+    let mut longest: Option<(usize, usize)> = None;
+    let mut chosen = None;
+    for (k, segment) in segments.iter().enumerate() {
+        let Ok(Some(path)) = segment.tool_path() else { continue };
+        if longest.is_none_or(|(_, n)| segment.points.len() > n) {
+            longest = Some((k, segment.points.len()));
+        }
+        let m = segment.samples(settings);
+        if find_singular_domains(robot, &path, m, settings.correction.eps_threshold)
+            .is_ok_and(|(domains, _)| !domains.is_empty())
+        {
+            chosen = Some(k);
+            break;
+        }
+    }
+    let Some(k) = chosen.or(longest.map(|(k, _)| k)) else { return Ok(None) };
+    let segment = &segments[k];
+    let path = segment.tool_path()?.expect("a stretch of two points or more");
+    let correction = CorrectionSettings {
+        samples: segment.samples(settings),
+        keep_samples: true,
+        ..settings.correction
+    };
+    let with_mu = correct_path(robot, &path, &correction).map_err(|e| segment.path_error(e))?;
+    let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
+    let without_mu = correct_path(robot, &path, &fixed).map_err(|e| segment.path_error(e))?;
+    let feed = segment.feed(job.program, settings.default_feed);
+    let constant =
+        |p: &ToolPath| constant_feed_motion(robot, p, feed, settings.path_accel, settings.periods);
+    let before = constant(&path).ok();
+    let after = constant(&with_mu.path).map_err(|e| segment.motion_error(e))?;
+    let schedule = ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
+    let scheduled = scheduled_motion(robot, &with_mu.path, &schedule, settings.periods)
+        .map_err(|e| segment.motion_error(e))?
+        .motion;
+    Ok(Some(StretchStudy {
+        first_line: segment.first_line,
+        last_line: segment.last_line,
+        path,
+        feed,
+        tool_radius: job.program.operations[segment.operation].tool_radius(),
+        eps_threshold: settings.correction.eps_threshold,
+        with_mu,
+        without_mu,
+        before,
+        after,
+        scheduled,
+    }))
+}

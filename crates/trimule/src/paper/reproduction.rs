@@ -1,0 +1,199 @@
+//! The whole Section 4 case: the correction with the paper's `mu` and with reference [8]'s
+//! `mu = 0`, the motions at the paper's constant feed before and after it (Figs. 8-9), the
+//! feed scheduled within the joint limits, and Fig. 10's `mu` at the workspace extremes.
+
+use nalgebra::Vector3;
+
+use crate::motion::{
+    MotionError, MotionRun, Periods, ScheduleSettings, ScheduledMotion, constant_feed_motion,
+    scheduled_motion,
+};
+use crate::paper::{PAPER_FIGURES, PaperCase};
+use crate::path::{Correction, CorrectionMethod, CorrectionSettings, PathError, correct_path};
+use crate::progress::Progress;
+use crate::robot::trimule::{PassiveLimb, TaskWorkspace, TriMule};
+
+/// What the reproduction may vary: the threshold, the sampling, the feed and the periods.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReproductionSettings {
+    /// The correction (`[eps]`, `m`); its method is the paper's, and reference [8]'s is run
+    /// beside it.
+    pub correction: CorrectionSettings,
+    /// The trapezoid's feed, mm/s (Section 4: 20).
+    pub feed: f64,
+    /// The trapezoid's path acceleration, mm/s² (Section 4: 200).
+    pub accel: f64,
+    /// Control and simulation periods (Section 4: 10 ms and 1 ms).
+    pub periods: Periods,
+    /// Fraction of each joint limit the feed schedule plans for.
+    pub limit_fraction: f64,
+}
+
+impl Default for ReproductionSettings {
+    /// Section 4's numbers, and a schedule at 99 % of each limit.
+    fn default() -> Self {
+        Self {
+            correction: CorrectionSettings::default(),
+            feed: 20.0,
+            accel: 200.0,
+            periods: Periods::default(),
+            limit_fraction: ScheduleSettings::default().limit_fraction,
+        }
+    }
+}
+
+impl ReproductionSettings {
+    /// The feed schedule's settings: the trapezoid's feed and acceleration as its bounds.
+    ///
+    /// ```
+    /// let s = trimule::paper::ReproductionSettings::default().schedule();
+    /// assert_eq!((s.feed, s.path_accel), (20.0, 200.0));
+    /// ```
+    #[must_use]
+    pub fn schedule(&self) -> ScheduleSettings {
+        ScheduleSettings {
+            feed: self.feed,
+            path_accel: self.accel,
+            limit_fraction: self.limit_fraction,
+            ..ScheduleSettings::default()
+        }
+    }
+}
+
+/// Why the reproduction could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReproductionError {
+    /// The arc could not be interpolated or corrected.
+    #[error("the paper's arc: {0}")]
+    Path(#[from] PathError),
+    /// A motion along it could not be planned or simulated.
+    #[error("the paper's arc: {0}")]
+    Motion(#[from] MotionError),
+}
+
+/// Everything `trimule paper` reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reproduction {
+    /// The case.
+    pub case: PaperCase,
+    /// The settings it was computed with.
+    pub settings: ReproductionSettings,
+    /// The paper's correction, `eps_w = [eps]/(1 + mu)` (Eq. 26), samples kept.
+    pub with_mu: Correction,
+    /// Reference [8]'s correction, `eps_w = [eps]`.
+    pub without_mu: Correction,
+    /// The smallest `eps` Eq. 26 alone leaves, before the check's refinement, rad.
+    pub min_eps_eq26_only: f64,
+    /// `mu` at Fig. 10's first wrist centre.
+    pub mu_max_paper_point: f64,
+    /// `mu` at Fig. 10's second wrist centre.
+    pub mu_min_paper_point: f64,
+    /// The workspace's wrist centre nearest to B4 and `mu` there.
+    pub mu_nearest: (Vector3<f64>, f64),
+    /// The workspace's wrist centre farthest from B4 and `mu` there.
+    pub mu_farthest: (Vector3<f64>, f64),
+    /// The robot's `d_w`, mm.
+    pub d_w: f64,
+    /// The robot's task workspace.
+    pub workspace: TaskWorkspace,
+    /// The original path at the constant feed (Figs. 8-9, before).
+    pub motion_before: MotionRun<PassiveLimb>,
+    /// The corrected path at the constant feed (Figs. 8-9, after).
+    pub motion_after: MotionRun<PassiveLimb>,
+    /// The corrected path at the feed scheduled within the joint limits.
+    pub scheduled: ScheduledMotion<PassiveLimb>,
+}
+
+impl Reproduction {
+    /// The steps [`Reproduction::compute`] tells its progress over.
+    pub const STEPS: usize = 6;
+
+    /// Computes the case for `robot`, telling `progress` before and after each step.
+    ///
+    /// # Errors
+    /// [`ReproductionError`] when the arc cannot be corrected or a motion planned (settings
+    /// out of range, a robot that cannot reach the arc).
+    ///
+    /// ```
+    /// use trimule::paper::{Reproduction, ReproductionSettings};
+    /// let r = Reproduction::compute(&trimule::TriMule::default(), &ReproductionSettings::default(), &())?;
+    /// assert_eq!(r.with_mu.domains.len(), 1);
+    /// assert_eq!(r.scheduled.motion.limits.samples_in_violation, 0);
+    /// # Ok::<(), trimule::paper::ReproductionError>(())
+    /// ```
+    pub fn compute(
+        robot: &TriMule,
+        settings: &ReproductionSettings,
+        progress: &dyn Progress,
+    ) -> Result<Self, ReproductionError> {
+        let case = PaperCase::default();
+        let path = case.tool_path()?;
+        let correction = CorrectionSettings { keep_samples: true, ..settings.correction };
+        let mut done = 0;
+        let mut step = |name: &'static str| {
+            progress.begin(name);
+            done += 1;
+            move || progress.advance(done, Self::STEPS)
+        };
+        let end = step("sampling the path and correcting it (Eqs. 28-33)");
+        let with_mu = correct_path(robot, &path, &correction)?;
+        end();
+        let end = step("correcting it with mu = 0 (ref. [8])");
+        let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
+        let without_mu = correct_path(robot, &path, &fixed)?;
+        end();
+        let end = step("Eq. 26 alone");
+        // One pass only: what Eq. 26 leaves before the check refines it.
+        let single = CorrectionSettings { max_passes: 1, keep_samples: false, ..correction };
+        let min_eps_eq26_only = match correct_path(robot, &path, &single) {
+            Ok(c) => c.min_eps_after(),
+            Err(PathError::NotResolved { eps_min, .. }) => eps_min,
+            Err(e) => return Err(e.into()),
+        };
+        end();
+        let constant = |p| constant_feed_motion(robot, p, settings.feed, settings.accel, settings.periods);
+        let end = step("joint motion and simulation before the correction");
+        let motion_before = constant(&path)?;
+        end();
+        let end = step("joint motion and simulation after the correction");
+        let motion_after = constant(&with_mu.path)?;
+        end();
+        let end = step("scheduling the feed within the joint limits, simulation");
+        let scheduled =
+            scheduled_motion(robot, &with_mu.path, &settings.schedule(), settings.periods)?;
+        end();
+        let at = |p: [f64; 3]| robot.mu_at_wrist_centre(&Vector3::from(p));
+        let ws = robot.workspace();
+        let (near, far) = (ws.nearest_to_base(), ws.farthest_from_base());
+        Ok(Self {
+            case,
+            settings: *settings,
+            mu_max_paper_point: at(PAPER_FIGURES.mu_max_at),
+            mu_min_paper_point: at(PAPER_FIGURES.mu_min_at),
+            mu_nearest: (near, robot.mu_at_wrist_centre(&near)),
+            mu_farthest: (far, robot.mu_at_wrist_centre(&far)),
+            d_w: robot.geometry().d_w,
+            workspace: *ws,
+            motion_before,
+            motion_after,
+            scheduled,
+            with_mu,
+            without_mu,
+            min_eps_eq26_only,
+        })
+    }
+
+    /// Theta (rad) of the arc at sample `k` of the original path.
+    ///
+    /// ```
+    /// # use trimule::paper::{Reproduction, ReproductionSettings};
+    /// # let r = Reproduction::compute(&trimule::TriMule::default(), &ReproductionSettings::default(), &())?;
+    /// assert!(r.theta_at_sample(5000).abs() < 1e-9); // the middle of the arc
+    /// # Ok::<(), trimule::paper::ReproductionError>(())
+    /// ```
+    #[must_use]
+    pub fn theta_at_sample(&self, k: usize) -> f64 {
+        self.case.theta_of_tip(&self.with_mu.samples_before[k].pose.tip())
+    }
+}

@@ -1,0 +1,41 @@
+//! What can go wrong building, sampling or correcting a tool path.
+
+use thiserror::Error;
+
+use crate::robot::KinematicsError;
+use crate::spline::SplineError;
+
+/// Errors of tool path construction, sampling and correction.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PathError {
+    /// The splines could not be built.
+    #[error(transparent)]
+    Spline(#[from] SplineError),
+    /// A pose along the path is undefined or out of reach.
+    #[error("at u = {u}: {source}")]
+    Kinematics {
+        /// Path parameter.
+        u: f64,
+        /// What went wrong.
+        source: KinematicsError,
+    },
+    /// The correction passes did not bring every sample out of the singular cone.
+    #[error(
+        "the path is still singular after {passes} correction passes: eps = {eps_min:.3e} rad at u = {u}"
+    )]
+    NotResolved {
+        /// Passes made.
+        passes: usize,
+        /// Parameter of the worst remaining sample.
+        u: f64,
+        /// Its `eps`, rad.
+        eps_min: f64,
+    },
+    /// A setting is out of range.
+    #[error("invalid setting: {reason}")]
+    InvalidSettings {
+        /// What is wrong.
+        reason: String,
+    },
+}

@@ -1,0 +1,65 @@
+//! What can go wrong in kinematics: the errors of inverse and forward kinematics and their checks.
+
+use thiserror::Error;
+
+/// Errors of the kinematics: inverse, forward, and the checks on their inputs and outputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// An input component is NaN or infinite.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// The tool axis has zero length and cannot be normalised.
+    #[error("the tool axis has zero length")]
+    ZeroAxis,
+    /// The tool axis coincides with the singular axis: C, Q and B4 are collinear and the C
+    /// axis angle and the legs have no unique solution (Sec. 2.3).
+    #[error(
+        "singular pose: the tool axis lies on the singular axis (|n x w| = {sin_eps:.3e}); the C axis and the legs have no unique solution"
+    )]
+    Singular {
+        /// `|n x w|`, the sine of the angle between the two axes.
+        sin_eps: f64,
+    },
+    /// The pose puts the wrist centre where the passive limb cannot reach.
+    #[error("out of reach: {reason}")]
+    Unreachable {
+        /// What is wrong with the pose.
+        reason: String,
+    },
+    /// A leg is outside its stroke.
+    #[error("leg {leg} would be {length_mm:.3} mm, outside its stroke [{min_mm}, {max_mm}] mm")]
+    StrokeExceeded {
+        /// Leg number, 1 to 3.
+        leg: usize,
+        /// The length the pose needs, mm.
+        length_mm: f64,
+        /// The shortest the leg can be, mm.
+        min_mm: f64,
+        /// The longest the leg can be, mm.
+        max_mm: f64,
+    },
+    /// The pose puts the wrist centre outside the task workspace.
+    #[error("the wrist centre ({x:.1}, {y:.1}, {z:.1}) mm is outside the task workspace")]
+    OutsideWorkspace {
+        /// Wrist centre x0, mm.
+        x: f64,
+        /// Wrist centre y0, mm.
+        y: f64,
+        /// Wrist centre z0, mm.
+        z: f64,
+    },
+    /// Newton's method for forward kinematics did not reach the tolerance.
+    #[error(
+        "forward kinematics did not converge after {iterations} iterations (leg residual {residual_mm:.3e} mm)"
+    )]
+    NotConverged {
+        /// Iterations taken.
+        iterations: usize,
+        /// The largest leg-length residual at the last iterate, mm.
+        residual_mm: f64,
+    },
+}

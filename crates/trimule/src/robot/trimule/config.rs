@@ -1,0 +1,270 @@
+//! The robot configuration file (TOML): the TriMule's dimensions, limits, stroke, workspace and
+//! the part's placement, with the paper's robot embedded as the default.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+use crate::robot::{JointLimits, WorkpieceFrame};
+use crate::robot::trimule::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
+
+/// The robot configuration file the command line reads with `--robot`, with its comments:
+/// the paper's TriMule. [`RobotConfig::default`] is the same configuration.
+pub const DEFAULT_ROBOT_TOML: &str = include_str!("default_robot.toml");
+
+/// Joint speed and acceleration limits as written in a configuration file (Section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsConfig {
+    /// Leg speed limit, mm/s.
+    pub leg_speed_mm_s: f64,
+    /// Leg acceleration limit, mm/s².
+    pub leg_accel_mm_s2: f64,
+    /// C axis speed limit, rad/s.
+    pub theta4_speed_rad_s: f64,
+    /// C axis acceleration limit, rad/s².
+    pub theta4_accel_rad_s2: f64,
+    /// A axis speed limit, rad/s.
+    pub theta5_speed_rad_s: f64,
+    /// A axis acceleration limit, rad/s².
+    pub theta5_accel_rad_s2: f64,
+}
+
+impl Default for LimitsConfig {
+    /// The limits of the paper's experiment (Section 4).
+    fn default() -> Self {
+        Self {
+            leg_speed_mm_s: 250.0,
+            leg_accel_mm_s2: 2000.0,
+            theta4_speed_rad_s: 1.5,
+            theta4_accel_rad_s2: 9.5,
+            theta5_speed_rad_s: 1.3,
+            theta5_accel_rad_s2: 7.8,
+        }
+    }
+}
+
+impl LimitsConfig {
+    /// The limits per joint, in [`crate::robot::Joints::to_array`] order.
+    ///
+    /// ```
+    /// let l = trimule::robot::trimule::robot::trimule::LimitsConfig::default().to_joint_limits();
+    /// assert_eq!(l.speed, [250.0, 250.0, 250.0, 1.5, 1.3]);
+    /// ```
+    #[must_use]
+    pub fn to_joint_limits(&self) -> JointLimits {
+        let leg_v = self.leg_speed_mm_s;
+        let leg_a = self.leg_accel_mm_s2;
+        JointLimits {
+            speed: [leg_v, leg_v, leg_v, self.theta4_speed_rad_s, self.theta5_speed_rad_s],
+            accel: [leg_a, leg_a, leg_a, self.theta4_accel_rad_s2, self.theta5_accel_rad_s2],
+        }
+    }
+}
+
+/// Where the part sits relative to the robot (Eq. 34), as written in a configuration file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkpieceConfig {
+    /// `^wR_0`, the orientation of {R0} in the part frame {R_w}, row by row.
+    pub rotation: [[f64; 3]; 3],
+    /// `^w d`, the position of B4 in {R_w}, mm.
+    pub offset_mm: [f64; 3],
+}
+
+impl WorkpieceConfig {
+    /// The paper's Section 4 placement: `diag(-1, 1, -1)` and `(0, 0, 1350)` mm.
+    pub const PAPER: Self = Self {
+        rotation: [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+        offset_mm: [0.0, 0.0, 1350.0],
+    };
+
+    /// The frame, once the rotation is checked to be one.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] for a matrix that is not a rotation to 1e-6, or a
+    /// non-finite offset.
+    ///
+    /// ```
+    /// let frame = trimule::robot::trimule::robot::trimule::WorkpieceConfig::PAPER.to_frame()?;
+    /// assert_eq!(frame, trimule::PaperCase::default().frame);
+    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// ```
+    pub fn to_frame(&self) -> Result<WorkpieceFrame, ConfigError> {
+        let r = self.rotation;
+        let m = Matrix3::new(
+            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+        );
+        let error = (m.transpose() * m - Matrix3::identity()).amax();
+        if !(error < 1e-6 && m.determinant() > 0.0) {
+            return Err(ConfigError::Invalid {
+                key: "workpiece.rotation",
+                value: error,
+                reason: "must be a rotation matrix (orthonormal rows, determinant +1)",
+            });
+        }
+        if !self.offset_mm.iter().all(|v| v.is_finite()) {
+            return Err(ConfigError::Invalid {
+                key: "workpiece.offset_mm",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        // The nearest rotation, U V^T of the SVD, absorbs the rounding of the file's digits.
+        let svd = m.svd(true, true);
+        let nearest = svd.u.expect("asked for U") * svd.v_t.expect("asked for V^T");
+        Ok(WorkpieceFrame {
+            rotation: Rotation3::from_matrix_unchecked(nearest),
+            offset: Vector3::from(self.offset_mm),
+        })
+    }
+}
+
+/// A robot configuration: what a TOML file given to `--robot` holds. Every key carries its
+/// unit in its name; unknown keys are rejected.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    /// Dimensional parameters (Table 1).
+    pub geometry: Geometry,
+    /// Joint speed and acceleration limits (Section 4).
+    pub limits: LimitsConfig,
+    /// Leg stroke.
+    pub stroke: Stroke,
+    /// Task workspace of the wrist centre (Table 2).
+    pub workspace: TaskWorkspace,
+    /// Newton settings of forward kinematics.
+    pub forward_kinematics: ForwardSettings,
+    /// Where the part sits (Eq. 34); without it `check`, `fix` and `plan` place it
+    /// automatically.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workpiece: Option<WorkpieceConfig>,
+}
+
+impl RobotConfig {
+    /// Parses and validates a configuration.
+    ///
+    /// # Errors
+    /// [`ConfigError::Toml`] for syntax errors and unknown or missing keys (with the line and
+    /// column), [`ConfigError::Invalid`] for a value out of range.
+    ///
+    /// ```
+    /// let config = trimule::RobotConfig::from_toml_str(trimule::robot::trimule::robot::trimule::DEFAULT_ROBOT_TOML)?;
+    /// assert_eq!(config, trimule::RobotConfig::default());
+    /// let err = trimule::RobotConfig::from_toml_str("[geometry]\nd_w = 1.0\n").unwrap_err();
+    /// assert!(err.to_string().contains("d_w"));
+    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// ```
+    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
+        let config: Self = toml::from_str(text).map_err(|e| ConfigError::Toml(e.to_string()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The configuration as TOML, without comments.
+    ///
+    /// ```
+    /// let config = trimule::RobotConfig::default();
+    /// let text = config.to_toml_string();
+    /// assert_eq!(trimule::RobotConfig::from_toml_str(&text)?, config);
+    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// ```
+    #[must_use]
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a robot configuration always serialises")
+    }
+
+    /// Checks every value's range.
+    ///
+    /// # Errors
+    /// [`ConfigError::Invalid`] naming the first key out of range.
+    ///
+    /// ```
+    /// let mut config = trimule::RobotConfig::default();
+    /// config.stroke.leg_min = 2000.0;
+    /// assert!(config.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let g = &self.geometry;
+        let l = &self.limits;
+        let s = &self.stroke;
+        let w = &self.workspace;
+        let positive = [
+            ("geometry.a_x_mm", g.a_x),
+            ("geometry.a_y_mm", g.a_y),
+            ("geometry.b_x_mm", g.b_x),
+            ("geometry.b_y_mm", g.b_y),
+            ("geometry.e_mm", g.e),
+            ("geometry.d_w_mm", g.d_w),
+            ("limits.leg_speed_mm_s", l.leg_speed_mm_s),
+            ("limits.leg_accel_mm_s2", l.leg_accel_mm_s2),
+            ("limits.theta4_speed_rad_s", l.theta4_speed_rad_s),
+            ("limits.theta4_accel_rad_s2", l.theta4_accel_rad_s2),
+            ("limits.theta5_speed_rad_s", l.theta5_speed_rad_s),
+            ("limits.theta5_accel_rad_s2", l.theta5_accel_rad_s2),
+            ("stroke.leg_min_mm", s.leg_min),
+            ("workspace.distance_mm", w.distance),
+            ("workspace.radius_mm", w.radius),
+            ("workspace.height_mm", w.height),
+            ("forward_kinematics.tolerance_mm", self.forward_kinematics.tolerance),
+        ];
+        for (key, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ConfigError::Invalid {
+                    key,
+                    value,
+                    reason: "must be finite and positive",
+                });
+            }
+        }
+        let non_negative =
+            [("geometry.d_v_mm", g.d_v), ("workspace.offset_y_mm", w.offset_y.abs())];
+        for (key, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ConfigError::Invalid {
+                    key,
+                    value,
+                    reason: "must be finite and not negative",
+                });
+            }
+        }
+        if !(s.leg_max.is_finite() && s.leg_max > s.leg_min) {
+            return Err(ConfigError::Invalid {
+                key: "stroke.leg_max_mm",
+                value: s.leg_max,
+                reason: "must be finite and larger than stroke.leg_min_mm",
+            });
+        }
+        if let Some(w) = &self.workpiece {
+            w.to_frame()?;
+        }
+        if self.forward_kinematics.max_iterations == 0 {
+            return Err(ConfigError::Invalid {
+                key: "forward_kinematics.max_iterations",
+                value: 0.0,
+                reason: "must be at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Errors in a robot configuration.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The TOML text does not parse or has unknown or missing keys.
+    #[error("{0}")]
+    Toml(String),
+    /// A value is out of its range.
+    #[error("{key} = {value}: {reason}")]
+    Invalid {
+        /// The TOML key, with its table.
+        key: &'static str,
+        /// The value found.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+}

@@ -1,0 +1,94 @@
+//! Forward kinematics of the TriMule: Newton's method on the passive limb.
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use super::{ForwardSettings, Geometry, LimbFrame, PassiveLimb};
+use crate::robot::{ForwardSolution, Joints, KinematicsError, Pose};
+
+/// Residuals `|q_{3,i} s_{3,i}| - q_{3,i}` of the loop closures (Eq. 13) and their Jacobian
+/// with respect to `(theta1, theta2, q4)`.
+///
+/// With `R_{3,4} = R_x(theta1) R_y(theta2)` (Eq. 2), `d(R p)/d theta1 = x0 x (R p)` and
+/// `d(R p)/d theta2 = R (y x p)`; for the leg vectors `L_i = R (q4 z + a_i0) - b_i`:
+/// `dL_i/d theta1 = x0 x (L_i + b_i)`, `dL_1/d theta2 = q4 x34`,
+/// `dL_{2,3}/d theta2 = q4 x34 -+ a_x s34`, `dL_i/d q4 = s34`.
+fn residual_and_jacobian(
+    g: &Geometry,
+    legs: [f64; 3],
+    x: &Vector3<f64>,
+) -> (LimbFrame, Vector3<f64>, Matrix3<f64>) {
+    let (s1, c1) = x[0].sin_cos();
+    let (s2, c2) = x[1].sin_cos();
+    let q4 = x[2];
+    let limb = LimbFrame::new(s1, c1, s2, c2);
+    let vectors = limb.leg_vectors(g, q4);
+    let b = [
+        Vector3::new(0.0, -g.b_y, 0.0),
+        Vector3::new(g.b_x, 0.0, 0.0),
+        Vector3::new(-g.b_x, 0.0, 0.0),
+    ];
+    let d_theta2 =
+        [q4 * limb.x34, q4 * limb.x34 - g.a_x * limb.s34, q4 * limb.x34 + g.a_x * limb.s34];
+    let mut f = Vector3::zeros();
+    let mut jac = Matrix3::zeros();
+    for i in 0..3 {
+        let length = vectors[i].norm();
+        let dir = vectors[i] / length;
+        f[i] = length - legs[i];
+        let d_theta1 = Vector3::x().cross(&(vectors[i] + b[i]));
+        jac[(i, 0)] = dir.dot(&d_theta1);
+        jac[(i, 1)] = dir.dot(&d_theta2[i]);
+        jac[(i, 2)] = dir.dot(&limb.s34);
+    }
+    (limb, f, jac)
+}
+
+/// The tool pose from the passive limb and the wrist angles: `R_{5,4} = R_{3,4} R_z(theta4)
+/// R_x(theta5)` (Eqs. 1-3) and `r_C = r_P + d_v v + d_w w` (Eq. 4).
+fn pose_of(g: &Geometry, limb: &LimbFrame, q4: f64, theta4: f64, theta5: f64) -> Pose {
+    let r34 = Matrix3::from_columns(&[limb.x34, limb.s24, limb.s34]);
+    let wrist = Rotation3::from_axis_angle(&Vector3::z_axis(), theta4)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), theta5);
+    let r05 = r34 * wrist.matrix();
+    let v = r05.column(1).into_owned();
+    let w = r05.column(2).into_owned();
+    let r_p = (q4 + g.e) * limb.s34;
+    Pose::from_unit(r_p + g.d_v * v + g.d_w * w, Unit::new_normalize(w))
+}
+
+pub(super) fn forward(
+    g: &Geometry,
+    settings: &ForwardSettings,
+    joints: &Joints,
+    seed: &PassiveLimb,
+) -> Result<ForwardSolution<PassiveLimb>, KinematicsError> {
+    if !joints.to_array().iter().all(|q| q.is_finite()) {
+        return Err(KinematicsError::NonFinite { what: "joints" });
+    }
+    if !(seed.theta1.is_finite() && seed.theta2.is_finite() && seed.q4.is_finite()) {
+        return Err(KinematicsError::NonFinite { what: "forward kinematics seed" });
+    }
+    let legs = joints.legs();
+    let mut x = Vector3::new(seed.theta1, seed.theta2, seed.q4);
+    let mut residual;
+    let mut taken = 0;
+    loop {
+        let (limb, f, jac) = residual_and_jacobian(g, legs, &x);
+        residual = f.amax();
+        if residual <= settings.tolerance {
+            return Ok(ForwardSolution {
+                pose: pose_of(g, &limb, x[2], joints.theta4, joints.theta5),
+                passive: PassiveLimb { theta1: x[0], theta2: x[1], q4: x[2] },
+                iterations: taken,
+                residual_mm: residual,
+            });
+        }
+        if taken == settings.max_iterations || !residual.is_finite() {
+            break;
+        }
+        let Some(step) = jac.lu().solve(&f) else { break };
+        x -= step;
+        taken += 1;
+    }
+    Err(KinematicsError::NotConverged { iterations: taken, residual_mm: residual })
+}

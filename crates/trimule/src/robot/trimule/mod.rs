@@ -1,0 +1,240 @@
+//! The TriMule (Sec. 2): its geometry, inverse kinematics (Eqs. 4-15) one pose at a time and
+//! in vectorised batches, forward kinematics by Newton's method, Fig. 10's map of `mu`, and
+//! its configuration file with the paper's robot embedded as the default.
+//!
+//! Uses [`crate::robot`] (the generic model it implements) and [`crate::math`].
+
+mod batch;
+mod config;
+mod forward;
+mod geometry;
+mod inverse;
+mod mu_map;
+
+pub use batch::{BatchError, InverseBatch, PoseSlices};
+pub use config::{ConfigError, DEFAULT_ROBOT_TOML, LimitsConfig, RobotConfig, WorkpieceConfig};
+pub use geometry::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
+pub use mu_map::MuSample;
+
+use nalgebra::{Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::robot::{ForwardSolution, JointLimits, Joints, KinematicsError, Pose, Robot, Solution};
+
+/// The passive RP limb of the TriMule: its two rotations and its length (Eqs. 8-9).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PassiveLimb {
+    /// Rotation about x0, rad.
+    pub theta1: f64,
+    /// Rotation about the limb's second axis `s_{2,4}`, rad.
+    pub theta2: f64,
+    /// Length `q4 = q_{3,4} = |r_P| - e`, mm.
+    pub q4: f64,
+}
+
+/// The TriMule hybrid robot: a 1T2R parallel mechanism (three telescopic legs and a passive
+/// RP limb) carrying an A/C wrist (Sec. 2.1).
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use trimule::{Pose, Robot, TriMule};
+/// let robot = TriMule::default();
+/// let pose = Pose::new(Vector3::new(10.0, -200.0, 1500.0), Vector3::new(0.1, 0.2, 1.0));
+/// let ik = robot.inverse(&pose)?;
+/// let fk = robot.forward(&ik.joints, &robot.home())?;
+/// assert!((fk.pose.tip() - pose.tip()).norm() < 1e-9);
+/// # Ok::<(), trimule::robot::KinematicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriMule {
+    geometry: Geometry,
+    limits: JointLimits,
+    stroke: Stroke,
+    workspace: TaskWorkspace,
+    forward_settings: ForwardSettings,
+}
+
+impl Default for TriMule {
+    /// The robot of the paper: Table 1, the joint limits of Section 4, Table 2.
+    fn default() -> Self {
+        Self::from_config(&RobotConfig::default())
+    }
+}
+
+impl TriMule {
+    /// Builds the robot from a validated configuration.
+    ///
+    /// ```
+    /// let robot = trimule::TriMule::from_config(&trimule::RobotConfig::default());
+    /// assert_eq!(robot.geometry().d_w, 350.0);
+    /// ```
+    #[must_use]
+    pub fn from_config(config: &RobotConfig) -> Self {
+        Self {
+            geometry: config.geometry,
+            limits: config.limits.to_joint_limits(),
+            stroke: config.stroke,
+            workspace: config.workspace,
+            forward_settings: config.forward_kinematics,
+        }
+    }
+
+    /// The dimensional parameters.
+    ///
+    /// ```
+    /// assert_eq!(trimule::TriMule::default().geometry().d_v, 120.0);
+    /// ```
+    #[must_use]
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// The leg stroke.
+    ///
+    /// ```
+    /// let s = *trimule::TriMule::default().stroke();
+    /// assert!(s.leg_min < s.leg_max);
+    /// ```
+    #[must_use]
+    pub fn stroke(&self) -> &Stroke {
+        &self.stroke
+    }
+
+    /// The task workspace of the wrist centre.
+    ///
+    /// ```
+    /// assert_eq!(trimule::TriMule::default().workspace().radius, 600.0);
+    /// ```
+    #[must_use]
+    pub fn workspace(&self) -> &TaskWorkspace {
+        &self.workspace
+    }
+
+    /// The wrist centre `r_P` of a pose (Eqs. 4-6).
+    ///
+    /// # Errors
+    /// [`KinematicsError::Singular`] where `v` is undefined.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{Pose, TriMule};
+    /// let pose = Pose::new(Vector3::new(0.0, 10.0, 1350.0), Vector3::z());
+    /// let r_p = TriMule::default().wrist_centre(&pose)?;
+    /// // Eq. 6 picks the v that brings P nearer to B4.
+    /// assert!((r_p - Vector3::new(0.0, -110.0, 1000.0)).norm() < 1e-12);
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
+    /// ```
+    pub fn wrist_centre(&self, pose: &Pose) -> Result<Vector3<f64>, KinematicsError> {
+        Ok(inverse::wrist_frame(&self.geometry, pose)?.r_p)
+    }
+
+    /// `mu` from the wrist-centre distance near a singularity, `d_w / sqrt(|r_P|^2 - d_v^2)`,
+    /// the form Fig. 10 uses (at `eps = 0`, `|r_Q|^2 = |r_P|^2 - d_v^2`).
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let mu = trimule::TriMule::default().mu_at_wrist_centre(&Vector3::new(0.0, 0.0, 1000.0));
+    /// assert!((mu - 0.3525).abs() < 5e-5);
+    /// ```
+    #[must_use]
+    pub fn mu_at_wrist_centre(&self, r_p: &Vector3<f64>) -> f64 {
+        self.geometry.d_w / (r_p.norm_squared() - self.geometry.d_v.powi(2)).sqrt()
+    }
+}
+
+impl Robot for TriMule {
+    type Passive = PassiveLimb;
+
+    fn inverse(&self, pose: &Pose) -> Result<Solution<PassiveLimb>, KinematicsError> {
+        inverse::inverse(&self.geometry, pose)
+    }
+
+    fn forward(
+        &self,
+        joints: &Joints,
+        seed: &PassiveLimb,
+    ) -> Result<ForwardSolution<PassiveLimb>, KinematicsError> {
+        forward::forward(&self.geometry, &self.forward_settings, joints, seed)
+    }
+
+    /// The wrist centre at the centre of the task workspace, `r_P = (0, -d, H + h/2)`, with the
+    /// platform square to the passive limb (`theta2 = 0`).
+    fn home(&self) -> PassiveLimb {
+        let c = self.workspace.centre();
+        PassiveLimb { theta1: (-c.y).atan2(c.z), theta2: 0.0, q4: c.norm() - self.geometry.e }
+    }
+
+    fn singular_axis(&self, pose: &Pose) -> Result<Unit<Vector3<f64>>, KinematicsError> {
+        let r_q = inverse::r_q(&self.geometry, pose);
+        Unit::try_new(r_q, 1e-9).ok_or_else(|| KinematicsError::Unreachable {
+            reason: "Q coincides with B4, the singular axis is undefined".into(),
+        })
+    }
+
+    fn mu(&self, pose: &Pose) -> f64 {
+        self.geometry.d_w / inverse::r_q(&self.geometry, pose).norm()
+    }
+
+    fn limits(&self) -> &JointLimits {
+        &self.limits
+    }
+
+    fn check_workspace(&self, pose: &Pose) -> Result<(), KinematicsError> {
+        let r_p = self.wrist_centre(pose)?;
+        if self.workspace.contains(&r_p) {
+            Ok(())
+        } else {
+            Err(KinematicsError::OutsideWorkspace { x: r_p.x, y: r_p.y, z: r_p.z })
+        }
+    }
+
+    /// The workspace centre `(0, -d, H + h/2)` moved by `d_w` along z0: with the tool along
+    /// z0, the tip is `d_w` beyond Q, and Q is `d_v` from P.
+    fn placement_target(&self) -> Vector3<f64> {
+        self.workspace.centre() + Vector3::new(0.0, 0.0, self.geometry.d_w)
+    }
+
+    fn check_stroke(&self, joints: &Joints) -> Result<(), KinematicsError> {
+        for (i, &q) in joints.legs().iter().enumerate() {
+            if !(self.stroke.leg_min..=self.stroke.leg_max).contains(&q) {
+                return Err(KinematicsError::StrokeExceeded {
+                    leg: i + 1,
+                    length_mm: q,
+                    min_mm: self.stroke.leg_min,
+                    max_mm: self.stroke.leg_max,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The body frame {R_{3,4}} of the passive limb, Eq. 2: columns `s_{2,4} x s_{3,4}`,
+/// `s_{2,4}`, `s_{3,4}`, from the sines and cosines of `theta1` and `theta2`.
+#[derive(Debug, Clone, Copy)]
+struct LimbFrame {
+    x34: Vector3<f64>,
+    s24: Vector3<f64>,
+    s34: Vector3<f64>,
+}
+
+impl LimbFrame {
+    fn new(s1: f64, c1: f64, s2: f64, c2: f64) -> Self {
+        Self {
+            x34: Vector3::new(c2, s1 * s2, -c1 * s2),
+            s24: Vector3::new(0.0, c1, s1),
+            s34: Vector3::new(s2, -s1 * c2, c1 * c2),
+        }
+    }
+
+    /// The actuated leg vectors `q_{3,i} s_{3,i} = r_P - b_i - e s_{3,4} + a_i` (Eqs. 13-14),
+    /// with `r_P - e s_{3,4} = q4 s_{3,4}`.
+    fn leg_vectors(&self, g: &Geometry, q4: f64) -> [Vector3<f64>; 3] {
+        let r_a4 = q4 * self.s34;
+        [
+            r_a4 - g.a_y * self.s24 + Vector3::new(0.0, g.b_y, 0.0),
+            r_a4 + g.a_x * self.x34 - Vector3::new(g.b_x, 0.0, 0.0),
+            r_a4 - g.a_x * self.x34 + Vector3::new(g.b_x, 0.0, 0.0),
+        ]
+    }
+}

@@ -1,0 +1,30 @@
+//! The library's integration tests, one binary with a module per subsystem (one link of the
+//! library instead of one per file). The memory measurement of the CLSF parser runs in a
+//! process of its own: `tests/clsf_memory.rs`.
+
+mod cam;
+mod clsf_chunks;
+mod clsf_csv;
+mod clsf_malformed;
+mod clsf_program;
+mod clsf_proptest;
+mod clsf_records;
+mod clsf_writer;
+mod kinematics;
+mod motion;
+mod path;
+mod schedule;
+mod spline;
+
+use std::path::PathBuf;
+
+/// A fixture of the project's own, from `tests/fixtures/clsf`.
+fn fixture(name: &str) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/clsf").join(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The real CAM files beside the project (`../shared/data`, read-only reference).
+fn shared_data_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data")
+}

@@ -1,0 +1,223 @@
+//! Motion (Sec. 4): arc length, the trapezoidal feed profile, joint trajectories, limits,
+//! the machining-error simulation, and the joint program.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Unit, Vector3};
+use trimule::{PaperCase, Pose, Robot, TriMule};
+use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
+use trimule::motion::{ArcLength, FeedProfile, LimitKind, Trapezoid, check_joint_limits, joint_trajectory, sample_times, simulate_machining};
+use trimule::path::{CorrectionSettings, ToolPath, correct_path};
+use trimule::robot::{Joint, Joints, precession_nutation};
+
+#[test]
+fn trapezoid_covers_the_path_at_the_feed_within_the_acceleration() {
+    for (length, feed, accel, triangular) in
+        [(174.532_925, 20.0, 200.0, false), (1.5, 20.0, 200.0, true)]
+    {
+        let p = Trapezoid::try_new(length, feed, accel).unwrap();
+        let end = p.state_at(p.duration());
+        assert!((end.s - length).abs() < 1e-9, "{end:?}");
+        assert_eq!(end.feed, 0.0);
+        let peak = if triangular { (accel * length).sqrt() } else { feed };
+        assert!((p.peak_feed() - peak).abs() < 1e-12);
+        // Sampled finely: s never goes back, feed never exceeds the peak, and the
+        // acceleration between samples is bounded by A.
+        let dt = 1e-4;
+        let times = sample_times(&p, dt).unwrap();
+        let states: Vec<_> = times.iter().map(|&t| p.state_at(t)).collect();
+        let top = states.iter().map(|s| s.feed).fold(0.0, f64::max);
+        assert!((top - peak).abs() < accel * dt + 1e-9);
+        for w in states.windows(3) {
+            assert!(w[1].s >= w[0].s);
+            let a = (w[2].s - 2.0 * w[1].s + w[0].s) / (dt * dt);
+            assert!(a.abs() <= accel * (1.0 + 1e-6), "{a}");
+        }
+        let cruise_feed = if triangular { 0.0 } else { feed };
+        let expected = if triangular { 2.0 * peak / accel } else { length / feed + feed / accel };
+        assert!((p.duration() - expected).abs() < 1e-12, "{cruise_feed}");
+    }
+}
+
+#[test]
+fn arc_length_of_circles_is_exact_to_1e_9() {
+    // The paper's arc: 1000 mm at 10 degrees.
+    let path = PaperCase::default().tool_path().unwrap();
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let exact = 1000.0 * 10f64.to_radians();
+    assert!((arc.length() / exact - 1.0).abs() < 1e-9, "{}", arc.length());
+    // A full circle of radius 50 mm through 3601 points.
+    let points: Vec<Vector3<f64>> = (0..=3600)
+        .map(|k| {
+            let a = (f64::from(k) / 10.0).to_radians();
+            Vector3::new(50.0 * a.cos(), 50.0 * a.sin(), 0.0)
+        })
+        .collect();
+    let fit = trimule::spline::Interpolation::centripetal(&points, 3).unwrap();
+    let curve = fit.fit(&points).unwrap();
+    let circle = ArcLength::new(&curve).unwrap();
+    let exact = 2.0 * PI * 50.0;
+    assert!((circle.length() / exact - 1.0).abs() < 1e-9, "{} vs {exact}", circle.length());
+    // s(u) and u(s) invert each other.
+    for k in 0..=50 {
+        let s = circle.length() * f64::from(k) / 50.0;
+        assert!((circle.s_at(circle.u_at(s)) - s).abs() < 1e-11);
+    }
+}
+
+/// The C axis turning through +-pi while the tool precesses about its singular axis is
+/// continuous motion: unwrapped, it shows no jump.
+#[test]
+fn theta4_through_pi_is_not_a_jump() {
+    let robot = TriMule::default();
+    let n = Unit::new_normalize(Vector3::new(0.05, -0.15, 1.0));
+    let r_q = 1150.0 * n.into_inner();
+    let poses: Vec<Pose> = (0..=120)
+        .map(|k| {
+            let w = precession_nutation(&n, f64::from(k) * 2.0 * PI / 120.0, 0.3);
+            Pose::from_unit(
+                r_q + 350.0 * w.into_inner() + Vector3::new(0.0, f64::from(k) * 0.5, 0.0),
+                w,
+            )
+        })
+        .collect();
+    let path = ToolPath::interpolate(&poses).unwrap();
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0).unwrap();
+    let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01).unwrap();
+    assert!(trajectory.jumps.is_empty(), "{:?}", trajectory.jumps);
+    let theta4: Vec<f64> = trajectory.joints().iter().map(|j| j.theta4).collect();
+    let span = theta4.iter().fold(f64::MIN, |a, &b| a.max(b))
+        - theta4.iter().fold(f64::MAX, |a, &b| a.min(b));
+    assert!(span > 1.5 * PI, "theta4 sweeps {span} rad");
+    assert!(trajectory.largest_steps()[3] < 0.1);
+}
+
+/// The paper's Figs. 8 and 9: before the correction theta4 turns by pi and leg 1 by about a
+/// hundred millimetres between two samples; after it no joint jumps and the simulated
+/// deviation falls by more than an order of magnitude, but the joints still exceed their
+/// limits at the constant feed.
+#[test]
+fn papers_figures_8_and_9() {
+    let robot = TriMule::default();
+    let path = PaperCase::default().tool_path().unwrap();
+    let corrected = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap().path;
+    let run = |p: &ToolPath| {
+        let arc = ArcLength::new(p.tip_spline()).unwrap();
+        let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0).unwrap();
+        let trajectory = joint_trajectory(&robot, p, &arc, &profile, 0.01).unwrap();
+        let limits = check_joint_limits(&trajectory.joints(), 0.01, robot.limits());
+        let sim = simulate_machining(&robot, p, &arc, &trajectory, 0.001).unwrap();
+        (trajectory, limits, sim)
+    };
+    let (before, limits_before, sim_before) = run(&path);
+    let (after, limits_after, sim_after) = run(&corrected);
+
+    let step = before.largest_steps();
+    assert!((step[3] - PI).abs() < 0.05, "theta4 {}", step[3]);
+    assert!((80.0..150.0).contains(&step[0]), "q1 {}", step[0]);
+    // Mirror symmetry in x: legs 2 and 3 stay equal and barely move.
+    assert!(step[1] < 0.1 && (step[1] - step[2]).abs() < 1e-9);
+    let jumped: Vec<Joint> = before.jumps.iter().map(|j| j.joint).collect();
+    assert!(jumped.contains(&Joint::Q1) && jumped.contains(&Joint::Theta4));
+    assert!(before.jumps.iter().all(|j| j.index == before.jumps[0].index), "one crossing");
+
+    assert!(after.jumps.is_empty(), "{:?}", after.jumps);
+    assert!(after.largest_steps()[3] < 1.0);
+    let (dev_before, dev_after) =
+        (sim_before.max_tip_deviation().tip_mm, sim_after.max_tip_deviation().tip_mm);
+    assert!(dev_before > 50.0 && dev_after * 10.0 < dev_before, "{dev_before} -> {dev_after}");
+
+    assert!(limits_before.samples_in_violation > 0);
+    assert!(
+        limits_after.samples_in_violation > 0,
+        "constant feed is still too fast near the singular axis"
+    );
+    assert!(limits_after.peaks[3].ratio() > 10.0);
+}
+
+/// Away from the singular axis the joints move smoothly, and the simulation's deviation is
+/// only the chord error of linear joint interpolation between 10 ms samples.
+#[test]
+fn simulation_of_a_smooth_motion_stays_on_the_path() {
+    let robot = TriMule::default();
+    let poses: Vec<Pose> = (0..=40)
+        .map(|k| {
+            let t = f64::from(k);
+            Pose::new(Vector3::new(2.0 * t, -150.0 + t, 1500.0), Vector3::new(0.2, 0.1, 1.0))
+        })
+        .collect();
+    let path = ToolPath::interpolate(&poses).unwrap();
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0).unwrap();
+    let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01).unwrap();
+    let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001).unwrap();
+    assert!(sim.max_tip_deviation().tip_mm < 1e-4, "{:?}", sim.max_tip_deviation());
+    assert!(sim.max_axis_deviation() < 1e-6);
+    // At the samples themselves FK reproduces the commanded tip.
+    for (k, d) in sim.deviations.iter().step_by(10).enumerate() {
+        assert!((d.tip - trajectory.samples[k].pose.tip()).norm() < 1e-8);
+    }
+    assert!(check_joint_limits(&trajectory.joints(), 0.01, robot.limits()).violations.is_empty());
+}
+
+#[test]
+fn limit_check_reports_speed_and_acceleration_with_time_and_joint() {
+    let limits = trimule::robot::trimule::LimitsConfig::default().to_joint_limits();
+    // theta5 ramps at 2 rad/s for 3 periods, then stops.
+    let joints: Vec<Joints> = [0.0, 0.02, 0.04, 0.06, 0.06]
+        .iter()
+        .map(|&a| Joints { theta5: a, ..Joints::default() })
+        .collect();
+    let report = check_joint_limits(&joints, 0.01, &limits);
+    let speed: Vec<_> = report.violations.iter().filter(|v| v.kind == LimitKind::Speed).collect();
+    assert_eq!(speed.len(), 3);
+    assert!(
+        speed
+            .iter()
+            .all(|v| v.joint == Joint::Theta5 && (v.value - 2.0).abs() < 1e-12 && v.limit == 1.3)
+    );
+    assert_eq!(speed[0].index, 1);
+    assert!((speed[0].t - 0.01).abs() < 1e-15);
+    let accel: Vec<_> = report.violations.iter().filter(|v| v.kind == LimitKind::Accel).collect();
+    // Starting from rest at k = 0 and stopping at k = 3: 200 rad/s^2.
+    assert_eq!(accel.iter().map(|v| v.index).collect::<Vec<_>>(), vec![0, 3]);
+    assert!((report.peaks[4].accel - 200.0).abs() < 1e-9);
+    assert_eq!(report.samples_in_violation, 4);
+}
+
+#[test]
+fn joint_program_snapshot_and_read_back() {
+    let joints = [
+        Joints {
+            q1: 846.324_699_6,
+            q2: 687.065_508_4,
+            q3: 687.065_508_4,
+            theta4: PI,
+            theta5: -0.115_384_1,
+        },
+        Joints { q1: 846.1, q2: 687.0, q3: 687.2, theta4: 3.0, theta5: -0.115 },
+    ];
+    let settings = ProgramSettings {
+        header: vec!["trimule test (a header line)".into(), "period 10 ms".into()],
+        ..ProgramSettings::default()
+    };
+    let program = write_joint_program(&joints, &settings);
+    insta::assert_snapshot!(program);
+    let back = parse_joint_program(&program, &settings.words).unwrap();
+    assert_eq!(back.len(), 2);
+    for (a, b) in joints.iter().zip(&back) {
+        for (x, y) in a.to_array().iter().zip(b.to_array()) {
+            assert!((x - y).abs() < 1e-4, "{x} vs {y}");
+        }
+    }
+    let err = parse_joint_program("G01 U1 V2 W3 C4\n", &settings.words).unwrap_err();
+    assert_eq!(err.to_string(), "line 1, column A: word missing from the block");
+}
+
+#[test]
+fn robot_limits_are_the_papers() {
+    let l = TriMule::default();
+    assert_eq!(l.limits().speed, [250.0, 250.0, 250.0, 1.5, 1.3]);
+    assert_eq!(l.limits().accel, [2000.0, 2000.0, 2000.0, 9.5, 7.8]);
+}

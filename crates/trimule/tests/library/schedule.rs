@@ -1,0 +1,172 @@
+//! The joint-limited feed schedule (TOPP-RA): optimality on cases with known answers, and the
+//! paper's corrected arc within every joint limit.
+
+use trimule::{PaperCase, Robot, TriMule};
+use trimule::motion::{ArcLength, FeedProfile, GridPoint, Periods, ScheduleLimits, ScheduleSettings, run_motion, schedule_feed, time_optimal_schedule};
+use trimule::path::{CorrectionSettings, ToolPath, correct_path};
+
+fn grid(
+    length: f64,
+    step: f64,
+    dq: impl Fn(f64) -> [f64; 5],
+    ddq: impl Fn(f64) -> [f64; 5],
+) -> Vec<GridPoint> {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let n = (length / step).round() as usize;
+    (0..=n)
+        .map(|k| {
+            #[allow(clippy::cast_precision_loss)]
+            let s = length * k as f64 / n as f64;
+            GridPoint { s, dq: dq(s), ddq: ddq(s) }
+        })
+        .collect()
+}
+
+/// The paper's arc after the correction of Sec. 3, and its arc length.
+fn corrected_paper_arc() -> (TriMule, ToolPath, ArcLength) {
+    let robot = TriMule::default();
+    let path = correct_path(
+        &robot,
+        &PaperCase::default().tool_path().unwrap(),
+        &CorrectionSettings::default(),
+    )
+    .unwrap()
+    .path;
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    (robot, path, arc)
+}
+
+const FREE: ScheduleLimits =
+    ScheduleLimits { speed: [1e9; 5], accel: [1e9; 5], feed: 20.0, path_accel: 200.0 };
+
+/// With only the feed and path acceleration limits the optimum is the trapezoid (and the
+/// triangle for a short path).
+#[test]
+fn feed_limits_alone_give_the_trapezoid() {
+    for (length, expected) in
+        [(100.0, 100.0 / 20.0 + 20.0 / 200.0), (1.0, 2.0 * (1.0f64 / 200.0).sqrt())]
+    {
+        let g = grid(length, length / 4000.0, |_| [0.3, 0.0, 0.0, 0.0, 0.0], |_| [0.0; 5]);
+        let schedule = time_optimal_schedule(&g, &FREE).unwrap();
+        assert!(
+            (schedule.duration() / expected - 1.0).abs() < 1e-3,
+            "{} vs {expected}",
+            schedule.duration()
+        );
+        let feeds = schedule.feeds();
+        let top = feeds.iter().copied().fold(0.0, f64::max);
+        assert!(top <= 20.0 + 1e-9);
+        assert_eq!((feeds[0], feeds[feeds.len() - 1]), (0.0, 0.0));
+    }
+}
+
+/// A joint whose speed limit binds on a known stretch: `q' = 1` on `[40, 60]` with a 5 mm/s
+/// limit makes the feed drop from 20 to 5 mm/s there, braking and speeding up at A.
+#[test]
+fn one_joint_speed_limit_binding_on_a_stretch() {
+    let limits = ScheduleLimits { speed: [5.0, 1e9, 1e9, 1e9, 1e9], ..FREE };
+    let g = grid(
+        100.0,
+        0.005,
+        |s| if (40.0..=60.0).contains(&s) { [1.0, 0.0, 0.0, 0.0, 0.0] } else { [0.0; 5] },
+        |_| [0.0; 5],
+    );
+    let schedule = time_optimal_schedule(&g, &limits).unwrap();
+    // Accelerate 0 -> 20 (0.1 s, 1 mm), cruise, brake 20 -> 5 (0.075 s, 0.9375 mm), 20 mm
+    // at 5 mm/s (4 s), speed up 5 -> 20, cruise, brake to rest.
+    let cruise = (40.0 - 1.0 - 0.9375) / 20.0;
+    let expected = 2.0 * (0.1 + cruise + 0.075) + 20.0 / 5.0;
+    assert!(
+        (schedule.duration() / expected - 1.0).abs() < 1e-3,
+        "{} vs {expected}",
+        schedule.duration()
+    );
+    assert!((schedule.min_feed_between(40.0, 60.0) - 5.0).abs() < 1e-9);
+    assert!((schedule.min_feed_between(10.0, 30.0) - 20.0).abs() < 1e-9);
+}
+
+/// A joint acceleration limit acting through the path's curvature in joint space,
+/// `|q'' s-dot^2| <= a` with `q' = 0`, caps the feed at `sqrt(a / |q''|)`.
+#[test]
+fn joint_acceleration_through_curvature_caps_the_feed() {
+    let limits = ScheduleLimits { accel: [1e9, 1e9, 1e9, 9.0, 1e9], ..FREE };
+    let g = grid(50.0, 0.01, |_| [0.0; 5], |_| [0.0, 0.0, 0.0, 0.25, 0.0]);
+    let schedule = time_optimal_schedule(&g, &limits).unwrap();
+    let cap = (9.0f64 / 0.25).sqrt();
+    let expected = 50.0 / cap + cap / 200.0;
+    assert!((schedule.duration() / expected - 1.0).abs() < 1e-3);
+}
+
+#[test]
+fn bad_grids_and_limits_are_errors() {
+    let g = grid(10.0, 1.0, |_| [0.0; 5], |_| [0.0; 5]);
+    assert!(time_optimal_schedule(&g[..1], &FREE).is_err());
+    let mut unordered = g.clone();
+    unordered.swap(2, 3);
+    assert!(time_optimal_schedule(&unordered, &FREE).is_err());
+    assert!(time_optimal_schedule(&g, &ScheduleLimits { feed: 0.0, ..FREE }).is_err());
+    let mut nan = g;
+    nan[4].dq[1] = f64::NAN;
+    assert!(time_optimal_schedule(&nan, &FREE).is_err());
+}
+
+/// The paper's corrected arc: sampled at 10 ms, the scheduled motion keeps every joint within
+/// its limits, reaches F away from the singular pass, and the 1 ms simulation stays within
+/// the paper's 0.05 mm.
+#[test]
+fn papers_corrected_arc_within_every_limit() {
+    let (robot, path, arc) = corrected_paper_arc();
+    let (schedule, grid) =
+        schedule_feed(&robot, &path, &arc, &ScheduleSettings::default()).unwrap();
+    let run = run_motion(&robot, &path, &arc, &schedule, Periods::default()).unwrap();
+    assert_eq!(
+        run.limits.samples_in_violation,
+        0,
+        "{:?}",
+        &run.limits.violations[..run.limits.violations.len().min(3)]
+    );
+    assert!(run.trajectory.jumps.is_empty());
+    // The C axis is what binds: it runs at its speed limit (less the 1 % planning margin).
+    assert!(run.limits.peaks[3].ratio() > 0.98);
+    let l = arc.length();
+    assert!((schedule.min_feed_between(5.0, 30.0) - 20.0).abs() < 1e-9);
+    assert!((schedule.min_feed_between(l - 30.0, l - 5.0) - 20.0).abs() < 1e-9);
+    assert!(
+        schedule.min_feed_between(1.0, l - 1.0) < 1.0,
+        "it must slow down at the singular pass"
+    );
+    assert!(run.simulation.max_tip_deviation().tip_mm <= 0.05);
+    assert!(grid.len() > 1000);
+
+    // Planned at the full limits, the 10 ms samples exceed them by the discretisation only:
+    // at most 1 %.
+    let full = ScheduleSettings { limit_fraction: 1.0, ..ScheduleSettings::default() };
+    let (fast, _) = schedule_feed(&robot, &path, &arc, &full).unwrap();
+    let run_full = run_motion(&robot, &path, &arc, &fast, Periods::default()).unwrap();
+    for peak in run_full.limits.peaks {
+        assert!(peak.ratio() <= 1.01, "{peak:?}");
+    }
+    assert!(fast.duration() <= schedule.duration());
+    assert!(robot.limits().speed[3] == 1.5);
+}
+
+/// A grid too coarse for the singular pass lets the 10 ms samples exceed the limits; the
+/// check at the control period refines it there until they do not.
+#[test]
+fn the_check_at_the_control_period_refines_a_coarse_grid() {
+    let (robot, path, arc) = corrected_paper_arc();
+    let coarse = ScheduleSettings {
+        angle_resolution_rad: 0.05,
+        leg_resolution_mm: 2.0,
+        max_step_mm: 1.0,
+        ..ScheduleSettings::default()
+    };
+    let unchecked = ScheduleSettings { check_period: None, ..coarse };
+    let (schedule, grid) = schedule_feed(&robot, &path, &arc, &unchecked).unwrap();
+    let run = run_motion(&robot, &path, &arc, &schedule, Periods::default()).unwrap();
+    assert!(run.limits.samples_in_violation > 0, "the coarse grid should miss the peak");
+    let (checked, refined) = schedule_feed(&robot, &path, &arc, &coarse).unwrap();
+    let run = run_motion(&robot, &path, &arc, &checked, Periods::default()).unwrap();
+    assert_eq!(run.limits.samples_in_violation, 0);
+    assert!(refined.len() > grid.len());
+}
