@@ -6,7 +6,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Vector3;
-use trimule::{AxisChange, ProgramOptions, parse_clsf};
+use trimule::formats::{AxisChange, ProgramOptions, parse_clsf};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(file) = parse_clsf(data) else { return };

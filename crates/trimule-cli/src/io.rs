@@ -5,14 +5,11 @@ use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
-use trimule::{
-    Joints, ProgramSettings, RobotConfig, TriMule, write_joint_program, write_trajectory_csv,
-};
+use trimule::formats::{ProgramSettings, write_joint_program, write_trajectory_csv};
+use trimule::robot::Joints;
+use trimule::{RobotConfig, TriMule};
 
-use crate::Cli;
-
-/// Exit status of a command that could not do its job (bad input, unreadable file).
-pub(crate) const EXIT_ERROR: u8 = 1;
+use crate::global::Global;
 
 /// An input named on the command line: a file, or `-` for standard input.
 pub(crate) struct Input {
@@ -41,8 +38,8 @@ fn read_stdin() -> Result<Input> {
 }
 
 /// The robot configuration: `--robot FILE`, or the paper's TriMule.
-pub(crate) fn robot_config(cli: &Cli) -> Result<RobotConfig> {
-    match &cli.robot {
+pub(crate) fn robot_config(global: &Global) -> Result<RobotConfig> {
+    match &global.robot {
         None => Ok(RobotConfig::default()),
         Some(path) => {
             let text = fs::read_to_string(path).into_diagnostic().wrap_err_with(|| {
@@ -54,8 +51,8 @@ pub(crate) fn robot_config(cli: &Cli) -> Result<RobotConfig> {
 }
 
 /// The robot: `--robot FILE`, or the paper's TriMule.
-pub(crate) fn robot(cli: &Cli) -> Result<TriMule> {
-    Ok(TriMule::from_config(&robot_config(cli)?))
+pub(crate) fn robot(global: &Global) -> Result<TriMule> {
+    Ok(TriMule::from_config(&robot_config(global)?))
 }
 
 /// Writes a command's whole output to standard output at once, so that a failure part way

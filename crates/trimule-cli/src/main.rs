@@ -1,10 +1,12 @@
 //! `trimule`: non-singular tool paths and joint programs for the TriMule hybrid robot.
 
 mod commands;
+mod exit;
+mod global;
+mod html;
 mod io;
 mod plots;
 mod progress;
-mod report;
 #[cfg(test)]
 mod test_fixture;
 
@@ -21,18 +23,8 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "trimule", version, about, long_about, max_term_width = 100)]
 struct Cli {
-    /// Robot configuration (TOML); the paper's TriMule when absent. See `trimule config init`.
-    #[arg(long, global = true, value_name = "FILE")]
-    robot: Option<std::path::PathBuf>,
-
-    /// Threads for the work done in parallel (stretches of a CAM file, batches of poses);
-    /// all the machine's cores by default.
-    #[arg(long, global = true, value_name = "N")]
-    threads: Option<usize>,
-
-    /// No progress bars on standard error (they are also hidden when it is not a terminal).
-    #[arg(long, short, global = true)]
-    quiet: bool,
+    #[command(flatten)]
+    global: global::Global,
 
     #[command(subcommand)]
     command: Command,
@@ -58,22 +50,22 @@ fn main() -> ExitCode {
     }))
     .expect("the report handler is set once");
     let cli = Cli::parse();
-    if let Some(threads) = cli.threads
+    if let Some(threads) = cli.global.threads
         && (threads == 0
             || rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().is_err())
     {
         eprintln!("error: --threads must be at least 1");
-        return ExitCode::from(io::EXIT_ERROR);
+        return ExitCode::from(exit::ERROR);
     }
     let result = match &cli.command {
-        Command::Paper(args) => commands::paper::run(&cli, args),
-        Command::Check(args) => commands::check::run(&cli, args),
-        Command::Fix(args) => commands::fix::run(&cli, args),
-        Command::Plan(args) => commands::plan::run(&cli, args),
-        Command::Report(args) => commands::report::run(&cli, args),
-        Command::Ik(args) => commands::ik::run(&cli, args),
-        Command::Fk(args) => commands::fk::run(&cli, args),
-        Command::Config(command) => commands::config::run(&cli, command),
+        Command::Paper(args) => commands::paper::run(&cli.global, args),
+        Command::Check(args) => commands::check::run(&cli.global, args),
+        Command::Fix(args) => commands::fix::run(&cli.global, args),
+        Command::Plan(args) => commands::plan::run(&cli.global, args),
+        Command::Report(args) => commands::report::run(&cli.global, args),
+        Command::Ik(args) => commands::ik::run(&cli.global, args),
+        Command::Fk(args) => commands::fk::run(&cli.global, args),
+        Command::Config(command) => commands::config::run(&cli.global, command),
     };
     match result {
         Ok(code) => code,
@@ -82,7 +74,7 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             eprintln!("{report:?}");
-            ExitCode::from(io::EXIT_ERROR)
+            ExitCode::from(exit::ERROR)
         }
     }
 }

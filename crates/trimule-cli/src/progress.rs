@@ -8,6 +8,7 @@ use std::io::IsTerminal as _;
 use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use trimule::progress::Progress;
 
 /// The steps of one command.
 pub(crate) struct Steps {
@@ -71,7 +72,7 @@ impl Stretches {
     }
 }
 
-impl trimule::Progress for Stretches {
+impl Progress for Stretches {
     fn advance(&self, done: usize, total: usize) {
         self.bar.set_length(total as u64);
         self.bar.set_position(done as u64);
@@ -81,5 +82,15 @@ impl trimule::Progress for Stretches {
 impl Drop for Stretches {
     fn drop(&mut self) {
         self.bar.finish_and_clear();
+    }
+}
+
+impl Progress for Steps {
+    fn advance(&self, _done: usize, _total: usize) {
+        self.bar.inc(1);
+    }
+
+    fn begin(&self, name: &'static str) {
+        self.bar.set_message(name);
     }
 }

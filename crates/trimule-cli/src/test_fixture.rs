@@ -3,10 +3,10 @@
 
 use std::sync::OnceLock;
 
-use trimule::{
-    ArcLength, Correction, CorrectionMethod, CorrectionSettings, MotionRun, PaperCase, PassiveLimb,
-    Periods, ToolPath, Trapezoid, TriMule, correct_path, run_motion,
-};
+use trimule::motion::{MotionRun, Periods, constant_feed_motion};
+use trimule::path::{Correction, CorrectionMethod, CorrectionSettings, ToolPath, correct_path};
+use trimule::robot::trimule::PassiveLimb;
+use trimule::{PaperCase, TriMule};
 
 pub(crate) struct Fixture {
     pub(crate) robot: TriMule,
@@ -26,12 +26,8 @@ pub(crate) fn fixture() -> &'static Fixture {
         let with_mu = correct_path(&robot, &path, &settings).unwrap();
         let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
         let without_mu = correct_path(&robot, &path, &fixed).unwrap();
-        let motion = |p: &ToolPath| {
-            let arc = ArcLength::new(p.tip_spline()).unwrap();
-            let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0).unwrap();
-            let periods = Periods { control: 0.01, simulation: 0.005 };
-            run_motion(&robot, p, &arc, &profile, periods).unwrap()
-        };
+        let periods = Periods { control: 0.01, simulation: 0.005 };
+        let motion = |p: &ToolPath| constant_feed_motion(&robot, p, 20.0, 200.0, periods).unwrap();
         let (before, after) = (motion(&path), motion(&with_mu.path));
         Fixture { robot, settings, with_mu, without_mu, before, after }
     })

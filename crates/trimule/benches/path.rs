@@ -5,10 +5,10 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use trimule::{PaperCase, TriMule};
 use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
 use trimule::path::{CorrectionSettings, correct_path};
 use trimule::spline::Interpolation;
+use trimule::{PaperCase, TriMule};
 
 /// `count` tool tips along a wavy line, about 0.5 mm apart.
 fn tips(count: usize) -> Vec<Vector3<f64>> {

@@ -9,9 +9,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use trimule::{Pose, Robot, TriMule};
 use trimule::robot::trimule::PoseSlices;
 use trimule::spline::Interpolation;
+use trimule::{Pose, Robot, TriMule};
 
 fn read(path: &str) -> Vec<f64> {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));

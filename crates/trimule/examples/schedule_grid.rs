@@ -6,9 +6,9 @@
 
 use std::time::Instant;
 
-use trimule::{PaperCase, Robot, TriMule};
 use trimule::motion::{ArcLength, FeedProfile, ScheduleSettings, schedule_feed};
 use trimule::path::{CorrectionSettings, correct_path};
+use trimule::{PaperCase, Robot, TriMule};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).ok_or("usage: schedule_grid GRID.csv")?;

@@ -4,14 +4,25 @@ use std::path::PathBuf;
 
 use miette::{Result, miette};
 use nalgebra::Matrix3;
-use trimule::{
-    CamSettings, ClProgram, ClsfFile, CorrectionSettings, Periods, ProgramCheck, ProgramOptions,
-    RobotConfig, ScheduleSettings, TriMule, WorkpieceConfig, WorkpieceFrame, auto_placement,
-    check_program_with, parse_clsf, read_cl_csv,
-};
+use trimule::cam::{ProgramCheck, auto_placement};
+use trimule::formats::{ClProgram, ClsfFile, ProgramOptions, parse_clsf, read_cl_csv};
+use trimule::motion::{Periods, ScheduleSettings};
+use trimule::path::CorrectionSettings;
+use trimule::robot::WorkpieceFrame;
+use trimule::robot::trimule::WorkpieceConfig;
+use trimule::{CamJob, CamSettings, RobotConfig, TriMule};
 
 use crate::io::{Input, read_input};
 use crate::progress::Stretches;
+
+/// Output formats of the CAM commands' summaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum OutputFormat {
+    /// A report for people.
+    Text,
+    /// One JSON object.
+    Json,
+}
 
 /// The input and the settings of the CAM commands.
 #[derive(Debug, clap::Args)]
@@ -196,26 +207,23 @@ pub(crate) enum Parsed<'a> {
 }
 
 impl Job {
-    /// `check_program` with a progress bar, naming the file in any error.
+    /// [`CamJob::check`] with a progress bar, naming the file in any error.
     pub(crate) fn check(
         &self,
         quiet: bool,
         program: &ClProgram,
         placement: &Placement,
     ) -> Result<ProgramCheck> {
-        check_program_with(
-            &self.robot,
-            program,
-            &placement.frame,
-            &self.settings,
-            &Stretches::new(quiet, "checking"),
-        )
-        .map_err(|e| miette!("{}: {e}", self.input.name))
+        let bar = Stretches::new(quiet, "checking");
+        CamJob::new(&self.robot, program, &placement.frame, &self.settings)
+            .with_progress(&bar)
+            .check()
+            .map_err(|e| miette!("{}: {e}", self.input.name))
     }
 
     /// Parses the input into its program, naming the file in any error.
     pub(crate) fn parse(&self, chord_tolerance: f64) -> Result<(Parsed<'_>, ClProgram)> {
-        let at = |e: trimule::ParseError| miette!("{}: {e}", self.input.name);
+        let at = |e: trimule::formats::ParseError| miette!("{}: {e}", self.input.name);
         if self.is_csv {
             let program = read_cl_csv(&self.input.bytes).map_err(at)?;
             return Ok((Parsed::Csv, program));

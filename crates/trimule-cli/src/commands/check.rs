@@ -5,14 +5,12 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result};
 use serde_json::json;
-use trimule::{MoveCheck, ProgramCheck};
+use trimule::cam::{MoveCheck, ProgramCheck};
 
-use super::cam::{CamArgs, Placement};
-use crate::Cli;
+use super::cam::{CamArgs, OutputFormat, Placement};
+use crate::exit;
+use crate::global::Global;
 use crate::io::{robot_config, write_stdout};
-
-/// Exit status of `check` when it found problems.
-pub(crate) const EXIT_PROBLEMS: u8 = 3;
 
 /// Check a cutter-location file against the robot, per operation and per continuous cutting
 /// move (between RAPIDs): singular domains (Eq. 29: lines, u range, min eps), joint jumps and
@@ -30,29 +28,20 @@ pub(crate) struct Args {
     #[command(flatten)]
     cam: CamArgs,
     /// Output: a report for people or one JSON object.
-    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
-    format: ReportFormat,
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
 }
 
-/// Output formats of the CAM commands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub(crate) enum ReportFormat {
-    /// A report for people.
-    Text,
-    /// One JSON object.
-    Json,
-}
-
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(cli)?)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let job = args.cam.job(robot_config(global)?)?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let check = job.check(cli.quiet, &program, &placement)?;
+    let check = job.check(global.quiet, &program, &placement)?;
     let text = match args.format {
-        ReportFormat::Text => {
+        OutputFormat::Text => {
             text_report(&job.input.name, program.points.len(), &placement, &check)
         }
-        ReportFormat::Json => {
+        OutputFormat::Json => {
             let mut t =
                 serde_json::to_string_pretty(&json_report(&job.input.name, &placement, &check))
                     .into_diagnostic()?;
@@ -61,7 +50,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         }
     };
     write_stdout(&text)?;
-    Ok(if check.is_clean() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_PROBLEMS) })
+    Ok(if check.is_clean() { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
 }
 
 /// Counts over the whole program.

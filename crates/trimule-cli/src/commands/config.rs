@@ -4,9 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
-use trimule::DEFAULT_ROBOT_TOML;
+use trimule::robot::trimule::DEFAULT_ROBOT_TOML;
 
-use crate::Cli;
+use crate::global::Global;
 use crate::io::{robot_config, write_file, write_stdout};
 
 /// Show or create a robot configuration (TOML).
@@ -25,11 +25,11 @@ pub(crate) enum Command {
     },
 }
 
-pub(crate) fn run(cli: &Cli, command: &Command) -> Result<ExitCode> {
+pub(crate) fn run(global: &Global, command: &Command) -> Result<ExitCode> {
     match command {
         Command::Show => {
-            let config = robot_config(cli)?;
-            let source = cli.robot.as_ref().map_or_else(
+            let config = robot_config(global)?;
+            let source = global.robot.as_ref().map_or_else(
                 || "built-in TriMule (the paper's Table 1, Section 4, Table 2)".to_owned(),
                 |p| p.display().to_string(),
             );

@@ -6,13 +6,13 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::{
-    CamSettings, ProgramFix, count_singular_domains, fix_program_with, read_cl_csv, rewrite_cl_csv,
-};
+use trimule::cam::ProgramFix;
+use trimule::formats::{read_cl_csv, rewrite_cl_csv};
+use trimule::{CamJob, CamSettings};
 
-use super::cam::{CamArgs, Job, Parsed, Placement};
-use super::check::{EXIT_PROBLEMS, ReportFormat};
-use crate::Cli;
+use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement};
+use crate::exit;
+use crate::global::Global;
 use crate::io::{robot_config, write_file, write_stdout};
 use crate::progress::Stretches;
 
@@ -37,12 +37,12 @@ pub(crate) struct Args {
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Output of the summary.
-    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
-    format: ReportFormat,
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
 }
 
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(cli)?)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let job = args.cam.job(robot_config(global)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
     // Rounding the new axes to the file's decimals can bring a corrected point back into the
@@ -50,14 +50,11 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let mut settings = job.settings;
     let mut attempts = 0;
     let (fix, bytes, restored, remaining) = loop {
-        let fix = fix_program_with(
-            &job.robot,
-            &program,
-            &placement.frame,
-            &settings,
-            &Stretches::new(cli.quiet, "correcting"),
-        )
-        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+        let bar = Stretches::new(global.quiet, "correcting");
+        let fix = CamJob::new(&job.robot, &program, &placement.frame, &settings)
+            .with_progress(&bar)
+            .fix()
+            .map_err(|e| miette!("{}: {e}", job.input.name))?;
         let (bytes, restored) = match &parsed {
             Parsed::Clsf(file) => {
                 let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
@@ -92,7 +89,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         write_file(&args.output, std::str::from_utf8(&bytes).into_diagnostic()?)?;
     }
     let summary = match args.format {
-        ReportFormat::Text => text_summary(
+        OutputFormat::Text => text_summary(
             &job.input.name,
             &args.output,
             &placement,
@@ -101,7 +98,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
             remaining,
             margin,
         ),
-        ReportFormat::Json => {
+        OutputFormat::Json => {
             let mut t = serde_json::to_string_pretty(&json_summary(
                 &job.input.name,
                 &placement,
@@ -120,7 +117,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     } else {
         write_stdout(&summary)?;
     }
-    Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(EXIT_PROBLEMS) })
+    Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
 }
 
 /// Corrections with a margin eight times wider after a written file failed its check.
@@ -137,14 +134,15 @@ fn remaining_domains(
     let program = if job.is_csv {
         read_cl_csv(bytes).map_err(|e| miette!("the corrected file does not read back: {e}"))?
     } else {
-        let file = trimule::parse_clsf(bytes)
+        let file = trimule::formats::parse_clsf(bytes)
             .map_err(|e| miette!("the corrected file does not read back: {e}"))?;
-        let options = trimule::ProgramOptions::with_chord_tolerance(cam.chord_tolerance)
+        let options = trimule::formats::ProgramOptions::with_chord_tolerance(cam.chord_tolerance)
             .ok_or_else(|| miette!("--chord-tolerance must be a positive number"))?;
         file.program(&options).map_err(|e| miette!("the corrected file does not read back: {e}"))?
     };
-    count_singular_domains(&job.robot, &program, &placement.frame, settings)
-        .map_err(|e| miette!("{e}"))
+    CamJob::new(&job.robot, &program, &placement.frame, settings)
+        .count_singular_domains()
+        .map_err(|e| miette!("the corrected file: {e}"))
 }
 
 fn text_summary(

@@ -4,9 +4,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
-use trimule::{Joints, Robot, read_numeric_csv};
+use trimule::Robot;
+use trimule::formats::read_numeric_csv;
+use trimule::robot::Joints;
 
-use crate::Cli;
+use crate::global::Global;
 use crate::io::{Format, Table, read_input, robot, write_stdout};
 
 /// Forward kinematics: joint values to tool poses, by Newton's method.
@@ -29,8 +31,8 @@ pub(crate) struct Args {
 
 const COLUMNS: &[&str] = &["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", "q4", "iterations"];
 
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let robot = robot(cli)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let robot = robot(global)?;
     let input = read_input(args.input.as_deref())?;
     let rows = read_numeric_csv(input.bytes.as_slice(), ["q1", "q2", "q3", "theta4", "theta5"])
         .map_err(|e| miette!("{}: {e}", input.name))?;

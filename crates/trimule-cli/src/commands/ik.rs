@@ -4,9 +4,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
-use trimule::{Joints, PoseSlices, Robot, read_numeric_csv};
+use trimule::Robot;
+use trimule::formats::read_numeric_csv;
+use trimule::robot::Joints;
+use trimule::robot::trimule::PoseSlices;
 
-use crate::Cli;
+use crate::global::Global;
 use crate::io::{Format, Table, read_input, robot, write_stdout};
 
 /// Inverse kinematics: tool poses to joint values (Eqs. 4-15).
@@ -33,8 +36,8 @@ pub(crate) struct Args {
 pub(crate) const COLUMNS: &[&str] =
     &["q1", "q2", "q3", "q4", "theta1", "theta2", "theta4", "theta5", "eps", "mu"];
 
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let robot = robot(cli)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let robot = robot(global)?;
     let input = read_input(args.input.as_deref())?;
     let rows = read_numeric_csv(input.bytes.as_slice(), ["x", "y", "z", "wx", "wy", "wz"])
         .map_err(|e| miette!("{}: {e}", input.name))?;
@@ -42,7 +45,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     let column = |c: usize| rows.iter().map(|r| r.values[c]).collect::<Vec<f64>>();
     let cols: Vec<Vec<f64>> = (0..6).map(column).collect();
     let poses = PoseSlices::from_columns(std::array::from_fn(|c| cols[c].as_slice()));
-    let at = |k: usize, e: &trimule::KinematicsError| {
+    let at = |k: usize, e: &trimule::robot::KinematicsError| {
         miette!("{}: line {}: {e}", input.name, rows[k].line)
     };
     let b = robot.inverse_batch_parallel(poses).map_err(|e| at(e.index, &e.source))?;

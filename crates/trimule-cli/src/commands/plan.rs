@@ -6,11 +6,12 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::{JointPeak, ProgramPlan, plan_program_with};
+use trimule::CamJob;
+use trimule::cam::ProgramPlan;
+use trimule::motion::JointPeak;
 
-use super::cam::{CamArgs, Placement};
-use super::check::ReportFormat;
-use crate::Cli;
+use super::cam::{CamArgs, OutputFormat, Placement};
+use crate::global::Global;
 use crate::io::{robot_config, write_motion, write_stdout};
 use crate::progress::Stretches;
 
@@ -40,23 +41,19 @@ pub(crate) struct Args {
     #[arg(long)]
     simulate: bool,
     /// Output of the summary.
-    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
-    format: ReportFormat,
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
 }
 
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(cli)?)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let job = args.cam.job(robot_config(global)?)?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let plan = plan_program_with(
-        &job.robot,
-        &program,
-        &placement.frame,
-        &job.settings,
-        args.simulate,
-        &Stretches::new(cli.quiet, "planning"),
-    )
-    .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    let bar = Stretches::new(global.quiet, "planning");
+    let plan = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
+        .with_progress(&bar)
+        .plan(args.simulate)
+        .map_err(|e| miette!("{}: {e}", job.input.name))?;
     let about = vec![
         format!("joint program of {}", job.input.name),
         format!("one block every {} s; feed scheduled within the joint limits", args.cam.period),
@@ -70,8 +67,8 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         &job.config,
     )?;
     let text = match args.format {
-        ReportFormat::Text => text_summary(&job.input.name, &placement, &plan),
-        ReportFormat::Json => {
+        OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
+        OutputFormat::Json => {
             let mut t =
                 serde_json::to_string_pretty(&json_summary(&job.input.name, &placement, &plan))
                     .into_diagnostic()?;

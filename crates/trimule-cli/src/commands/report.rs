@@ -4,18 +4,18 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
-use trimule::{
-    ArcLength, CamSettings, ClProgram, Correction, CorrectionMethod, CorrectionSettings, MotionRun,
-    PassiveLimb, Periods, ProgramCheck, ScheduleSettings, ToolPath, Trapezoid, TriMule,
-    correct_path, find_singular_domains, path_segments, run_motion, schedule_feed, surface_error,
-};
+use trimule::cam::{ProgramCheck, StretchStudy};
+use trimule::formats::ClProgram;
+use trimule::path::{CorrectionSettings, surface_error};
+use trimule::robot::trimule::PassiveLimb;
+use trimule::{CamJob, TriMule};
 
 use super::cam::{CamArgs, Placement};
-use crate::Cli;
+use crate::global::Global;
+use crate::html::{Figure, Report, Summary, SummaryRow, render};
 use crate::io::{robot_config, write_file};
 use crate::plots::{ConeAngles, Pass, Run, fig7, fig8, fig9, fig10};
 use crate::progress::Steps;
-use crate::report::{Figure, Report, Summary, SummaryRow, render};
 
 /// Write an HTML report of a cutter-location file: what `check` finds, with the singular
 /// domains and the points out of reach by line; the first stretch with a singular domain (or
@@ -34,142 +34,25 @@ pub(crate) struct Args {
     output: PathBuf,
 }
 
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
-    let config = robot_config(cli)?;
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    let config = robot_config(global)?;
     let job = args.cam.job(config.clone())?;
     let (_, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &program)?;
-    let check = job.check(cli.quiet, &program, &placement)?;
-    let steps = Steps::new(cli.quiet, 4);
-    let featured = steps
-        .step("correcting the featured stretch", || {
-            featured(&job.robot, &program, &placement, &job.settings)
+    let check = job.check(global.quiet, &program, &placement)?;
+    let steps = Steps::new(global.quiet, 3);
+    let study = steps
+        .step("correcting and planning the featured stretch", || {
+            CamJob::new(&job.robot, &program, &placement.frame, &job.settings).study()
         })
         .map_err(|e| miette!("{}: {e}", job.input.name))?;
-    let motions = steps
-        .step("planning its motions", || {
-            featured.as_ref().map(|f| motions(&job.robot, f, &job.settings)).transpose()
-        })
-        .map_err(|e| miette!("{}: {e}", job.input.name))?;
-    let html = steps
-        .step("drawing", || {
-            page(
-                &job.robot,
-                &job.input.name,
-                &program,
-                &placement,
-                &check,
-                featured.as_ref(),
-                motions.as_ref(),
-                &config,
-            )
-        })
-        .map_err(|e| miette!("{e}"))?;
+    let html = steps.step("drawing", || {
+        page(&job.robot, &job.input.name, &program, &placement, &check, study.as_ref(), &config)
+    })?;
     steps.step("writing", || write_file(&args.output, &html))?;
     drop(steps);
     eprintln!("wrote {}", args.output.display());
     Ok(ExitCode::SUCCESS)
-}
-
-/// The stretch the figures show.
-struct Featured {
-    first_line: u64,
-    last_line: u64,
-    path: ToolPath,
-    feed: f64,
-    tool_radius: Option<f64>,
-    with_mu: Correction,
-    without_mu: Correction,
-    eps_threshold: f64,
-}
-
-/// The first stretch with a singular domain, else the longest, corrected both ways with its
-/// samples kept.
-fn featured(
-    robot: &TriMule,
-    program: &ClProgram,
-    placement: &Placement,
-    settings: &CamSettings,
-) -> Result<Option<Featured>, Box<dyn std::error::Error>> {
-    let segments = path_segments(program, &placement.frame)?;
-    let mut longest: Option<(usize, usize)> = None;
-    let mut chosen = None;
-    for (k, segment) in segments.iter().enumerate() {
-        let Ok(Some(path)) = segment.tool_path() else { continue };
-        if longest.is_none_or(|(_, n)| segment.points.len() > n) {
-            longest = Some((k, segment.points.len()));
-        }
-        let m = segment.samples(settings);
-        if find_singular_domains(robot, &path, m, settings.correction.eps_threshold)
-            .is_ok_and(|(domains, _)| !domains.is_empty())
-        {
-            chosen = Some(k);
-            break;
-        }
-    }
-    let Some(k) = chosen.or(longest.map(|(k, _)| k)) else { return Ok(None) };
-    let segment = &segments[k];
-    let path = segment.tool_path()?.expect("a stretch of two points or more");
-    let correction = CorrectionSettings {
-        samples: segment.samples(settings),
-        keep_samples: true,
-        ..settings.correction
-    };
-    let with_mu = correct_path(robot, &path, &correction)?;
-    let without_mu = correct_path(
-        robot,
-        &path,
-        &CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction },
-    )?;
-    let feed = segment.feed(program, settings.default_feed);
-    Ok(Some(Featured {
-        first_line: segment.first_line,
-        last_line: segment.last_line,
-        path,
-        feed,
-        tool_radius: program.operations[segment.operation].tool_radius(),
-        with_mu,
-        without_mu,
-        eps_threshold: settings.correction.eps_threshold,
-    }))
-}
-
-/// The featured stretch's motions: before the correction at the programmed feed (when it can
-/// be sampled at all), after it at the programmed feed, and after it at the scheduled feed.
-struct Motions {
-    before: Option<MotionRun<PassiveLimb>>,
-    after: MotionRun<PassiveLimb>,
-    scheduled: MotionRun<PassiveLimb>,
-    cycle_constant: f64,
-    cycle_scheduled: f64,
-}
-
-fn motions(
-    robot: &TriMule,
-    f: &Featured,
-    settings: &CamSettings,
-) -> Result<Motions, Box<dyn std::error::Error>> {
-    let periods: Periods = settings.periods;
-    let constant = |path: &ToolPath| -> Result<MotionRun<PassiveLimb>, Box<dyn std::error::Error>> {
-        let arc = ArcLength::new(path.tip_spline())?;
-        let profile = Trapezoid::try_new(arc.length(), f.feed, settings.path_accel)?;
-        Ok(run_motion(robot, path, &arc, &profile, periods)?)
-    };
-    let before = constant(&f.path).ok();
-    let after = constant(&f.with_mu.path)?;
-    let arc = ArcLength::new(f.with_mu.path.tip_spline())?;
-    let schedule_settings =
-        ScheduleSettings { feed: f.feed, path_accel: settings.path_accel, ..settings.schedule };
-    let (schedule, _) = schedule_feed(robot, &f.with_mu.path, &arc, &schedule_settings)?;
-    let scheduled = run_motion(robot, &f.with_mu.path, &arc, &schedule, periods)?;
-    let end = |m: &MotionRun<PassiveLimb>| m.trajectory.samples.last().map_or(0.0, |s| s.t);
-    Ok(Motions {
-        cycle_constant: end(&after),
-        cycle_scheduled: end(&scheduled),
-        before,
-        after,
-        scheduled,
-    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -179,13 +62,12 @@ fn page(
     program: &ClProgram,
     placement: &Placement,
     check: &ProgramCheck,
-    featured: Option<&Featured>,
-    motions: Option<&Motions>,
+    study: Option<&StretchStudy<PassiveLimb>>,
     config: &trimule::RobotConfig,
-) -> Result<String, Box<dyn std::error::Error>> {
+) -> miette::Result<String> {
     let moves: Vec<_> = check.operations.iter().flat_map(|o| &o.moves).collect();
     let count =
-        |f: &dyn Fn(&trimule::MoveCheck) -> usize| moves.iter().map(|m| f(m)).sum::<usize>();
+        |f: &dyn Fn(&trimule::cam::MoveCheck) -> usize| moves.iter().map(|m| f(m)).sum::<usize>();
     let mut rows = Vec::new();
     let mut row = |quantity: &str, value: String, note: &str| {
         rows.push(SummaryRow {
@@ -240,7 +122,7 @@ fn page(
         "Given by --workpiece-rotation and --workpiece-offset, the robot configuration's [workpiece], or automatic: the mean CAM axis turned onto +z0 and the bounding box centred on the task workspace.".to_owned(),
         "Our reading of Table 2: a cylinder for the wrist centre P; outside it the legs are still within their stroke.".to_owned(),
     ];
-    if let (Some(f), Some(m)) = (featured, motions) {
+    if let Some(f) = study {
         notes.push(format!(
             "The figures show lines {}-{}: the first stretch with a singular domain, or the longest when there is none.",
             f.first_line, f.last_line
@@ -289,20 +171,20 @@ fn page(
                     ((d.u_f - margin).max(0.0), (d.u_g + margin).min(1.0)),
                 )?,
             });
-            push_motion_figures(&mut figures, m, Some(&pass))?;
+            push_motion_figures(&mut figures, f, Some(&pass))?;
         } else {
-            push_motion_figures(&mut figures, m, None)?;
+            push_motion_figures(&mut figures, f, None)?;
         }
         row(
             "its cycle time, programmed feed / scheduled, s",
-            format!("{:.2} / {:.2}", m.cycle_constant, m.cycle_scheduled),
+            format!("{:.2} / {:.2}", f.after.cycle_time(), f.scheduled.cycle_time()),
             "",
         );
         row(
             "its samples over a joint limit, programmed feed / scheduled",
             format!(
                 "{} / {}",
-                m.after.limits.samples_in_violation, m.scheduled.limits.samples_in_violation
+                f.after.limits.samples_in_violation, f.scheduled.limits.samples_in_violation
             ),
             "",
         );
@@ -314,9 +196,9 @@ fn page(
                 .into(),
         svg: fig10(robot)?,
     });
-    let runs: Vec<Run<'_>> = motions.map_or_else(Vec::new, runs);
+    let runs: Vec<Run<'_>> = study.map_or_else(Vec::new, runs);
     let (domains, rotations) =
-        featured.map_or((&[][..], &[][..]), |f| (&f.with_mu.domains[..], &f.with_mu.rotations[..]));
+        study.map_or((&[][..], &[][..]), |f| (&f.with_mu.domains[..], &f.with_mu.rotations[..]));
     let model = Report {
         title: format!("trimule report: {name}"),
         intro: vec![format!(
@@ -324,7 +206,7 @@ fn page(
         )],
         summary: Summary { reference: None, rows, notes },
         figures,
-        eps_threshold: featured
+        eps_threshold: study
             .map_or(CorrectionSettings::default().eps_threshold, |f| f.eps_threshold),
         domains,
         rotations,
@@ -334,7 +216,7 @@ fn page(
     Ok(render(&model))
 }
 
-fn runs(m: &Motions) -> Vec<Run<'_>> {
+fn runs(m: &StretchStudy<PassiveLimb>) -> Vec<Run<'_>> {
     let mut runs = Vec::new();
     if let Some(before) = &m.before {
         runs.push(Run { label: "before the correction, programmed feed".into(), motion: before });
@@ -349,9 +231,9 @@ fn runs(m: &Motions) -> Vec<Run<'_>> {
 
 fn push_motion_figures(
     figures: &mut Vec<Figure>,
-    m: &Motions,
+    m: &StretchStudy<PassiveLimb>,
     pass: Option<&Pass>,
-) -> Result<(), Box<dyn std::error::Error>> {
+) -> Result<()> {
     let runs = runs(m);
     figures.push(Figure {
         id: "fig8".into(),

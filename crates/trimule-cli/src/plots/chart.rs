@@ -205,7 +205,11 @@ fn px(size: u32) -> i32 {
 
 impl Figure {
     /// The figure as a standalone SVG document.
-    pub(crate) fn render(&self) -> Result<String, Box<dyn std::error::Error>> {
+    pub(crate) fn render(&self) -> miette::Result<String> {
+        self.draw().map_err(|e| miette::miette!("cannot draw {}: {e}", self.title))
+    }
+
+    fn draw(&self) -> Result<String, Box<dyn std::error::Error>> {
         let columns = self.columns.max(1);
         let rows = self.panels.len().div_ceil(columns).max(1);
         let (w, h) = self.panel_size;

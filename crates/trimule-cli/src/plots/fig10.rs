@@ -1,7 +1,9 @@
 //! Fig. 10: `mu = d_w / sqrt(|r_P|^2 - d_v^2)` across the task workspace, with the paper's
 //! two extreme points.
 
-use trimule::{MuSample, PAPER_FIGURES, TriMule};
+use trimule::TriMule;
+use trimule::paper::PAPER_FIGURES;
+use trimule::robot::trimule::MuSample;
 
 use super::chart::{Figure, PALETTE, Panel, Series};
 
@@ -11,7 +13,7 @@ const POINTS: usize = 241;
 /// Fig. 10 as SVG: `mu` along the workspace's diameter in the plane `x0 = 0` at several
 /// heights, the line at the height of the paper's second point (beyond our workspace)
 /// dashed, and the extreme points marked.
-pub(crate) fn fig10(robot: &TriMule) -> Result<String, Box<dyn std::error::Error>> {
+pub(crate) fn fig10(robot: &TriMule) -> miette::Result<String> {
     let ws = robot.workspace();
     let line = |z: f64| -> Vec<(f64, f64)> {
         robot.mu_profile(z, POINTS).iter().map(|s: &MuSample| (s.r_p.y, s.mu)).collect()

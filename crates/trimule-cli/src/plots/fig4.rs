@@ -1,8 +1,10 @@
 //! Fig. 4: the actuated joints near a singular configuration, against the nutation `eps`
 //! for several precessions `psi` about the singular axis (Eq. 16).
 
+use miette::{IntoDiagnostic, WrapErr};
 use nalgebra::{Unit, Vector3};
-use trimule::{Joints, NutationSample, SingularNeighbourhood, TriMule};
+use trimule::TriMule;
+use trimule::robot::{Joints, NutationSample, SingularNeighbourhood};
 
 use super::DRAWN_JOINTS;
 use super::chart::{Figure, PALETTE, Panel, Series};
@@ -19,7 +21,7 @@ const EPS_STEP_DEG: f64 = 0.05;
 
 /// Fig. 4 as SVG: q1, q2, q3 and theta4 against `eps`, one curve per `psi`, each broken at
 /// `eps = 0` where the joints jump.
-pub(crate) fn fig4(robot: &TriMule) -> Result<String, Box<dyn std::error::Error>> {
+pub(crate) fn fig4(robot: &TriMule) -> miette::Result<String> {
     let near = SingularNeighbourhood {
         axis: Unit::new_normalize(Vector3::from(AXIS)),
         r_q: R_Q_MM,
@@ -30,7 +32,9 @@ pub(crate) fn fig4(robot: &TriMule) -> Result<String, Box<dyn std::error::Error>
     let curves = PSI_DEG
         .iter()
         .map(|psi| near.nutation_curve(robot, psi.to_radians(), &eps))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .into_diagnostic()
+        .wrap_err("Fig. 4: the sweep about the singular axis")?;
     let panels = DRAWN_JOINTS
         .iter()
         .map(|joint| {

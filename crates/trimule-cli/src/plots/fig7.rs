@@ -1,7 +1,7 @@
 //! Fig. 7: the cone angle `eps` along the path near a singular domain, before and after the
 //! correction, with `mu` (Eq. 26) and with `mu = 0` (reference [8]).
 
-use trimule::PathSample;
+use trimule::path::PathSample;
 
 use super::chart::{Figure, PALETTE, Panel, Series};
 
@@ -15,10 +15,7 @@ pub(crate) struct ConeAngles<'a> {
 }
 
 /// Fig. 7 as SVG, over the path parameters `u_window`.
-pub(crate) fn fig7(
-    angles: &ConeAngles<'_>,
-    u_window: (f64, f64),
-) -> Result<String, Box<dyn std::error::Error>> {
+pub(crate) fn fig7(angles: &ConeAngles<'_>, u_window: (f64, f64)) -> miette::Result<String> {
     let mrad = |samples: &[PathSample]| -> Vec<(f64, f64)> {
         samples.iter().map(|s| (s.u, 1e3 * s.eps)).collect()
     };

@@ -5,10 +5,7 @@ use super::chart::Figure;
 use super::{DRAWN_JOINTS, Pass, Run, over_time};
 
 /// Fig. 8 as SVG: a row per joint, the whole run on the left, the pass on the right.
-pub(crate) fn fig8(
-    runs: &[Run<'_>],
-    pass: Option<&Pass>,
-) -> Result<String, Box<dyn std::error::Error>> {
+pub(crate) fn fig8(runs: &[Run<'_>], pass: Option<&Pass>) -> miette::Result<String> {
     let panels = DRAWN_JOINTS
         .iter()
         .flat_map(|joint| {

@@ -14,7 +14,9 @@ pub(crate) use fig8::fig8;
 pub(crate) use fig9::fig9;
 pub(crate) use fig10::fig10;
 
-use trimule::{Joints, MotionRun, PassiveLimb};
+use trimule::motion::MotionRun;
+use trimule::robot::Joints;
+use trimule::robot::trimule::PassiveLimb;
 
 use chart::{PALETTE, Panel, Series};
 

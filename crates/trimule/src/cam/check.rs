@@ -96,13 +96,13 @@ impl MoveCheck {
     /// warnings, not problems).
     ///
     /// ```
-    /// use trimule::{CamSettings, TriMule};
-    /// use trimule::cam::{MoveCheck, auto_placement};
+    /// use trimule::{CamJob, CamSettings, TriMule};
+    /// use trimule::cam::auto_placement;
     /// use trimule::formats::read_cl_csv;
-    /// use trimule::check_program;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
     /// let robot = TriMule::default();
-    /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let check = CamJob::new(&robot, &program, &frame, &settings).check().unwrap();
     /// assert!(!check.operations[0].moves[0].has_problems());
     /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
@@ -139,13 +139,13 @@ impl ProgramCheck {
     /// Whether no move needs attention.
     ///
     /// ```
-    /// use trimule::{CamSettings, TriMule};
+    /// use trimule::{CamJob, CamSettings, TriMule};
     /// use trimule::cam::auto_placement;
     /// use trimule::formats::read_cl_csv;
-    /// use trimule::check_program;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n2,0,0,0.1,0,1\n")?;
     /// let robot = TriMule::default();
-    /// let check = check_program(&robot, &program, &auto_placement(&robot, &program), &CamSettings::default()).unwrap();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let check = CamJob::new(&robot, &program, &frame, &settings).check().unwrap();
     /// assert!(check.is_clean());
     /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
@@ -155,7 +155,9 @@ impl ProgramCheck {
     }
 }
 
-pub(super) fn check_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramCheck, CamError> {
+pub(super) fn check_program<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+) -> Result<ProgramCheck, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
     let parts = map_segments(&segments, progress, |segment| {
@@ -205,7 +207,9 @@ pub(super) fn check_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<Prog
     Ok(ProgramCheck { operations })
 }
 
-pub(super) fn count_singular_domains<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<usize, CamError> {
+pub(super) fn count_singular_domains<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+) -> Result<usize, CamError> {
     let CamJob { robot, program, frame, settings, .. } = *job;
     let segments = path_segments(program, frame)?;
     map_segments(&segments, &(), |segment| {
@@ -296,8 +300,9 @@ fn check_segment<R: Robot>(
             .notes
             .push(format!("lines {}-{}: not sampled: {e}", segment.first_line, segment.last_line)),
     }
-    let motion =
-        ArcLength::new(path.tip_spline()).map_err(crate::motion::MotionError::from).and_then(|arc| {
+    let motion = ArcLength::new(path.tip_spline())
+        .map_err(crate::motion::MotionError::from)
+        .and_then(|arc| {
             check.length_mm += arc.length();
             let profile = Trapezoid::try_new(arc.length(), feed, settings.path_accel)?;
             joint_trajectory(robot, &path, &arc, &profile, settings.periods.control)

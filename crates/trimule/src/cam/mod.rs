@@ -16,8 +16,7 @@ mod segments;
 mod study;
 
 pub use check::{
-    DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding,
-    ProgramCheck,
+    DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding, ProgramCheck,
 };
 pub use error::CamError;
 pub use fix::{MoveFix, ProgramFix};

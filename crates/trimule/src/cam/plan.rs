@@ -4,7 +4,10 @@ use std::f64::consts::TAU;
 
 use crate::cam::{CamError, CamJob, CamSettings};
 use crate::formats::ClProgram;
-use crate::motion::{ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Trapezoid, check_joint_limits, joint_trajectory, sample_times, schedule_feed, simulate_machining};
+use crate::motion::{
+    ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Trapezoid,
+    check_joint_limits, joint_trajectory, sample_times, schedule_feed, simulate_machining,
+};
 use crate::robot::{JointLimits, Joints, Robot};
 
 use super::segments::{PathSegment, map_segments, path_segments};
@@ -56,7 +59,7 @@ pub struct ProgramPlan {
 /// ```
 /// use trimule::cam::joint_rapid;
 /// use trimule::robot::Joints;
-/// use trimule::robot::trimule::robot::trimule::LimitsConfig;
+/// use trimule::robot::trimule::LimitsConfig;
 /// let limits = LimitsConfig::default().to_joint_limits();
 /// let to = Joints { q1: 10.0, theta4: 1.0, ..Joints::default() };
 /// let samples = joint_rapid(&Joints::default(), &to, &limits, 0.01);
@@ -84,7 +87,10 @@ pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64
         .collect()
 }
 
-pub(super) fn plan_program<R: Robot + Sync>(job: &CamJob<'_, R>, simulate: bool) -> Result<ProgramPlan, CamError> {
+pub(super) fn plan_program<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+    simulate: bool,
+) -> Result<ProgramPlan, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
     let period = settings.periods.control;
     let segments = path_segments(program, frame)?;

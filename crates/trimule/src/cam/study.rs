@@ -3,7 +3,9 @@
 
 use crate::cam::{CamError, CamJob};
 use crate::motion::{MotionRun, ScheduleSettings, constant_feed_motion, scheduled_motion};
-use crate::path::{Correction, CorrectionMethod, CorrectionSettings, ToolPath, correct_path, find_singular_domains};
+use crate::path::{
+    Correction, CorrectionMethod, CorrectionSettings, ToolPath, correct_path, find_singular_domains,
+};
 use crate::robot::Robot;
 
 /// One stretch of a program studied in full (what `trimule report` draws).

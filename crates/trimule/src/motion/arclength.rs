@@ -68,7 +68,7 @@ impl ArcLength {
     /// The curve's whole length, mm.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{ArcLength, BSpline};
+    /// # use nalgebra::Vector3; use trimule::{motion::ArcLength, spline::BSpline};
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert!((ArcLength::new(&c)?.length() - 2.0).abs() < 1e-14);
@@ -82,7 +82,7 @@ impl ArcLength {
     /// `s(u)`, mm; `u` is clamped to the curve's domain.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{ArcLength, BSpline};
+    /// # use nalgebra::Vector3; use trimule::{motion::ArcLength, spline::BSpline};
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// assert!((ArcLength::new(&c)?.s_at(0.25) - 0.5).abs() < 1e-14);
@@ -99,7 +99,7 @@ impl ArcLength {
     /// `u(s)`: the parameter at arc length `s` (clamped to `[0, length]`), to `1e-12` mm.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{ArcLength, BSpline};
+    /// # use nalgebra::Vector3; use trimule::{motion::ArcLength, spline::BSpline};
     /// let c = BSpline::try_new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// let table = ArcLength::new(&c)?;

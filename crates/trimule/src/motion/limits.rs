@@ -49,7 +49,7 @@ impl JointPeak {
     ///
     /// ```
     /// use trimule::motion::JointPeak;
-    /// use trimule::robot::trimule::robot::trimule::LimitsConfig;
+    /// use trimule::robot::trimule::LimitsConfig;
     /// let peaks = JointPeak::at_rest(&LimitsConfig::default().to_joint_limits());
     /// assert_eq!((peaks[3].speed, peaks[3].speed_limit), (0.0, 1.5));
     /// ```
@@ -102,7 +102,7 @@ pub struct LimitReport {
 /// ```
 /// use trimule::motion::check_joint_limits;
 /// use trimule::robot::Joints;
-/// use trimule::robot::trimule::robot::trimule::LimitsConfig;
+/// use trimule::robot::trimule::LimitsConfig;
 /// let limits = LimitsConfig::default().to_joint_limits();
 /// // Leg 1 moves 3 mm in one 10 ms period: 300 mm/s against 250.
 /// let joints = [Joints::default(), Joints { q1: 3.0, ..Joints::default() }];

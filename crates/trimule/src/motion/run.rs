@@ -104,11 +104,15 @@ pub fn constant_feed_motion<R: Robot>(
 ///
 /// ```
 /// use trimule::motion::{Periods, ScheduleSettings, scheduled_motion};
+/// use trimule::path::{CorrectionSettings, correct_path};
 /// use trimule::{PaperCase, TriMule};
-/// let path = PaperCase::default().tool_path()?;
+/// let robot = TriMule::default();
+/// let arc = PaperCase::default().tool_path()?;
+/// let path = correct_path(&robot, &arc, &CorrectionSettings::default())?.path; // singular before
 /// let settings = ScheduleSettings { feed: 20.0, path_accel: 200.0, ..ScheduleSettings::default() };
-/// let s = scheduled_motion(&TriMule::default(), &path, &settings, Periods::default())?;
+/// let s = scheduled_motion(&robot, &path, &settings, Periods::default())?;
 /// assert!(s.min_feed > 0.0 && s.min_feed <= 20.0);
+/// assert_eq!(s.motion.limits.samples_in_violation, 0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn scheduled_motion<R: Robot>(

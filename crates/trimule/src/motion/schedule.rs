@@ -1,7 +1,9 @@
 //! The feed scheduled within every joint's limits along a path: the TOPP-RA grid built by
 //! inverse kinematics, checked at the control period.
 
-use crate::motion::{ArcLength, GridPoint, MotionError, Schedule, ScheduleLimits, time_optimal_schedule};
+use crate::motion::{
+    ArcLength, GridPoint, MotionError, Schedule, ScheduleLimits, time_optimal_schedule,
+};
 use crate::path::ToolPath;
 use crate::robot::{Joints, Robot};
 
@@ -70,7 +72,7 @@ impl Default for ScheduleSettings {
 ///
 /// ```
 /// use trimule::{PaperCase, TriMule};
-/// use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
+/// use trimule::motion::{ArcLength, FeedProfile, ScheduleSettings, schedule_feed};
 /// use trimule::path::{CorrectionSettings, correct_path};
 /// let robot = TriMule::default();
 /// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
@@ -125,7 +127,8 @@ pub fn schedule_feed<R: Robot>(
         if round == settings.max_refinements || grid.len() > 20 * size {
             return Ok((schedule, grid));
         }
-        let trajectory = crate::motion::joint_trajectory(robot, path, arc_length, &schedule, period)?;
+        let trajectory =
+            crate::motion::joint_trajectory(robot, path, arc_length, &schedule, period)?;
         let report = crate::motion::check_joint_limits(&trajectory.joints(), period, limits);
         if report.violations.is_empty() {
             return Ok((schedule, grid));

@@ -104,7 +104,7 @@ impl PaperCase {
 }
 
 /// The numbers the paper prints for its Section 4 case, to report beside ours. Several do
-/// not agree with each other or with Table 1's geometry (NOTES.md); `trimule paper` explains
+/// not agree with each other or with Table 1's geometry (docs/conventions.md); `trimule paper` explains
 /// each difference.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperFigures {

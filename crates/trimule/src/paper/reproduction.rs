@@ -140,7 +140,8 @@ impl Reproduction {
         let with_mu = correct_path(robot, &path, &correction)?;
         end();
         let end = step("correcting it with mu = 0 (ref. [8])");
-        let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
+        let fixed =
+            CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
         let without_mu = correct_path(robot, &path, &fixed)?;
         end();
         let end = step("Eq. 26 alone");
@@ -152,7 +153,8 @@ impl Reproduction {
             Err(e) => return Err(e.into()),
         };
         end();
-        let constant = |p| constant_feed_motion(robot, p, settings.feed, settings.accel, settings.periods);
+        let constant =
+            |p| constant_feed_motion(robot, p, settings.feed, settings.accel, settings.periods);
         let end = step("joint motion and simulation before the correction");
         let motion_before = constant(&path)?;
         end();

@@ -51,13 +51,11 @@ pub fn sweep_threshold(
     let mut rows = Vec::with_capacity(thresholds.len());
     for (k, &eps_threshold) in thresholds.iter().enumerate() {
         progress.begin("correcting and scheduling for one [eps]");
-        let correction = CorrectionSettings {
-            eps_threshold,
-            keep_samples: false,
-            ..settings.correction
-        };
+        let correction =
+            CorrectionSettings { eps_threshold, keep_samples: false, ..settings.correction };
         let corrected = correct_path(robot, &path, &correction)?;
-        let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
+        let fixed =
+            CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
         let eps_w_mu0 = correct_path(robot, &path, &fixed)?.rotation_used();
         let scheduled =
             scheduled_motion(robot, &corrected.path, &settings.schedule(), settings.periods)?;

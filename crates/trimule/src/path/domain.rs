@@ -92,7 +92,7 @@ impl DomainTracker {
 }
 
 /// The minimum run of knots `u_a .. u_b` that includes `[u_f*, u_g*]` (Sec. 3.2, step 2), and
-/// the control points `a - p ..= b` it selects (Eq. 31, with NOTES.md's index reading).
+/// the control points `a - p ..= b` it selects (Eq. 31, with the index reading of docs/conventions.md).
 #[derive(Debug, Clone, PartialEq)]
 pub struct KnotSpan {
     /// Index of the last knot at or before `u_f*`.

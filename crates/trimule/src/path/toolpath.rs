@@ -86,7 +86,7 @@ impl ToolPath {
     /// The parameters `u_bar_k` of the CAM poses.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.params().len(), 4);
@@ -100,7 +100,7 @@ impl ToolPath {
     /// The tool tip spline `r_C(u)`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.tip_spline().degree(), 3);
@@ -114,7 +114,7 @@ impl ToolPath {
     /// The tool axis spline `w(u)`, before normalisation.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert_eq!(path.axis_spline().control_points().len(), 4);
@@ -131,7 +131,7 @@ impl ToolPath {
     /// [`PathError::Spline`] when the axis spline's knots differ from the tip spline's.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// let same = path.with_axis_spline(path.axis_spline().clone())?;
@@ -150,7 +150,7 @@ impl ToolPath {
     /// The tool tip `r_C(u)`.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert!((path.tip_at(1.0) - Vector3::new(3.0, 0.0, 1400.0)).norm() < 1e-12);
@@ -168,7 +168,7 @@ impl ToolPath {
     /// between two CAM points).
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath};
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// assert!((path.pose_at(0.5)?.axis().z - 1.0).abs() < 1e-12);
@@ -190,7 +190,7 @@ impl ToolPath {
     /// its singular axis is undefined.
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath, TriMule};
+    /// # use nalgebra::Vector3; use trimule::{Pose, TriMule, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::new(0.0, 0.1, 1.0))).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// let samples = path.sample(&TriMule::default(), 10)?;
@@ -221,7 +221,7 @@ impl ToolPath {
     /// As [`ToolPath::sample`].
     ///
     /// ```
-    /// # use nalgebra::Vector3; use trimule::{Pose, ToolPath, TriMule};
+    /// # use nalgebra::Vector3; use trimule::{Pose, TriMule, path::ToolPath};
     /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
     /// let path = ToolPath::interpolate(&poses)?;
     /// let s = path.sample_at(&TriMule::default(), 0.0)?;

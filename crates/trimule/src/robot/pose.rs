@@ -5,8 +5,8 @@ use nalgebra::{Unit, Vector3};
 use crate::robot::KinematicsError;
 
 /// A tool pose in the robot's reference frame {R0}: the tool tip `r_C` (mm) and the unit
-/// tool axis `w`, which points from the spindle toward the tip (NOTES.md: the sign that
-/// makes Eq. 4 put Q between P and C).
+/// tool axis `w`, which points from the spindle toward the tip (docs/conventions.md, after
+/// the paper's errata: the sign that makes Eq. 4 put Q between P and C).
 ///
 /// CAM data gives the axis the other way round (tip toward spindle); convert it with
 /// [`Pose::from_cam`] or [`crate::robot::WorkpieceFrame::to_robot`].
@@ -70,7 +70,7 @@ impl Pose {
     }
 
     /// Builds a pose from CAM cutter-location data, whose axis `(i, j, k)` points from the tip
-    /// toward the spindle: the axis is negated (NOTES.md).
+    /// toward the spindle: the axis is negated (docs/conventions.md).
     ///
     /// # Errors
     /// As [`Pose::try_new`].

@@ -19,7 +19,7 @@ pub struct WorkpieceFrame {
 impl WorkpieceFrame {
     /// The robot pose of a CAM point given in {R_w}: `r_C = R^T (r_w - d)` and, because CAM
     /// axes point from the tip to the spindle, `w = -R^T w_cam` (Eq. 34 with the sign of
-    /// NOTES.md).
+    /// docs/conventions.md).
     ///
     /// # Errors
     /// Those of [`Pose::try_new`].

@@ -1,9 +1,9 @@
 //! The jobs on whole CAM programs: check, fix and plan, on the project's own CLSF fixture
 //! of the paper's arc (which crosses the singular axis when placed by Eq. 34).
 
-use trimule::{CamJob, CamSettings, PaperCase, TriMule};
 use trimule::formats::{ClProgram, ProgramOptions, parse_clsf};
 use trimule::robot::{Joint, WorkpieceFrame};
+use trimule::{CamJob, CamSettings, PaperCase, TriMule};
 
 const ARC: &[u8] = include_bytes!("../fixtures/clsf/paper_arc.cls");
 
@@ -18,8 +18,9 @@ fn paper_frame() -> WorkpieceFrame {
 #[test]
 fn check_finds_the_singular_domain_by_its_lines() {
     let robot = TriMule::default();
-    let check =
-        CamJob::new(&robot, &program(ARC), &paper_frame(), &CamSettings::default()).check().unwrap();
+    let check = CamJob::new(&robot, &program(ARC), &paper_frame(), &CamSettings::default())
+        .check()
+        .unwrap();
     assert!(!check.is_clean());
     let moves = &check.operations[0].moves;
     assert_eq!(moves.len(), 2, "the arc and the retract");
@@ -84,8 +85,9 @@ fn fix_changes_only_the_axes_in_the_domain_and_check_then_finds_none() {
 #[test]
 fn plan_keeps_every_joint_within_its_limits() {
     let robot = TriMule::default();
-    let plan =
-        CamJob::new(&robot, &program(ARC), &paper_frame(), &CamSettings::default()).plan(true).unwrap();
+    let plan = CamJob::new(&robot, &program(ARC), &paper_frame(), &CamSettings::default())
+        .plan(true)
+        .unwrap();
     assert_eq!(plan.limits.samples_in_violation, 0, "{:?}", plan.limits.violations.first());
     assert_eq!(plan.moves.len(), 1, "the lone retract point is a rapid, not a move");
     assert_eq!(plan.rapids, 1);

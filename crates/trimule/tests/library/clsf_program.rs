@@ -4,7 +4,9 @@
 use crate::fixture;
 
 use nalgebra::Vector3;
-use trimule::formats::{AxisSource, ClPoint, ClProgram, Feed, Frame, ProgramOptions, RecordKind, parse_clsf};
+use trimule::formats::{
+    AxisSource, ClPoint, ClProgram, Feed, Frame, ProgramOptions, RecordKind, parse_clsf,
+};
 
 fn program(text: &[u8], options: &ProgramOptions) -> ClProgram {
     parse_clsf(text).unwrap().program(options).unwrap()

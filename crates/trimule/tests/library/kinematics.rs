@@ -6,9 +6,9 @@ use std::f64::consts::PI;
 use approx::assert_relative_eq;
 use nalgebra::{SMatrix, Unit, Vector3};
 use proptest::prelude::*;
-use trimule::{Pose, Robot, RobotConfig, TriMule};
-use trimule::robot::{Joints, KinematicsError, cone_angle, precession_nutation};
 use trimule::robot::trimule::ForwardSettings;
+use trimule::robot::{Joints, KinematicsError, cone_angle, precession_nutation};
+use trimule::{Pose, Robot, RobotConfig, TriMule};
 
 /// A pose whose singular axis is `n` with `|r_Q| = rho`, the tool at precession `psi` and
 /// nutation `eps` about it (Eq. 16): Q stays put, so `n` does not move as `w` does.
@@ -334,7 +334,14 @@ fn batch_inverse_matches_the_scalar_inverse() {
         column(&|p| 3.0 * p.axis().z),
     );
     let batch = robot
-        .inverse_batch(trimule::robot::trimule::PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz })
+        .inverse_batch(trimule::robot::trimule::PoseSlices {
+            x: &x,
+            y: &y,
+            z: &z,
+            wx: &wx,
+            wy: &wy,
+            wz: &wz,
+        })
         .unwrap();
     for (k, pose) in poses.iter().enumerate() {
         let s = robot.inverse(pose).unwrap();
@@ -372,7 +379,14 @@ fn batch_inverse_matches_the_scalar_inverse() {
     let mut wz_bad = wz.clone();
     wz_bad[7] = f64::NAN;
     let err = robot
-        .inverse_batch(trimule::robot::trimule::PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz_bad })
+        .inverse_batch(trimule::robot::trimule::PoseSlices {
+            x: &x,
+            y: &y,
+            z: &z,
+            wx: &wx,
+            wy: &wy,
+            wz: &wz_bad,
+        })
         .unwrap_err();
     assert_eq!(err.index, 7);
     assert_eq!(err.source, KinematicsError::NonFinite { what: "tool axis" });

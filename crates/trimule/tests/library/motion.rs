@@ -4,11 +4,14 @@
 use std::f64::consts::PI;
 
 use nalgebra::{Unit, Vector3};
-use trimule::{PaperCase, Pose, Robot, TriMule};
 use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
-use trimule::motion::{ArcLength, FeedProfile, LimitKind, Trapezoid, check_joint_limits, joint_trajectory, sample_times, simulate_machining};
+use trimule::motion::{
+    ArcLength, FeedProfile, LimitKind, Trapezoid, check_joint_limits, joint_trajectory,
+    sample_times, simulate_machining,
+};
 use trimule::path::{CorrectionSettings, ToolPath, correct_path};
 use trimule::robot::{Joint, Joints, precession_nutation};
+use trimule::{PaperCase, Pose, Robot, TriMule};
 
 #[test]
 fn trapezoid_covers_the_path_at_the_feed_within_the_acceleration() {

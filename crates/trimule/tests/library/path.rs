@@ -3,10 +3,13 @@
 
 use nalgebra::{Unit, Vector3};
 use proptest::prelude::*;
-use trimule::{PaperCase, Pose, Robot, TriMule};
 use trimule::paper::PAPER_FIGURES;
-use trimule::path::{Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, ToolPath, correct_path, singular_domains};
+use trimule::path::{
+    Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, ToolPath, correct_path,
+    singular_domains,
+};
 use trimule::robot::precession_nutation;
+use trimule::{PaperCase, Pose, Robot, TriMule};
 
 /// A path whose Q moves along `drift` while the tool axis sweeps about `n0` with nutation
 /// `nutation(t)` at precession `psi`, for `t` over `range` in `points` CAM points. Where the
@@ -200,7 +203,7 @@ fn papers_section4_case() {
     // 1.35 theta the other way, so eps = 2.35 |theta| and the domain is
     // |theta| <= [eps]/2.35 = 0.0244 deg: f = 4976, g = 5024. The paper prints both
     // 0.042 deg (which is eps_w = [eps]/(1 + mu) in degrees) and u_f* = 0.4978 (0.022 deg);
-    // neither follows from Table 1 and Eq. 34 (NOTES.md).
+    // neither follows from Table 1 and Eq. 34 (docs/conventions.md).
     let theta_bound = (1e-3 / 2.35f64).to_degrees();
     let theta_f = case.theta_of_tip(&c.samples_before[d.f].pose.tip()).to_degrees();
     let theta_g = case.theta_of_tip(&c.samples_before[d.g].pose.tip()).to_degrees();

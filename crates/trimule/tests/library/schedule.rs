@@ -1,9 +1,12 @@
 //! The joint-limited feed schedule (TOPP-RA): optimality on cases with known answers, and the
 //! paper's corrected arc within every joint limit.
 
-use trimule::{PaperCase, Robot, TriMule};
-use trimule::motion::{ArcLength, FeedProfile, GridPoint, Periods, ScheduleLimits, ScheduleSettings, run_motion, schedule_feed, time_optimal_schedule};
+use trimule::motion::{
+    ArcLength, FeedProfile, GridPoint, Periods, ScheduleLimits, ScheduleSettings, run_motion,
+    schedule_feed, time_optimal_schedule,
+};
 use trimule::path::{CorrectionSettings, ToolPath, correct_path};
+use trimule::{PaperCase, Robot, TriMule};
 
 fn grid(
     length: f64,

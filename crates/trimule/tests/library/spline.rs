@@ -3,7 +3,9 @@
 use approx::assert_relative_eq;
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
-use trimule::spline::{BSpline, Interpolation, SplineError, averaged_knots, centripetal_parameters};
+use trimule::spline::{
+    BSpline, Interpolation, SplineError, averaged_knots, centripetal_parameters,
+};
 
 fn points_strategy(min: usize, max: usize) -> impl Strategy<Value = Vec<Vector3<f64>>> {
     // Steps of at least 0.01 in x keep consecutive points apart.

@@ -2,19 +2,20 @@
 
 use serde_json::json;
 
-use trimule::surface_error;
+use trimule::path::surface_error;
 
-use super::{Results, theta_deg};
+use super::theta_deg;
+use trimule::paper::Reproduction;
 
-pub(super) fn to_json(r: &Results, tool_radius: f64) -> serde_json::Value {
+pub(super) fn to_json(r: &Reproduction, tool_radius: f64) -> serde_json::Value {
     let c = &r.with_mu;
     let Some(domain) = c.domains.first() else {
         return json!({ "singular_domain": null, "min_eps_before": c.min_eps_before() });
     };
     let first = &c.rotations[0];
     let mut path = json!({
-        "eps_threshold": r.settings.eps_threshold,
-        "samples": r.settings.samples,
+        "eps_threshold": r.settings.correction.eps_threshold,
+        "samples": r.settings.correction.samples,
         "singular_domains": c.domains.len(),
         "singular_domain": {
             "f": domain.f, "g": domain.g, "d": domain.d,
@@ -60,15 +61,15 @@ pub(super) fn to_json(r: &Results, tool_radius: f64) -> serde_json::Value {
         "max_deviation_after_mm": r.motion_after.simulation.max_tip_deviation().tip_mm,
         "max_axis_deviation_before_rad": r.motion_before.simulation.max_axis_deviation(),
         "max_axis_deviation_after_rad": r.motion_after.simulation.max_axis_deviation(),
-        "cycle_time_s": super::cycle_time(&r.motion_after),
+        "cycle_time_s": r.motion_after.cycle_time(),
         "scheduled": {
-            "cycle_time_s": r.scheduled.cycle_time(),
+            "cycle_time_s": r.scheduled.motion.cycle_time(),
             "min_feed_mm_s": r.scheduled.min_feed,
             "max_deviation_mm": r.scheduled.motion.simulation.max_tip_deviation().tip_mm,
             "max_axis_deviation_rad": r.scheduled.motion.simulation.max_axis_deviation(),
             "limit_violations": r.scheduled.motion.limits.samples_in_violation,
             "peak_ratio": joint_map(r.scheduled.motion.limits.peaks.map(|p| p.ratio())),
-            "limit_fraction": r.limit_fraction,
+            "limit_fraction": r.settings.limit_fraction,
             "grid_points": r.scheduled.grid_points,
         },
     });
@@ -82,7 +83,7 @@ pub(super) fn to_json(r: &Results, tool_radius: f64) -> serde_json::Value {
 /// A JSON object keyed by joint name.
 pub(super) fn joint_map(values: [f64; 5]) -> serde_json::Value {
     let mut map = serde_json::Map::new();
-    for (joint, value) in trimule::Joint::ALL.iter().zip(values) {
+    for (joint, value) in trimule::robot::Joint::ALL.iter().zip(values) {
         map.insert(joint.name().to_owned(), json!(value));
     }
     serde_json::Value::Object(map)

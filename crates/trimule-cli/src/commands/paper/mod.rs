@@ -1,7 +1,7 @@
 //! `trimule paper`: the paper's Section 4 case, end to end, beside the paper's numbers.
 
 mod json;
-mod report;
+mod page;
 mod sweep;
 mod table;
 
@@ -9,15 +9,13 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use miette::{IntoDiagnostic, Result, miette};
-use nalgebra::Vector3;
-use trimule::{
-    ArcLength, Correction, CorrectionMethod, CorrectionSettings, JointPeak, MotionRun,
-    PAPER_FIGURES, PaperCase, PassiveLimb, PathError, Periods, ScheduleSettings, TaskWorkspace,
-    ToolPath, Trapezoid, TriMule, correct_path, run_motion, schedule_feed,
-};
+use miette::{IntoDiagnostic, Result, WrapErr, miette};
+use trimule::TriMule;
+use trimule::motion::Periods;
+use trimule::paper::{Reproduction, ReproductionSettings, sweep_threshold};
+use trimule::path::CorrectionSettings;
 
-use crate::Cli;
+use crate::global::Global;
 use crate::io::{robot_config, write_file, write_motion, write_stdout};
 use crate::progress::Steps;
 
@@ -113,90 +111,37 @@ enum PaperFormat {
     Json,
 }
 
-/// A feed schedule within the joint limits and the motion it gives.
-pub(super) struct Scheduled {
-    pub(super) motion: MotionRun<PassiveLimb>,
-    pub(super) min_feed: f64,
-    pub(super) grid_points: usize,
-}
-
-impl Scheduled {
-    /// The largest joint peak as a fraction of its limit.
-    pub(super) fn peak_ratio(&self) -> f64 {
-        self.motion.limits.peaks.iter().map(JointPeak::ratio).fold(0.0, f64::max)
+impl Args {
+    /// The library's settings of the reproduction.
+    fn settings(&self) -> ReproductionSettings {
+        ReproductionSettings {
+            correction: CorrectionSettings {
+                eps_threshold: self.eps_threshold,
+                samples: self.samples,
+                ..CorrectionSettings::default()
+            },
+            feed: self.feed,
+            accel: self.accel,
+            periods: Periods { control: self.period, simulation: self.sim_period },
+            limit_fraction: self.limit_fraction,
+        }
     }
-
-    pub(super) fn cycle_time(&self) -> f64 {
-        cycle_time(&self.motion)
-    }
 }
 
-/// The time of a motion's last sample, s.
-pub(super) fn cycle_time(motion: &MotionRun<PassiveLimb>) -> f64 {
-    motion.trajectory.samples.last().map_or(0.0, |s| s.t)
-}
-
-/// The feed schedule of a path within the joint limits and its motion.
-pub(super) fn scheduled_motion(
-    robot: &TriMule,
-    path: &ToolPath,
-    args: &Args,
-) -> Result<Scheduled, Box<dyn std::error::Error>> {
-    let arc = ArcLength::new(path.tip_spline())?;
-    let settings = ScheduleSettings {
-        feed: args.feed,
-        path_accel: args.accel,
-        limit_fraction: args.limit_fraction,
-        ..ScheduleSettings::default()
-    };
-    let (schedule, grid) = schedule_feed(robot, path, &arc, &settings)?;
-    let motion = run_motion(robot, path, &arc, &schedule, periods(args))?;
-    // The lowest feed outside the start and stop ramps of the plain trapezoid.
-    let ramp = args.feed * args.feed / (2.0 * args.accel);
-    let min_feed = schedule.min_feed_between(ramp, arc.length() - ramp);
-    Ok(Scheduled { motion, min_feed, grid_points: grid.len() })
-}
-
-fn periods(args: &Args) -> Periods {
-    Periods { control: args.period, simulation: args.sim_period }
-}
-
-/// Everything the command computes.
-pub(super) struct Results {
-    pub(super) case: PaperCase,
-    pub(super) settings: CorrectionSettings,
-    pub(super) with_mu: Correction,
-    pub(super) without_mu: Correction,
-    /// eps_new left by Eq. 26 alone, before the check's refinement.
-    pub(super) min_eps_eq26_only: f64,
-    pub(super) mu_max_paper_point: f64,
-    pub(super) mu_min_paper_point: f64,
-    pub(super) mu_nearest: (Vector3<f64>, f64),
-    pub(super) mu_farthest: (Vector3<f64>, f64),
-    /// The robot's d_w, mm.
-    pub(super) d_w: f64,
-    pub(super) workspace: TaskWorkspace,
-    /// Constant-feed motion of the original and the corrected path (Figs. 8-9).
-    pub(super) motion_before: MotionRun<PassiveLimb>,
-    pub(super) motion_after: MotionRun<PassiveLimb>,
-    /// The corrected path at the feed scheduled within the joint limits.
-    pub(super) scheduled: Scheduled,
-    /// Fraction of each limit the schedule planned for.
-    pub(super) limit_fraction: f64,
-}
-
-pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
+pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     if !(args.tool_radius.is_finite() && args.tool_radius > 0.0) {
         return Err(miette!("--tool-radius must be a positive number of millimetres"));
     }
     if !(args.limit_fraction > 0.0 && args.limit_fraction <= 1.0) {
         return Err(miette!("--limit-fraction must lie in (0, 1]"));
     }
-    let config = robot_config(cli)?;
+    let config = robot_config(global)?;
     let robot = TriMule::from_config(&config);
     if args.sweep_threshold {
-        let steps = Steps::new(cli.quiet, args.sweep_values.len() as u64);
-        let rows = sweep::sweep(&robot, args, &steps).map_err(|e| miette!("{e}"))?;
+        let steps = Steps::new(global.quiet, args.sweep_values.len() as u64);
+        let rows = sweep_threshold(&robot, &args.settings(), &args.sweep_values, &steps)
+            .into_diagnostic()
+            .wrap_err("cannot sweep the threshold [eps]")?;
         drop(steps);
         let text = match args.format {
             PaperFormat::Table => sweep::table(&rows, args),
@@ -210,12 +155,14 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         write_stdout(&text)?;
         return Ok(ExitCode::SUCCESS);
     }
-    let steps = Steps::new(cli.quiet, COMPUTE_STEPS + if args.report.is_some() { 2 } else { 0 });
-    let results = compute(&robot, args, &steps).map_err(|e| miette!("{e}"))?;
+    let extra = if args.report.is_some() { 2 } else { 0 };
+    let steps = Steps::new(global.quiet, (Reproduction::STEPS + extra) as u64);
+    let results = Reproduction::compute(&robot, &args.settings(), &steps)
+        .into_diagnostic()
+        .wrap_err("cannot reproduce the paper's case")?;
     if let Some(path) = &args.report {
-        let html = steps
-            .step("drawing the figures", || report::report(&robot, &results, args, &config))
-            .map_err(|e| miette!("{e}"))?;
+        let html =
+            steps.step("drawing the figures", || page::page(&robot, &results, args, &config))?;
         steps.step("writing the report", || write_file(path, &html))?;
     }
     drop(steps);
@@ -226,7 +173,7 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
         FeedMode::Scheduled => &results.scheduled.motion,
         FeedMode::Constant => &results.motion_after,
     };
-    let samples: Vec<(f64, trimule::Joints)> =
+    let samples: Vec<(f64, trimule::robot::Joints)> =
         written.trajectory.samples.iter().map(|s| (s.t, s.solution.joints)).collect();
     let feed = match args.feed_mode {
         FeedMode::Scheduled => {
@@ -252,79 +199,12 @@ pub(crate) fn run(cli: &Cli, args: &Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The library calls of [`compute`], one progress step each.
-const COMPUTE_STEPS: u64 = 6;
-
-fn compute(
-    robot: &TriMule,
-    args: &Args,
-    steps: &Steps,
-) -> Result<Results, Box<dyn std::error::Error>> {
-    let case = PaperCase::default();
-    let path = case.tool_path()?;
-    let settings = CorrectionSettings {
-        eps_threshold: args.eps_threshold,
-        samples: args.samples,
-        ..CorrectionSettings::default()
-    };
-    let with_mu = steps.step("sampling the path and correcting it (Eqs. 28-33)", || {
-        correct_path(robot, &path, &settings)
-    })?;
-    let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
-    let without_mu = steps
-        .step("correcting it with mu = 0 (ref. [8])", || correct_path(robot, &path, &fixed))?;
-    // One pass only: what Eq. 26 leaves before the check refines it.
-    let single = CorrectionSettings { max_passes: 1, ..settings };
-    let min_eps_eq26_only = match steps.step("Eq. 26 alone", || correct_path(robot, &path, &single))
-    {
-        Ok(c) => c.min_eps_after(),
-        Err(PathError::NotResolved { eps_min, .. }) => eps_min,
-        Err(e) => return Err(e.into()),
-    };
-    let periods = periods(args);
-    let constant_feed =
-        |p: &ToolPath| -> Result<MotionRun<PassiveLimb>, Box<dyn std::error::Error>> {
-            let arc = ArcLength::new(p.tip_spline())?;
-            let profile = Trapezoid::try_new(arc.length(), args.feed, args.accel)?;
-            Ok(run_motion(robot, p, &arc, &profile, periods)?)
-        };
-    let motion_before =
-        steps.step("joint motion and simulation before the correction", || constant_feed(&path))?;
-    let motion_after = steps.step("joint motion and simulation after the correction", || {
-        constant_feed(&with_mu.path)
-    })?;
-    let scheduled = steps
-        .step("scheduling the feed within the joint limits, simulation", || {
-            scheduled_motion(robot, &with_mu.path, args)
-        })?;
-    let at = |p: [f64; 3]| robot.mu_at_wrist_centre(&Vector3::from(p));
-    let ws = robot.workspace();
-    let (near, far) = (ws.nearest_to_base(), ws.farthest_from_base());
-    Ok(Results {
-        case,
-        settings,
-        mu_max_paper_point: at(PAPER_FIGURES.mu_max_at),
-        mu_min_paper_point: at(PAPER_FIGURES.mu_min_at),
-        mu_nearest: (near, robot.mu_at_wrist_centre(&near)),
-        mu_farthest: (far, robot.mu_at_wrist_centre(&far)),
-        d_w: robot.geometry().d_w,
-        workspace: *ws,
-        motion_before,
-        motion_after,
-        scheduled,
-        limit_fraction: args.limit_fraction,
-        with_mu,
-        without_mu,
-        min_eps_eq26_only,
-    })
-}
-
 /// Theta (deg) of the arc at sample `k` of the original path.
-pub(super) fn theta_deg(r: &Results, k: usize) -> f64 {
-    r.case.theta_of_tip(&r.with_mu.samples_before[k].pose.tip()).to_degrees()
+pub(super) fn theta_deg(r: &Reproduction, k: usize) -> f64 {
+    r.theta_at_sample(k).to_degrees()
 }
 
-fn fig7_csv(r: &Results) -> String {
+fn fig7_csv(r: &Reproduction) -> String {
     let mut out = String::from("u,x,y,z,wx,wy,wz,eps,wx_new,wy_new,wz_new,eps_new\n");
     for (b, a) in r.with_mu.samples_before.iter().zip(&r.with_mu.samples_after) {
         let (t, w, wn) = (b.pose.tip(), b.pose.axis(), a.pose.axis());

@@ -3,69 +3,10 @@
 use std::fmt::Write as _;
 
 use serde_json::json;
-use trimule::{
-    CorrectionMethod, CorrectionSettings, PaperCase, ToolPath, TriMule, correct_path, surface_error,
-};
+use trimule::paper::SweepRow;
+use trimule::path::surface_error;
 
-use super::{Args, scheduled_motion, table::render_table};
-use crate::progress::Steps;
-
-/// One threshold's outcome.
-pub(super) struct SweepRow {
-    eps_threshold: f64,
-    eps_w: f64,
-    eps_w_mu0: f64,
-    cycle_time: f64,
-    min_feed: f64,
-    max_deviation: f64,
-    peak_ratio: f64,
-    violations: usize,
-}
-
-/// Corrects the paper's arc at each threshold and schedules the feed within the joint limits.
-pub(super) fn sweep(
-    robot: &TriMule,
-    args: &Args,
-    steps: &Steps,
-) -> Result<Vec<SweepRow>, Box<dyn std::error::Error>> {
-    let path = PaperCase::default().tool_path()?;
-    args.sweep_values
-        .iter()
-        .map(|&eps_threshold| {
-            steps.step("correcting and scheduling for one [eps]", || {
-                sweep_row(robot, &path, args, eps_threshold)
-            })
-        })
-        .collect()
-}
-
-/// The outcome of one threshold.
-fn sweep_row(
-    robot: &TriMule,
-    path: &ToolPath,
-    args: &Args,
-    eps_threshold: f64,
-) -> Result<SweepRow, Box<dyn std::error::Error>> {
-    let settings = CorrectionSettings {
-        eps_threshold,
-        samples: args.samples,
-        ..CorrectionSettings::default()
-    };
-    let corrected = correct_path(robot, path, &settings)?;
-    let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..settings };
-    let eps_w_mu0 = correct_path(robot, path, &fixed)?.rotation_used();
-    let scheduled = scheduled_motion(robot, &corrected.path, args)?;
-    Ok(SweepRow {
-        eps_threshold,
-        eps_w: corrected.rotation_used(),
-        eps_w_mu0,
-        cycle_time: scheduled.cycle_time(),
-        min_feed: scheduled.min_feed,
-        max_deviation: scheduled.motion.simulation.max_tip_deviation().tip_mm,
-        peak_ratio: scheduled.peak_ratio(),
-        violations: scheduled.motion.limits.samples_in_violation,
-    })
-}
+use super::{Args, table::render_table};
 
 pub(super) fn table(rows: &[SweepRow], args: &Args) -> String {
     let mut out = String::new();

@@ -2,11 +2,14 @@
 
 use std::fmt::Write as _;
 
-use trimule::{MotionRun, PAPER_FIGURES, PassiveLimb};
+use trimule::motion::MotionRun;
+use trimule::paper::PAPER_FIGURES;
+use trimule::robot::trimule::PassiveLimb;
 
-use trimule::surface_error;
+use trimule::path::surface_error;
 
-use super::{Results, theta_deg};
+use super::theta_deg;
+use trimule::paper::Reproduction;
 
 /// Ours beside the paper's: the heading line, one row per quantity (quantity, trimule, paper,
 /// note mark) and the notes the marks refer to. The text table and the HTML report show it.
@@ -17,7 +20,7 @@ pub(super) struct Comparison {
 }
 
 /// The comparison as the text table of `trimule paper`.
-pub(super) fn table(r: &Results, tool_radius: f64) -> String {
+pub(super) fn table(r: &Reproduction, tool_radius: f64) -> String {
     let comparison = comparison(r, tool_radius);
     let mut out = comparison.heading;
     if comparison.rows.is_empty() {
@@ -33,16 +36,16 @@ pub(super) fn table(r: &Results, tool_radius: f64) -> String {
     out
 }
 
-pub(super) fn comparison(r: &Results, tool_radius: f64) -> Comparison {
+pub(super) fn comparison(r: &Reproduction, tool_radius: f64) -> Comparison {
     let c = &r.with_mu;
     let p = &PAPER_FIGURES;
-    let thr = r.settings.eps_threshold;
+    let thr = r.settings.correction.eps_threshold;
     let mut heading = format!(
         "The paper's Section 4 case: arc R_c = {} mm, {} deg, {} CAM points; [eps] = {thr:e} rad, m = {}.",
         r.case.arc_radius,
         r.case.central_angle.to_degrees(),
         r.case.segments + 1,
-        r.settings.samples
+        r.settings.correction.samples
     );
     let Some(domain) = c.domains.first() else {
         let _ = write!(
@@ -198,7 +201,7 @@ pub(super) fn comparison(r: &Results, tool_radius: f64) -> Comparison {
     let sc = &r.scheduled;
     row(
         "cycle time, constant feed / scheduled, s",
-        format!("{:.3} / {:.3}", super::cycle_time(ma), sc.cycle_time()),
+        format!("{:.3} / {:.3}", ma.cycle_time(), sc.motion.cycle_time()),
         "-".into(),
         "[11]",
     );
@@ -230,10 +233,10 @@ pub(super) fn comparison(r: &Results, tool_radius: f64) -> Comparison {
 }
 
 /// The notes of the comparison, `[1]` first; continuation lines are indented for the terminal.
-fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
+fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
     let c = &r.with_mu;
     let (domain, first) = (&c.domains[0], &c.rotations[0]);
-    let thr = r.settings.eps_threshold;
+    let thr = r.settings.correction.eps_threshold;
     let (mb, ma, sc) = (&r.motion_before, &r.motion_after, &r.scheduled);
     // To first order n turns by k theta, k = (R_c + d_w)/|r_Q| with |r_Q| = d_w/mu.
     let k = (r.case.arc_radius + r.d_w) * first.mu / r.d_w;
@@ -244,7 +247,7 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
             "To first order the tool axis turns by theta and the singular axis by (R_c + d_w) theta / |r_Q|
     = {k:.3} theta the other way, so eps = {:.3} |theta| and the domain is |theta| <= {:.4} deg,
     u in [{:.5}, {:.5}]. The paper prints two figures that cannot both hold
-    (NOTES.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
+    (docs/conventions.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
     u_g* = 0.5022, which mean +-0.022 deg. The knot span a..b is the same either way.",
             1.0 + k,
             bound.to_degrees(),
@@ -269,7 +272,7 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
     (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
     turns the control points of that tiny domain by the shortfall to [eps] (1 + 10^-3), which the
     corrected path must clear so that rounding new axes to a file's digits cannot undo it, plus
-    10^-3 [eps] (NOTES.md).",
+    10^-3 [eps] (docs/conventions.md).",
             thr - r.min_eps_eq26_only,
         ),
         "Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
@@ -292,7 +295,7 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
     across the y0 direction, by {:.1} mm (the paper: 108). With the arc in the y0-z0 plane the
     mechanism is mirror-symmetric in x0: legs 2 and 3 stay equal and depend on |r_P| only, which is
     the same on both sides, so they barely move (the paper's 31 mm needs its machine's setup,
-    NOTES.md). theta4 turns by pi.",
+    docs/conventions.md). theta4 turns by pi.",
             mb.trajectory.largest_steps()[0],
         ),
         format!(
@@ -310,7 +313,7 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
     keeps the joints within them is what reaches it.",
             ma.trajectory.largest_steps()[3],
             ma.trajectory.largest_steps()[0],
-            ma.limits.peaks.iter().map(trimule::JointPeak::ratio).fold(0.0, f64::max),
+            ma.limits.peaks.iter().map(trimule::motion::JointPeak::ratio).fold(0.0, f64::max),
             ma.simulation.max_tip_deviation().tip_mm,
         ),
         format!(
@@ -318,7 +321,7 @@ fn notes(r: &Results, tool_radius: f64) -> Vec<String> {
     within {} of its speed and acceleration limits, F and A (TOPP-RA on {} grid points, dense
     where the joints move fast). The C axis's speed limit binds at the singular pass; elsewhere
     the feed is F.",
-            r.limit_fraction,
+            r.settings.limit_fraction,
             sc.grid_points,
         ),
     ]

@@ -32,7 +32,7 @@ impl<'a> PoseSlices<'a> {
     ///
     /// ```
     /// let columns = [vec![0.0], vec![10.0], vec![1350.0], vec![0.0], vec![0.0], vec![1.0]];
-    /// let poses = trimule::robot::trimule::robot::trimule::PoseSlices::from_columns(columns.each_ref().map(Vec::as_slice));
+    /// let poses = trimule::robot::trimule::PoseSlices::from_columns(columns.each_ref().map(Vec::as_slice));
     /// assert_eq!(poses.z, &[1350.0]);
     /// ```
     #[must_use]
@@ -99,7 +99,7 @@ impl InverseBatch {
     /// How many poses it holds.
     ///
     /// ```
-    /// assert_eq!(trimule::robot::trimule::robot::trimule::InverseBatch::default().len(), 0);
+    /// assert_eq!(trimule::robot::trimule::InverseBatch::default().len(), 0);
     /// ```
     #[must_use]
     pub fn len(&self) -> usize {
@@ -109,7 +109,7 @@ impl InverseBatch {
     /// Whether it holds none.
     ///
     /// ```
-    /// assert!(trimule::robot::trimule::robot::trimule::InverseBatch::default().is_empty());
+    /// assert!(trimule::robot::trimule::InverseBatch::default().is_empty());
     /// ```
     #[must_use]
     pub fn is_empty(&self) -> bool {
@@ -289,14 +289,14 @@ impl TriMule {
     ///
     /// ```
     /// use trimule::TriMule;
-    /// use trimule::robot::trimule::robot::trimule::PoseSlices;
+    /// use trimule::robot::trimule::PoseSlices;
     /// let robot = TriMule::default();
     /// let (x, y, z) = ([0.0, 10.0], [10.0, -200.0], [1350.0, 1500.0]);
     /// let (wx, wy, wz) = ([0.0, 0.1], [0.0, 0.2], [1.0, 1.0]);
     /// let joints = robot.inverse_batch(PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz })?;
     /// assert_eq!(joints.len(), 2);
     /// assert!((joints.mu[0] - 0.35).abs() < 1e-4);
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::BatchError>(())
+    /// # Ok::<(), trimule::robot::trimule::BatchError>(())
     /// ```
     pub fn inverse_batch(&self, poses: PoseSlices<'_>) -> Result<InverseBatch, BatchError> {
         let mut out = InverseBatch::default();
@@ -317,7 +317,7 @@ impl TriMule {
     /// let p = PoseSlices { x: &[0.0], y: &[10.0], z: &[1350.0], wx: &[0.0], wy: &[0.0], wz: &[1.0] };
     /// robot.inverse_batch_into(p, &mut out)?;
     /// assert_eq!(out.len(), 1);
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::BatchError>(())
+    /// # Ok::<(), trimule::robot::trimule::BatchError>(())
     /// ```
     pub fn inverse_batch_into(
         &self,
@@ -347,14 +347,14 @@ impl TriMule {
     ///
     /// ```
     /// use trimule::TriMule;
-    /// use trimule::robot::trimule::robot::trimule::PoseSlices;
+    /// use trimule::robot::trimule::PoseSlices;
     /// let robot = TriMule::default();
     /// let n = 10_000;
     /// let (x, y, z) = (vec![0.0; n], vec![10.0; n], vec![1350.0; n]);
     /// let (wx, wy, wz) = (vec![0.0; n], vec![0.0; n], vec![1.0; n]);
     /// let p = PoseSlices { x: &x, y: &y, z: &z, wx: &wx, wy: &wy, wz: &wz };
     /// assert_eq!(robot.inverse_batch_parallel(p)?, robot.inverse_batch(p)?);
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::BatchError>(())
+    /// # Ok::<(), trimule::robot::trimule::BatchError>(())
     /// ```
     #[cfg(feature = "parallel")]
     pub fn inverse_batch_parallel(

@@ -6,8 +6,8 @@ use thiserror::Error;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use crate::robot::{JointLimits, WorkpieceFrame};
 use crate::robot::trimule::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
+use crate::robot::{JointLimits, WorkpieceFrame};
 
 /// The robot configuration file the command line reads with `--robot`, with its comments:
 /// the paper's TriMule. [`RobotConfig::default`] is the same configuration.
@@ -49,7 +49,7 @@ impl LimitsConfig {
     /// The limits per joint, in [`crate::robot::Joints::to_array`] order.
     ///
     /// ```
-    /// let l = trimule::robot::trimule::robot::trimule::LimitsConfig::default().to_joint_limits();
+    /// let l = trimule::robot::trimule::LimitsConfig::default().to_joint_limits();
     /// assert_eq!(l.speed, [250.0, 250.0, 250.0, 1.5, 1.3]);
     /// ```
     #[must_use]
@@ -87,9 +87,9 @@ impl WorkpieceConfig {
     /// non-finite offset.
     ///
     /// ```
-    /// let frame = trimule::robot::trimule::robot::trimule::WorkpieceConfig::PAPER.to_frame()?;
+    /// let frame = trimule::robot::trimule::WorkpieceConfig::PAPER.to_frame()?;
     /// assert_eq!(frame, trimule::PaperCase::default().frame);
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// # Ok::<(), trimule::robot::trimule::ConfigError>(())
     /// ```
     pub fn to_frame(&self) -> Result<WorkpieceFrame, ConfigError> {
         let r = self.rotation;
@@ -150,11 +150,11 @@ impl RobotConfig {
     /// column), [`ConfigError::Invalid`] for a value out of range.
     ///
     /// ```
-    /// let config = trimule::RobotConfig::from_toml_str(trimule::robot::trimule::robot::trimule::DEFAULT_ROBOT_TOML)?;
+    /// let config = trimule::RobotConfig::from_toml_str(trimule::robot::trimule::DEFAULT_ROBOT_TOML)?;
     /// assert_eq!(config, trimule::RobotConfig::default());
     /// let err = trimule::RobotConfig::from_toml_str("[geometry]\nd_w = 1.0\n").unwrap_err();
     /// assert!(err.to_string().contains("d_w"));
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// # Ok::<(), trimule::robot::trimule::ConfigError>(())
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let config: Self = toml::from_str(text).map_err(|e| ConfigError::Toml(e.to_string()))?;
@@ -168,7 +168,7 @@ impl RobotConfig {
     /// let config = trimule::RobotConfig::default();
     /// let text = config.to_toml_string();
     /// assert_eq!(trimule::RobotConfig::from_toml_str(&text)?, config);
-    /// # Ok::<(), trimule::robot::trimule::robot::trimule::ConfigError>(())
+    /// # Ok::<(), trimule::robot::trimule::ConfigError>(())
     /// ```
     #[must_use]
     pub fn to_toml_string(&self) -> String {

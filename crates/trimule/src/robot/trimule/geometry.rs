@@ -63,7 +63,7 @@ impl Default for Stroke {
 
 /// The cylindrical task workspace of Table 2 (H, R, h, d), for the wrist centre P.
 ///
-/// The paper's Fig. 6 that would define it is missing, so this is our reading (NOTES.md): a
+/// The paper's Fig. 6 that would define it is missing, so this is our reading (docs/conventions.md): a
 /// cylinder of radius `R` whose axis is parallel to z0 through `(0, -d, 0)`, from `z0 = H` to
 /// `z0 = H + h`. It puts Fig. 10's first extreme point `r_P = (0, 0, 1000)` on the near face
 /// and its second point's y = -790 = -(R + d) on the cylinder wall; that point's z = 1400 lies
@@ -98,7 +98,7 @@ impl TaskWorkspace {
     ///
     /// ```
     /// use nalgebra::Vector3;
-    /// let ws = trimule::robot::trimule::robot::trimule::TaskWorkspace::default();
+    /// let ws = trimule::robot::trimule::TaskWorkspace::default();
     /// assert!(ws.contains(&Vector3::new(0.0, 0.0, 1000.0)));
     /// assert!(!ws.contains(&Vector3::new(0.0, 500.0, 1100.0)));
     /// ```
@@ -114,7 +114,7 @@ impl TaskWorkspace {
     /// The centre of the cylinder.
     ///
     /// ```
-    /// let c = trimule::robot::trimule::robot::trimule::TaskWorkspace::default().centre();
+    /// let c = trimule::robot::trimule::TaskWorkspace::default().centre();
     /// assert_eq!((c.x, c.y, c.z), (0.0, -190.0, 1150.0));
     /// ```
     #[must_use]
@@ -125,7 +125,7 @@ impl TaskWorkspace {
     /// The workspace point nearest to B4 (the origin of {R0}).
     ///
     /// ```
-    /// let p = trimule::robot::trimule::robot::trimule::TaskWorkspace::default().nearest_to_base();
+    /// let p = trimule::robot::trimule::TaskWorkspace::default().nearest_to_base();
     /// assert_eq!((p.x, p.y, p.z), (0.0, 0.0, 1000.0));
     /// ```
     #[must_use]
@@ -139,7 +139,7 @@ impl TaskWorkspace {
     /// The workspace point farthest from B4.
     ///
     /// ```
-    /// let p = trimule::robot::trimule::robot::trimule::TaskWorkspace::default().farthest_from_base();
+    /// let p = trimule::robot::trimule::TaskWorkspace::default().farthest_from_base();
     /// assert_eq!((p.x, p.y, p.z), (0.0, -790.0, 1300.0));
     /// ```
     #[must_use]

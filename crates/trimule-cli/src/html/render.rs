@@ -3,7 +3,8 @@
 
 use std::fmt::Write as _;
 
-use trimule::{Joint, LimitKind};
+use trimule::motion::LimitKind;
+use trimule::robot::Joint;
 
 use super::{Report, Summary};
 use crate::plots::Run;
@@ -320,7 +321,7 @@ fn escape(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::{Figure, SummaryRow};
+    use crate::html::{Figure, SummaryRow};
     use crate::test_fixture::fixture;
 
     fn report(reference: Option<&str>) -> Report<'static> {

@@ -3,21 +3,22 @@
 
 use trimule::{RobotConfig, TriMule};
 
+use super::Args;
 use super::table::comparison;
-use super::{Args, Results};
+use crate::html::{Figure, Report, Summary, SummaryRow, render};
 use crate::plots::{ConeAngles, Pass, Run, fig4, fig7, fig8, fig9, fig10};
-use crate::report::{Figure, Report, Summary, SummaryRow, render};
+use trimule::paper::Reproduction;
 
 /// Fig. 7 shows the path this far on either side of the singular domain, in `u`.
 const FIG7_MARGIN_U: f64 = 0.01;
 
 /// The report of the paper's case as HTML.
-pub(super) fn report(
+pub(super) fn page(
     robot: &TriMule,
-    r: &Results,
+    r: &Reproduction,
     args: &Args,
     config: &RobotConfig,
-) -> Result<String, Box<dyn std::error::Error>> {
+) -> miette::Result<String> {
     let comparison = comparison(r, args.tool_radius);
     let motions = vec![
         Run { label: "before the correction, constant feed".into(), motion: &r.motion_before },
@@ -46,7 +47,7 @@ pub(super) fn report(
             before: &c.samples_before,
             with_mu: &c.samples_after,
             without_mu: &r.without_mu.samples_after,
-            threshold: r.settings.eps_threshold,
+            threshold: r.settings.correction.eps_threshold,
         };
         figures.push(Figure {
             id: "fig7".into(),
@@ -103,7 +104,7 @@ pub(super) fn report(
         ],
         summary: Summary { reference: Some("paper".into()), rows, notes: comparison.notes },
         figures,
-        eps_threshold: r.settings.eps_threshold,
+        eps_threshold: r.settings.correction.eps_threshold,
         domains: &c.domains,
         rotations: &c.rotations,
         motions,

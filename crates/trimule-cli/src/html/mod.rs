@@ -1,4 +1,4 @@
-//! The HTML report: a small model of what a report shows and its renderer to one
+//! The HTML page of `trimule paper --report` and `trimule report`: a small model of what a report shows and its renderer to one
 //! self-contained HTML page.
 //!
 //! The model holds the library's own results (singular domains, the correction's rotations,
@@ -6,11 +6,11 @@
 //! report can be built for any tool path, not only the paper's case: `trimule paper --report`
 //! builds one today, a command for CAM files can build the same model from its results.
 
-mod html;
+mod render;
 
-pub(crate) use html::render;
+pub(crate) use render::render;
 
-use trimule::{AxisRotation, SingularDomain};
+use trimule::path::{AxisRotation, SingularDomain};
 
 use crate::plots::Run;
 

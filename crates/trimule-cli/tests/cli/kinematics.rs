@@ -1,11 +1,8 @@
 //! `trimule ik`, `trimule fk` and `trimule config` from the outside.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
-fn trimule() -> Command {
-    Command::cargo_bin("trimule").unwrap()
-}
+use crate::trimule;
 
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = text.lines();
@@ -128,7 +125,7 @@ fn config_init_writes_the_default_and_show_reads_it_back() {
     let path = dir.path().join("robot.toml");
     trimule().args(["config", "init"]).arg(&path).assert().success();
     let written = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(written, trimule::DEFAULT_ROBOT_TOML);
+    assert_eq!(written, trimule::robot::trimule::DEFAULT_ROBOT_TOML);
     trimule()
         .args(["config", "init"])
         .arg(&path)

@@ -1,11 +1,8 @@
 //! `trimule paper`: the Section 4 case from the outside.
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
-fn trimule() -> Command {
-    Command::cargo_bin("trimule").unwrap()
-}
+use crate::trimule;
 
 /// `trimule paper --format json`, parsed.
 fn paper_json() -> serde_json::Value {

@@ -5,9 +5,7 @@ use std::path::PathBuf;
 use assert_cmd::Command;
 use predicates::prelude::*;
 
-fn trimule() -> Command {
-    Command::cargo_bin("trimule").unwrap()
-}
+use crate::trimule;
 
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trimule/tests/fixtures")

@@ -1,0 +1,14 @@
+//! The `trimule` command from the outside, one test binary with a module per command family;
+//! `report_browser` drives the HTML report in headless Chromium.
+
+mod cam;
+mod kinematics;
+mod paper;
+mod report_browser;
+
+use assert_cmd::Command;
+
+/// The `trimule` binary built for these tests.
+fn trimule() -> Command {
+    Command::cargo_bin("trimule").unwrap()
+}
