@@ -247,7 +247,7 @@ fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
             "To first order the tool axis turns by theta and the singular axis by (R_c + d_w) theta / |r_Q|
     = {k:.3} theta the other way, so eps = {:.3} |theta| and the domain is |theta| <= {:.4} deg,
     u in [{:.5}, {:.5}]. The paper prints two figures that cannot both hold
-    (docs/conventions.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
+    (NOTES.md): +-0.042 deg, which equals eps_w = [eps]/(1 + mu) = {:.4} deg, and u_f* = 0.4978,
     u_g* = 0.5022, which mean +-0.022 deg. The knot span a..b is the same either way.",
             1.0 + k,
             bound.to_degrees(),
@@ -272,7 +272,7 @@ fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
     (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
     turns the control points of that tiny domain by the shortfall to [eps] (1 + 10^-3), which the
     corrected path must clear so that rounding new axes to a file's digits cannot undo it, plus
-    10^-3 [eps] (docs/conventions.md).",
+    10^-3 [eps] (NOTES.md).",
             thr - r.min_eps_eq26_only,
         ),
         "Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
@@ -295,7 +295,7 @@ fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
     across the y0 direction, by {:.1} mm (the paper: 108). With the arc in the y0-z0 plane the
     mechanism is mirror-symmetric in x0: legs 2 and 3 stay equal and depend on |r_P| only, which is
     the same on both sides, so they barely move (the paper's 31 mm needs its machine's setup,
-    docs/conventions.md). theta4 turns by pi.",
+    NOTES.md). theta4 turns by pi.",
             mb.trajectory.largest_steps()[0],
         ),
         format!(
