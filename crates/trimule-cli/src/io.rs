@@ -1,11 +1,15 @@
 //! Files, standard streams and the robot configuration: the command line's edge.
 
 use std::fs;
-use std::io::{self, Read, Write};
+use std::io::{self, IsTerminal as _, Read, Write};
 use std::path::{Path, PathBuf};
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
-use trimule::formats::{ProgramSettings, write_joint_program, write_trajectory_csv};
+use rayon::prelude::*;
+use trimule::formats::{
+    Columns, ProgramSettings, npy_header, push_csv_header, push_csv_rows, push_npy_rows,
+    read_columns, read_npy, write_joint_program, write_trajectory_csv,
+};
 use trimule::robot::Joints;
 use trimule::{RobotConfig, TriMule};
 
@@ -111,51 +115,110 @@ pub(crate) fn is_broken_pipe(report: &miette::Report) -> bool {
     })
 }
 
-/// Output formats of the table-producing commands.
+/// Output formats of the table-producing commands (`ik`, `fk`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub(crate) enum Format {
     /// Comma-separated values with a header.
     Csv,
     /// A JSON array of objects.
     Json,
+    /// NumPy `.npy`: a one-dimensional structured array with one `float64` field per column,
+    /// named as the CSV header names them (`numpy.load(f)["q1"]`).
+    Npy,
 }
 
-/// A table of named numeric columns, written as CSV or JSON.
-pub(crate) struct Table {
+/// A table of named numeric columns, written as CSV, JSON or `.npy`.
+pub(crate) struct Table<'a> {
     pub(crate) columns: &'static [&'static str],
-    pub(crate) rows: Vec<Vec<f64>>,
+    /// One slice per column, all of one length.
+    pub(crate) values: Vec<&'a [f64]>,
 }
 
-impl Table {
-    pub(crate) fn render(&self, format: Format) -> String {
+/// Rows formatted per piece of work: large enough to amortise the hand-over between threads,
+/// small enough that a batch of them stays in the cache.
+const ROWS_PER_PIECE: usize = 16_384;
+
+impl Table<'_> {
+    fn rows(&self) -> usize {
+        self.values.first().map_or(0, |c| c.len())
+    }
+
+    /// Writes the table to standard output. CSV and `.npy` are formatted in pieces on every
+    /// thread and written in order as each batch is done, so the whole text is never held;
+    /// `.npy` is refused on a terminal.
+    pub(crate) fn write_stdout(&self, format: Format) -> Result<()> {
+        let stdout = io::stdout();
+        if format == Format::Npy && stdout.is_terminal() {
+            return Err(miette!(
+                "--format npy writes binary data: redirect it to a file (> joints.npy)"
+            ));
+        }
+        let mut out = stdout.lock();
         match format {
+            Format::Json => out.write_all(self.json().as_bytes()).into_diagnostic()?,
             Format::Csv => {
-                let mut text = self.columns.join(",");
-                text.push('\n');
-                for row in &self.rows {
-                    let fields: Vec<String> = row.iter().map(f64::to_string).collect();
-                    text.push_str(&fields.join(","));
-                    text.push('\n');
-                }
-                text
+                let mut header = Vec::new();
+                push_csv_header(&mut header, self.columns);
+                out.write_all(&header).into_diagnostic()?;
+                self.write_pieces(&mut out, |buf, rows| push_csv_rows(buf, &self.values, rows))?;
             }
-            Format::Json => {
-                let rows: Vec<serde_json::Map<String, serde_json::Value>> = self
-                    .rows
-                    .iter()
-                    .map(|row| {
-                        self.columns
-                            .iter()
-                            .zip(row)
-                            .map(|(c, v)| ((*c).to_owned(), serde_json::json!(v)))
-                            .collect()
-                    })
-                    .collect();
-                let mut text =
-                    serde_json::to_string_pretty(&rows).expect("finite numbers serialise");
-                text.push('\n');
-                text
+            Format::Npy => {
+                out.write_all(&npy_header(self.columns, self.rows())).into_diagnostic()?;
+                self.write_pieces(&mut out, |buf, rows| push_npy_rows(buf, &self.values, rows))?;
             }
         }
+        out.flush().into_diagnostic()
     }
+
+    /// Formats the rows piece by piece, a batch of pieces side by side, and writes each
+    /// batch in order; the buffers are reused from batch to batch.
+    fn write_pieces(
+        &self,
+        out: &mut impl Write,
+        fill: impl Fn(&mut Vec<u8>, std::ops::Range<usize>) + Sync,
+    ) -> Result<()> {
+        let rows = self.rows();
+        let batch = rayon::current_num_threads().max(1) * 2;
+        let mut buffers: Vec<Vec<u8>> = vec![Vec::new(); batch];
+        let mut start = 0;
+        while start < rows {
+            buffers.par_iter_mut().enumerate().for_each(|(i, buf)| {
+                buf.clear();
+                let a = (start + i * ROWS_PER_PIECE).min(rows);
+                let b = (a + ROWS_PER_PIECE).min(rows);
+                fill(buf, a..b);
+            });
+            for buf in &buffers {
+                out.write_all(buf).into_diagnostic()?;
+            }
+            start += batch * ROWS_PER_PIECE;
+        }
+        Ok(())
+    }
+
+    fn json(&self) -> String {
+        let rows: Vec<serde_json::Map<String, serde_json::Value>> = (0..self.rows())
+            .map(|k| {
+                self.columns
+                    .iter()
+                    .zip(&self.values)
+                    .map(|(c, v)| ((*c).to_owned(), serde_json::json!(v[k])))
+                    .collect()
+            })
+            .collect();
+        let mut text = serde_json::to_string_pretty(&rows).expect("finite numbers serialise");
+        text.push('\n');
+        text
+    }
+}
+
+/// Reads a numeric table: `.npy` when the bytes start with NumPy's magic string, else CSV with
+/// the header `columns`. Errors name the input and the line (the row, for `.npy`).
+pub(crate) fn read_table<const N: usize>(input: &Input, columns: [&str; N]) -> Result<Columns<N>> {
+    let table = if input.bytes.starts_with(b"\x93NUMPY") {
+        read_npy(&input.bytes, columns)
+    } else {
+        read_columns(&input.bytes, columns)
+    };
+    table.map_err(|e| miette!("{}: {e}", input.name))
 }

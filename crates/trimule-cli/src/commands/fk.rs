@@ -5,15 +5,15 @@ use std::process::ExitCode;
 
 use miette::{Result, miette};
 use trimule::Robot;
-use trimule::formats::read_numeric_csv;
 use trimule::robot::Joints;
 
 use crate::global::Global;
-use crate::io::{Format, Table, read_input, robot, write_stdout};
+use crate::io::{Format, Table, read_input, read_table, robot};
 
 /// Forward kinematics: joint values to tool poses, by Newton's method.
 ///
-/// Reads CSV with the header `q1,q2,q3,theta4,theta5` (mm and rad). Each row is solved from
+/// Reads CSV with the header `q1,q2,q3,theta4,theta5` (mm and rad), or a NumPy `.npy` array
+/// with those fields (or columns, in that order). Each row is solved from
 /// the previous row's passive limb, as along a path; the first from the home configuration
 /// (wrist centre at the centre of the task workspace). Writes `x,y,z` (tool tip, mm),
 /// `wx,wy,wz` (tool axis, spindle to tip), `theta1,theta2,q4` (passive limb) and the Newton
@@ -34,22 +34,24 @@ const COLUMNS: &[&str] = &["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
     let input = read_input(args.input.as_deref())?;
-    let rows = read_numeric_csv(input.bytes.as_slice(), ["q1", "q2", "q3", "theta4", "theta5"])
-        .map_err(|e| miette!("{}: {e}", input.name))?;
+    let joints = read_table(&input, ["q1", "q2", "q3", "theta4", "theta5"])?;
+    let mut out: [Vec<f64>; 10] = std::array::from_fn(|_| Vec::with_capacity(joints.len()));
     let mut seed = robot.home();
-    let mut table = Table { columns: COLUMNS, rows: Vec::with_capacity(rows.len()) };
-    for row in rows {
-        let joints = Joints::from_array(row.values);
+    for k in 0..joints.len() {
+        let q = Joints::from_array(std::array::from_fn(|c| joints.values[c][k]));
         let fk = robot
-            .forward(&joints, &seed)
-            .map_err(|e| miette!("{}: line {}: {e}", input.name, row.line))?;
+            .forward(&q, &seed)
+            .map_err(|e| miette!("{}: line {}: {e}", input.name, joints.lines[k]))?;
         seed = fk.passive;
-        let (r, w) = (fk.pose.tip(), fk.pose.axis());
-        let p = fk.passive;
+        let (r, w, p) = (fk.pose.tip(), fk.pose.axis(), fk.passive);
         #[allow(clippy::cast_precision_loss)]
         let iterations = fk.iterations as f64;
-        table.rows.push(vec![r.x, r.y, r.z, w.x, w.y, w.z, p.theta1, p.theta2, p.q4, iterations]);
+        let row = [r.x, r.y, r.z, w.x, w.y, w.z, p.theta1, p.theta2, p.q4, iterations];
+        for (column, v) in out.iter_mut().zip(row) {
+            column.push(v);
+        }
     }
-    write_stdout(&table.render(args.format))?;
+    let values = out.iter().map(Vec::as_slice).collect();
+    Table { columns: COLUMNS, values }.write_stdout(args.format)?;
     Ok(ExitCode::SUCCESS)
 }

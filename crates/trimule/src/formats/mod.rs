@@ -1,6 +1,6 @@
 //! Files in and out: NX CLSF / APT cutter-location text (parsed, viewed as a program, and
-//! rewritten byte for byte), CSV tool paths and numeric tables, and joint programs and
-//! trajectories. Parsing and formatting only: no file system access.
+//! rewritten byte for byte), CSV tool paths and numeric tables (and NumPy `.npy` for
+//! batches), and joint programs and trajectories. Parsing and formatting only: no file system access.
 //!
 //! Uses [`crate::robot`] (joints) only.
 
@@ -9,6 +9,7 @@ mod cl_program;
 mod clsf;
 mod error;
 mod joint_program;
+mod npy;
 mod numeric_csv;
 
 pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
@@ -22,4 +23,8 @@ pub use error::ParseError;
 pub use joint_program::{
     ProgramSettings, parse_joint_program, write_joint_program, write_trajectory_csv,
 };
-pub use numeric_csv::{NumericRow, read_numeric_csv};
+pub use npy::{npy_header, push_npy_rows, read_npy, write_npy};
+pub use numeric_csv::{
+    Columns, NumericRow, push_csv_header, push_csv_rows, push_number, read_columns,
+    read_numeric_csv,
+};

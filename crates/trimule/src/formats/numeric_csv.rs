@@ -1,6 +1,18 @@
-//! CSV of named numeric columns, each error naming its line and column.
+//! CSV of named numeric columns, read straight into columns and written from them, each read
+//! error naming its line and column.
+//!
+//! Hand-rolled rather than the `csv` crate's records: a table of numbers needs no quoting
+//! rules beyond stripping a pair of quotes, and a `StringRecord` per row (with trimming) and
+//! `str::parse` per field were most of the cost of `trimule ik` on a million poses. Lines are
+//! split with `memchr`, fields parsed with `fast-float2` (correctly rounded, the same values
+//! as `str::parse`), and large inputs are parsed in chunks on every thread, their line
+//! numbers counted first so that every error still names its line. Numbers are written with
+//! `zmij`'s shortest round-trip digits in the form Rust's `Display` writes them (no exponent),
+//! so they read back to the same bits; the text is `f64::to_string`'s but for the rare
+//! numbers with two shortest 17-digit forms, where `zmij` (like `ryu`) may end in the other
+//! digit (about 2 in 10^4 random doubles; measured in the test).
 
-use std::io::Read;
+use std::ops::Range;
 
 use crate::formats::ParseError;
 
@@ -14,54 +26,118 @@ pub struct NumericRow<const N: usize> {
     pub values: [f64; N],
 }
 
-/// Reads a CSV table of finite numbers whose header names exactly `columns`, in any order.
-///
-/// Blank lines are skipped and fields are trimmed. Every failure names the line and column:
-/// a missing or unknown header column, a record with the wrong number of fields, a field
-/// that is not a number, or one that is NaN or infinite.
+/// A numeric table read into columns: `values[c][k]` is column `c` of data row `k`, which
+/// stands on line `lines[k]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns<const N: usize> {
+    /// 1-based line number of each data row.
+    pub lines: Vec<u64>,
+    /// The values, one vector per column in the order asked for.
+    pub values: [Vec<f64>; N],
+}
+
+impl<const N: usize> Columns<N> {
+    /// The number of data rows.
+    ///
+    /// ```
+    /// let t = trimule::formats::read_columns(b"a\n1\n2\n", ["a"])?;
+    /// assert_eq!(t.len(), 2);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// Whether the table has no data row.
+    ///
+    /// ```
+    /// assert!(trimule::formats::read_columns(b"a\n", ["a"])?.is_empty());
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+}
+
+/// Reads a CSV table of finite numbers whose header names exactly `columns`, in any order, as
+/// rows. See [`read_columns`] for the rules.
 ///
 /// # Errors
 /// [`ParseError`] at the first problem.
 ///
 /// ```
 /// use trimule::formats::read_numeric_csv;
-/// let rows = read_numeric_csv("b,a\n2,1\n4,3\n".as_bytes(), ["a", "b"])?;
+/// let rows = read_numeric_csv(b"b,a\n2,1\n4,3\n", ["a", "b"])?;
 /// assert_eq!(rows[1].values, [3.0, 4.0]);
 /// assert_eq!(rows[1].line, 3);
-/// let err = read_numeric_csv("a,b\n1,x\n".as_bytes(), ["a", "b"]).unwrap_err();
+/// let err = read_numeric_csv(b"a,b\n1,x\n", ["a", "b"]).unwrap_err();
 /// assert_eq!(err.to_string(), "line 2, column b: expected a number, found \"x\"");
 /// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
-pub fn read_numeric_csv<const N: usize, R: Read>(
-    mut reader: R,
+pub fn read_numeric_csv<const N: usize>(
+    bytes: &[u8],
     columns: [&str; N],
 ) -> Result<Vec<NumericRow<N>>, ParseError> {
-    let mut bytes = Vec::new();
-    reader
-        .read_to_end(&mut bytes)
-        .map_err(|e| ParseError::at_line(1, format!("cannot read the input: {e}")))?;
-    // The csv crate miscounts lines across blank lines; count them from byte offsets.
-    let mut lines = LineCounter::new(&bytes);
-    let mut csv = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(bytes.as_slice());
-    let mut records = csv.records();
+    let table = read_columns(bytes, columns)?;
+    Ok((0..table.len())
+        .map(|k| NumericRow {
+            line: table.lines[k],
+            values: std::array::from_fn(|c| table.values[c][k]),
+        })
+        .collect())
+}
+
+/// Reads a CSV table of finite numbers whose header names exactly `columns`, in any order,
+/// into columns.
+///
+/// A leading UTF-8 byte-order mark is skipped, blank lines are skipped, fields are trimmed of
+/// spaces and tabs and of one pair of enclosing double quotes; lines may end in LF or CRLF.
+/// Every failure names the line and column: a missing or unknown header column, a record
+/// with the wrong number of fields, a field that is not a number, one that is NaN or
+/// infinite, or text that is not UTF-8.
+///
+/// # Errors
+/// [`ParseError`] at the first problem (the first in the file, also when chunks are parsed
+/// in parallel).
+///
+/// ```
+/// use trimule::formats::read_columns;
+/// let t = read_columns(b"\xEF\xBB\xBFy, x\r\n\r\n 2 ,1\r\n4,3\r\n", ["x", "y"])?;
+/// assert_eq!(t.values, [vec![1.0, 3.0], vec![2.0, 4.0]]);
+/// assert_eq!(t.lines, [3, 4]);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+pub fn read_columns<const N: usize>(
+    bytes: &[u8],
+    columns: [&str; N],
+) -> Result<Columns<N>, ParseError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let expected = columns.join(",");
-    let header = match records.next() {
-        None => {
+    // The header: the first line that is not blank.
+    let mut start = 0;
+    let mut line = 1u64;
+    let header = loop {
+        if start >= bytes.len() {
             return Err(ParseError::at_line(
                 1,
                 format!("empty input: expected the header {expected}"),
             ));
         }
-        Some(r) => r.map_err(|e| csv_error(&e, &mut lines))?,
+        let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |i| start + i);
+        let text = trim(&bytes[start..end]);
+        start = (end + 1).min(bytes.len());
+        if !text.is_empty() {
+            break utf8(text, line)?;
+        }
+        line += 1;
     };
-    let header_line = lines.line_of(&header);
+    let header_line = line;
+    let fields: Vec<&str> = header.split(',').map(|f| unquote_str(f.trim())).collect();
     let mut position = [usize::MAX; N];
-    for (index, name) in header.iter().enumerate() {
-        let Some(k) = columns.iter().position(|c| *c == name) else {
+    for (index, name) in fields.iter().enumerate() {
+        let Some(k) = columns.iter().position(|c| c == name) else {
             return Err(ParseError::at(
                 header_line,
                 (index + 1).to_string(),
@@ -69,7 +145,7 @@ pub fn read_numeric_csv<const N: usize, R: Read>(
             ));
         };
         if position[k] != usize::MAX {
-            return Err(ParseError::at(header_line, name, "column named twice in the header"));
+            return Err(ParseError::at(header_line, *name, "column named twice in the header"));
         }
         position[k] = index;
     }
@@ -79,75 +155,249 @@ pub fn read_numeric_csv<const N: usize, R: Read>(
             format!("the header lacks column \"{}\": it must be {expected}", columns[k]),
         ));
     }
-    let mut rows = Vec::new();
-    for record in records {
-        let record = record.map_err(|e| csv_error(&e, &mut lines))?;
-        let line = lines.line_of(&record);
-        if record.len() != N {
-            return Err(ParseError::at_line(
+    let layout = Layout { columns, position, expected: &expected };
+    let body = &bytes[start..];
+    let chunks = chunks(body);
+    let newlines =
+        map_chunks(&chunks, |i| memchr::memchr_iter(b'\n', &body[chunks[i].clone()]).count());
+    let first_lines: Vec<u64> = newlines
+        .iter()
+        .scan(header_line + 1, |line, &n| {
+            let at = *line;
+            *line += n as u64;
+            Some(at)
+        })
+        .collect();
+    let parsed = map_chunks(&chunks, |i| {
+        layout.parse(&body[chunks[i].clone()], first_lines[i], newlines[i] + 1)
+    });
+    let mut table = Columns::<N> {
+        lines: Vec::with_capacity(parsed.iter().map(|p| p.as_ref().map_or(0, Columns::len)).sum()),
+        values: std::array::from_fn(|_| Vec::new()),
+    };
+    for part in parsed {
+        let part = part?;
+        table.lines.extend_from_slice(&part.lines);
+        for (all, some) in table.values.iter_mut().zip(part.values) {
+            if all.is_empty() {
+                *all = some;
+            } else {
+                all.extend_from_slice(&some);
+            }
+        }
+    }
+    Ok(table)
+}
+
+/// What the header said: which field holds which column.
+struct Layout<'a, const N: usize> {
+    columns: [&'a str; N],
+    position: [usize; N],
+    expected: &'a str,
+}
+
+impl<const N: usize> Layout<'_, N> {
+    /// The data rows of one chunk of whole lines whose first line is `line`.
+    fn parse(&self, chunk: &[u8], mut line: u64, rows: usize) -> Result<Columns<N>, ParseError> {
+        let mut table = Columns::<N> {
+            lines: Vec::with_capacity(rows),
+            values: std::array::from_fn(|_| Vec::with_capacity(rows)),
+        };
+        let mut fields: Vec<&[u8]> = Vec::with_capacity(N);
+        let mut start = 0;
+        while start < chunk.len() {
+            let end = memchr::memchr(b'\n', &chunk[start..]).map_or(chunk.len(), |i| start + i);
+            let text = trim(&chunk[start..end]);
+            start = end + 1;
+            if !text.is_empty() {
+                fields.clear();
+                let mut from = 0;
+                for comma in memchr::memchr_iter(b',', text) {
+                    fields.push(unquote(trim(&text[from..comma])));
+                    from = comma + 1;
+                }
+                fields.push(unquote(trim(&text[from..])));
+                if fields.len() != N {
+                    return Err(ParseError::at_line(
+                        line,
+                        format!("expected {N} fields ({}), found {}", self.expected, fields.len()),
+                    ));
+                }
+                for (k, column) in table.values.iter_mut().enumerate() {
+                    column.push(self.number(fields[self.position[k]], line, k)?);
+                }
+                table.lines.push(line);
+            }
+            line += 1;
+        }
+        Ok(table)
+    }
+
+    fn number(&self, field: &[u8], line: u64, k: usize) -> Result<f64, ParseError> {
+        let Ok(value) = fast_float2::parse::<f64, _>(field) else {
+            let field = utf8(field, line)?;
+            return Err(ParseError::at(
                 line,
-                format!("expected {N} fields ({expected}), found {}", record.len()),
+                self.columns[k],
+                format!("expected a number, found \"{field}\""),
+            ));
+        };
+        if !value.is_finite() {
+            let field = utf8(field, line)?;
+            return Err(ParseError::at(
+                line,
+                self.columns[k],
+                format!("{field} is not a finite number"),
             ));
         }
-        let mut values = [0.0; N];
-        for (k, value) in values.iter_mut().enumerate() {
-            let field = &record[position[k]];
-            let parsed: f64 = field.parse().map_err(|_| {
-                ParseError::at(line, columns[k], format!("expected a number, found \"{field}\""))
-            })?;
-            if !parsed.is_finite() {
-                return Err(ParseError::at(
-                    line,
-                    columns[k],
-                    format!("{field} is not a finite number"),
-                ));
-            }
-            *value = parsed;
+        Ok(value)
+    }
+}
+
+fn trim(bytes: &[u8]) -> &[u8] {
+    let is_space = |b: &u8| matches!(b, b' ' | b'\t' | b'\r');
+    let start = bytes.iter().position(|b| !is_space(b)).unwrap_or(bytes.len());
+    let end = bytes.iter().rposition(|b| !is_space(b)).map_or(start, |i| i + 1);
+    &bytes[start..end]
+}
+
+fn unquote(field: &[u8]) -> &[u8] {
+    field.strip_prefix(b"\"").and_then(|f| f.strip_suffix(b"\"")).unwrap_or(field)
+}
+
+fn unquote_str(field: &str) -> &str {
+    field.strip_prefix('"').and_then(|f| f.strip_suffix('"')).unwrap_or(field)
+}
+
+fn utf8(bytes: &[u8], line: u64) -> Result<&str, ParseError> {
+    std::str::from_utf8(bytes).map_err(|_| ParseError::at_line(line, "the text is not valid UTF-8"))
+}
+
+/// Inputs larger than this are parsed in chunks of about this size, side by side.
+const CHUNK_BYTES: usize = 1 << 20;
+
+/// Byte ranges of whole lines, each about [`CHUNK_BYTES`] long.
+fn chunks(body: &[u8]) -> Vec<Range<usize>> {
+    let mut chunks = Vec::with_capacity(body.len() / CHUNK_BYTES + 1);
+    let mut start = 0;
+    while start < body.len() {
+        let mut end = (start + CHUNK_BYTES).min(body.len());
+        if end < body.len() {
+            end = memchr::memchr(b'\n', &body[end..]).map_or(body.len(), |i| end + i + 1);
         }
-        rows.push(NumericRow { line, values });
+        chunks.push(start..end);
+        start = end;
     }
-    Ok(rows)
+    chunks
 }
 
-/// Turns increasing byte offsets into 1-based line numbers in one pass over the text.
-struct LineCounter<'a> {
-    text: &'a [u8],
-    offset: usize,
-    line: u64,
-}
-
-impl<'a> LineCounter<'a> {
-    fn new(text: &'a [u8]) -> Self {
-        Self { text, offset: 0, line: 1 }
+/// `work(i)` for every chunk index, on every thread with the `parallel` feature, in order.
+pub(crate) fn map_chunks<T: Send>(
+    chunks: &[Range<usize>],
+    work: impl Fn(usize) -> T + Sync + Send,
+) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        (0..chunks.len()).into_par_iter().map(work).collect()
     }
-
-    fn line_at(&mut self, byte: u64) -> u64 {
-        let byte = usize::try_from(byte).unwrap_or(usize::MAX).min(self.text.len());
-        if byte < self.offset {
-            *self = Self::new(self.text);
-        }
-        let newlines = self.text[self.offset..byte].iter().filter(|&&b| b == b'\n').count();
-        self.line += newlines as u64;
-        self.offset = byte;
-        self.line
-    }
-
-    /// A record's position is where the reader resumed, before any blank lines it skipped.
-    fn line_of(&mut self, record: &csv::StringRecord) -> u64 {
-        let Some(p) = record.position() else { return 0 };
-        let start = usize::try_from(p.byte()).unwrap_or(usize::MAX).min(self.text.len());
-        let skipped = self.text[start..].iter().take_while(|&&b| b == b'\n' || b == b'\r').count();
-        self.line_at((start + skipped) as u64)
+    #[cfg(not(feature = "parallel"))]
+    {
+        (0..chunks.len()).map(work).collect()
     }
 }
 
-fn csv_error(e: &csv::Error, lines: &mut LineCounter<'_>) -> ParseError {
-    let line = e.position().map_or(0, |p| lines.line_at(p.byte()));
-    let message = match e.kind() {
-        csv::ErrorKind::Utf8 { .. } => "the text is not valid UTF-8".to_owned(),
-        _ => e.to_string(),
+/// Appends `value` in the form Rust's `Display` writes it (shortest round-trip digits, never
+/// an exponent): `1`, `-0.5`, `0.00000015`, `10000000000000000`. It reads back to the same
+/// bits (see the module's note on 17-digit ties).
+///
+/// ```
+/// let mut out = Vec::new();
+/// for v in [1.0, -0.5, 1.5e-7, 1e16, 1350.15, -0.0] {
+///     trimule::formats::push_number(&mut out, v);
+///     out.push(b' ');
+/// }
+/// assert_eq!(out, b"1 -0.5 0.00000015 10000000000000000 1350.15 -0 ");
+/// ```
+pub fn push_number(out: &mut Vec<u8>, value: f64) {
+    if !value.is_finite() {
+        out.extend_from_slice(value.to_string().as_bytes());
+        return;
+    }
+    let mut buffer = zmij::Buffer::new();
+    let text = buffer.format_finite(value).as_bytes();
+    let Some(e) = memchr::memchr(b'e', text) else {
+        // The common case, one copy: zmij's `123.0` is Display's `123`.
+        out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
+        return;
     };
-    ParseError::at_line(line, message)
+    let (text, e) = match text.split_first() {
+        Some((b'-', rest)) => {
+            out.push(b'-');
+            (rest, e - 1)
+        }
+        _ => (text, e),
+    };
+    let exponent: i32 = std::str::from_utf8(&text[e + 1..])
+        .ok()
+        .and_then(|x| x.parse().ok())
+        .expect("zmij writes a decimal exponent");
+    let mantissa = &text[..e];
+    let (int, frac) = match memchr::memchr(b'.', mantissa) {
+        None => (mantissa, &b""[..]),
+        Some(i) => (&mantissa[..i], &mantissa[i + 1..]),
+    };
+    let frac = if frac == b"0" { &b""[..] } else { frac };
+    // d.ddd e±x: the digits without the point, and where the point falls among them.
+    let digits: Vec<u8> = int.iter().chain(frac).copied().collect();
+    let point = i64::try_from(int.len()).expect("short") + i64::from(exponent);
+    if point <= 0 {
+        out.extend_from_slice(b"0.");
+        out.extend(std::iter::repeat_n(b'0', usize::try_from(-point).expect("non-negative")));
+        out.extend_from_slice(&digits);
+    } else {
+        let point = usize::try_from(point).expect("positive");
+        if point >= digits.len() {
+            out.extend_from_slice(&digits);
+            out.extend(std::iter::repeat_n(b'0', point - digits.len()));
+        } else {
+            out.extend_from_slice(&digits[..point]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[point..]);
+        }
+    }
+}
+
+/// Appends the header line `names` joined by commas.
+///
+/// ```
+/// let mut out = Vec::new();
+/// trimule::formats::push_csv_header(&mut out, &["a", "b"]);
+/// assert_eq!(out, b"a,b\n");
+/// ```
+pub fn push_csv_header(out: &mut Vec<u8>, names: &[&str]) {
+    out.extend_from_slice(names.join(",").as_bytes());
+    out.push(b'\n');
+}
+
+/// Appends rows `rows` of the columns `values` (one slice per column, all of one length) as
+/// CSV lines, every number as [`push_number`] writes it.
+///
+/// ```
+/// let mut out = Vec::new();
+/// trimule::formats::push_csv_rows(&mut out, &[&[1.0, 2.0], &[0.5, -3.0]], 0..2);
+/// assert_eq!(out, b"1,0.5\n2,-3\n");
+/// ```
+pub fn push_csv_rows(out: &mut Vec<u8>, values: &[&[f64]], rows: Range<usize>) {
+    for k in rows {
+        for (c, column) in values.iter().enumerate() {
+            if c > 0 {
+                out.push(b',');
+            }
+            push_number(out, column[k]);
+        }
+        out.push(b'\n');
+    }
 }
 
 #[cfg(test)]
@@ -182,5 +432,101 @@ mod tests {
         assert_eq!(rows.len(), 2);
         assert_eq!(rows[0], NumericRow { line: 3, values: [1.0, 2.0] });
         assert_eq!(rows[1].line, 5);
+    }
+
+    #[test]
+    fn chunks_keep_every_line_number_and_the_first_error() {
+        // Long enough for several chunks, with an error in the last and another in a middle one.
+        let mut text = String::from("x,y\n");
+        let rows = 3 * CHUNK_BYTES / 20;
+        for k in 0..rows {
+            text.push_str(&format!("{k}.25,{}\n", k % 7));
+            if k % 1000 == 0 {
+                text.push('\n');
+            }
+        }
+        let table = read_columns(text.as_bytes(), ["x", "y"]).unwrap();
+        assert_eq!(table.len(), rows);
+        let lines: Vec<u64> = text
+            .lines()
+            .enumerate()
+            .skip(1)
+            .filter(|(_, l)| !l.is_empty())
+            .map(|(i, _)| i as u64 + 1)
+            .collect();
+        assert_eq!(table.lines, lines);
+        assert_eq!(table.values[0][rows - 1], (rows - 1) as f64 + 0.25);
+        let broken = format!("{text}1,x\n").replacen("500.25,", "500.25,y", 1);
+        let line = text.lines().position(|l| l.starts_with("500.25,")).unwrap() + 1;
+        assert_eq!(
+            read_columns(broken.as_bytes(), ["x", "y"]).unwrap_err().to_string(),
+            format!("line {line}, column y: expected a number, found \"y{}\"", 500 % 7)
+        );
+    }
+
+    #[test]
+    fn numbers_are_written_as_display_writes_them() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut out = Vec::new();
+        let (mut count, mut ties) = (0, 0);
+        for _ in 0..200_000 {
+            let v = f64::from_bits(next());
+            if !v.is_finite() {
+                continue;
+            }
+            let scaled = [v, (next() as f64) * 1e-12, 1.0 / (next() % 1000 + 1) as f64];
+            for x in scaled {
+                out.clear();
+                push_number(&mut out, x);
+                let text = std::str::from_utf8(&out).unwrap();
+                let display = x.to_string();
+                assert_eq!(text.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{text}");
+                count += 1;
+                if text != display {
+                    // The other of two shortest forms: same length, same digits but the last.
+                    ties += 1;
+                    assert_eq!(text.len(), display.len(), "{text} vs {display}");
+                    assert_eq!(text[..text.len() - 1], display[..display.len() - 1]);
+                }
+            }
+        }
+        assert!(ties * 1000 < count, "{ties} of {count} differ from Display");
+    }
+
+    #[test]
+    fn fast_parsing_agrees_with_the_standard_library() {
+        let fields = [
+            "1",
+            "-0",
+            "+2.5",
+            ".5",
+            "5.",
+            "1e5",
+            "1E-5",
+            "-1.5e+300",
+            "4.9e-324",
+            "1e-400",
+            "123456789012345678901234567890",
+            "0.1000000000000000055511151231257827",
+            "0x10",
+            "1_0",
+            "",
+            "-",
+            "e5",
+            "1e",
+            "nan",
+            "inf",
+        ];
+        for f in fields {
+            let ours = fast_float2::parse::<f64, _>(f.as_bytes()).ok();
+            let std = f.parse::<f64>().ok();
+            assert_eq!(ours.map(f64::to_bits), std.map(f64::to_bits), "{f}");
+        }
     }
 }

@@ -1,0 +1,269 @@
+//! NumPy's `.npy` format for batches of poses and joints, where text is the cost: a short
+//! header and raw little-endian `float64`.
+//!
+//! Written by hand: the format is a magic string, a version, and a Python-literal header
+//! dict (`descr`, `fortran_order`, `shape`) padded to a multiple of 64 bytes, then the data.
+//! trimule writes a one-dimensional structured array whose field names are the CSV header's
+//! columns (`numpy.load(f)["q1"]`), and reads either such an array (fields in any order,
+//! extra fields ignored) or a two-dimensional `float64` array whose columns are in the CSV
+//! header's order, in C or Fortran order.
+
+use crate::formats::{Columns, ParseError};
+
+const MAGIC: &[u8] = b"\x93NUMPY";
+
+/// The `.npy` bytes of a structured array with one `<f8` field per column, row after row.
+///
+/// ```
+/// let bytes = trimule::formats::write_npy(&["a", "b"], &[&[1.0, 2.0], &[3.0, 4.0]]);
+/// assert_eq!(&bytes[..6], b"\x93NUMPY");
+/// assert_eq!(bytes.len() % 16, 0); // 64-byte header plus 32 bytes of data
+/// let t = trimule::formats::read_npy(&bytes, ["b", "a"])?;
+/// assert_eq!(t.values, [vec![3.0, 4.0], vec![1.0, 2.0]]);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+#[must_use]
+pub fn write_npy(names: &[&str], values: &[&[f64]]) -> Vec<u8> {
+    let rows = values.first().map_or(0, |c| c.len());
+    let mut out = npy_header(names, rows);
+    out.reserve(rows * names.len() * 8);
+    push_npy_rows(&mut out, values, 0..rows);
+    out
+}
+
+/// The header of a structured `.npy` array of `rows` records with one `<f8` field per name;
+/// the records follow as [`push_npy_rows`] writes them.
+///
+/// ```
+/// let header = trimule::formats::npy_header(&["x"], 3);
+/// assert_eq!(header.len(), 64);
+/// assert!(String::from_utf8_lossy(&header).contains("'shape': (3,)"));
+/// ```
+#[must_use]
+pub fn npy_header(names: &[&str], rows: usize) -> Vec<u8> {
+    let fields: Vec<String> = names.iter().map(|n| format!("('{n}', '<f8')")).collect();
+    let mut dict = format!(
+        "{{'descr': [{}], 'fortran_order': False, 'shape': ({rows},), }}",
+        fields.join(", ")
+    );
+    // Magic (6), version (2), length (2), the dict, spaces and '\n': a multiple of 64.
+    let total = (10 + dict.len() + 1).div_ceil(64) * 64;
+    dict.extend(std::iter::repeat_n(' ', total - 10 - dict.len() - 1));
+    dict.push('\n');
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&[1, 0]);
+    out.extend_from_slice(&u16::try_from(dict.len()).expect("a short header").to_le_bytes());
+    out.extend_from_slice(dict.as_bytes());
+    out
+}
+
+/// Appends records `rows` of the columns `values` as little-endian `f64`, field after field.
+///
+/// ```
+/// let mut out = Vec::new();
+/// trimule::formats::push_npy_rows(&mut out, &[&[1.0], &[2.0]], 0..1);
+/// assert_eq!(out, [1f64.to_le_bytes(), 2f64.to_le_bytes()].concat());
+/// ```
+pub fn push_npy_rows(out: &mut Vec<u8>, values: &[&[f64]], rows: std::ops::Range<usize>) {
+    for k in rows {
+        for column in values {
+            out.extend_from_slice(&column[k].to_le_bytes());
+        }
+    }
+}
+
+/// Reads the columns `columns` from `.npy` bytes: a structured array with those fields (as
+/// trimule writes it), or a two-dimensional `float64` array with exactly those columns in
+/// that order. Every value must be finite. Rows are numbered from 1 in [`Columns::lines`].
+///
+/// # Errors
+/// [`ParseError`] (line 1 for the header, the row number for a value) for bytes that are not
+/// `.npy`, a dtype other than little-endian `float64`, missing fields, a wrong column count,
+/// truncated data, or a value that is NaN or infinite.
+///
+/// ```
+/// let bytes = trimule::formats::write_npy(&["x"], &[&[f64::NAN]]);
+/// let err = trimule::formats::read_npy(&bytes, ["x"]).unwrap_err();
+/// assert_eq!(err.to_string(), "line 1, column x: NaN is not a finite number");
+/// ```
+pub fn read_npy<const N: usize>(
+    bytes: &[u8],
+    columns: [&str; N],
+) -> Result<Columns<N>, ParseError> {
+    let header_error = |m: &str| ParseError::at_line(1, format!("not a readable .npy file: {m}"));
+    if !bytes.starts_with(MAGIC) || bytes.len() < 10 {
+        return Err(header_error("it does not start with \\x93NUMPY"));
+    }
+    let (length, start) = match bytes[6] {
+        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
+        2 | 3 if bytes.len() >= 12 => {
+            let n = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+            (usize::try_from(n).map_err(|_| header_error("header too long"))?, 12)
+        }
+        v => return Err(header_error(&format!("version {v} is not 1, 2 or 3"))),
+    };
+    let header = bytes
+        .get(start..start + length)
+        .and_then(|h| std::str::from_utf8(h).ok())
+        .ok_or_else(|| header_error("the header is cut short or not text"))?;
+    let data = &bytes[start + length..];
+    let fortran = dict_value(header, "fortran_order")
+        .ok_or_else(|| header_error("no 'fortran_order'"))?
+        .starts_with("True");
+    let shape = parse_shape(dict_value(header, "shape").ok_or_else(|| header_error("no 'shape'"))?)
+        .ok_or_else(|| header_error("the shape is not a tuple of integers"))?;
+    let descr = dict_value(header, "descr").ok_or_else(|| header_error("no 'descr'"))?;
+    // For each column asked for: (the element's offset within a record, the record stride,
+    // the step between records), all in f64 units.
+    let (rows, place): (usize, [(usize, usize); N]) = if descr.starts_with('[') {
+        let fields = parse_fields(descr).ok_or_else(|| header_error("cannot read 'descr'"))?;
+        if let Some((name, dtype)) = fields.iter().find(|(_, t)| t != "<f8") {
+            return Err(header_error(&format!("field '{name}' is '{dtype}', not '<f8'")));
+        }
+        let [rows] = shape[..] else {
+            return Err(header_error("a structured array must be one-dimensional"));
+        };
+        let stride = fields.len();
+        let mut place = [(0, stride); N];
+        for (k, c) in columns.iter().enumerate() {
+            let offset = fields.iter().position(|(n, _)| n == c).ok_or_else(|| {
+                header_error(&format!("no field '{c}': it needs {}", columns.join(",")))
+            })?;
+            place[k] = (offset, stride);
+        }
+        (rows, place)
+    } else {
+        let quote = descr.chars().next().filter(|c| *c == '\'' || *c == '"');
+        let dtype = quote.and_then(|q| descr[1..].split(q).next()).unwrap_or(descr);
+        if dtype != "<f8" {
+            return Err(header_error(&format!("the dtype is '{dtype}', not '<f8'")));
+        }
+        let [rows, cols] = shape[..] else {
+            return Err(header_error(&format!(
+                "a plain array must be two-dimensional, rows by the {N} columns {}",
+                columns.join(",")
+            )));
+        };
+        if cols != N {
+            return Err(header_error(&format!(
+                "{cols} columns, expected {N} ({})",
+                columns.join(",")
+            )));
+        }
+        // C order: element (k, c) at k N + c; Fortran order: at c rows + k.
+        (rows, std::array::from_fn(|c| if fortran { (c * rows, 1) } else { (c, N) }))
+    };
+    let needed = rows.checked_mul(N.max(place[0].1)).and_then(|n| n.checked_mul(8));
+    if needed.is_none_or(|n| data.len() < n) {
+        return Err(header_error(&format!("the data is shorter than {rows} rows")));
+    }
+    let at = |index: usize| {
+        let b = &data[8 * index..8 * index + 8];
+        f64::from_le_bytes(b.try_into().expect("eight bytes"))
+    };
+    let mut table = Columns::<N> {
+        lines: (1..=rows as u64).collect(),
+        values: std::array::from_fn(|_| Vec::with_capacity(rows)),
+    };
+    for (c, column) in table.values.iter_mut().enumerate() {
+        let (offset, step) = place[c];
+        for k in 0..rows {
+            let v = at(offset + k * step);
+            if !v.is_finite() {
+                return Err(ParseError::at(
+                    k as u64 + 1,
+                    columns[c],
+                    format!("{v} is not a finite number"),
+                ));
+            }
+            column.push(v);
+        }
+    }
+    Ok(table)
+}
+
+/// The text after `'key':` in a header dict, up to the end of the dict.
+fn dict_value<'a>(header: &'a str, key: &str) -> Option<&'a str> {
+    let at = header.find(&format!("'{key}'"))?;
+    let rest = header[at + key.len() + 2..].trim_start();
+    Some(rest.strip_prefix(':')?.trim_start())
+}
+
+/// `(3,)`, `(10, 6)`, `()`.
+fn parse_shape(text: &str) -> Option<Vec<usize>> {
+    let inner = text.strip_prefix('(')?.split(')').next()?;
+    inner.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse().ok()).collect()
+}
+
+/// `[('q1', '<f8'), ('q2', '<f8')]` into names and dtypes.
+fn parse_fields(text: &str) -> Option<Vec<(String, String)>> {
+    let inner = text.strip_prefix('[')?.split(']').next()?;
+    let mut fields = Vec::new();
+    for tuple in inner.split(')') {
+        let tuple = tuple.trim_start_matches([',', ' ']).trim();
+        if tuple.is_empty() {
+            continue;
+        }
+        let mut parts = tuple.strip_prefix('(')?.split(',').map(|p| p.trim().trim_matches('\''));
+        fields.push((parts.next()?.to_owned(), parts.next()?.to_owned()));
+    }
+    Some(fields)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A plain two-dimensional array as NumPy writes one.
+    fn plain(rows: usize, cols: usize, fortran: bool, data: &[f64]) -> Vec<u8> {
+        let order = if fortran { "True" } else { "False" };
+        let mut dict =
+            format!("{{'descr': '<f8', 'fortran_order': {order}, 'shape': ({rows}, {cols}), }}");
+        while (10 + dict.len() + 1) % 64 != 0 {
+            dict.push(' ');
+        }
+        dict.push('\n');
+        let mut out = MAGIC.to_vec();
+        out.extend_from_slice(&[1, 0]);
+        out.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+        out.extend_from_slice(dict.as_bytes());
+        for v in data {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out
+    }
+
+    #[test]
+    fn plain_arrays_in_c_and_fortran_order() {
+        let c = plain(2, 3, false, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let t = read_npy(&c, ["a", "b", "c"]).unwrap();
+        assert_eq!(t.values, [vec![1.0, 4.0], vec![2.0, 5.0], vec![3.0, 6.0]]);
+        let f = plain(2, 3, true, &[1.0, 4.0, 2.0, 5.0, 3.0, 6.0]);
+        assert_eq!(read_npy(&f, ["a", "b", "c"]).unwrap(), t);
+    }
+
+    #[test]
+    fn bad_files_are_errors_that_say_why() {
+        let err = |b: &[u8]| read_npy(b, ["a", "b"]).unwrap_err().to_string();
+        assert!(err(b"x,y\n1,2\n").contains("does not start with"));
+        assert!(err(&plain(2, 3, false, &[0.0; 6])).contains("3 columns, expected 2"));
+        assert!(err(&plain(2, 2, false, &[0.0; 3])).contains("shorter than 2 rows"));
+        let written = write_npy(&["a", "c"], &[&[1.0], &[2.0]]);
+        assert!(err(&written).contains("no field 'b'"));
+        let mut f4 = write_npy(&["a", "b"], &[&[1.0], &[2.0]]);
+        let at = f4.windows(3).position(|w| w == b"<f8").unwrap();
+        f4[at + 2] = b'4';
+        assert!(err(&f4).contains("'<f4', not '<f8'"));
+    }
+
+    #[test]
+    fn written_arrays_read_back_bit_for_bit() {
+        let a: Vec<f64> = (0..1000).map(|k| f64::from(k).sin() * 1e3).collect();
+        let b: Vec<f64> = a.iter().map(|x| -x / 7.0).collect();
+        let bytes = write_npy(&["a", "b"], &[&a, &b]);
+        let t = read_npy(&bytes, ["a", "b"]).unwrap();
+        assert_eq!(t.values, [a, b]);
+        assert_eq!(t.lines.last(), Some(&1000));
+    }
+}
