@@ -169,24 +169,7 @@ impl BSpline {
     /// ```
     #[must_use]
     pub fn basis_functions(&self, span: usize, u: f64) -> [f64; MAX_DEGREE + 1] {
-        let p = self.degree;
-        let k = &self.knots;
-        let mut n = [0.0; MAX_DEGREE + 1];
-        let mut left = [0.0; MAX_DEGREE + 1];
-        let mut right = [0.0; MAX_DEGREE + 1];
-        n[0] = 1.0;
-        for j in 1..=p {
-            left[j] = u - k[span + 1 - j];
-            right[j] = k[span + j] - u;
-            let mut saved = 0.0;
-            for r in 0..j {
-                let temp = n[r] / (right[r + 1] + left[j - r]);
-                n[r] = saved + right[r + 1] * temp;
-                saved = left[j - r] * temp;
-            }
-            n[j] = saved;
-        }
-        n
+        basis_functions(&self.knots, self.degree, span, u)
     }
 
     /// The point `C(u)` (Eq. 17).
@@ -261,4 +244,46 @@ impl BSpline {
             control_points,
         })
     }
+}
+
+/// The `p + 1` non-zero basis functions of degree `p` on `knots` in `span` at `u` (Eq. 18),
+/// without a curve: what interpolation needs before it has control points.
+pub(crate) fn basis_functions(
+    knots: &[f64],
+    p: usize,
+    span: usize,
+    u: f64,
+) -> [f64; MAX_DEGREE + 1] {
+    let k = knots;
+    let mut n = [0.0; MAX_DEGREE + 1];
+    let mut left = [0.0; MAX_DEGREE + 1];
+    let mut right = [0.0; MAX_DEGREE + 1];
+    n[0] = 1.0;
+    for j in 1..=p {
+        left[j] = u - k[span + 1 - j];
+        right[j] = k[span + j] - u;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    n
+}
+
+/// The knot span of `u` on a clamped `knots` of degree `p` with `n + 1` control points, found
+/// by walking forward from `from` (a span at or before the answer): for parameters visited in
+/// increasing order the walk costs `O(1)` per parameter instead of a binary search. The same
+/// span as [`BSpline::find_span`].
+pub(crate) fn span_from(knots: &[f64], p: usize, n: usize, u: f64, from: usize) -> usize {
+    if u >= knots[n + 1] {
+        return n;
+    }
+    let mut span = from.max(p);
+    while span < n && knots[span + 1] <= u {
+        span += 1;
+    }
+    span
 }

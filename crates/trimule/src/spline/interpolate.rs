@@ -4,7 +4,8 @@
 use nalgebra::Vector3;
 
 use super::banded::BandedLu;
-use crate::spline::{BSpline, SplineError, averaged_knots, centripetal_parameters};
+use super::bspline::{basis_functions, span_from};
+use crate::spline::{BSpline, MAX_DEGREE, SplineError, averaged_knots, centripetal_parameters};
 
 /// Global B-spline interpolation (Eq. 21) at fixed parameters and knots: the collocation
 /// matrix `N_{i,p}(u_bar_k)` is factored once, and every data set sharing the parameters (the
@@ -63,24 +64,30 @@ impl Interpolation {
                 reason: "parameters must increase strictly from 0 to 1".into(),
             });
         }
-        // A template curve finds spans and basis functions on these knots.
-        let template =
-            BSpline::try_new(degree, knots.clone(), vec![Vector3::zeros(); params.len()])?;
-        let mut matrix = BandedLu::zeros(params.len(), degree);
-        for (k, &u) in params.iter().enumerate() {
-            let span = template.find_span(u);
-            let basis = template.basis_functions(span, u);
+        if degree > MAX_DEGREE {
+            return Err(SplineError::InvalidKnots {
+                reason: "the degree must be at most 7".into(),
+            });
+        }
+        // The parameters increase, so their spans are found by one walk along the knots.
+        let n = params.len() - 1;
+        let mut span = degree;
+        let lu = BandedLu::from_rows(params.len(), degree, |k, row| {
+            let u = params[k];
+            span = span_from(&knots, degree, n, u, span);
+            let basis = basis_functions(&knots, degree, span, u);
             for (r, &value) in basis.iter().enumerate().take(degree + 1) {
                 let col = span - degree + r;
                 // Schoenberg-Whitney: with averaged knots every non-zero lies in the band.
                 if col.abs_diff(k) <= degree {
-                    matrix.set(k, col, value);
+                    row[degree + col - k] = value;
                 } else if value != 0.0 {
                     return Err(SplineError::SingularSystem { row: k });
                 }
             }
-        }
-        Ok(Self { degree, params, knots, lu: matrix.factor()? })
+            Ok(())
+        })?;
+        Ok(Self { degree, params, knots, lu })
     }
 
     /// The data parameters `u_bar_k`.
