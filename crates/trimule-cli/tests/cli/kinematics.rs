@@ -169,3 +169,132 @@ fn help_explains_units_and_conventions() {
             .and(predicate::str::contains("x,y,z,wx,wy,wz")),
     );
 }
+
+/// Many poses (several parallel pieces), generated: a spiral over the workspace's middle.
+fn many_poses(n: usize) -> String {
+    let mut text = String::from("x,y,z,wx,wy,wz\n");
+    for k in 0..n {
+        #[allow(clippy::cast_precision_loss)]
+        let t = k as f64 * 1e-3;
+        let (tilt, turn) = (0.05 + 0.2 * (t * 7.0).sin().abs(), t * 13.0);
+        text.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            80.0 * t.cos(),
+            -150.0 + 100.0 * t.sin(),
+            1400.0 + 30.0 * (t * 3.0).sin(),
+            tilt.sin() * turn.cos(),
+            tilt.sin() * turn.sin(),
+            tilt.cos()
+        ));
+    }
+    text
+}
+
+#[test]
+fn csv_of_many_poses_reads_back_to_the_same_bits_as_one_pose_at_a_time() {
+    let poses = many_poses(40_000);
+    let all = trimule()
+        .arg("ik")
+        .write_stdin(poses.clone())
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let (_, rows) = parse_csv(std::str::from_utf8(&all).unwrap());
+    assert_eq!(rows.len(), 40_000);
+    // Every 997th pose alone: the same numbers, to the bit.
+    for k in (0..40_000).step_by(997) {
+        let one = format!("x,y,z,wx,wy,wz\n{}\n", poses.lines().nth(k + 1).unwrap());
+        let out =
+            trimule().arg("ik").write_stdin(one).assert().success().get_output().stdout.clone();
+        let (_, single) = parse_csv(std::str::from_utf8(&out).unwrap());
+        let bits = |r: &[f64]| r.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&single[0]), bits(&rows[k]), "pose {k}");
+    }
+}
+
+#[test]
+fn npy_in_and_out_carries_the_same_numbers_as_csv() {
+    let poses = many_poses(3_000);
+    let csv = trimule()
+        .arg("ik")
+        .write_stdin(poses.clone())
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let (header, rows) = parse_csv(std::str::from_utf8(&csv).unwrap());
+    let npy = trimule()
+        .args(["ik", "--format", "npy"])
+        .write_stdin(poses)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let table = trimule::formats::read_npy::<10>(&npy, names.clone().try_into().unwrap()).unwrap();
+    for (k, row) in rows.iter().enumerate() {
+        for (column, value) in table.values.iter().zip(row) {
+            assert_eq!(column[k].to_bits(), value.to_bits());
+        }
+    }
+    // The joints as .npy go through fk too, and come back as the poses' tips.
+    let dir = tempfile::tempdir().unwrap();
+    let joints = dir.path().join("joints.npy");
+    let q: Vec<&[f64]> = [0, 1, 2, 6, 7].iter().map(|&c| table.values[c].as_slice()).collect();
+    std::fs::write(
+        &joints,
+        trimule::formats::write_npy(&["q1", "q2", "q3", "theta4", "theta5"], &q),
+    )
+    .unwrap();
+    let back = trimule().arg("fk").arg(&joints).assert().success().get_output().stdout.clone();
+    let (_, tips) = parse_csv(std::str::from_utf8(&back).unwrap());
+    assert_eq!(tips.len(), 3_000);
+    let (_, given) = parse_csv(&many_poses(3_000));
+    for (a, b) in given.iter().zip(&tips) {
+        assert!((a[0] - b[0]).abs() < 1e-8 && (a[2] - b[2]).abs() < 1e-8);
+    }
+    // NumPy reads what trimule writes, when it is installed (CI installs python3-numpy).
+    let out = dir.path().join("ik.npy");
+    std::fs::write(&out, &npy).unwrap();
+    let script = "import sys, numpy\na = numpy.load(sys.argv[1])\nprint(len(a), repr(float(a['q1'][7])), repr(float(a['mu'][2999])))";
+    // Debian's own Python has python3-numpy; a python3 earlier on PATH may not.
+    let python = ["/usr/bin/python3", "python3"]
+        .into_iter()
+        .find(|p| {
+            std::process::Command::new(p)
+                .args(["-c", "import numpy"])
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+        .unwrap_or("python3");
+    match std::process::Command::new(python).args(["-c", script]).arg(&out).output() {
+        Ok(o) if o.status.success() => {
+            let text = String::from_utf8(o.stdout).unwrap();
+            let fields: Vec<&str> = text.split_whitespace().collect();
+            assert_eq!(fields[0], "3000");
+            assert_eq!(fields[1].parse::<f64>().unwrap().to_bits(), rows[7][0].to_bits());
+            assert_eq!(fields[2].parse::<f64>().unwrap().to_bits(), rows[2999][9].to_bits());
+        }
+        Ok(o) => eprintln!(
+            "npy_in_and_out: numpy.load skipped (python3 with NumPy not available: {})",
+            String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("")
+        ),
+        Err(e) => eprintln!("npy_in_and_out: numpy.load skipped (no python3: {e})"),
+    }
+}
+
+#[test]
+fn bad_npy_input_names_the_problem() {
+    let bad = b"\x93NUMPY\x01\x00\x10\x00{'descr': '<i8'}".to_vec();
+    trimule()
+        .arg("ik")
+        .write_stdin(bad)
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains("not a readable .npy file"));
+}
