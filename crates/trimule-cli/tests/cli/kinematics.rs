@@ -170,6 +170,11 @@ fn help_explains_units_and_conventions() {
     );
 }
 
+/// The standard output of a successful `trimule ARGS` fed `stdin`.
+fn run_ok(args: &[&str], stdin: impl Into<Vec<u8>>) -> Vec<u8> {
+    trimule().args(args).write_stdin(stdin).assert().success().get_output().stdout.clone()
+}
+
 /// Many poses (several parallel pieces), generated: a spiral over the workspace's middle.
 fn many_poses(n: usize) -> String {
     let mut text = String::from("x,y,z,wx,wy,wz\n");
@@ -193,21 +198,13 @@ fn many_poses(n: usize) -> String {
 #[test]
 fn csv_of_many_poses_reads_back_to_the_same_bits_as_one_pose_at_a_time() {
     let poses = many_poses(40_000);
-    let all = trimule()
-        .arg("ik")
-        .write_stdin(poses.clone())
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
+    let all = run_ok(&["ik"], poses.clone());
     let (_, rows) = parse_csv(std::str::from_utf8(&all).unwrap());
     assert_eq!(rows.len(), 40_000);
     // Every 997th pose alone: the same numbers, to the bit.
     for k in (0..40_000).step_by(997) {
         let one = format!("x,y,z,wx,wy,wz\n{}\n", poses.lines().nth(k + 1).unwrap());
-        let out =
-            trimule().arg("ik").write_stdin(one).assert().success().get_output().stdout.clone();
+        let out = run_ok(&["ik"], one);
         let (_, single) = parse_csv(std::str::from_utf8(&out).unwrap());
         let bits = |r: &[f64]| r.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&single[0]), bits(&rows[k]), "pose {k}");
@@ -217,23 +214,9 @@ fn csv_of_many_poses_reads_back_to_the_same_bits_as_one_pose_at_a_time() {
 #[test]
 fn npy_in_and_out_carries_the_same_numbers_as_csv() {
     let poses = many_poses(3_000);
-    let csv = trimule()
-        .arg("ik")
-        .write_stdin(poses.clone())
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
+    let csv = run_ok(&["ik"], poses.clone());
     let (header, rows) = parse_csv(std::str::from_utf8(&csv).unwrap());
-    let npy = trimule()
-        .args(["ik", "--format", "npy"])
-        .write_stdin(poses)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
+    let npy = run_ok(&["ik", "--format", "npy"], poses);
     let names: Vec<&str> = header.iter().map(String::as_str).collect();
     let table = trimule::formats::read_npy::<10>(&npy, names.clone().try_into().unwrap()).unwrap();
     for (k, row) in rows.iter().enumerate() {
