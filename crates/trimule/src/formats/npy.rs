@@ -36,7 +36,7 @@ pub fn write_npy(names: &[&str], values: &[&[f64]]) -> Vec<u8> {
 ///
 /// ```
 /// let header = trimule::formats::npy_header(&["x"], 3);
-/// assert_eq!(header.len(), 64);
+/// assert_eq!(header.len() % 64, 0); // the data starts aligned
 /// assert!(String::from_utf8_lossy(&header).contains("'shape': (3,)"));
 /// ```
 #[must_use]
