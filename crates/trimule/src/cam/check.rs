@@ -2,7 +2,10 @@
 
 use crate::cam::{CamError, CamJob, CamSettings};
 use crate::formats::ClProgram;
-use crate::motion::{ArcLength, JointPeak, Trapezoid, check_joint_limits, joint_trajectory};
+use crate::cam::StretchFeeds;
+use crate::motion::{
+    ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
+};
 use crate::path::{ToolPath, find_singular_domains};
 use crate::robot::{Joint, KinematicsError, Robot};
 
@@ -72,8 +75,12 @@ pub struct MoveCheck {
     pub points: usize,
     /// Its length along the interpolated tips, mm.
     pub length_mm: f64,
-    /// The feed the motion was checked at, mm/s.
+    /// The highest programmed feed the motion was checked at, mm/s.
     pub feed_mm_s: f64,
+    /// The lowest programmed feed, mm/s (the motion keeps to the feed in force at each point).
+    pub lowest_feed_mm_s: f64,
+    /// Lines where the file gives no feed per minute, checked at the default feed.
+    pub default_feed_lines: Vec<u64>,
     /// Singular domains.
     pub domains: Vec<DomainFinding>,
     /// Points the robot cannot reach as programmed: singular, out of reach, a leg beyond its
@@ -161,7 +168,8 @@ pub(super) fn check_program<R: Robot + Sync>(
     let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
     let parts = map_segments(&segments, progress, |segment| {
-        let feed = segment.feed(program, settings.default_feed);
+        let feeds = segment.feeds(program, settings.default_feed);
+        let feed = feeds.highest();
         let mut part = MoveCheck {
             move_index: segment.move_index,
             first_line: segment.first_line,
@@ -169,6 +177,8 @@ pub(super) fn check_program<R: Robot + Sync>(
             points: segment.points.len(),
             length_mm: 0.0,
             feed_mm_s: feed,
+            lowest_feed_mm_s: feeds.lowest(),
+            default_feed_lines: feeds.defaulted_lines.clone(),
             domains: Vec::new(),
             unreachable: Vec::new(),
             outside_workspace: Vec::new(),
@@ -184,7 +194,7 @@ pub(super) fn check_program<R: Robot + Sync>(
         if let Some(reason) = segment.break_reason {
             part.notes.push(format!("split after line {}: {reason}", segment.last_line));
         }
-        check_segment(robot, program, segment, feed, settings, &mut part).map(|()| part)
+        check_segment(robot, program, segment, &feeds, settings, &mut part).map(|()| part)
     });
     let mut operations: Vec<OperationCheck> = program
         .operations
@@ -233,6 +243,15 @@ impl MoveCheck {
         self.last_line = part.last_line;
         self.points += part.points;
         self.length_mm += part.length_mm;
+        self.feed_mm_s = self.feed_mm_s.max(part.feed_mm_s);
+        if part.points > 1 {
+            self.lowest_feed_mm_s = if self.points - part.points > 1 {
+                self.lowest_feed_mm_s.min(part.lowest_feed_mm_s)
+            } else {
+                part.lowest_feed_mm_s
+            };
+        }
+        self.default_feed_lines.extend(part.default_feed_lines);
         self.domains.extend(part.domains);
         self.unreachable.extend(part.unreachable);
         self.outside_workspace.extend(part.outside_workspace);
@@ -258,7 +277,7 @@ fn check_segment<R: Robot>(
     robot: &R,
     program: &ClProgram,
     segment: &PathSegment,
-    feed: f64,
+    feeds: &StretchFeeds,
     settings: &CamSettings,
     check: &mut MoveCheck,
 ) -> Result<(), CamError> {
@@ -304,8 +323,9 @@ fn check_segment<R: Robot>(
         .map_err(crate::motion::MotionError::from)
         .and_then(|arc| {
             check.length_mm += arc.length();
-            let profile = Trapezoid::try_new(arc.length(), feed, settings.path_accel)?;
-            joint_trajectory(robot, &path, &arc, &profile, settings.periods.control)
+            let steps = feeds.along(&path, &arc)?;
+            let profile = programmed_feed_profile(arc.length(), &steps, settings.path_accel)?;
+            joint_trajectory(robot, &path, &arc, profile.as_ref(), settings.periods.control)
         });
     let trajectory = match motion {
         Ok(t) => t,

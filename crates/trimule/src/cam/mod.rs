@@ -8,6 +8,7 @@
 
 mod check;
 mod error;
+mod feeds;
 mod fix;
 mod job;
 mod placement;
@@ -19,6 +20,7 @@ pub use check::{
     DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding, ProgramCheck,
 };
 pub use error::CamError;
+pub use feeds::StretchFeeds;
 pub use fix::{MoveFix, ProgramFix};
 pub use job::CamJob;
 pub use placement::auto_placement;

@@ -5,8 +5,8 @@ use std::f64::consts::TAU;
 use crate::cam::{CamError, CamJob, CamSettings};
 use crate::formats::ClProgram;
 use crate::motion::{
-    ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Trapezoid,
-    check_joint_limits, joint_trajectory, sample_times, schedule_feed, simulate_machining,
+    ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, ScheduleSettings, Trapezoid,
+    check_joint_limits, joint_trajectory, sample_times, schedule_feed_along, simulate_machining,
 };
 use crate::robot::{JointLimits, Joints, Robot};
 
@@ -29,9 +29,16 @@ pub struct PlannedMove {
     pub end_t: f64,
     /// Its length, mm.
     pub length_mm: f64,
-    /// The programmed feed, mm/s.
+    /// The highest programmed feed of the stretch, mm/s.
     pub feed_mm_s: f64,
-    /// The lowest feed of the schedule away from the start and stop ramps, mm/s.
+    /// The programmed feed along the stretch's arc length, mm/s: the schedule keeps within
+    /// the feed in force at every point.
+    pub feeds: FeedSteps,
+    /// Lines where the file gives no feed per minute, planned at the default feed.
+    pub default_feed_lines: Vec<u64>,
+    /// The lowest feed of the schedule away from the start and stop ramps (of the highest
+    /// programmed feed), mm/s: below the lowest programmed feed only where the joint limits
+    /// slow the tool.
     pub min_feed_mm_s: f64,
     /// Singular domains corrected in it.
     pub domains_corrected: usize,
@@ -150,7 +157,8 @@ fn plan_segment<R: Robot>(
     segment: &PathSegment,
 ) -> Result<Piece, CamError> {
     let period = settings.periods.control;
-    let feed = segment.feed(program, settings.default_feed);
+    let programmed = segment.feeds(program, settings.default_feed);
+    let feed = programmed.highest();
     let Some(path) = segment.tool_path()? else {
         let solution = robot
             .inverse_within_stroke(&segment.poses[0])
@@ -161,9 +169,10 @@ fn plan_segment<R: Robot>(
     let path = correction.path;
     let motion = || -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;
+        let feeds = programmed.along(&path, &arc)?;
         let schedule_settings =
             ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
-        let (schedule, _) = schedule_feed(robot, &path, &arc, &schedule_settings)?;
+        let (schedule, _) = schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds)?;
         let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
         let deviation = if simulate {
             let sim =
@@ -173,9 +182,9 @@ fn plan_segment<R: Robot>(
             None
         };
         let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, arc.length());
-        Ok((arc.length(), trajectory, deviation, min_feed))
+        Ok((arc.length(), trajectory, deviation, min_feed, feeds))
     };
-    let (length, trajectory, deviation, min_feed) =
+    let (length, trajectory, deviation, min_feed, feeds) =
         motion().map_err(|e| segment.motion_error(e))?;
     Ok(Piece::Stretch {
         joints: trajectory.joints(),
@@ -189,6 +198,8 @@ fn plan_segment<R: Robot>(
             end_t: 0.0,
             length_mm: length,
             feed_mm_s: feed,
+            feeds,
+            default_feed_lines: programmed.defaulted_lines,
             min_feed_mm_s: min_feed,
             domains_corrected: correction.domains.len(),
             max_deviation_mm: deviation,

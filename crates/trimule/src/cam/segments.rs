@@ -52,26 +52,6 @@ impl PathSegment {
             .map_err(|source| self.path_error(source))
     }
 
-    /// The programmed feed of the segment in mm/s: its first point's `FEDRAT` per minute,
-    /// else `default` (a feed per revolution needs a spindle speed trimule does not model).
-    ///
-    /// ```
-    /// use trimule::cam::path_segments;
-    /// use trimule::formats::read_cl_csv;
-    /// use trimule::robot::WorkpieceFrame;
-    /// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,600\n1,0,0,0,0,1,600\n")?;
-    /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
-    /// assert_eq!(path_segments(&program, &frame).unwrap()[0].feed(&program, 20.0), 10.0);
-    /// # Ok::<(), trimule::formats::ParseError>(())
-    /// ```
-    #[must_use]
-    pub fn feed(&self, program: &ClProgram, default: f64) -> f64 {
-        match program.points[self.points[0]].feed {
-            Some(crate::formats::Feed::PerMinute(f)) if f > 0.0 => f / 60.0,
-            _ => default,
-        }
-    }
-
     /// `m` for this segment's path (Eq. 28).
     ///
     /// ```
@@ -124,8 +104,8 @@ impl PathSegment {
 const SAME_TIP_MM: f64 = 1e-9;
 
 /// The cutting moves of a program, as spline segments in the robot frame. A move is split
-/// where two consecutive points share a tip (a reorientation in place) and where a curve was
-/// left unexpanded (a `NURBS/`), which the spline would otherwise cut straight across.
+/// where two consecutive points share a tip (a reorientation in place); its arcs and curves
+/// come as the points they were sampled into.
 ///
 /// # Errors
 /// [`CamError::Point`] for a point whose pose cannot be formed.
@@ -148,7 +128,6 @@ pub fn path_segments(
     let mut segments = Vec::new();
     for (operation, op) in program.operations.iter().enumerate() {
         for (move_index, mv) in op.moves.iter().enumerate() {
-            let curve_breaks: Vec<usize> = mv.curves.iter().map(|c| c.after).collect();
             let empty = || PathSegment {
                 operation,
                 move_index,
@@ -178,10 +157,6 @@ pub fn path_segments(
                 current.last_line = point.line;
                 current.points.push(index);
                 current.poses.push(pose);
-                if curve_breaks.contains(&index) {
-                    current.break_reason = Some("an unexpanded NURBS curve follows");
-                    segments.push(std::mem::replace(&mut current, empty()));
-                }
             }
             if !current.points.is_empty() {
                 segments.push(current);

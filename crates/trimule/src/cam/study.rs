@@ -67,7 +67,8 @@ pub(super) fn study<R: Robot + Sync>(
     let with_mu = correct_path(robot, &path, &correction).map_err(|e| segment.path_error(e))?;
     let fixed = CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
     let without_mu = correct_path(robot, &path, &fixed).map_err(|e| segment.path_error(e))?;
-    let feed = segment.feed(job.program, settings.default_feed);
+    // The paper's comparisons run at one feed: the stretch's highest.
+    let feed = segment.feeds(job.program, settings.default_feed).highest();
     let constant =
         |p: &ToolPath| constant_feed_motion(robot, p, feed, settings.path_accel, settings.periods);
     let before = constant(&path).ok();

@@ -81,17 +81,18 @@ impl Operation {
 pub struct Move {
     /// Its points, a range of [`ClProgram::points`].
     pub points: Range<usize>,
-    /// NURBS curves of the move that are not expanded into points, in order.
-    pub curves: Vec<UnexpandedCurve>,
+    /// Its NURBS curves, in order, each also sampled into points of the move.
+    pub curves: Vec<NurbsCurve>,
 }
 
-/// A `NURBS/` curve reported as it is written, not evaluated into points.
+/// A `NURBS/` curve as written, and the points it was sampled into.
 ///
-/// It runs from [`UnexpandedCurve::start`], the tool position before it, which is the point
-/// [`UnexpandedCurve::after`] unless another curve came between; the next point of the move
-/// comes after it. Control points are in mm in the program frame; knots are as written.
+/// It runs from [`NurbsCurve::start`], the tool position before it, which is the point
+/// [`NurbsCurve::after`] unless another curve came between, to its last control point
+/// (the reading is documented in [`crate::formats::Nurbs`]). Control points are in mm in the
+/// program frame; knots are as written.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct UnexpandedCurve {
+pub struct NurbsCurve {
     /// Index of the `NURBS/` record.
     pub record: usize,
     /// Its line.
@@ -106,6 +107,33 @@ pub struct UnexpandedCurve {
     pub control_points: Vec<Vector3<f64>>,
     /// The `CNTRL/` weights, when every control point has one.
     pub weights: Option<Vec<f64>>,
+    /// The points sampled on it (after its start, up to its end), a range of
+    /// [`ClProgram::points`], each [`ClPoint::generated`].
+    pub points: Range<usize>,
+}
+
+impl NurbsCurve {
+    /// The curve, ready to evaluate.
+    ///
+    /// # Errors
+    /// [`crate::formats::NurbsError`] when its records do not make a curve.
+    ///
+    /// ```
+    /// let text = b"GOTO/0,0,0,0,0,1\nNURBS/\nKNOT/0.5,1\nCNTRL/1,1,0\nCNTRL/2,1,0\nCNTRL/3,0,0\nCNTRL/4,0,0\n";
+    /// let program = trimule::formats::parse_clsf(text)?.program(&Default::default())?;
+    /// let curve = &program.operations[0].moves[0].curves[0];
+    /// assert_eq!(curve.nurbs().unwrap().point_at(1.0), nalgebra::Vector3::new(4.0, 0.0, 0.0));
+    /// assert_eq!(program.points[curve.points.end - 1].position, nalgebra::Vector3::new(4.0, 0.0, 0.0));
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn nurbs(&self) -> Result<crate::formats::Nurbs, crate::formats::NurbsError> {
+        crate::formats::Nurbs::from_records(
+            self.start,
+            &self.knots,
+            &self.control_points,
+            self.weights.as_deref(),
+        )
+    }
 }
 
 /// Where a point's tool axis comes from.
@@ -113,7 +141,7 @@ pub struct UnexpandedCurve {
 pub enum AxisSource {
     /// Written on the point's own record.
     Written,
-    /// Kept from an earlier record (a 3-number `GOTO`, or an arc point).
+    /// Kept from an earlier record (a 3-number `GOTO`, or a point on an arc or a curve).
     Inherited,
     /// No axis was written before: the default `(0, 0, 1)` of the frame.
     Default,
@@ -131,8 +159,8 @@ pub enum Feed {
 /// One cutter-location point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClPoint {
-    /// Index of its record: the `GOTO`, or the `CIRCLE` for a point generated on an arc (for
-    /// a CSV path, the data row, counting from 0).
+    /// Index of its record: the `GOTO`, or the `CIRCLE` or `NURBS/` for a point generated on
+    /// an arc or a curve (for a CSV path, the data row, counting from 0).
     pub record: usize,
     /// 1-based line of that record.
     pub line: u64,
@@ -147,7 +175,7 @@ pub struct ClPoint {
     pub feed: Option<Feed>,
     /// The motion to this point is a rapid: it starts a move and is itself not cutting.
     pub rapid: bool,
-    /// Generated on a `CIRCLE` arc for analysis; it has no record of its own and is never
-    /// written back.
+    /// Generated on a `CIRCLE` arc or a `NURBS/` curve; it has no record of its own and is
+    /// never written back.
     pub generated: bool,
 }

@@ -11,9 +11,10 @@ mod error;
 mod joint_program;
 mod npy;
 mod numeric_csv;
+mod nurbs;
 
 pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
-pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve};
+pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation};
 pub use clsf::{
     AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
     Goto, Msys, ProgramOptions, Record, RecordKind, Tldata, ToolPathHeader, Units, WriteError,
@@ -28,3 +29,4 @@ pub use numeric_csv::{
     Columns, NumericRow, push_csv_header, push_csv_rows, push_number, read_columns,
     read_numeric_csv,
 };
+pub use nurbs::{NURBS_DEGREE, Nurbs, NurbsError};

@@ -7,6 +7,7 @@
 
 mod arclength;
 mod error;
+mod feeds;
 mod limits;
 mod profile;
 mod run;
@@ -17,12 +18,15 @@ mod trajectory;
 
 pub use arclength::ArcLength;
 pub use error::MotionError;
+pub use feeds::FeedSteps;
 pub use limits::{JointPeak, LimitKind, LimitReport, LimitViolation, check_joint_limits};
 pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
 pub use run::{
     MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,
 };
-pub use schedule::{ScheduleSettings, schedule_feed};
+pub use schedule::{ScheduleSettings, programmed_feed_profile, schedule_feed, schedule_feed_along};
 pub use simulate::{Deviation, Simulation, simulate_machining};
-pub use topp::{GridPoint, Schedule, ScheduleLimits, time_optimal_schedule};
+pub use topp::{
+    GridPoint, Schedule, ScheduleLimits, time_optimal_schedule, time_optimal_schedule_with_feeds,
+};
 pub use trajectory::{JointJump, Trajectory, TrajectorySample, joint_trajectory};

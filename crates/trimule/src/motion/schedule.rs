@@ -2,7 +2,8 @@
 //! inverse kinematics, checked at the control period.
 
 use crate::motion::{
-    ArcLength, GridPoint, MotionError, Schedule, ScheduleLimits, time_optimal_schedule,
+    ArcLength, FeedProfile, FeedSteps, GridPoint, MotionError, Schedule, ScheduleLimits,
+    Trapezoid, time_optimal_schedule_with_feeds,
 };
 use crate::path::ToolPath;
 use crate::robot::{Joints, Robot};
@@ -87,6 +88,38 @@ pub fn schedule_feed<R: Robot>(
     arc_length: &ArcLength,
     settings: &ScheduleSettings,
 ) -> Result<(Schedule, Vec<GridPoint>), MotionError> {
+    schedule_feed_along(robot, path, arc_length, settings, &FeedSteps::constant(settings.feed))
+}
+
+/// [`schedule_feed`] with the programmed feed stepping along the path: at every grid point
+/// the feed is held to the one in force there (and to `settings.feed`), and the grid has a
+/// point at every change, so the whole motion keeps within the feed in force.
+///
+/// # Errors
+/// As [`schedule_feed`].
+///
+/// ```
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, FeedSteps, ScheduleSettings, schedule_feed_along};
+/// use trimule::path::{CorrectionSettings, correct_path};
+/// let robot = TriMule::default();
+/// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+/// let arc = ArcLength::new(path.tip_spline())?;
+/// // 5 mm/s on the first 20 mm, then 20 mm/s.
+/// let feeds = FeedSteps::from_ends(&[(20.0, 5.0), (arc.length(), 20.0)])?;
+/// let (schedule, grid) = schedule_feed_along(&robot, &path, &arc, &ScheduleSettings::default(), &feeds)?;
+/// assert!(grid.iter().any(|p| p.s == 20.0));
+/// let slow = schedule.grid_s().iter().zip(schedule.feeds()).filter(|(s, _)| **s <= 20.0);
+/// assert!(slow.clone().count() > 10 && slow.clone().all(|(_, f)| f <= 5.0 + 1e-9));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn schedule_feed_along<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    feeds: &FeedSteps,
+) -> Result<(Schedule, Vec<GridPoint>), MotionError> {
     let resolution = [
         settings.leg_resolution_mm,
         settings.leg_resolution_mm,
@@ -117,8 +150,9 @@ pub fn schedule_feed<R: Robot>(
     let mut round = 0;
     let mut first_size = None;
     loop {
-        let grid = build_grid(robot, path, arc_length, settings, &resolution, &zones)?;
-        let schedule = time_optimal_schedule(&grid, &planned)?;
+        let grid =
+            build_grid(robot, path, arc_length, settings, &resolution, &zones, feeds.changes())?;
+        let schedule = time_optimal_schedule_with_feeds(&grid, &planned, feeds)?;
         let size = *first_size.get_or_insert(grid.len());
         let period = match settings.check_period {
             Some(p) if settings.limit_fraction < 1.0 => p,
@@ -146,7 +180,8 @@ pub fn schedule_feed<R: Robot>(
 
 /// The adaptive grid: from each point the next is as far as the joint derivatives there
 /// allow, times the refinement factors of the zones it lies in, halved again when the new
-/// point's derivatives would have asked for less than half.
+/// point's derivatives would have asked for less than half; a step never passes one of
+/// `stops` (the changes of the programmed feed), it ends there.
 fn build_grid<R: Robot>(
     robot: &R,
     path: &ToolPath,
@@ -154,6 +189,7 @@ fn build_grid<R: Robot>(
     settings: &ScheduleSettings,
     resolution: &[f64; 5],
     zones: &[(f64, f64, f64)],
+    stops: &[f64],
 ) -> Result<Vec<GridPoint>, MotionError> {
     let length = arc_length.length();
     let derivatives =
@@ -173,9 +209,10 @@ fn build_grid<R: Robot>(
     let mut grid = vec![derivatives(0.0)?];
     while grid[grid.len() - 1].s < length {
         let here = grid[grid.len() - 1];
+        let stop = stops.get(stops.partition_point(|&c| c <= here.s)).map_or(length, |&c| c.min(length));
         let mut step = step_for(&here).max(min_step);
         let next = loop {
-            let candidate = derivatives((here.s + step).min(length))?;
+            let candidate = derivatives((here.s + step).min(stop))?;
             if step <= min_step || step_for(&candidate) >= 0.5 * step {
                 break candidate;
             }
@@ -229,4 +266,43 @@ fn joint_derivatives<R: Robot>(
     let ddq: [f64; 5] = std::array::from_fn(|j| (qp[j] - 2.0 * q0[j] + qm[j]) / (h * h));
     let dq: [f64; 5] = std::array::from_fn(|j| (qp[j] - qm[j]) / (2.0 * h) + ddq[j] * offset);
     Ok(GridPoint { s, dq, ddq })
+}
+
+/// The motion at the programmed feed alone, without the joints' limits: the trapezoid of
+/// Section 4 when the feed is one along the path, else the fastest motion from rest to rest
+/// within the feed in force at every point and the path acceleration `path_accel` (the
+/// same schedule on a grid along which no joint moves, every 0.1 mm or finer, at most 10^5
+/// points, and at every change of feed).
+///
+/// # Errors
+/// [`MotionError::InvalidSettings`] for a length, feed or acceleration that is not positive.
+///
+/// ```
+/// use trimule::motion::{FeedProfile, FeedSteps, programmed_feed_profile};
+/// let one = programmed_feed_profile(100.0, &FeedSteps::constant(20.0), 200.0)?;
+/// assert!((one.duration() - (100.0 / 20.0 + 20.0 / 200.0)).abs() < 1e-9);
+/// let two = programmed_feed_profile(100.0, &FeedSteps::from_ends(&[(50.0, 10.0), (100.0, 20.0)])?, 200.0)?;
+/// assert!(two.duration() > 50.0 / 10.0 + 50.0 / 20.0);
+/// assert!(two.state_at(1.0).feed <= 10.0 + 1e-9);
+/// # Ok::<(), trimule::motion::MotionError>(())
+/// ```
+pub fn programmed_feed_profile(
+    length: f64,
+    feeds: &FeedSteps,
+    path_accel: f64,
+) -> Result<Box<dyn FeedProfile + Send + Sync>, MotionError> {
+    if feeds.changes().iter().all(|&c| c >= length) {
+        return Ok(Box::new(Trapezoid::try_new(length, feeds.at(0.0), path_accel)?));
+    }
+    let step = (length / 1e5).max(0.1);
+    let mut s: Vec<f64> = feeds.changes().iter().copied().filter(|&c| c > 0.0 && c < length).collect();
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss)]
+    let n = (length / step).ceil() as usize;
+    #[allow(clippy::cast_precision_loss)]
+    s.extend((0..=n).map(|k| (k as f64 * length / n as f64).min(length)));
+    s.sort_by(f64::total_cmp);
+    s.dedup();
+    let grid: Vec<GridPoint> = s.into_iter().map(|s| GridPoint { s, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: feeds.highest(), path_accel };
+    Ok(Box::new(time_optimal_schedule_with_feeds(&grid, &limits, feeds)?))
 }

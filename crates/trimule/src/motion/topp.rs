@@ -20,7 +20,7 @@
 //! `q''_j != 0`) need no special treatment here: they are where `K_i`'s upper end changes
 //! form, and the backward pass carries them back to the stages that must start braking.
 
-use crate::motion::{FeedProfile, MotionError, PathState};
+use crate::motion::{FeedProfile, FeedSteps, MotionError, PathState};
 
 /// One grid point of a path for scheduling: arc length and the joints' first and second
 /// derivatives with respect to it.
@@ -58,13 +58,15 @@ struct Stage {
 }
 
 impl Stage {
-    fn new(point: &GridPoint, limits: &ScheduleLimits) -> Self {
+    /// The bounds at `point`, whose feed may not exceed `feed` (nor `limits.feed`).
+    fn new(point: &GridPoint, limits: &ScheduleLimits, feed: f64) -> Self {
+        let feed = feed.min(limits.feed);
         let mut stage = Self {
             lower: [(0.0, 0.0); 7],
             upper: [(0.0, 0.0); 7],
             count_lower: 0,
             count_upper: 0,
-            x_max: limits.feed * limits.feed,
+            x_max: feed * feed,
         };
         stage.push_lower(0.0, -limits.path_accel);
         stage.push_upper(0.0, limits.path_accel);
@@ -158,6 +160,35 @@ pub fn time_optimal_schedule(
     grid: &[GridPoint],
     limits: &ScheduleLimits,
 ) -> Result<Schedule, MotionError> {
+    time_optimal_schedule_with_feeds(grid, limits, &FeedSteps::constant(limits.feed))
+}
+
+/// [`time_optimal_schedule`] with the feed at each grid point held to the programmed feed
+/// in force there as well (and to `limits.feed`). The feed is bounded at the grid points and
+/// `s-dot^2` is linear in `s` between them, so a grid with a point at every change of
+/// `feeds` keeps the whole motion within the feed in force.
+///
+/// # Errors
+/// As [`time_optimal_schedule`].
+///
+/// ```
+/// use trimule::motion::{FeedProfile, FeedSteps, GridPoint, ScheduleLimits, time_optimal_schedule_with_feeds};
+/// let grid: Vec<GridPoint> = (0..=1000)
+///     .map(|k| GridPoint { s: k as f64 * 0.1, dq: [0.0; 5], ddq: [0.0; 5] })
+///     .collect();
+/// let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+/// // 2 mm/s for the first 10 mm, then 20 mm/s.
+/// let feeds = FeedSteps::from_ends(&[(10.0, 2.0), (100.0, 20.0)])?;
+/// let schedule = time_optimal_schedule_with_feeds(&grid, &limits, &feeds)?;
+/// assert!(schedule.feeds()[..=100].iter().all(|&f| f <= 2.0 + 1e-9));
+/// assert!((schedule.duration() - (10.0 / 2.0 + 90.0 / 20.0 + 20.0 / 400.0 + 18.0 / 400.0 + 2.0 / 400.0)).abs() < 2e-2);
+/// # Ok::<(), trimule::motion::MotionError>(())
+/// ```
+pub fn time_optimal_schedule_with_feeds(
+    grid: &[GridPoint],
+    limits: &ScheduleLimits,
+    feeds: &FeedSteps,
+) -> Result<Schedule, MotionError> {
     let invalid = |reason: String| Err(MotionError::InvalidSettings { reason });
     if grid.len() < 2 {
         return invalid("a schedule needs at least two grid points".into());
@@ -175,7 +206,7 @@ pub fn time_optimal_schedule(
     {
         return invalid("every limit must be finite and positive".into());
     }
-    let stages: Vec<Stage> = grid.iter().map(|p| Stage::new(p, limits)).collect();
+    let stages: Vec<Stage> = grid.iter().map(|p| Stage::new(p, limits, feeds.at(p.s))).collect();
     let n = grid.len() - 1;
 
     // Backward pass: controllable sets, ending at rest.

@@ -32,11 +32,11 @@ const CORPUS: &[(&str, &str)] = &[
     ),
     (
         "circle_off_its_points.cls",
-        "line 2: CIRCLE: the arc's end point is 2.0000 mm off the circle of radius 10",
+        "line 2: CIRCLE: the arc's end point is 2.0000 mm off the circle of radius 10.0000 mm",
     ),
     (
-        "circle_six_numbers.cls",
-        "line 4, column 19: CIRCLE with 6 numbers: expected at least 7 (centre xc,yc,zc, axis i,j,k, radius r)",
+        "circle_five_numbers.cls",
+        "line 4, column 17: CIRCLE with 5 numbers: expected at least 6 (centre xc,yc,zc, axis i,j,k, then the radius r if written)",
     ),
     (
         "circle_without_end_goto.cls",

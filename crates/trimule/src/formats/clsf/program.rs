@@ -1,11 +1,11 @@
 //! Builds the program-level view of parsed CLSF records: operations, moves split at RAPIDs,
-//! CL points in mm in the program frame, arcs expanded, NURBS reported.
+//! CL points in mm in the program frame, arcs and NURBS curves sampled into points.
 
 use nalgebra::Vector3;
 
 use crate::formats::ParseError;
 use crate::formats::cl_program::{
-    AxisSource, ClPoint, ClProgram, Feed, Move, Operation, UnexpandedCurve,
+    AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation,
 };
 
 use super::arc::{Arc, ArcError, interior_points};
@@ -59,7 +59,7 @@ impl ProgramOptions {
 
 /// A NURBS being collected from its `KNOT/` and `CNTRL/` records.
 struct OpenCurve {
-    curve: UnexpandedCurve,
+    curve: NurbsCurve,
     weights: Vec<f64>,
     last_record_line: u64,
 }
@@ -195,6 +195,9 @@ impl Builder<'_> {
                 if let Some((circle_index, circle)) = self.circle.take() {
                     self.arc(circle_index, &circle, &point)?;
                 }
+                if !point.rapid {
+                    self.drop_curve_end_at(&point.position);
+                }
                 self.push(point, line);
             }
             RecordKind::Rapid => {
@@ -265,12 +268,12 @@ impl Builder<'_> {
                     ));
                 };
                 self.curve = Some(OpenCurve {
-                    curve: UnexpandedCurve {
+                    curve: NurbsCurve {
                         record: index,
                         line,
                         after: self.points.len() - 1,
                         start,
-                        ..UnexpandedCurve::default()
+                        ..NurbsCurve::default()
                     },
                     weights: Vec::new(),
                     last_record_line: line,
@@ -343,19 +346,31 @@ impl Builder<'_> {
         let line = self.records[index].line;
         // `position` was checked when the CIRCLE was read.
         let Some(start) = self.position else { return Ok(()) };
-        let arc = Arc {
-            center: self.frame.point_to_parent(&(circle.center * self.units.to_mm())),
-            axis: self.frame.axis_to_parent(&circle.axis),
-            radius: circle.radius * self.units.to_mm(),
-        };
+        let center = self.frame.point_to_parent(&(circle.center * self.units.to_mm()));
+        let axis = self.frame.axis_to_parent(&circle.axis);
+        // A 6-number CIRCLE: the arc starts where the tool is.
+        let radius = circle.radius.map_or_else(
+            || {
+                let a = axis.normalize();
+                let r = start - center;
+                (r - a * r.dot(&a)).norm()
+            },
+            |r| r * self.units.to_mm(),
+        );
+        if !(radius > 1e-9) {
+            return Err(ParseError::at_line(
+                line,
+                "CIRCLE without a radius: the tool is on the arc's axis, so the arc has no radius",
+            ));
+        }
+        let arc = Arc { center, axis, radius };
         let budget = MAX_GENERATED_POINTS - self.generated;
         let points = interior_points(&arc, &start, &end.position, self.tolerance, budget)
             .map_err(|e| match e {
                 ArcError::OffCircle { which, distance } => ParseError::at_line(
                     line,
                     format!(
-                        "CIRCLE: the arc's {which} point is {distance:.4} mm off the circle of radius {}",
-                        circle.radius
+                        "CIRCLE: the arc's {which} point is {distance:.4} mm off the circle of radius {radius:.4} mm",
                     ),
                 ),
                 ArcError::TooManyPoints { needed } => ParseError::at_line(
@@ -477,11 +492,58 @@ impl Builder<'_> {
             }
             curve.weights = Some(weights);
         }
-        self.position = curve.control_points.last().copied();
+        let nurbs = curve.nurbs().map_err(|e| {
+            ParseError::at_line(last_record_line, format!("NURBS/ at line {}: {e}", curve.line))
+        })?;
+        let budget = MAX_GENERATED_POINTS - self.generated;
+        let Some(params) = nurbs.sample(self.tolerance, budget) else {
+            return Err(ParseError::at_line(
+                curve.line,
+                format!(
+                    "NURBS/: sampling curves at a chord tolerance of {} mm needs more than \
+                     {MAX_GENERATED_POINTS} points: use a larger tolerance",
+                    self.tolerance
+                ),
+            ));
+        };
+        self.generated += params.len() - 1;
+        // The curve inherits the tool axis and the feed of the point before it.
+        let template = self.points[curve.after];
+        let start = self.points.len();
+        for &t in &params[1..] {
+            let point = ClPoint {
+                record: curve.record,
+                line: curve.line,
+                position: nurbs.point_at(t),
+                axis_source: AxisSource::Inherited,
+                feed: self.feed,
+                rapid: false,
+                generated: true,
+                ..template
+            };
+            self.push(point, curve.line);
+        }
+        curve.points = start..self.points.len();
         if let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) {
             m.curves.push(curve);
         }
         Ok(())
+    }
+
+    /// Drops the last point when it ends a NURBS curve at `position`: the cutting `GOTO` after
+    /// the curve repeats it, and a point written twice would stop the motion there.
+    fn drop_curve_end_at(&mut self, position: &Vector3<f64>) {
+        let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) else { return };
+        let Some(curve) = m.curves.last_mut() else { return };
+        let ends_move = curve.points.end == self.points.len() && m.points.end == self.points.len();
+        let repeated =
+            self.points.last().is_some_and(|p| p.generated && (p.position - position).norm() < 1e-9);
+        if ends_move && repeated && curve.points.len() > 1 {
+            self.points.pop();
+            curve.points.end -= 1;
+            m.points.end -= 1;
+            self.generated -= 1;
+        }
     }
 
     fn finish(mut self) -> Result<ClProgram, ParseError> {

@@ -44,7 +44,7 @@ pub enum RecordKind<'a> {
     ToolPath(ToolPathHeader<'a>),
     /// `TLDATA/...`: the tool's type and dimensions.
     Tldata(Tldata<'a>),
-    /// `CIRCLE/xc,yc,zc,i,j,k,r,...`: the next `GOTO` ends a circular arc.
+    /// `CIRCLE/xc,yc,zc,i,j,k[,r,...]`: the next `GOTO` ends a circular arc.
     Circle(Box<Circle>),
     /// `NURBS/`: a NURBS curve follows in `KNOT/` and `CNTRL/` records.
     Nurbs,
@@ -169,15 +169,17 @@ impl Tldata<'_> {
 ///
 /// The tool travels clockwise about `axis` (a negative rotation by the right-hand rule), as
 /// every arc of the NX reference files does; the further numbers NX writes (tolerance and
-/// tool data) stay in the record's text.
+/// tool data) stay in the record's text. SolidWorks CAM writes six numbers, centre and axis:
+/// the radius is then the distance of the tool from the centre, normal to the axis, where
+/// the arc starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Circle {
     /// `xc, yc, zc`.
     pub center: Vector3<f64>,
     /// `i, j, k`, as written.
     pub axis: Vector3<f64>,
-    /// `r`.
-    pub radius: f64,
+    /// `r`, when written (a 6-number `CIRCLE` implies it by its start point).
+    pub radius: Option<f64>,
 }
 
 /// A `CNTRL` record: a NURBS control point and its weight, if written.
@@ -508,23 +510,24 @@ impl<'a> Parser<'_, 'a> {
             }
             count += 1;
         }
-        if count < 7 {
+        if count < 6 {
             let (line, column) = self.lexed.position(self.st.end());
             return Err(ParseError::at(
                 line,
                 column,
                 format!(
-                    "CIRCLE with {count} number{}: expected at least 7 (centre xc,yc,zc, axis i,j,k, radius r)",
+                    "CIRCLE with {count} number{}: expected at least 6 (centre xc,yc,zc, axis i,j,k, then the radius r if written)",
                     plural(count)
                 ),
             ));
         }
         let axis = self.axis("CIRCLE", Vector3::new(v[3], v[4], v[5]), self.st.fields().nth(3))?;
-        if v[6] <= 0.0 {
+        let radius = (count >= 7).then_some(v[6]);
+        if radius.is_some_and(|r| r <= 0.0) {
             let at = self.st.fields().nth(6).map_or(0, |f| f.start);
             return Err(self.error(at, format!("CIRCLE: the radius {} is not positive", v[6])));
         }
-        Ok(Circle { center: Vector3::new(v[0], v[1], v[2]), axis, radius: v[6] })
+        Ok(Circle { center: Vector3::new(v[0], v[1], v[2]), axis, radius })
     }
 
     fn knot(&self) -> Result<Box<[f64]>, ParseError> {

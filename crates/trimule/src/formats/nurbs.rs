@@ -1,0 +1,203 @@
+//! NX's `NURBS/` curves read as clamped cubic (rational) B-splines, evaluated and sampled at a
+//! chord tolerance.
+//!
+//! The reading, checked on every curve of the NX reference file: the curve starts where the
+//! tool is (that position is its first control point, which no `CNTRL/` repeats), the
+//! `CNTRL/` records give the others, and `KNOT/` lists the knots after the implicit first
+//! one, `0`, which has multiplicity 4; the last listed knot (1 in NX's files) also has
+//! multiplicity 4, and the listed values before it are the interior knots. So a curve with
+//! `m` listed knots has `m + 2` `CNTRL/` points, `m + 3` control points with the start, and
+//! `m + 7 = (m + 3) + 4` knots. Read that way every curve of the reference file starts at
+//! the tool position and joins its neighbours with the tangent turning by about 2 degrees;
+//! read with the listed knots as the whole distinct set (the first of multiplicity 4), the
+//! curves would start 0.3 to 22 mm away from the tool.
+//!
+//! It is evaluated here and not with [`crate::spline`]: the formats layer sits below it, and
+//! a curve may be rational (a fourth `CNTRL/` number is its weight), which the spline layer's
+//! curves are not.
+
+use nalgebra::{Vector3, Vector4};
+
+/// The degree of NX's curves.
+pub const NURBS_DEGREE: usize = 3;
+
+/// A clamped cubic NURBS curve in millimetres, ready to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Nurbs {
+    /// The full knot vector, `control_points + 4` values.
+    knots: Vec<f64>,
+    /// Control points in homogeneous form `(w x, w y, w z, w)`.
+    homogeneous: Vec<Vector4<f64>>,
+}
+
+/// Why `KNOT/` and `CNTRL/` records do not make a curve.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NurbsError {
+    /// The counts do not match the reading (`CNTRL/` points = listed knots + 2).
+    Counts {
+        /// Listed knots.
+        knots: usize,
+        /// `CNTRL/` points.
+        control_points: usize,
+    },
+    /// The first listed knot is not above the implicit 0, or the knots decrease, or a knot
+    /// is repeated more than the degree allows.
+    Knots,
+    /// A weight is not finite and positive.
+    Weight,
+}
+
+impl std::fmt::Display for NurbsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Counts { knots, control_points } => write!(
+                f,
+                "{knots} KNOT/ values and {control_points} CNTRL/ points: a cubic curve from the \
+                 tool position needs {} CNTRL/ points for {knots} knots",
+                knots + 2
+            ),
+            Self::Knots => f.write_str(
+                "the KNOT/ values must rise from above 0, with no value more than 3 times",
+            ),
+            Self::Weight => f.write_str("a CNTRL/ weight is not positive"),
+        }
+    }
+}
+
+impl Nurbs {
+    /// The curve from `start` (the tool position) through the `CNTRL/` points with the listed
+    /// knots, per the module's reading; `weights` for every `CNTRL/` point or none.
+    ///
+    /// # Errors
+    /// [`NurbsError`] when the records do not make a curve.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::formats::Nurbs;
+    /// // One interior knot: a start and four CNTRL/ points.
+    /// let cntrl = [Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 1.0, 0.0), Vector3::new(3.0, 0.0, 0.0), Vector3::new(4.0, 0.0, 0.0)];
+    /// let curve = Nurbs::from_records(Vector3::zeros(), &[0.5, 1.0], &cntrl, None)?;
+    /// assert_eq!(curve.point_at(0.0), Vector3::zeros());
+    /// assert_eq!(curve.point_at(1.0), Vector3::new(4.0, 0.0, 0.0));
+    /// assert!(Nurbs::from_records(Vector3::zeros(), &[0.5, 1.0], &cntrl[..3], None).is_err());
+    /// # Ok::<(), trimule::formats::NurbsError>(())
+    /// ```
+    pub fn from_records(
+        start: Vector3<f64>,
+        listed_knots: &[f64],
+        control_points: &[Vector3<f64>],
+        weights: Option<&[f64]>,
+    ) -> Result<Self, NurbsError> {
+        let m = listed_knots.len();
+        if m == 0 || control_points.len() != m + 2 {
+            return Err(NurbsError::Counts { knots: m, control_points: control_points.len() });
+        }
+        let last = listed_knots[m - 1];
+        let mut knots = vec![0.0; NURBS_DEGREE + 1];
+        knots.extend_from_slice(listed_knots);
+        knots.extend(std::iter::repeat_n(last, NURBS_DEGREE));
+        let rising = listed_knots[0] > 0.0
+            && knots.windows(2).all(|w| w[1] >= w[0])
+            && knots.windows(NURBS_DEGREE + 2).all(|w| w[NURBS_DEGREE + 1] > w[0])
+            && knots.iter().all(|k| k.is_finite());
+        if !rising {
+            return Err(NurbsError::Knots);
+        }
+        let weight = |k: usize| weights.map_or(1.0, |w| w[k]);
+        if weights.is_some_and(|w| {
+            w.len() != control_points.len() || w.iter().any(|&x| !(x.is_finite() && x > 0.0))
+        }) {
+            return Err(NurbsError::Weight);
+        }
+        let homogeneous = std::iter::once(start.push(1.0))
+            .chain(control_points.iter().enumerate().map(|(k, p)| (p * weight(k)).push(weight(k))))
+            .collect();
+        Ok(Self { knots, homogeneous })
+    }
+
+    /// The parameter range, `(0, last knot)`.
+    #[must_use]
+    pub fn domain(&self) -> (f64, f64) {
+        (self.knots[0], self.knots[self.knots.len() - 1])
+    }
+
+    /// The distinct knots, from the start to the end of the curve.
+    #[must_use]
+    pub fn breakpoints(&self) -> Vec<f64> {
+        let mut b = self.knots.clone();
+        b.dedup();
+        b
+    }
+
+    /// The point at parameter `t` (clamped to the domain): de Boor's algorithm on the
+    /// homogeneous control points, then the division by the weight.
+    #[must_use]
+    pub fn point_at(&self, t: f64) -> Vector3<f64> {
+        let p = NURBS_DEGREE;
+        let n = self.homogeneous.len() - 1;
+        let (lo, hi) = self.domain();
+        let t = t.clamp(lo, hi);
+        // The span k with knots[k] <= t < knots[k + 1], the last nonempty one at the end.
+        let k = (self.knots.partition_point(|&x| x <= t).saturating_sub(1)).clamp(p, n);
+        let mut d: Vec<Vector4<f64>> = (0..=p).map(|j| self.homogeneous[j + k - p]).collect();
+        for r in 1..=p {
+            for j in (r..=p).rev() {
+                let i = j + k - p;
+                let span = self.knots[i + p + 1 - r] - self.knots[i];
+                let alpha = if span > 0.0 { (t - self.knots[i]) / span } else { 0.0 };
+                d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
+            }
+        }
+        d[p].xyz() / d[p].w
+    }
+
+    /// Parameters from the start to the end of the curve such that no chord between
+    /// consecutive points strays more than `tolerance` from the curve (checked at each chord's
+    /// quarter points; every knot span is cut into at least 4 pieces first, so that a
+    /// span's inflection cannot hide between samples); `None` when that takes more than
+    /// `max_points`.
+    #[must_use]
+    pub fn sample(&self, tolerance: f64, max_points: usize) -> Option<Vec<f64>> {
+        let mut out = Vec::new();
+        let breaks = self.breakpoints();
+        out.push(breaks[0]);
+        for w in breaks.windows(2) {
+            for q in 0..4 {
+                let a = w[0] + (w[1] - w[0]) * f64::from(q) / 4.0;
+                let b = w[0] + (w[1] - w[0]) * f64::from(q + 1) / 4.0;
+                self.refine(a, b, tolerance, &mut out, max_points, 0)?;
+            }
+        }
+        Some(out)
+    }
+
+    /// Pushes the parameters after `a` up to `b`, halving `[a, b]` while a chord is too far.
+    fn refine(
+        &self,
+        a: f64,
+        b: f64,
+        tolerance: f64,
+        out: &mut Vec<f64>,
+        max_points: usize,
+        depth: u32,
+    ) -> Option<()> {
+        let (pa, pb) = (self.point_at(a), self.point_at(b));
+        let chord = pb - pa;
+        let off = |t: f64| {
+            let v = self.point_at(t) - pa;
+            let len2 = chord.norm_squared();
+            if len2 > 0.0 { (v - chord * (v.dot(&chord) / len2)).norm() } else { v.norm() }
+        };
+        let far = [0.25, 0.5, 0.75].iter().any(|&f| off(a + (b - a) * f) > tolerance);
+        if far && depth < 40 {
+            let mid = 0.5 * (a + b);
+            self.refine(a, mid, tolerance, out, max_points, depth + 1)?;
+            return self.refine(mid, b, tolerance, out, max_points, depth + 1);
+        }
+        if out.len() >= max_points {
+            return None;
+        }
+        out.push(b);
+        Some(())
+    }
+}
