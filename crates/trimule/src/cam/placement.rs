@@ -1,34 +1,96 @@
-//! Automatic placement of a part in the task workspace.
+//! Automatic placement of a part in the task workspace, kept clear of the singular axis.
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use crate::formats::ClProgram;
-use crate::robot::{Robot, WorkpieceFrame};
+use crate::robot::{Robot, WorkpieceFrame, cone_angle};
 
-/// A placement of the part that turns its mean CAM tool axis onto the robot's tool axis
-/// along +z0 and centres the bounding box of its CAM points on the robot's
-/// [`Robot::placement_target`].
-///
-/// The orientation is Eq. 34's when the part's axes point along its +z: `^wR_0 =
-/// diag(-1, 1, -1)`, the part's z up and the robot's z0 down toward it. In general z0 is the
-/// negated mean CAM axis (CAM axes point from the tip to the spindle), y0 the part's y made
-/// normal to it (its x when y is too close), and x0 completes the frame.
+/// How far from the singular axis automatic placement tries to keep every CL point: 5 degrees,
+/// five times the cone of the paper's worst crossing and far beyond `[eps]`, so that the
+/// interpolated path between CL points stays clear too.
+pub const PLACEMENT_MARGIN_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Tool axes more than this far apart belong to different setups: 30 degrees.
+const SETUP_SEPARATION_RAD: f64 = 30.0 * std::f64::consts::PI / 180.0;
+
+/// At most this many CL points, evenly spread, are looked at per candidate placement: the
+/// work is bounded whatever the size of the program.
+const MAX_POINTS_PER_CANDIDATE: usize = 4000;
+
+/// What automatic placement chose and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutoPlacement {
+    /// The placement.
+    pub frame: WorkpieceFrame,
+    /// How far the part was turned about z0 from the plain placement, rad.
+    pub turn_rad: f64,
+    /// How far it was tilted away from z0, rad.
+    pub tilt_rad: f64,
+    /// The smallest angle between a CL point's tool axis and its singular axis in this
+    /// placement, rad (of the points looked at); `None` for a program without points.
+    pub min_cone_angle_rad: Option<f64>,
+    /// That smallest angle in the plain placement (no turn, no tilt), rad.
+    pub plain_min_cone_angle_rad: Option<f64>,
+    /// Whether every point looked at keeps [`PLACEMENT_MARGIN_RAD`] from its singular axis.
+    pub margin_met: bool,
+    /// Groups of tool axes more than 30 degrees apart (setups), when there is more than one.
+    pub setups: Vec<Setup>,
+}
+
+/// A group of CL points whose tool axes lie within 30 degrees of its first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// The CAM axis of its first point, normalised.
+    pub axis: Vector3<f64>,
+    /// Line of its first point.
+    pub first_line: u64,
+    /// How many CL points it holds.
+    pub points: usize,
+}
+
+/// The automatic placement's frame ([`auto_placement_detail`]).
 ///
 /// ```
 /// use trimule::{Robot, TriMule};
 /// use trimule::cam::auto_placement;
 /// use trimule::formats::read_cl_csv;
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n-10,0,0,0,0,1\n10,20,5,0,0,1\n")?;
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n-10,0,0,0,0.1,1\n10,20,5,0,0.1,1\n")?;
 /// let robot = TriMule::default();
 /// let frame = auto_placement(&robot, &program);
 /// let centre = frame.to_robot(nalgebra::Vector3::new(0.0, 10.0, 2.5), nalgebra::Vector3::z()).unwrap();
 /// assert!((centre.tip() - robot.placement_target()).norm() < 1e-9);
-/// assert!((centre.axis().z - 1.0).abs() < 1e-15);
-/// assert_eq!(frame.rotation.matrix()[(0, 0)], -1.0);
 /// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 #[must_use]
 pub fn auto_placement<R: Robot>(robot: &R, program: &ClProgram) -> WorkpieceFrame {
+    auto_placement_detail(robot, program).frame
+}
+
+/// A placement of the part that turns its mean CAM tool axis onto the robot's tool axis
+/// along +z0 and centres the bounding box of its CAM points on the robot's
+/// [`Robot::placement_target`], then, if some CL point comes within [`PLACEMENT_MARGIN_RAD`]
+/// of its singular axis, turns the part about z0 (by 30-degree steps) or tilts it (by up to
+/// 15 degrees, in 2.5-degree steps, eight directions) about the same centre: the first of
+/// these that keeps the margin at every point looked at, else the one that keeps the most.
+///
+/// The plain orientation is Eq. 34's when the part's axes point along its +z: `^wR_0 =
+/// diag(-1, 1, -1)`, the part's z up and the robot's z0 down toward it. In general z0 is the
+/// negated mean CAM axis (CAM axes point from the tip to the spindle), y0 the part's y made
+/// normal to it (its x when y is too close), and x0 completes the frame.
+///
+/// ```
+/// use trimule::TriMule;
+/// use trimule::cam::{PLACEMENT_MARGIN_RAD, auto_placement_detail};
+/// use trimule::formats::read_cl_csv;
+/// // A vertical tool: in the plain placement it meets the singular axis near x0 = 0.
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n-50,-50,0,0,0,1\n50,50,0,0,0,1\n")?;
+/// let placed = auto_placement_detail(&TriMule::default(), &program);
+/// assert!(placed.margin_met && placed.min_cone_angle_rad.unwrap() >= PLACEMENT_MARGIN_RAD);
+/// assert!(placed.setups.is_empty());
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+#[must_use]
+pub fn auto_placement_detail<R: Robot>(robot: &R, program: &ClProgram) -> AutoPlacement {
     let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
     let mut axes = Vector3::zeros();
     for p in &program.points {
@@ -41,7 +103,85 @@ pub fn auto_placement<R: Robot>(robot: &R, program: &ClProgram) -> WorkpieceFram
     let reference = if z0.y.abs() < 0.9 { Vector3::y() } else { Vector3::x() };
     let y0 = (reference - reference.dot(&z0) * z0).normalize();
     let x0 = y0.cross(&z0);
-    let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x0, y0, z0]));
+    let plain = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x0, y0, z0]));
     // r_C = R^T (r_w - d) puts the centre on the target when d = c - R t.
-    WorkpieceFrame { rotation, offset: centre - rotation * robot.placement_target() }
+    let place = |rotation: Rotation3<f64>| WorkpieceFrame {
+        rotation,
+        offset: centre - rotation * robot.placement_target(),
+    };
+    let stride = program.points.len().div_ceil(MAX_POINTS_PER_CANDIDATE).max(1);
+    let min_angle = |frame: &WorkpieceFrame| {
+        program
+            .points
+            .iter()
+            .step_by(stride)
+            .map(|p| {
+                frame
+                    .to_robot(p.position, p.axis)
+                    .and_then(|pose| Ok(cone_angle(&pose.axis(), &robot.singular_axis(&pose)?)))
+                    .unwrap_or(0.0)
+            })
+            .fold(None, |m: Option<f64>, e| Some(m.map_or(e, |m| m.min(e))))
+    };
+    let degree = std::f64::consts::PI / 180.0;
+    // Candidates in order of preference: the plain placement, turns about z0, then tilts.
+    let mut candidates = vec![(0.0, 0.0, 0.0)];
+    candidates.extend((1..12).map(|k| (f64::from(k) * 30.0 * degree, 0.0, 0.0)));
+    for t in 1..=6 {
+        for d in 0..8 {
+            candidates.push((0.0, f64::from(t) * 2.5 * degree, f64::from(d) * 45.0 * degree));
+        }
+    }
+    let mut best: Option<(f64, f64, WorkpieceFrame, Option<f64>)> = None;
+    let mut plain_min = None;
+    for (k, &(turn, tilt, direction)) in candidates.iter().enumerate() {
+        let about = Vector3::new(direction.cos(), direction.sin(), 0.0);
+        let change = Rotation3::from_axis_angle(&Unit::new_normalize(about), tilt)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), turn);
+        let frame = place(plain * change);
+        let angle = min_angle(&frame);
+        if k == 0 {
+            plain_min = angle;
+        }
+        let better = best.as_ref().is_none_or(|b| angle.unwrap_or(0.0) > b.3.unwrap_or(0.0));
+        if better {
+            best = Some((turn, tilt, frame, angle));
+        }
+        if angle.is_none_or(|a| a >= PLACEMENT_MARGIN_RAD) {
+            best = Some((turn, tilt, frame, angle));
+            break;
+        }
+    }
+    let (turn_rad, tilt_rad, frame, min_cone_angle_rad) = best.unwrap_or((0.0, 0.0, place(plain), None));
+    AutoPlacement {
+        frame,
+        turn_rad,
+        tilt_rad,
+        min_cone_angle_rad,
+        plain_min_cone_angle_rad: plain_min,
+        margin_met: min_cone_angle_rad.is_none_or(|a| a >= PLACEMENT_MARGIN_RAD),
+        setups: setups(program),
+    }
+}
+
+/// Groups of tool axes more than 30 degrees apart; empty when there is only one. At most 16
+/// groups are kept apart (further axes join the nearest), so the work stays linear.
+fn setups(program: &ClProgram) -> Vec<Setup> {
+    let mut groups: Vec<Setup> = Vec::new();
+    for p in program.points.iter().filter(|p| !p.generated) {
+        let axis = p.axis.normalize();
+        let angle = |g: &Setup| g.axis.angle(&axis);
+        let nearest = groups
+            .iter()
+            .enumerate()
+            .min_by(|a, b| angle(a.1).total_cmp(&angle(b.1)))
+            .map(|(k, g)| (k, angle(g)));
+        match nearest {
+            Some((k, a)) if a <= SETUP_SEPARATION_RAD || groups.len() == 16 => {
+                groups[k].points += 1;
+            }
+            _ => groups.push(Setup { axis, first_line: p.line, points: 1 }),
+        }
+    }
+    if groups.len() > 1 { groups } else { Vec::new() }
 }
