@@ -17,4 +17,9 @@ pub(crate) struct Global {
     /// No progress bars on standard error (they are also hidden when it is not a terminal).
     #[arg(long, short, global = true)]
     pub(crate) quiet: bool,
+
+    /// Also print the paper's notation in CAM reports: the path parameter u, eps in rad,
+    /// ^wR_0 and ^w d.
+    #[arg(long, short, global = true)]
+    pub(crate) verbose: bool,
 }

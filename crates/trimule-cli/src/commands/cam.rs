@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use miette::{Result, miette};
 use nalgebra::Matrix3;
-use trimule::cam::{ProgramCheck, auto_placement};
+use trimule::cam::{AutoPlacement, PLACEMENT_MARGIN_RAD, ProgramCheck, auto_placement_detail};
 use trimule::formats::{ClProgram, ClsfFile, ProgramOptions, parse_clsf, read_cl_csv};
 use trimule::motion::{Periods, ScheduleSettings};
 use trimule::path::CorrectionSettings;
@@ -88,22 +88,35 @@ pub(crate) struct Job {
 pub(crate) struct Placement {
     pub(crate) frame: WorkpieceFrame,
     pub(crate) source: &'static str,
+    /// What a CAM programmer should know about it: a rotation made orthonormal, what the
+    /// automatic placement turned or tilted, setups.
+    pub(crate) notes: Vec<String>,
 }
 
 impl Placement {
+    /// The placement as the options that give it again, every number in full precision.
     pub(crate) fn describe(&self) -> String {
         let m = self.frame.rotation.matrix();
         let d = self.frame.offset;
+        let rotation: Vec<String> =
+            (0..3).flat_map(|r| (0..3).map(move |c| format!("{}", m[(r, c)] + 0.0))).collect();
         format!(
-            "{}: ^wR_0 = [{}; {}; {}], ^w d = ({}, {}, {}) mm",
+            "{}: --workpiece-rotation={} --workpiece-offset={},{},{}",
             self.source,
-            row(m, 0),
-            row(m, 1),
-            row(m, 2),
-            round(d.x),
-            round(d.y),
-            round(d.z)
+            rotation.join(","),
+            d.x + 0.0,
+            d.y + 0.0,
+            d.z + 0.0
         )
+    }
+
+    /// The placement line and its notes, each on its own line, indented by `indent`.
+    pub(crate) fn lines(&self, indent: &str) -> String {
+        let mut out = format!("{indent}placement {}\n", self.describe());
+        for n in &self.notes {
+            out.push_str(&format!("{indent}  note: {n}\n"));
+        }
+        out
     }
 
     pub(crate) fn to_json(&self) -> serde_json::Value {
@@ -112,16 +125,73 @@ impl Placement {
             "source": self.source,
             "rotation": (0..3).map(|r| (0..3).map(|c| m[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
             "offset_mm": [self.frame.offset.x, self.frame.offset.y, self.frame.offset.z],
+            "notes": self.notes,
         })
     }
 }
 
-fn round(v: f64) -> f64 {
-    (v * 1e4).round() / 1e4 + 0.0
+/// The placement from a rotation given row by row and an offset, made exactly orthonormal
+/// (with a note) when it is within 1e-6 of it.
+fn placement_from(
+    rows: [[f64; 3]; 3],
+    offset: [f64; 3],
+    source: &'static str,
+    what: &str,
+) -> Result<Placement> {
+    let config = WorkpieceConfig { rotation: rows, offset_mm: offset };
+    let frame = config.to_frame().map_err(|e| miette!("{what}: {e}"))?;
+    let given = Matrix3::from_fn(|r, c| rows[r][c]);
+    let error = (given - frame.rotation.matrix()).amax();
+    let notes = if error > 1e-15 {
+        vec![format!(
+            "the rotation was {error:.1e} from orthonormal and was made exactly orthonormal"
+        )]
+    } else {
+        Vec::new()
+    };
+    Ok(Placement { frame, source, notes })
 }
 
-fn row(m: &Matrix3<f64>, r: usize) -> String {
-    format!("{} {} {}", round(m[(r, 0)]), round(m[(r, 1)]), round(m[(r, 2)]))
+/// What automatic placement did, in a CAM programmer's words.
+fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
+    let mut notes = Vec::new();
+    let margin = PLACEMENT_MARGIN_RAD.to_degrees();
+    let plain = auto.plain_min_cone_angle_rad.unwrap_or(0.0).to_degrees();
+    if auto.turn_rad != 0.0 || auto.tilt_rad != 0.0 {
+        let how = if auto.tilt_rad == 0.0 {
+            format!("turned the part {:.0} degrees about the robot's vertical", auto.turn_rad.to_degrees())
+        } else {
+            format!("tilted the part {:.1} degrees", auto.tilt_rad.to_degrees())
+        };
+        notes.push(format!(
+            "{how}: a tool axis came within {plain:.2} degrees of the robot's singular direction, now at least {:.2}",
+            auto.min_cone_angle_rad.unwrap_or(0.0).to_degrees()
+        ));
+    }
+    if !auto.margin_met {
+        notes.push(format!(
+            "no turn or tilt of up to 15 degrees keeps every point {margin:.0} degrees from the singular direction; the best keeps {:.2} degrees",
+            auto.min_cone_angle_rad.unwrap_or(0.0).to_degrees()
+        ));
+    }
+    if !auto.setups.is_empty() {
+        let groups: Vec<String> = auto
+            .setups
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} points from line {} with tool axis ({:.3}, {:.3}, {:.3})",
+                    s.points, s.first_line, s.axis.x, s.axis.y, s.axis.z
+                )
+            })
+            .collect();
+        notes.push(format!(
+            "{} setups (tool axes more than 30 degrees apart) placed with one rotation: {}; give each its own placement if the robot cannot reach them all",
+            auto.setups.len(),
+            groups.join("; ")
+        ));
+    }
+    notes
 }
 
 impl CamArgs {
@@ -169,8 +239,14 @@ impl CamArgs {
         Ok(Job { input, is_csv, robot: TriMule::from_config(&config), config, settings })
     }
 
-    /// The placement: the options, the configuration's `[workpiece]`, or automatic.
-    pub(crate) fn placement(&self, job: &Job, program: &ClProgram) -> Result<Placement> {
+    /// The placement: the options, else the `$$ trimule placement` comment `fix` wrote into
+    /// the file, else the configuration's `[workpiece]`, else automatic.
+    pub(crate) fn placement(
+        &self,
+        job: &Job,
+        parsed: &Parsed<'_>,
+        program: &ClProgram,
+    ) -> Result<Placement> {
         match (&self.workpiece_rotation, &self.workpiece_offset) {
             (Some(r), Some(d)) => {
                 if r.len() != 9 || d.len() != 3 {
@@ -178,23 +254,29 @@ impl CamArgs {
                         "--workpiece-rotation takes 9 numbers and --workpiece-offset 3, comma-separated"
                     ));
                 }
-                let config = WorkpieceConfig {
-                    rotation: [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]],
-                    offset_mm: [d[0], d[1], d[2]],
-                };
-                let frame = config.to_frame().map_err(|e| miette!("--workpiece-rotation: {e}"))?;
-                Ok(Placement { frame, source: "given" })
+                let rows = [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]];
+                placement_from(rows, [d[0], d[1], d[2]], "given", "--workpiece-rotation")
             }
-            (None, None) => match &job.config.workpiece {
-                Some(w) => Ok(Placement {
-                    frame: w.to_frame().map_err(|e| miette!("{e}"))?,
-                    source: "robot configuration",
-                }),
-                None => Ok(Placement {
-                    frame: auto_placement(&job.robot, program),
-                    source: "automatic",
-                }),
-            },
+            (None, None) => {
+                if let Parsed::Clsf(file) = parsed
+                    && let Some(stored) = file.placement()
+                {
+                    let stored = stored.map_err(|e| miette!("{}: {e}", job.input.name))?;
+                    let what = format!("{}: line {}", job.input.name, stored.line);
+                    return placement_from(stored.rotation, stored.offset, "from the file", &what);
+                }
+                match &job.config.workpiece {
+                    Some(w) => Ok(Placement {
+                        frame: w.to_frame().map_err(|e| miette!("{e}"))?,
+                        source: "robot configuration",
+                        notes: Vec::new(),
+                    }),
+                    None => {
+                        let auto = auto_placement_detail(&job.robot, program);
+                        Ok(Placement { frame: auto.frame, source: "automatic", notes: auto_notes(&auto) })
+                    }
+                }
+            }
             _ => Err(miette!("--workpiece-rotation and --workpiece-offset go together")),
         }
     }

@@ -6,8 +6,10 @@ use std::process::ExitCode;
 use miette::{IntoDiagnostic, Result};
 use serde_json::json;
 use trimule::cam::{MoveCheck, ProgramCheck};
+use trimule::formats::{ClProgram, NurbsCurve};
 
 use super::cam::{CamArgs, OutputFormat, Placement};
+use super::words::{feed_range, joint_amount, joint_label, line_list, over_limits};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_stdout};
@@ -18,8 +20,10 @@ use crate::io::{robot_config, write_stdout};
 /// stroke, exactly singular); points whose wrist centre leaves the task workspace are listed as
 /// warnings.
 ///
-/// Exit status: 0 when nothing was found, 3 when problems were found, 1 when the file
-/// cannot be read or parsed.
+/// Exit status: 0 when the robot can run the program as `plan` would plan it, 3 when it
+/// cannot (a singular domain, a point out of reach, a joint jump), 1 when the file cannot be
+/// read or parsed. Joint limits exceeded at the programmed feed are a warning (`plan` slows
+/// the feed to keep them) unless --strict-feed makes them a problem.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  trimule check part.cls\n  trimule check part.cls --format json\n  trimule check path.csv --workpiece-rotation -1,0,0,0,1,0,0,0,-1 --workpiece-offset 0,0,1350"
@@ -30,27 +34,46 @@ pub(crate) struct Args {
     /// Output: a report for people or one JSON object.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+    /// Exit with status 3 also when the programmed feed asks more than a joint's speed or
+    /// acceleration limit allows (a warning otherwise).
+    #[arg(long)]
+    strict_feed: bool,
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(global)?)?;
-    let (_, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &program)?;
+    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
+    let placement = args.cam.placement(&job, &parsed, &program)?;
     let check = job.check(global.quiet, &program, &placement)?;
     let text = match args.format {
         OutputFormat::Text => {
-            text_report(&job.input.name, program.points.len(), &placement, &check)
+            let view = View { verbose: global.verbose, strict_feed: args.strict_feed };
+            text_report(&job.input.name, &program, &placement, &check, view)
         }
         OutputFormat::Json => {
             let mut t =
-                serde_json::to_string_pretty(&json_report(&job.input.name, &placement, &check))
+                serde_json::to_string_pretty(&json_report(&job.input.name, &program, &placement, &check))
                     .into_diagnostic()?;
             t.push('\n');
             t
         }
     };
     write_stdout(&text)?;
-    Ok(if check.is_clean() { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
+    let over = totals(&check).over_limits > 0;
+    Ok(if check.is_clean() && !(args.strict_feed && over) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(exit::PROBLEMS)
+    })
+}
+
+/// How much of the report to show.
+#[derive(Clone, Copy)]
+struct View {
+    /// The paper's notation too.
+    verbose: bool,
+    /// Joint limits at the programmed feed count as problems.
+    strict_feed: bool,
 }
 
 /// Counts over the whole program.
@@ -80,15 +103,31 @@ fn totals(check: &ProgramCheck) -> Totals {
 /// At most this many findings of one kind are listed per move; the rest are counted.
 const LISTED: usize = 10;
 
-fn text_report(name: &str, points: usize, placement: &Placement, check: &ProgramCheck) -> String {
+fn text_report(
+    name: &str,
+    program: &ClProgram,
+    placement: &Placement,
+    check: &ProgramCheck,
+    view: View,
+) -> String {
     let mut out = String::new();
     let moves: usize = check.operations.iter().map(|o| o.moves.len()).sum();
+    let curves: Vec<&NurbsCurve> =
+        program.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
     let _ = writeln!(
         out,
-        "{name}: {points} CL points, {} operations, {moves} moves",
-        check.operations.len()
+        "{name}: {} CL points analysed ({} written, {} on arcs and curves), {} operations, {moves} moves{}",
+        program.points.len(),
+        program.points.iter().filter(|p| !p.generated).count(),
+        program.points.iter().filter(|p| p.generated).count(),
+        check.operations.len(),
+        if curves.is_empty() { String::new() } else { format!(", {} NURBS curves", curves.len()) }
     );
-    let _ = writeln!(out, "placement {}", placement.describe());
+    out.push_str(&placement.lines(""));
+    if view.verbose {
+        let m = placement.frame.rotation.matrix();
+        let _ = writeln!(out, "  (^wR_0 = {m:?}, ^w d = {:?} mm)", placement.frame.offset);
+    }
     for op in &check.operations {
         let radius = op
             .tool_radius
@@ -100,52 +139,93 @@ fn text_report(name: &str, points: usize, placement: &Placement, check: &Program
             op.line
         );
         for m in &op.moves {
-            move_report(&mut out, m);
+            move_report(&mut out, m, view);
         }
     }
+    for c in &curves {
+        let _ = writeln!(
+            out,
+            "NURBS curve at line {}: {} control points, sampled into {} points",
+            c.line,
+            c.control_points.len() + 1,
+            c.points.len()
+        );
+    }
     let t = totals(check);
+    let over = t.over_limits > 0;
+    let verdict = if !check.is_clean() || (view.strict_feed && over) {
+        "problems found"
+    } else if over {
+        "runs as planned, with warnings"
+    } else {
+        "clean"
+    };
     let _ = writeln!(
         out,
-        "\n{}: {} singular domains, {} points out of reach, {} joint jumps, {} moves over joint limits at the programmed feed{}; {} points outside the task workspace (a warning)",
-        if check.is_clean() { "clean" } else { "problems found" },
+        "\n{verdict}: {} singular domains, {} points out of reach, {} joint jumps{}; warnings: {} moves over a joint limit at the programmed feed, {} points outside the task workspace",
         t.domains,
         t.unreachable,
         t.jumps,
-        t.over_limits,
         if t.unsampled > 0 {
             format!(", {} moves not sampled", t.unsampled)
         } else {
             String::new()
         },
+        t.over_limits,
         t.outside
     );
     if t.domains > 0 {
         let _ = writeln!(
             out,
-            "`trimule fix` corrects the singular domains; `trimule plan` schedules the feed within the joint limits."
+            "`trimule fix` corrects the singular domains; `trimule plan` corrects them too and slows the feed where a joint limit asks."
+        );
+    } else if over {
+        let _ = writeln!(
+            out,
+            "`trimule plan` slows the feed where a joint limit asks (--strict-feed makes this a problem)."
         );
     }
     out
 }
 
-fn move_report(out: &mut String, m: &MoveCheck) {
-    let verdict = if m.has_problems() { "" } else { ": ok" };
+fn move_report(out: &mut String, m: &MoveCheck, view: View) {
+    let verdict = if m.has_problems() || m.over_limits_at_programmed_feed() { "" } else { ": ok" };
+    let feed = if m.points > 1 {
+        format!(", feed {}", feed_range(m.lowest_feed_mm_s, m.feed_mm_s))
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         out,
-        "  move {} lines {}-{} ({} points, {:.1} mm, feed {:.2} mm/s){verdict}",
+        "  move {} lines {}-{} ({} points, {:.1} mm{feed}){verdict}",
         m.move_index + 1,
         m.first_line,
         m.last_line,
         m.points,
         m.length_mm,
-        m.feed_mm_s
     );
-    for d in m.domains.iter().take(LISTED) {
+    if !m.default_feed_lines.is_empty() && m.points > 1 {
         let _ = writeln!(
             out,
-            "    singular domain: lines {}-{}, u {:.5}-{:.5}, min eps {:.3e} rad",
-            d.first_line, d.last_line, d.u_f, d.u_g, d.eps_min
+            "    note: no feed per minute in the file for {}: checked at the default feed",
+            line_list(&m.default_feed_lines)
         );
+    }
+    for d in m.domains.iter().take(LISTED) {
+        let lines = if d.first_line == d.last_line {
+            format!("line {}", d.first_line)
+        } else {
+            format!("lines {}-{}", d.first_line, d.last_line)
+        };
+        let _ = write!(
+            out,
+            "    singular: near {lines} the tool axis comes within {:.5} degrees of the robot's singular direction",
+            d.eps_min.to_degrees()
+        );
+        if view.verbose {
+            let _ = write!(out, " (u {:.5}-{:.5}, min eps {:.3e} rad)", d.u_f, d.u_g, d.eps_min);
+        }
+        out.push('\n');
     }
     for u in m.unreachable.iter().take(LISTED) {
         let _ = writeln!(out, "    out of reach: line {}: {}", u.line, u.problem);
@@ -163,8 +243,10 @@ fn move_report(out: &mut String, m: &MoveCheck) {
     for j in m.jumps.iter().take(LISTED) {
         let _ = writeln!(
             out,
-            "    joint jump: line {}: {} changes by {:.4} in one period",
-            j.line, j.joint, j.delta
+            "    joint jump near line {}: {} moves {} in one control period",
+            j.line,
+            joint_label(j.joint),
+            joint_amount(j.joint, j.delta)
         );
     }
     for (kind, count) in [
@@ -178,19 +260,14 @@ fn move_report(out: &mut String, m: &MoveCheck) {
     }
     match &m.limits {
         Some(l) if l.samples_in_violation > 0 => {
-            let worst: Vec<String> = l
-                .peaks
-                .iter()
-                .filter(|p| p.ratio() > 1.0)
-                .map(|p| format!("{} {:.1}x", p.joint, p.ratio()))
-                .collect();
             let _ = writeln!(
                 out,
-                "    joint limits at the programmed feed: {} of {} samples over (first near line {}); peak / limit: {}",
+                "    {}: at the programmed feed {}; {} of {} control periods over, the first near line {}",
+                if view.strict_feed { "joint limits" } else { "warning: joint limits" },
+                over_limits(&l.peaks),
                 l.samples_in_violation,
                 l.samples,
                 l.first_violation_line.map_or_else(|| "?".into(), |v| v.to_string()),
-                worst.join(", ")
             );
         }
         _ => {}
@@ -200,12 +277,20 @@ fn move_report(out: &mut String, m: &MoveCheck) {
     }
 }
 
-fn json_report(name: &str, placement: &Placement, check: &ProgramCheck) -> serde_json::Value {
+fn json_report(
+    name: &str,
+    program: &ClProgram,
+    placement: &Placement,
+    check: &ProgramCheck,
+) -> serde_json::Value {
     let t = totals(check);
+    let curves: Vec<&NurbsCurve> =
+        program.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
     json!({
         "file": name,
         "placement": placement.to_json(),
         "clean": check.is_clean(),
+        "curves": curves.iter().map(|c| json!({ "line": c.line, "control_points": c.control_points.len() + 1, "points": c.points.len() })).collect::<Vec<_>>(),
         "summary": {
             "singular_domains": t.domains,
             "unreachable_points": t.unreachable,
@@ -231,6 +316,9 @@ fn move_json(m: &MoveCheck) -> serde_json::Value {
         "points": m.points,
         "length_mm": m.length_mm,
         "feed_mm_s": m.feed_mm_s,
+        "lowest_feed_mm_s": m.lowest_feed_mm_s,
+        "default_feed_lines": m.default_feed_lines,
+        "over_limits_at_programmed_feed": m.over_limits_at_programmed_feed(),
         "singular_domains": m.domains.iter().map(|d| json!({
             "first_line": d.first_line, "last_line": d.last_line, "u_f": d.u_f, "u_g": d.u_g, "eps_min": d.eps_min,
         })).collect::<Vec<_>>(),

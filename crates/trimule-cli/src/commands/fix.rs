@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
 use trimule::cam::ProgramFix;
-use trimule::formats::{read_cl_csv, rewrite_cl_csv};
+use trimule::formats::{placement_comment, read_cl_csv, rewrite_cl_csv};
 use trimule::{CamJob, CamSettings};
 
 use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement};
@@ -24,6 +24,10 @@ use crate::progress::Stretches;
 /// and checked: if rounding the new axes to the file's decimals left a point in the cone, the
 /// correction is made again with a margin eight times wider (up to three times), and the
 /// summary says whether any singular domain remains.
+///
+/// A CLSF output starts with a `$$ trimule placement ...` comment that records the placement
+/// it was corrected for, in full precision: `check` and `plan` of it use that placement when
+/// none is given. The "wrote ..." line goes to standard error, as for every command.
 ///
 /// Exit status: 0 when the output has no singular domain, 3 when one remains, 1 when the
 /// file cannot be read, corrected or written.
@@ -44,7 +48,7 @@ pub(crate) struct Args {
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(global)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &program)?;
+    let placement = args.cam.placement(&job, &parsed, &program)?;
     // Rounding the new axes to the file's decimals can bring a corrected point back into the
     // cone: the written file is read back and, if need be, corrected again with a wider margin.
     let mut settings = job.settings;
@@ -58,6 +62,13 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         let (bytes, restored) = match &parsed {
             Parsed::Clsf(file) => {
                 let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
+                // The placement goes first, so that `check` and `plan` of the output place the
+                // part as it was corrected for (the first such comment counts).
+                if placement.source != "from the file" {
+                    let end = if file.text().contains("\r\n") { "\r\n" } else { "\n" };
+                    out.extend_from_slice(placement_comment(&placement.frame).as_bytes());
+                    out.extend_from_slice(end.as_bytes());
+                }
                 let summary = file
                     .write(&fix.changes, &mut out)
                     .map_err(|e| miette!("{}: {e}", job.input.name))?;
@@ -116,6 +127,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         eprint!("{summary}");
     } else {
         write_stdout(&summary)?;
+        eprintln!("wrote {}", args.output.display());
     }
     Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
 }
@@ -155,9 +167,13 @@ fn text_summary(
     margin: f64,
 ) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{name}: placement {}", placement.describe());
+    let _ = write!(out, "{name}: {}", placement.lines(""));
     if fix.moves.is_empty() {
-        let _ = writeln!(out, "no singular domain: {} written unchanged", output.display());
+        let _ = writeln!(
+            out,
+            "no singular domain: {} written with no tool axis changed",
+            output.display()
+        );
         return out;
     }
     for m in &fix.moves {
@@ -166,22 +182,21 @@ fn text_summary(
             _ => "no line changed".to_owned(),
         };
         let error = m.surface_error_mm.map_or_else(
-            || "no TLDATA radius for Eq. 36".to_owned(),
-            |e| format!("surface error {:.2} um (Eq. 36)", 1e3 * e),
+            || "no TLDATA tool radius to estimate the surface error".to_owned(),
+            |e| format!("surface error at most {:.2} um", 1e3 * e),
         );
         let _ = writeln!(
             out,
-            "  lines {}-{}: {} singular domain(s); tool axes turned by {:.4} deg at most ({:.3e} rad used); {lines}; {error}",
+            "  lines {}-{}: {} singular domain(s); tool axes turned by {:.4} degrees at most; {lines}; {error}",
             m.first_line,
             m.last_line,
             m.domains,
             m.max_axis_change.to_degrees(),
-            m.rotation_used
         );
         if m.generated_points_skipped > 0 {
             let _ = writeln!(
                 out,
-                "    {} points on CIRCLE arcs left as they are (the arcs are not rewritten)",
+                "    warning: the correction reaches {} points on CIRCLE arcs or NURBS curves, which have no GOTO to change: those records are written as they were",
                 m.generated_points_skipped
             );
         }
@@ -199,7 +214,7 @@ fn text_summary(
     };
     let _ = writeln!(
         out,
-        "{} axes changed, written to {}; the corrected path stays {margin:.0e} [eps] beyond the cone; {verdict}",
+        "{} tool axes changed, written to {}; the corrected path clears the singular cone by {margin:.0e} of its width; {verdict}",
         fix.changes.len(),
         output.display()
     );

@@ -7,3 +7,4 @@ pub(crate) mod ik;
 pub(crate) mod paper;
 pub(crate) mod plan;
 pub(crate) mod report;
+pub(crate) mod words;

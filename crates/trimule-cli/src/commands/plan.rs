@@ -11,6 +11,8 @@ use trimule::cam::ProgramPlan;
 use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement};
+use super::words::{feed_range, joint_label, line_list};
+use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_motion, write_stdout};
 use crate::progress::Stretches;
@@ -21,8 +23,13 @@ use crate::progress::Stretches;
 /// control period.
 ///
 /// Writes the joint NC program (--program) and the trajectory as CSV (--trajectory), and
-/// prints a summary: per move its cycle time, lowest feed and corrections; the peak of every
-/// joint against its limit.
+/// prints a summary: per move its cycle time, programmed and lowest feed and corrections; the
+/// peak of every joint against its limit. Every move keeps to the feed in force at each point
+/// (a FEDRAT holds from the next GOTO on); the default feed only where the file gives none.
+/// The "wrote ..." lines go to standard error.
+///
+/// Exit status: 0 when the motion keeps every limit, 3 when a sample exceeds one, 1 when the
+/// file cannot be read or planned (a point out of reach, say).
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"
@@ -47,8 +54,8 @@ pub(crate) struct Args {
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(robot_config(global)?)?;
-    let (_, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &program)?;
+    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
+    let placement = args.cam.placement(&job, &parsed, &program)?;
     let bar = Stretches::new(global.quiet, "planning");
     let plan = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)
@@ -66,6 +73,9 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         about,
         &job.config,
     )?;
+    for path in args.program.iter().chain(&args.trajectory) {
+        eprintln!("wrote {}", path.display());
+    }
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
         OutputFormat::Json => {
@@ -77,7 +87,11 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         }
     };
     write_stdout(&text)?;
-    Ok(ExitCode::SUCCESS)
+    Ok(if plan.limits.samples_in_violation == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(exit::PROBLEMS)
+    })
 }
 
 fn cycle_time(plan: &ProgramPlan) -> f64 {
@@ -86,7 +100,7 @@ fn cycle_time(plan: &ProgramPlan) -> f64 {
 
 fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{name}: placement {}", placement.describe());
+    let _ = write!(out, "{name}: {}", placement.lines(""));
     for m in &plan.moves {
         let deviation =
             m.max_deviation_mm.map_or_else(String::new, |d| format!(", max deviation {d:.4} mm"));
@@ -97,25 +111,43 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         };
         let _ = writeln!(
             out,
-            "  lines {}-{}: {:.1} mm in {:.2} s, feed {:.2} mm/s, lowest {:.3} mm/s{corrected}{deviation}",
+            "  lines {}-{}: {:.1} mm in {:.2} s, programmed feed {}, lowest planned {:.0} mm/min{corrected}{deviation}",
             m.first_line,
             m.last_line,
             m.length_mm,
             m.end_t - m.start_t,
-            m.feed_mm_s,
-            m.min_feed_mm_s
+            feed_range(m.feeds.lowest(), m.feeds.highest()),
+            60.0 * m.min_feed_mm_s
         );
+        if !m.default_feed_lines.is_empty() {
+            let _ = writeln!(
+                out,
+                "    note: no feed per minute in the file for {}: planned at the default feed",
+                line_list(&m.default_feed_lines)
+            );
+        }
     }
-    let peaks: Vec<String> =
-        plan.limits.peaks.iter().map(|p| format!("{} {:.3}", p.joint, p.ratio())).collect();
+    let peaks: Vec<String> = plan
+        .limits
+        .peaks
+        .iter()
+        .map(|p| {
+            format!(
+                "{} speed {:.0} %, acceleration {:.0} %",
+                joint_label(p.joint),
+                100.0 * p.speed / p.speed_limit,
+                100.0 * p.accel / p.accel_limit
+            )
+        })
+        .collect();
     let _ = writeln!(
         out,
-        "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; peak / limit: {}; samples over a limit: {}",
+        "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; highest use of each joint's limits: {}; samples over a limit: {}",
         plan.moves.len(),
         plan.rapids,
         plan.samples.len(),
         cycle_time(plan),
-        peaks.join(", "),
+        peaks.join("; "),
         plan.limits.samples_in_violation
     );
     out
@@ -137,6 +169,8 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "end_s": m.end_t,
             "length_mm": m.length_mm,
             "feed_mm_s": m.feed_mm_s,
+            "lowest_programmed_feed_mm_s": m.feeds.lowest(),
+            "default_feed_lines": m.default_feed_lines,
             "min_feed_mm_s": m.min_feed_mm_s,
             "singular_domains_corrected": m.domains_corrected,
             "max_deviation_mm": m.max_deviation_mm,

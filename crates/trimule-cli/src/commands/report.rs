@@ -37,8 +37,8 @@ pub(crate) struct Args {
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let config = robot_config(global)?;
     let job = args.cam.job(config.clone())?;
-    let (_, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &program)?;
+    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
+    let placement = args.cam.placement(&job, &parsed, &program)?;
     let check = job.check(global.quiet, &program, &placement)?;
     let steps = Steps::new(global.quiet, 3);
     let study = steps

@@ -98,9 +98,11 @@ pub struct MoveCheck {
 }
 
 impl MoveCheck {
-    /// Whether anything in the move needs attention: singular domains, unreachable points,
-    /// jumps, joint limits at the programmed feed (points outside the task workspace are
-    /// warnings, not problems).
+    /// Whether the robot cannot run the move as planned: singular domains, unreachable points,
+    /// jumps, or a stretch whose motion could not be formed. Joint limits exceeded at the
+    /// programmed feed are not problems (`plan` slows the feed to keep them: see
+    /// [`MoveCheck::over_limits_at_programmed_feed`]), nor are points outside the task
+    /// workspace (warnings).
     ///
     /// ```
     /// use trimule::{CamJob, CamSettings, TriMule};
@@ -118,7 +120,13 @@ impl MoveCheck {
         !self.domains.is_empty()
             || !self.unreachable.is_empty()
             || !self.jumps.is_empty()
-            || self.limits.as_ref().is_none_or(|l| l.samples_in_violation > 0)
+            || self.limits.is_none()
+    }
+
+    /// Whether the motion at the programmed feed exceeds a joint's speed or acceleration limit.
+    #[must_use]
+    pub fn over_limits_at_programmed_feed(&self) -> bool {
+        self.limits.as_ref().is_some_and(|l| l.samples_in_violation > 0)
     }
 }
 
@@ -143,7 +151,7 @@ pub struct ProgramCheck {
 }
 
 impl ProgramCheck {
-    /// Whether no move needs attention.
+    /// Whether no move has a problem ([`MoveCheck::has_problems`]).
     ///
     /// ```
     /// use trimule::{CamJob, CamSettings, TriMule};

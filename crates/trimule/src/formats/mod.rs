@@ -18,7 +18,7 @@ pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Ope
 pub use clsf::{
     AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
     Goto, Msys, ProgramOptions, Record, RecordKind, Tldata, ToolPathHeader, Units, WriteError,
-    WriteSummary, parse_clsf,
+    StoredPlacement, WriteSummary, parse_clsf, placement_comment,
 };
 pub use error::ParseError;
 pub use joint_program::{

@@ -39,10 +39,16 @@
 //!   the generated points keep the tool axis of the arc's start. The
 //!   generated points are for analysis only: the `CIRCLE` record and its `GOTO` are written
 //!   back unchanged, and generated points cannot be changed.
-//! - **NURBS.** `NURBS/`, `KNOT/` and `CNTRL/` are parsed and kept as records, and the
-//!   program view reports each curve unexpanded ([`crate::formats::UnexpandedCurve`]): NX does not
-//!   write the degree, and no reference defines how to complete the knot vector, so
-//!   evaluating the curve would be a guess.
+//! - **NURBS.** `NURBS/`, `KNOT/` and `CNTRL/` are parsed and kept as records; the program
+//!   view reads each curve as a clamped cubic that starts at the tool position (the reading,
+//!   checked on the NX reference file, is in [`crate::formats::Nurbs`]) and samples it into
+//!   generated points at the chord tolerance, with the tool axis and feed of the point before
+//!   it ([`crate::formats::NurbsCurve`] keeps the records' numbers and the points' range).
+//!   Like arc points, they are never written back.
+//! - **CIRCLE with 6 numbers** (SolidWorks CAM): centre and axis only; the radius is the
+//!   tool's distance from the axis where the arc starts.
+//! - **Placement.** A `$$ trimule placement ...` comment records the placement a file was
+//!   corrected for ([`placement_comment`], [`ClsfFile::placement`]).
 //! - **Writer number format.** A changed axis is written with the decimals of the fields it
 //!   replaces; a 3-number `GOTO` that gains an axis copies the decimals of the original axis
 //!   in effect (the last 6-number `GOTO`), else of the file's first 6-number `GOTO`, else 7.
@@ -52,6 +58,7 @@ mod arc;
 mod frame;
 mod lexer;
 mod number;
+mod placement;
 mod program;
 mod records;
 mod writer;
@@ -59,6 +66,7 @@ mod writer;
 use std::io::Write;
 
 pub use frame::Frame;
+pub use placement::{StoredPlacement, placement_comment};
 pub use program::{DEFAULT_CHORD_TOLERANCE_MM, ProgramOptions};
 pub use records::{
     Circle, Cntrl, FeedRate, FeedUnit, Goto, Msys, Record, RecordKind, Tldata, ToolPathHeader,
@@ -197,8 +205,8 @@ impl<'a> ClsfFile<'a> {
     }
 
     /// The program-level view: operations, moves split at RAPIDs, CL points in mm in the
-    /// program frame, `CIRCLE` arcs expanded at the options' chord tolerance, NURBS curves
-    /// reported unexpanded.
+    /// program frame, `CIRCLE` arcs and `NURBS/` curves sampled into points at the options'
+    /// chord tolerance.
     ///
     /// # Errors
     /// [`ParseError`] for a program that does not hold together: a `CIRCLE` not followed by

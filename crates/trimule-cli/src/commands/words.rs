@@ -1,0 +1,60 @@
+//! How the CAM commands name things for a CAM programmer: joints by their letters in the joint
+//! program, amounts in millimetres and degrees, speed and acceleration said in words.
+
+use trimule::motion::JointPeak;
+use trimule::robot::Joint;
+
+/// The joint as the joint program names it: legs U V W (q1 q2 q3), C (theta4), A (theta5).
+pub(crate) fn joint_label(joint: Joint) -> &'static str {
+    match joint {
+        Joint::Q1 => "leg U",
+        Joint::Q2 => "leg V",
+        Joint::Q3 => "leg W",
+        Joint::Theta4 => "C axis",
+        Joint::Theta5 => "A axis",
+    }
+}
+
+/// A joint's change in its own unit: mm for a leg, degrees for the wrist.
+pub(crate) fn joint_amount(joint: Joint, value: f64) -> String {
+    match joint {
+        Joint::Q1 | Joint::Q2 | Joint::Q3 => format!("{value:.3} mm"),
+        Joint::Theta4 | Joint::Theta5 => format!("{:.3} degrees", value.to_degrees()),
+    }
+}
+
+/// The joints over a limit, with which limit: "leg U speed 1.4 times its limit, C axis
+/// acceleration 3.8 times its limit".
+pub(crate) fn over_limits(peaks: &[JointPeak]) -> String {
+    let mut parts = Vec::new();
+    for p in peaks {
+        let speed = p.speed / p.speed_limit;
+        let accel = p.accel / p.accel_limit;
+        let label = joint_label(p.joint);
+        if speed > 1.0 {
+            parts.push(format!("{label} speed {speed:.1} times its limit"));
+        }
+        if accel > 1.0 {
+            parts.push(format!("{label} acceleration {accel:.1} times its limit"));
+        }
+    }
+    parts.join(", ")
+}
+
+/// A feed range in mm/min, as CAM systems write it: "250 mm/min" or "125-8565 mm/min".
+pub(crate) fn feed_range(lowest_mm_s: f64, highest_mm_s: f64) -> String {
+    let (lo, hi) = (lowest_mm_s * 60.0, highest_mm_s * 60.0);
+    if (hi - lo).abs() < 0.05 { format!("{hi:.0} mm/min") } else { format!("{lo:.0}-{hi:.0} mm/min") }
+}
+
+/// Lines where the default feed was used, shortened: "lines 3, 7, 9 and 12 more".
+pub(crate) fn line_list(lines: &[u64]) -> String {
+    let shown: Vec<String> = lines.iter().take(5).map(u64::to_string).collect();
+    let more = lines.len().saturating_sub(5);
+    let word = if lines.len() == 1 { "line" } else { "lines" };
+    if more > 0 {
+        format!("{word} {} and {more} more", shown.join(", "))
+    } else {
+        format!("{word} {}", shown.join(", "))
+    }
+}
