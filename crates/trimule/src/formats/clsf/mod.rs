@@ -28,8 +28,10 @@
 //!   the numbers as written.
 //! - **Moves.** A RAPID `GOTO` ends the current move and starts the next one. `GOHOME/`
 //!   and `FROM/` (kept as other records) end the move too, since the tool leaves the path;
-//!   between `CYCLE/...` and `CYCLE/OFF` every `GOTO` is a hole reached by positioning, so
-//!   each starts its own move, marked rapid.
+//!   between `CYCLE/...` and `CYCLE/OFF` every `GOTO` is a hole's top, and the program view
+//!   holds the cycle's motion there instead (positioning rapid, feed to depth, pecks,
+//!   retract: the reading per cycle type is in `cycle.rs`); `TAP`, `BORE` and unknown cycles
+//!   are refused with the reason.
 //! - **Feeds.** `FEDRAT` is modal across the file. A bare number is per minute in the file's
 //!   units.
 //! - **CIRCLE.** The program view expands each arc into points at a chord tolerance
@@ -55,6 +57,7 @@
 //!   No field gets fewer than 4 decimals, and `-0.000` is written `0.000`.
 
 mod arc;
+mod cycle;
 mod frame;
 mod lexer;
 mod number;

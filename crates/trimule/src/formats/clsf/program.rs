@@ -9,6 +9,7 @@ use crate::formats::cl_program::{
 };
 
 use super::arc::{Arc, ArcError, interior_points};
+use super::cycle::Cycle;
 use super::frame::Frame;
 use super::records::{Circle, FeedRate, FeedUnit, Record, RecordKind, Units};
 
@@ -86,8 +87,8 @@ struct Builder<'r> {
     tool_diameter: Option<f64>,
     corner_radius: Option<f64>,
     rapid: bool,
-    /// Between `CYCLE/...` and `CYCLE/OFF`.
-    in_cycle: bool,
+    /// The canned cycle between `CYCLE/...` and `CYCLE/OFF`.
+    cycle: Option<Cycle>,
     circle: Option<(usize, Circle)>,
     curve: Option<OpenCurve>,
     /// The tool position, mm, program frame: the last point or the end of the last curve.
@@ -118,7 +119,7 @@ pub(crate) fn build(
         tool_diameter: None,
         corner_radius: None,
         rapid: false,
-        in_cycle: false,
+        cycle: None,
         circle: None,
         curve: None,
         position: None,
@@ -144,10 +145,9 @@ impl Builder<'_> {
                     self.rapid = false;
                     self.position = None;
                 } else if word.eq_ignore_ascii_case("CYCLE") {
-                    let off = record.raw.split_once('/').is_some_and(|(_, p)| {
-                        p.trim_start().get(..3).is_some_and(|w| w.eq_ignore_ascii_case("OFF"))
-                    });
-                    self.in_cycle = !off;
+                    self.no_pending_circle(line)?;
+                    self.close_curve()?;
+                    self.cycle = Cycle::read(record.raw, line, self.units.to_mm())?;
                 }
             }
             RecordKind::Fedrat(f) => self.feed = Some(self.feed_of(*f)),
@@ -188,10 +188,18 @@ impl Builder<'_> {
                     axis,
                     axis_source,
                     feed: self.feed,
-                    // In a canned cycle each GOTO is a hole, reached by positioning.
-                    rapid: std::mem::take(&mut self.rapid) || self.in_cycle,
+                    rapid: std::mem::take(&mut self.rapid),
                     generated: false,
                 };
+                if let Some(cycle) = self.cycle {
+                    if self.circle.is_some() {
+                        return Err(ParseError::at_line(
+                            line,
+                            "GOTO in a canned cycle cannot end a CIRCLE: expected CYCLE/OFF before the arc",
+                        ));
+                    }
+                    return self.hole(&cycle, &point);
+                }
                 if let Some((circle_index, circle)) = self.circle.take() {
                     self.arc(circle_index, &circle, &point)?;
                 }
@@ -399,6 +407,31 @@ impl Builder<'_> {
                 },
                 line,
             );
+        }
+        Ok(())
+    }
+
+    /// The motion of a canned cycle at one hole, whose top is `top` ([`Cycle::motion`]): every
+    /// point generated, since the `GOTO` gives only the top.
+    fn hole(&mut self, cycle: &Cycle, top: &ClPoint) -> Result<(), ParseError> {
+        let motion = cycle.motion();
+        if self.generated + motion.len() > MAX_GENERATED_POINTS {
+            return Err(ParseError::at_line(
+                top.line,
+                format!("canned cycles: more than {MAX_GENERATED_POINTS} points of motion"),
+            ));
+        }
+        self.generated += motion.len();
+        let a = top.axis.normalize();
+        for (height, rapid) in motion {
+            let point = ClPoint {
+                position: top.position + a * height,
+                feed: cycle.feed.or(top.feed),
+                rapid,
+                generated: true,
+                ..*top
+            };
+            self.push(point, top.line);
         }
         Ok(())
     }
