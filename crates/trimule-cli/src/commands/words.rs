@@ -47,13 +47,25 @@ pub(crate) fn feed_range(lowest_mm_s: f64, highest_mm_s: f64) -> String {
     if (hi - lo).abs() < 0.05 { format!("{hi:.0} mm/min") } else { format!("{lo:.0}-{hi:.0} mm/min") }
 }
 
-/// Lines where the default feed was used, shortened: "lines 3, 7, 9 and 12 more".
+/// Lines as ranges, at most five of them: "lines 2-395", "line 7", "lines 3, 7-9 and 4 more
+/// ranges".
 pub(crate) fn line_list(lines: &[u64]) -> String {
-    let shown: Vec<String> = lines.iter().take(5).map(u64::to_string).collect();
-    let more = lines.len().saturating_sub(5);
+    let mut ranges: Vec<(u64, u64)> = Vec::new();
+    for &l in lines {
+        match ranges.last_mut() {
+            Some(r) if l == r.1 + 1 => r.1 = l,
+            _ => ranges.push((l, l)),
+        }
+    }
+    let shown: Vec<String> = ranges
+        .iter()
+        .take(5)
+        .map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}-{b}") })
+        .collect();
     let word = if lines.len() == 1 { "line" } else { "lines" };
+    let more = ranges.len().saturating_sub(5);
     if more > 0 {
-        format!("{word} {} and {more} more", shown.join(", "))
+        format!("{word} {} and {more} more ranges", shown.join(", "))
     } else {
         format!("{word} {}", shown.join(", "))
     }

@@ -46,8 +46,13 @@ fn check_reports_the_singular_domain_with_exit_status_3() {
     assert_eq!(v["placement"]["source"], "given");
     // The text report names the lines too.
     trimule().arg("check").arg(arc()).args(PAPER).assert().code(3).stdout(
-        predicate::str::contains("singular domain: lines 57-57")
-            .and(predicate::str::contains("problems found")),
+        predicate::str::contains("singular: near line 57 the tool axis comes within 0.00000 degrees")
+            .and(predicate::str::contains("problems found"))
+            .and(predicate::str::contains("u 0.").not()),
+    );
+    // The paper's notation only with --verbose.
+    trimule().arg("check").arg(arc()).args(PAPER).arg("--verbose").assert().code(3).stdout(
+        predicate::str::contains("(u 0.").and(predicate::str::contains("min eps")),
     );
 }
 
@@ -70,6 +75,9 @@ fn fix_then_check_finds_no_singular_domain() {
     assert!(v["corrections"][0]["surface_error_mm"].as_f64().unwrap() < 0.01);
     let (before, after) =
         (std::fs::read_to_string(arc()).unwrap(), std::fs::read_to_string(&out).unwrap());
+    // The first line records the placement the file was corrected for; the rest follows.
+    let (placement, after) = after.split_once('\n').unwrap();
+    assert!(placement.starts_with("$$ trimule placement rotation=-1,0,0,0,1,0,0,0,-1 offset=0,0,1350"));
     for (k, (a, b)) in before.lines().zip(after.lines()).enumerate() {
         if a != b {
             assert!(lines.contains(&(k as u64 + 1)), "line {} changed", k + 1);
@@ -78,9 +86,16 @@ fn fix_then_check_finds_no_singular_domain() {
     let (code, v) = json(trimule().arg("check").arg(&out).args(PAPER).args(["--format", "json"]));
     assert_eq!(v["summary"]["singular_domains"], 0);
     assert_eq!(v["summary"]["joint_jumps"], 0);
-    // What remains is the constant feed's joint speeds near the singular pass.
-    assert_eq!(code, 3);
+    // What remains is the constant feed's joint speeds near the singular pass: a warning,
+    // which --strict-feed makes a problem.
+    assert_eq!(code, 0);
     assert_eq!(v["summary"]["moves_over_limits"], 1);
+    trimule().arg("check").arg(&out).args(PAPER).arg("--strict-feed").assert().code(3);
+    // Without a placement, the check of the fixed file uses the one it records.
+    let (code, v) = json(trimule().arg("check").arg(&out).args(["--format", "json"]));
+    assert_eq!((code, v["summary"]["singular_domains"].as_u64()), (0, Some(0)));
+    assert_eq!(v["placement"]["source"], "from the file");
+    assert_eq!(v["placement"]["offset_mm"], serde_json::json!([0.0, 0.0, 1350.0]));
 }
 
 #[test]
@@ -95,8 +110,13 @@ fn fix_on_a_clean_file_writes_it_unchanged() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("written unchanged"));
-    assert_eq!(std::fs::read(&input).unwrap(), std::fs::read(&out).unwrap());
+        .stdout(predicate::str::contains("written with no tool axis changed"))
+        .stderr(predicate::str::contains(format!("wrote {}", out.display())));
+    // The placement comment, then the file byte for byte.
+    let written = std::fs::read(&out).unwrap();
+    let end = written.iter().position(|&b| b == b'\n').unwrap();
+    assert!(written.starts_with(b"$$ trimule placement rotation="));
+    assert_eq!(std::fs::read(&input).unwrap(), &written[end + 1..]);
 }
 
 #[test]

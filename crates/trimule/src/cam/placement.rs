@@ -164,24 +164,50 @@ pub fn auto_placement_detail<R: Robot>(robot: &R, program: &ClProgram) -> AutoPl
     }
 }
 
-/// Groups of tool axes more than 30 degrees apart; empty when there is only one. At most 16
-/// groups are kept apart (further axes join the nearest), so the work stays linear.
+/// Groups of tool axes with no axis of one within 30 degrees of an axis of another (single
+/// linkage): a 5-axis sweep is one group however far it turns, two setups are two. Axes are
+/// first binned on a 0.05 grid of their components (about 3 degrees), so the linkage works
+/// on at most some thousands of bins whatever the size of the program. Empty when there is
+/// only one group.
 fn setups(program: &ClProgram) -> Vec<Setup> {
-    let mut groups: Vec<Setup> = Vec::new();
+    let mut bins: Vec<Setup> = Vec::new();
+    let mut index = std::collections::HashMap::new();
     for p in program.points.iter().filter(|p| !p.generated) {
         let axis = p.axis.normalize();
-        let angle = |g: &Setup| g.axis.angle(&axis);
-        let nearest = groups
-            .iter()
-            .enumerate()
-            .min_by(|a, b| angle(a.1).total_cmp(&angle(b.1)))
-            .map(|(k, g)| (k, angle(g)));
-        match nearest {
-            Some((k, a)) if a <= SETUP_SEPARATION_RAD || groups.len() == 16 => {
-                groups[k].points += 1;
-            }
-            _ => groups.push(Setup { axis, first_line: p.line, points: 1 }),
+        #[allow(clippy::cast_possible_truncation)]
+        let key = (axis * 20.0).map(|v| v.round() as i32);
+        let k = *index.entry((key.x, key.y, key.z)).or_insert_with(|| {
+            bins.push(Setup { axis, first_line: p.line, points: 0 });
+            bins.len() - 1
+        });
+        bins[k].points += 1;
+    }
+    // Union-find over the bins.
+    let mut parent: Vec<usize> = (0..bins.len()).collect();
+    fn root(parent: &mut [usize], mut k: usize) -> usize {
+        while parent[k] != k {
+            parent[k] = parent[parent[k]];
+            k = parent[k];
         }
+        k
+    }
+    for a in 0..bins.len() {
+        for b in a + 1..bins.len() {
+            if bins[a].axis.angle(&bins[b].axis) <= SETUP_SEPARATION_RAD {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                parent[ra.max(rb)] = ra.min(rb);
+            }
+        }
+    }
+    let mut groups: Vec<Setup> = Vec::new();
+    let mut group_of = std::collections::HashMap::new();
+    for k in 0..bins.len() {
+        let r = root(&mut parent, k);
+        let g = *group_of.entry(r).or_insert_with(|| {
+            groups.push(Setup { points: 0, ..bins[r] });
+            groups.len() - 1
+        });
+        groups[g].points += bins[k].points;
     }
     if groups.len() > 1 { groups } else { Vec::new() }
 }

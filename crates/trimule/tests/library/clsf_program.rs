@@ -74,8 +74,9 @@ fn circles_are_expanded_and_nurbs_reported() {
     assert_eq!(floor.moves.len(), 2);
     let cut = &floor.moves[0];
     let pts = p.points_of(&cut.points);
-    let generated: Vec<&ClPoint> = pts.iter().filter(|q| q.generated).collect();
-    assert!(generated.iter().all(|q| q.record == 46 || q.record == 48));
+    let generated: Vec<&ClPoint> =
+        pts.iter().filter(|q| q.generated && (q.record == 46 || q.record == 48)).collect();
+    assert!(pts.iter().filter(|q| q.generated).all(|q| [46, 48, 52].contains(&q.record)));
     assert!(
         generated.iter().all(|q| (q.position - Vector3::new(0.0, 0.0, 5.0)).norm() - 10.0 < 1e-9)
     );
@@ -101,7 +102,14 @@ fn circles_are_expanded_and_nurbs_reported() {
     assert_eq!(c.control_points.len(), 6);
     assert_eq!(c.control_points[5], Vector3::new(20.0, 0.0, 5.0));
     assert_eq!(c.weights, None);
-    assert_eq!(p.points[c.after + 1].record, 60);
+    // The curve is sampled into points of the move, right after the point it starts from;
+    // its last point is its last control point, and the GOTO of record 60 follows.
+    assert_eq!(c.points.start, c.after + 1);
+    let on_curve = p.points_of(&c.points);
+    assert!(on_curve.len() > 4 && on_curve.iter().all(|q| q.generated && q.record == 52));
+    assert_eq!(on_curve.last().unwrap().position, Vector3::new(20.0, 0.0, 5.0));
+    assert!(on_curve.iter().all(|q| q.axis == p.points[c.after].axis && q.line == 54));
+    assert_eq!(p.points[c.points.end].record, 60);
 }
 
 /// Checks the arc points between two written points: on the circle, clockwise about the
@@ -201,16 +209,23 @@ fn bare_gotos_are_one_unnamed_operation() {
     let drill = program(&fixture("drill.cls"), &ProgramOptions::default());
     // FROM sets no point: the first GOTO has the default axis.
     assert_eq!(drill.points[0].axis_source, AxisSource::Default);
-    // Each hole of the CYCLE is its own move, reached by positioning; GOHOME ends the last.
-    let moves: Vec<Vec<(usize, bool)>> = drill.operations[0]
+    // CYCLE/DRILL,DEPTH,12,MMPM,80,CLEAR,3 at each hole: a rapid to 3 mm above its top, the
+    // feed at 80 mm/min to 12 mm below it along the tool axis, a rapid back; GOHOME ends the
+    // last move.
+    let moves: Vec<Vec<(usize, bool, f64)>> = drill.operations[0]
         .moves
         .iter()
-        .map(|m| drill.points_of(&m.points).iter().map(|q| (q.record, q.rapid)).collect())
+        .map(|m| drill.points_of(&m.points).iter().map(|q| (q.record, q.rapid, q.position.z)).collect())
         .collect();
-    assert_eq!(
-        moves,
-        [vec![(5, true)], vec![(8, true)], vec![(9, true)], vec![(10, true)], vec![(13, true)]]
-    );
+    let hole = |r: usize| [vec![(r, true, 8.0), (r, false, -7.0)], vec![(r, true, 8.0)]];
+    let mut expected = vec![vec![(5, true, 5.0)]];
+    for r in [8, 9, 10] {
+        expected.extend(hole(r));
+    }
+    expected.push(vec![(13, true, 50.0)]);
+    assert_eq!(moves, expected);
+    let feeds: Vec<_> = drill.points.iter().filter(|q| q.generated && !q.rapid).map(|q| q.feed).collect();
+    assert!(feeds.len() == 3 && feeds.iter().all(|f| *f == Some(Feed::PerMinute(80.0))));
 }
 
 #[test]

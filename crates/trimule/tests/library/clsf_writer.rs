@@ -66,10 +66,12 @@ fn only_changed_lines_differ_and_keep_their_format() {
     // Read back: the changed points have the new axes, every other point is as before.
     let after = program(&out);
     assert_eq!(after.points.len(), before.points.len());
-    for (a, b) in after.points.iter().zip(&before.points) {
+    for (k, (a, b)) in after.points.iter().zip(&before.points).enumerate() {
         assert_eq!((a.record, a.position), (b.record, b.position));
         match changes.iter().find(|c| c.record == a.record) {
             Some(c) => assert!((a.axis - c.axis).norm() < 1e-7, "{a:?}"),
+            // A point on a curve or an arc inherits the axis of the point before it.
+            None if a.generated => assert_eq!(a.axis, after.points[k - 1].axis),
             None if restored.contains(&a.record) => assert_eq!(a.axis, b.axis),
             None => assert_eq!((a.axis, a.axis_source), (b.axis, b.axis_source)),
         }
