@@ -154,6 +154,14 @@ const CORPUS: &[(&str, &str)] = &[
     ("nan.cls", "line 3, column 6: GOTO: x = \"NaN\" is not a finite number"),
     ("nul_byte.cls", "line 3, column 11: control character U+0000: expected text, not binary data"),
     (
+        "cycle_tap.cls",
+        "line 3: CYCLE/TAP is refused: tapping synchronises the feed with the spindle, which a joint program cannot command; expand it in the CAM system or drop it",
+    ),
+    (
+        "nurbs_control_point_count.cls",
+        "line 6: NURBS/ at line 2: 2 KNOT/ values and 3 CNTRL/ points: a cubic curve from the tool position needs 4 CNTRL/ points for 2 knots",
+    ),
+    (
         "nurbs_without_cntrl.cls",
         "line 3: NURBS/ at line 2 ends without CNTRL/ points: expected KNOT/ and CNTRL/ records",
     ),
