@@ -2,6 +2,7 @@
 //! `report_browser` drives the HTML report in headless Chromium.
 
 mod cam;
+mod cam_programs;
 mod kinematics;
 mod paper;
 mod report_browser;
