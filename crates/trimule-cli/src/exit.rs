@@ -4,6 +4,9 @@
 /// The command could not do its job: bad input, an unreadable file, an invalid option.
 pub(crate) const ERROR: u8 = 1;
 
-/// The command did its job and found problems the robot cannot run as they are (singular
-/// domains, points out of reach, limits exceeded): `check` reports them, `fix` leaves some.
+/// The command did its job and found what the robot cannot run as planned: singular domains,
+/// points out of reach, joint jumps (`check`), singular domains left (`fix`), a limit the plan
+/// could not meet or a stretch it could not plan (`plan`). Joint limits exceeded at the
+/// programmed feed are only a warning of `check`, since `plan` slows the feed to keep them,
+/// unless `check --strict-feed`.
 pub(crate) const PROBLEMS: u8 = 3;

@@ -28,8 +28,9 @@ use crate::progress::Stretches;
 /// (a FEDRAT holds from the next GOTO on); the default feed only where the file gives none.
 /// The "wrote ..." lines go to standard error.
 ///
-/// Exit status: 0 when the motion keeps every limit, 3 when a sample exceeds one, 1 when the
-/// file cannot be read or planned (a point out of reach, say).
+/// Exit status: 0 when the motion keeps every limit, 3 when the robot cannot run the program
+/// as planned (a sample over a limit, a point out of reach, a stretch that cannot be corrected
+/// or scheduled; nothing is written then), 1 when the file cannot be read.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"
@@ -57,10 +58,18 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &parsed, &program)?;
     let bar = Stretches::new(global.quiet, "planning");
-    let plan = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
+    let plan = match CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)
         .plan(args.simulate)
-        .map_err(|e| miette!("{}: {e}", job.input.name))?;
+    {
+        Ok(plan) => plan,
+        Err(e) => {
+            // The file read well: what fails now is the robot, which cannot run it as planned.
+            drop(bar);
+            eprintln!("{:?}", miette!("{}: {e}", job.input.name));
+            return Ok(ExitCode::from(exit::PROBLEMS));
+        }
+    };
     let about = vec![
         format!("joint program of {}", job.input.name),
         format!("one block every {} s; feed scheduled within the joint limits", args.cam.period),

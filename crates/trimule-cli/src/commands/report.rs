@@ -84,6 +84,43 @@ fn page(
         "",
     );
     row("placement", placement.describe(), "[1]");
+    for n in &placement.notes {
+        row("placement note", n.clone(), "");
+    }
+    let curves: Vec<String> = program
+        .operations
+        .iter()
+        .flat_map(|o| &o.moves)
+        .flat_map(|m| &m.curves)
+        .map(|c| format!("line {} ({} points)", c.line, c.points.len()))
+        .collect();
+    if !curves.is_empty() {
+        row(
+            "NURBS curves, sampled into points",
+            format!("{}: {}", curves.len(), curves.join(", ")),
+            "",
+        );
+    }
+    let feeds = moves.iter().filter(|m| m.points > 1);
+    let (lo, hi) = feeds.clone().fold((f64::INFINITY, 0.0f64), |(lo, hi), m| {
+        (lo.min(m.lowest_feed_mm_s), hi.max(m.feed_mm_s))
+    });
+    if hi > 0.0 {
+        let defaulted: usize = feeds.map(|m| m.default_feed_lines.len()).sum();
+        row(
+            "programmed feeds",
+            format!(
+                "{}{}",
+                super::words::feed_range(lo, hi),
+                if defaulted > 0 {
+                    format!("; the default feed on {defaulted} lines without one")
+                } else {
+                    String::new()
+                }
+            ),
+            "",
+        );
+    }
     let domain_lines: Vec<String> = moves
         .iter()
         .flat_map(|m| &m.domains)
@@ -119,7 +156,7 @@ fn page(
     );
     let mut figures = Vec::new();
     let mut notes = vec![
-        "Given by --workpiece-rotation and --workpiece-offset, the robot configuration's [workpiece], or automatic: the mean CAM axis turned onto +z0 and the bounding box centred on the task workspace.".to_owned(),
+        "Given by --workpiece-rotation and --workpiece-offset, the file's $$ trimule placement comment (written by fix), the robot configuration's [workpiece], or automatic: the mean CAM axis turned onto +z0, the bounding box centred on the task workspace, turned or tilted if need be to keep every point 5 degrees from the singular axis.".to_owned(),
         "Our reading of Table 2: a cylinder for the wrist centre P; outside it the legs are still within their stroke.".to_owned(),
     ];
     if let Some(f) = study {
