@@ -159,7 +159,10 @@ fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
     let plain = auto.plain_min_cone_angle_rad.unwrap_or(0.0).to_degrees();
     if auto.turn_rad != 0.0 || auto.tilt_rad != 0.0 {
         let how = if auto.tilt_rad == 0.0 {
-            format!("turned the part {:.0} degrees about the robot's vertical", auto.turn_rad.to_degrees())
+            format!(
+                "turned the part {:.0} degrees about the robot's vertical",
+                auto.turn_rad.to_degrees()
+            )
         } else {
             format!("tilted the part {:.1} degrees", auto.tilt_rad.to_degrees())
         };
@@ -273,7 +276,11 @@ impl CamArgs {
                     }),
                     None => {
                         let auto = auto_placement_detail(&job.robot, program);
-                        Ok(Placement { frame: auto.frame, source: "automatic", notes: auto_notes(&auto) })
+                        Ok(Placement {
+                            frame: auto.frame,
+                            source: "automatic",
+                            notes: auto_notes(&auto),
+                        })
                     }
                 }
             }

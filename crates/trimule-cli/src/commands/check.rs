@@ -51,9 +51,13 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             text_report(&job.input.name, &program, &placement, &check, view)
         }
         OutputFormat::Json => {
-            let mut t =
-                serde_json::to_string_pretty(&json_report(&job.input.name, &program, &placement, &check))
-                    .into_diagnostic()?;
+            let mut t = serde_json::to_string_pretty(&json_report(
+                &job.input.name,
+                &program,
+                &placement,
+                &check,
+            ))
+            .into_diagnostic()?;
             t.push('\n');
             t
         }

@@ -44,7 +44,11 @@ pub(crate) fn over_limits(peaks: &[JointPeak]) -> String {
 /// A feed range in mm/min, as CAM systems write it: "250 mm/min" or "125-8565 mm/min".
 pub(crate) fn feed_range(lowest_mm_s: f64, highest_mm_s: f64) -> String {
     let (lo, hi) = (lowest_mm_s * 60.0, highest_mm_s * 60.0);
-    if (hi - lo).abs() < 0.05 { format!("{hi:.0} mm/min") } else { format!("{lo:.0}-{hi:.0} mm/min") }
+    if (hi - lo).abs() < 0.05 {
+        format!("{hi:.0} mm/min")
+    } else {
+        format!("{lo:.0}-{hi:.0} mm/min")
+    }
 }
 
 /// Lines as ranges, at most five of them: "lines 2-395", "line 7", "lines 3, 7-9 and 4 more

@@ -46,14 +46,21 @@ fn check_reports_the_singular_domain_with_exit_status_3() {
     assert_eq!(v["placement"]["source"], "given");
     // The text report names the lines too.
     trimule().arg("check").arg(arc()).args(PAPER).assert().code(3).stdout(
-        predicate::str::contains("singular: near line 57 the tool axis comes within 0.00000 degrees")
-            .and(predicate::str::contains("problems found"))
-            .and(predicate::str::contains("u 0.").not()),
+        predicate::str::contains(
+            "singular: near line 57 the tool axis comes within 0.00000 degrees",
+        )
+        .and(predicate::str::contains("problems found"))
+        .and(predicate::str::contains("u 0.").not()),
     );
     // The paper's notation only with --verbose.
-    trimule().arg("check").arg(arc()).args(PAPER).arg("--verbose").assert().code(3).stdout(
-        predicate::str::contains("(u 0.").and(predicate::str::contains("min eps")),
-    );
+    trimule()
+        .arg("check")
+        .arg(arc())
+        .args(PAPER)
+        .arg("--verbose")
+        .assert()
+        .code(3)
+        .stdout(predicate::str::contains("(u 0.").and(predicate::str::contains("min eps")));
 }
 
 #[test]
@@ -77,7 +84,9 @@ fn fix_then_check_finds_no_singular_domain() {
         (std::fs::read_to_string(arc()).unwrap(), std::fs::read_to_string(&out).unwrap());
     // The first line records the placement the file was corrected for; the rest follows.
     let (placement, after) = after.split_once('\n').unwrap();
-    assert!(placement.starts_with("$$ trimule placement rotation=-1,0,0,0,1,0,0,0,-1 offset=0,0,1350"));
+    assert!(
+        placement.starts_with("$$ trimule placement rotation=-1,0,0,0,1,0,0,0,-1 offset=0,0,1350")
+    );
     for (k, (a, b)) in before.lines().zip(after.lines()).enumerate() {
         if a != b {
             assert!(lines.contains(&(k as u64 + 1)), "line {} changed", k + 1);

@@ -66,8 +66,8 @@ fn nurbs_curves_are_listed_and_planned() {
 
 #[test]
 fn a_tapping_cycle_is_refused_with_its_reason() {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trimule/tests/fixtures/malformed/cycle_tap.cls");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../trimule/tests/fixtures/malformed/cycle_tap.cls");
     trimule().arg("check").arg(&path).assert().code(1).stderr(
         predicate::str::contains("line 3").and(predicate::str::contains("CYCLE/TAP is refused")),
     );

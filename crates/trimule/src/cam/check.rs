@@ -1,8 +1,8 @@
 //! `check`: what a program asks of the robot, move by move.
 
+use crate::cam::StretchFeeds;
 use crate::cam::{CamError, CamJob, CamSettings};
 use crate::formats::ClProgram;
-use crate::cam::StretchFeeds;
 use crate::motion::{
     ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
 };

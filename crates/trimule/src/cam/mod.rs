@@ -23,7 +23,9 @@ pub use error::CamError;
 pub use feeds::StretchFeeds;
 pub use fix::{MoveFix, ProgramFix};
 pub use job::CamJob;
-pub use placement::{AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail};
+pub use placement::{
+    AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
+};
 pub use plan::{PlannedMove, ProgramPlan, joint_rapid};
 pub use segments::{PathSegment, path_segments};
 pub use study::StretchStudy;

@@ -152,7 +152,8 @@ pub fn auto_placement_detail<R: Robot>(robot: &R, program: &ClProgram) -> AutoPl
             break;
         }
     }
-    let (turn_rad, tilt_rad, frame, min_cone_angle_rad) = best.unwrap_or((0.0, 0.0, place(plain), None));
+    let (turn_rad, tilt_rad, frame, min_cone_angle_rad) =
+        best.unwrap_or((0.0, 0.0, place(plain), None));
     AutoPlacement {
         frame,
         turn_rad,

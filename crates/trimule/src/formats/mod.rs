@@ -17,8 +17,8 @@ pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
 pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation};
 pub use clsf::{
     AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
-    Goto, Msys, ProgramOptions, Record, RecordKind, Tldata, ToolPathHeader, Units, WriteError,
-    StoredPlacement, WriteSummary, parse_clsf, placement_comment,
+    Goto, Msys, ProgramOptions, Record, RecordKind, StoredPlacement, Tldata, ToolPathHeader, Units,
+    WriteError, WriteSummary, parse_clsf, placement_comment,
 };
 pub use error::ParseError;
 pub use joint_program::{

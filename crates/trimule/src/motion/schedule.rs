@@ -2,8 +2,8 @@
 //! inverse kinematics, checked at the control period.
 
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, GridPoint, MotionError, Schedule, ScheduleLimits,
-    Trapezoid, time_optimal_schedule_with_feeds,
+    ArcLength, FeedProfile, FeedSteps, GridPoint, MotionError, Schedule, ScheduleLimits, Trapezoid,
+    time_optimal_schedule_with_feeds,
 };
 use crate::path::ToolPath;
 use crate::robot::{Joints, Robot};
@@ -209,7 +209,8 @@ fn build_grid<R: Robot>(
     let mut grid = vec![derivatives(0.0)?];
     while grid[grid.len() - 1].s < length {
         let here = grid[grid.len() - 1];
-        let stop = stops.get(stops.partition_point(|&c| c <= here.s)).map_or(length, |&c| c.min(length));
+        let stop =
+            stops.get(stops.partition_point(|&c| c <= here.s)).map_or(length, |&c| c.min(length));
         let mut step = step_for(&here).max(min_step);
         let next = loop {
             let candidate = derivatives((here.s + step).min(stop))?;
@@ -295,14 +296,17 @@ pub fn programmed_feed_profile(
         return Ok(Box::new(Trapezoid::try_new(length, feeds.at(0.0), path_accel)?));
     }
     let step = (length / 1e5).max(0.1);
-    let mut s: Vec<f64> = feeds.changes().iter().copied().filter(|&c| c > 0.0 && c < length).collect();
+    let mut s: Vec<f64> =
+        feeds.changes().iter().copied().filter(|&c| c > 0.0 && c < length).collect();
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss)]
     let n = (length / step).ceil() as usize;
     #[allow(clippy::cast_precision_loss)]
     s.extend((0..=n).map(|k| (k as f64 * length / n as f64).min(length)));
     s.sort_by(f64::total_cmp);
     s.dedup();
-    let grid: Vec<GridPoint> = s.into_iter().map(|s| GridPoint { s, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
-    let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: feeds.highest(), path_accel };
+    let grid: Vec<GridPoint> =
+        s.into_iter().map(|s| GridPoint { s, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    let limits =
+        ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: feeds.highest(), path_accel };
     Ok(Box::new(time_optimal_schedule_with_feeds(&grid, &limits, feeds)?))
 }

@@ -44,8 +44,11 @@ fn feeds_by_line(p: &ClProgram) -> Vec<(u64, Option<f64>)> {
 fn assert_within_programmed_feed(robot: &TriMule, plan: &ProgramPlan, period: f64) -> usize {
     let mut checked = 0;
     for m in &plan.moves {
-        let samples: Vec<&(f64, Joints)> =
-            plan.samples.iter().filter(|(t, _)| *t >= m.start_t - 1e-9 && *t <= m.end_t + 1e-9).collect();
+        let samples: Vec<&(f64, Joints)> = plan
+            .samples
+            .iter()
+            .filter(|(t, _)| *t >= m.start_t - 1e-9 && *t <= m.end_t + 1e-9)
+            .collect();
         let mut seed = robot.home();
         let mut tips = Vec::with_capacity(samples.len());
         for (_, j) in &samples {
@@ -186,8 +189,10 @@ fn nurbs_curves_match_an_independent_b_spline_and_join_their_neighbours() {
     for q in on_curve {
         assert!(q.generated && q.line == 7 && q.feed == Some(Feed::PerMinute(600.0)));
     }
-    let samples: Vec<Vector3<f64>> = std::iter::once(start).chain(on_curve.iter().map(|q| q.position)).collect();
-    let dense: Vec<Vector3<f64>> = (0..=4000).map(|k| nurbs.point_at(f64::from(k) / 4000.0)).collect();
+    let samples: Vec<Vector3<f64>> =
+        std::iter::once(start).chain(on_curve.iter().map(|q| q.position)).collect();
+    let dense: Vec<Vector3<f64>> =
+        (0..=4000).map(|k| nurbs.point_at(f64::from(k) / 4000.0)).collect();
     for c in &dense {
         let d = samples
             .windows(2)
@@ -201,16 +206,23 @@ fn nurbs_curves_match_an_independent_b_spline_and_join_their_neighbours() {
     }
     // The second curve is a Bezier from where the first ended: Bernstein's form.
     let bezier = curves[1].nurbs().unwrap();
-    let b = [Vector3::new(38.0, 0.0, 0.0), Vector3::new(42.0, 1.0, 0.0), Vector3::new(46.0, 3.0, 0.0), Vector3::new(50.0, 3.0, 0.0)];
+    let b = [
+        Vector3::new(38.0, 0.0, 0.0),
+        Vector3::new(42.0, 1.0, 0.0),
+        Vector3::new(46.0, 3.0, 0.0),
+        Vector3::new(50.0, 3.0, 0.0),
+    ];
     for k in 0..=10 {
         let t = f64::from(k) / 10.0;
         let s = 1.0 - t;
-        let bern = b[0] * s.powi(3) + b[1] * 3.0 * s * s * t + b[2] * 3.0 * s * t * t + b[3] * t.powi(3);
+        let bern =
+            b[0] * s.powi(3) + b[1] * 3.0 * s * s * t + b[2] * 3.0 * s * t * t + b[3] * t.powi(3);
         assert!((bezier.point_at(t) - bern).norm() < 1e-12);
     }
     // A rational curve with equal weights is the same curve.
     let w = vec![2.5; 6];
-    let rational = Nurbs::from_records(start, &curves[0].knots, &curves[0].control_points, Some(&w)).unwrap();
+    let rational =
+        Nurbs::from_records(start, &curves[0].knots, &curves[0].control_points, Some(&w)).unwrap();
     assert!((rational.point_at(0.37) - nurbs.point_at(0.37)).norm() < 1e-12);
 }
 
@@ -218,8 +230,14 @@ fn nurbs_curves_match_an_independent_b_spline_and_join_their_neighbours() {
 fn nx_reference_curves_are_all_sampled_and_join_smoothly() {
     let bytes = std::fs::read(shared_data_dir().join("nx-nurbs.clsf")).unwrap();
     let p = program(&bytes);
-    let curves: Vec<_> = p.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
-    let records = parse_clsf(&bytes).unwrap().records().iter().filter(|r| matches!(r.kind, trimule::formats::RecordKind::Nurbs)).count();
+    let curves: Vec<_> =
+        p.operations.iter().flat_map(|o| &o.moves).flat_map(|m| &m.curves).collect();
+    let records = parse_clsf(&bytes)
+        .unwrap()
+        .records()
+        .iter()
+        .filter(|r| matches!(r.kind, trimule::formats::RecordKind::Nurbs))
+        .count();
     assert_eq!(curves.len(), records);
     assert_eq!(records, 70);
     let mut joins = 0;
@@ -242,7 +260,10 @@ fn nx_reference_curves_are_all_sampled_and_join_smoothly() {
     }
     assert!(joins >= 20, "{joins}");
     // The curves are most of the program's motion.
-    assert!(p.points.iter().filter(|q| q.generated).count() > 50 * p.points.iter().filter(|q| !q.generated).count());
+    assert!(
+        p.points.iter().filter(|q| q.generated).count()
+            > 50 * p.points.iter().filter(|q| !q.generated).count()
+    );
 }
 
 #[test]
@@ -250,11 +271,20 @@ fn automatic_placement_keeps_a_margin_from_the_singular_axis() {
     let robot = TriMule::default();
     // A family of fixed-axis and gently tilted parts of various sizes: each placed so that
     // every point keeps the margin, recomputed here from the robot's singular axis.
-    for (k, (size, tilt)) in [(50.0, 0.0), (200.0, 0.0), (400.0, 0.05), (120.0, -0.1), (300.0, 0.15)].into_iter().enumerate() {
+    for (k, (size, tilt)) in
+        [(50.0, 0.0), (200.0, 0.0), (400.0, 0.05), (120.0, -0.1), (300.0, 0.15)]
+            .into_iter()
+            .enumerate()
+    {
         let mut csv = String::from("x,y,z,i,j,k\n");
         for n in 0..40 {
             let a = f64::from(n) / 39.0;
-            csv.push_str(&format!("{},{},{},0,{tilt},1\n", size * (a - 0.5), size * (0.3 - a * a), k as f64 * 3.0));
+            csv.push_str(&format!(
+                "{},{},{},0,{tilt},1\n",
+                size * (a - 0.5),
+                size * (0.3 - a * a),
+                k as f64 * 3.0
+            ));
         }
         let p = read_cl_csv(csv.as_bytes()).unwrap();
         let placed = auto_placement_detail(&robot, &p);
@@ -293,7 +323,11 @@ fn two_setups_are_reported() {
         let a = f64::from(n).to_radians();
         csv.push_str(&format!("{n},0,0,{},0,{}\n", a.sin(), a.cos()));
     }
-    assert!(auto_placement_detail(&TriMule::default(), &read_cl_csv(csv.as_bytes()).unwrap()).setups.is_empty());
+    assert!(
+        auto_placement_detail(&TriMule::default(), &read_cl_csv(csv.as_bytes()).unwrap())
+            .setups
+            .is_empty()
+    );
 }
 
 #[test]
@@ -346,7 +380,9 @@ fn shared_files_check_fix_and_recheck_clean() {
         let fixed = parse_clsf(&out).unwrap();
         let stored = fixed.placement().unwrap().unwrap();
         let again = WorkpieceFrame {
-            rotation: Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|r, c| stored.rotation[r][c])),
+            rotation: Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_fn(|r, c| {
+                stored.rotation[r][c]
+            })),
             offset: Vector3::from(stored.offset),
         };
         assert_eq!(again, frame);

@@ -215,7 +215,9 @@ fn bare_gotos_are_one_unnamed_operation() {
     let moves: Vec<Vec<(usize, bool, f64)>> = drill.operations[0]
         .moves
         .iter()
-        .map(|m| drill.points_of(&m.points).iter().map(|q| (q.record, q.rapid, q.position.z)).collect())
+        .map(|m| {
+            drill.points_of(&m.points).iter().map(|q| (q.record, q.rapid, q.position.z)).collect()
+        })
         .collect();
     let hole = |r: usize| [vec![(r, true, 8.0), (r, false, -7.0)], vec![(r, true, 8.0)]];
     let mut expected = vec![vec![(5, true, 5.0)]];
@@ -224,7 +226,8 @@ fn bare_gotos_are_one_unnamed_operation() {
     }
     expected.push(vec![(13, true, 50.0)]);
     assert_eq!(moves, expected);
-    let feeds: Vec<_> = drill.points.iter().filter(|q| q.generated && !q.rapid).map(|q| q.feed).collect();
+    let feeds: Vec<_> =
+        drill.points.iter().filter(|q| q.generated && !q.rapid).map(|q| q.feed).collect();
     assert!(feeds.len() == 3 && feeds.iter().all(|f| *f == Some(Feed::PerMinute(80.0))));
 }
 

@@ -85,7 +85,10 @@ fn every_record_kind_of_the_five_axis_fixture() {
     assert_eq!(r[35].kind, RecordKind::EndOfPath);
     assert_eq!(r[40].kind, RecordKind::Multax(false));
     let RecordKind::Circle(c) = &r[46].kind else { panic!("{:?}", r[46]) };
-    assert_eq!((c.center, c.axis, c.radius), (Vector3::new(0.0, 0.0, 5.0), Vector3::z(), Some(10.0)));
+    assert_eq!(
+        (c.center, c.axis, c.radius),
+        (Vector3::new(0.0, 0.0, 5.0), Vector3::z(), Some(10.0))
+    );
     assert_eq!(r[52].kind, RecordKind::Nurbs);
     assert_eq!(r[53].kind, RecordKind::Knot(vec![0.25, 0.5, 0.75, 1.0].into()));
     let RecordKind::Cntrl(p) = r[54].kind else { panic!() };

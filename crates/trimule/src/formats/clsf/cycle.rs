@@ -115,9 +115,7 @@ impl Cycle {
             CycleKind::Drill => 1.0,
         };
         if pecks > MAX_PECKS as f64 {
-            return Err(at(format!(
-                "CYCLE/{name}: {pecks} pecks per hole: at most {MAX_PECKS}"
-            )));
+            return Err(at(format!("CYCLE/{name}: {pecks} pecks per hole: at most {MAX_PECKS}")));
         }
         Ok(Some(Self { kind, depth, feed, clear, retract: retract.unwrap_or(clear) }))
     }
@@ -161,7 +159,8 @@ mod tests {
 
     #[test]
     fn deep_pecks_retract_fully_and_chip_breaking_backs_off() {
-        let deep = Cycle::read("CYCLE/DEEP,DEPTH,10,STEP,4,CLEAR,2,RTRCTO,5", 1, 1.0).unwrap().unwrap();
+        let deep =
+            Cycle::read("CYCLE/DEEP,DEPTH,10,STEP,4,CLEAR,2,RTRCTO,5", 1, 1.0).unwrap().unwrap();
         assert_eq!(
             deep.motion(),
             vec![
@@ -177,7 +176,10 @@ mod tests {
             ]
         );
         let chip = Cycle::read("CYCLE/BRKCHP,DEPTH,6,STEP,3,CLEAR,1", 1, 1.0).unwrap().unwrap();
-        assert_eq!(chip.motion(), vec![(1.0, true), (-3.0, false), (-2.0, true), (-6.0, false), (1.0, true)]);
+        assert_eq!(
+            chip.motion(),
+            vec![(1.0, true), (-3.0, false), (-2.0, true), (-6.0, false), (1.0, true)]
+        );
     }
 
     #[test]

@@ -78,7 +78,10 @@ fn read(text: &str, line: u64) -> Result<StoredPlacement, ParseError> {
     };
     let numbers = |key: &str| -> Result<Vec<f64>, ParseError> {
         let field = text.split_whitespace().find_map(|w| w.strip_prefix(key)).ok_or_else(bad)?;
-        let v: Vec<f64> = field.split(',').map(|x| x.parse::<f64>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+        let v: Vec<f64> = field
+            .split(',')
+            .map(|x| x.parse::<f64>().map_err(|_| bad()))
+            .collect::<Result<_, _>>()?;
         if v.iter().all(|x| x.is_finite()) { Ok(v) } else { Err(bad()) }
     };
     let (r, d) = (numbers("rotation=")?, numbers("offset=")?);

@@ -569,8 +569,10 @@ impl Builder<'_> {
         let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) else { return };
         let Some(curve) = m.curves.last_mut() else { return };
         let ends_move = curve.points.end == self.points.len() && m.points.end == self.points.len();
-        let repeated =
-            self.points.last().is_some_and(|p| p.generated && (p.position - position).norm() < 1e-9);
+        let repeated = self
+            .points
+            .last()
+            .is_some_and(|p| p.generated && (p.position - position).norm() < 1e-9);
         if ends_move && repeated && curve.points.len() > 1 {
             self.points.pop();
             curve.points.end -= 1;
