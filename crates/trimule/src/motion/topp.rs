@@ -181,7 +181,10 @@ pub fn time_optimal_schedule(
 /// let feeds = FeedSteps::from_ends(&[(10.0, 2.0), (100.0, 20.0)])?;
 /// let schedule = time_optimal_schedule_with_feeds(&grid, &limits, &feeds)?;
 /// assert!(schedule.feeds()[..=100].iter().all(|&f| f <= 2.0 + 1e-9));
-/// assert!((schedule.duration() - (10.0 / 2.0 + 90.0 / 20.0 + 20.0 / 400.0 + 18.0 / 400.0 + 2.0 / 400.0)).abs() < 2e-2);
+/// // Continuously: up to 2 mm/s, 2 mm/s to s = 10, up to 20 mm/s, 20 mm/s, down to rest.
+/// let exact = 0.01 + (10.0 - 0.01) / 2.0 + 0.09 + (90.0 - 0.99 - 1.0) / 20.0 + 0.1;
+/// // On the 0.1 mm grid the first step reaches 2 mm/s only at its end: 0.045 s more.
+/// assert!(schedule.duration() > exact && schedule.duration() < exact + 0.05);
 /// # Ok::<(), trimule::motion::MotionError>(())
 /// ```
 pub fn time_optimal_schedule_with_feeds(
