@@ -12,6 +12,16 @@ fn clsf(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trimule/tests/fixtures/clsf").join(name)
 }
 
+/// `trimule check` of a fixture, asserted to succeed with `text` in its report.
+fn check_says(name: &str, text: &str) {
+    trimule()
+        .arg("check")
+        .arg(clsf(name))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(text));
+}
+
 fn stdout_of(cmd: &mut assert_cmd::Command) -> (i32, String) {
     let out = cmd.output().unwrap();
     (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap())
@@ -34,12 +44,7 @@ fn check_reads_feed_changes_inside_a_move_in_mm_per_minute() {
 
 #[test]
 fn a_six_number_circle_is_accepted() {
-    trimule()
-        .arg("check")
-        .arg(clsf("circle6_solidworks.cls"))
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("feed 300-900 mm/min"));
+    check_says("circle6_solidworks.cls", "feed 300-900 mm/min");
 }
 
 #[test]
@@ -109,9 +114,5 @@ fn the_printed_placement_pastes_back() {
 
 #[test]
 fn two_setups_get_a_note() {
-    trimule()
-        .arg("check")
-        .arg(clsf("two_setups.cls"))
-        .assert()
-        .stdout(predicate::str::contains("2 setups (tool axes more than 30 degrees apart)"));
+    check_says("two_setups.cls", "2 setups (tool axes more than 30 degrees apart)");
 }
