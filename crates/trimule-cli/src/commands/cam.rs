@@ -139,9 +139,13 @@ fn placement_from(
     what: &str,
 ) -> Result<Placement> {
     let config = WorkpieceConfig { rotation: rows, offset_mm: offset };
-    let frame = config.to_frame().map_err(|e| miette!("{what}: {e}"))?;
+    let mut frame = config.to_frame().map_err(|e| miette!("{what}: {e}"))?;
     let given = Matrix3::from_fn(|r, c| rows[r][c]);
     let error = (given - frame.rotation.matrix()).amax();
+    if error <= 1e-15 {
+        // Orthonormal to rounding, as a placement `fix` wrote: kept bit for bit.
+        frame.rotation = nalgebra::Rotation3::from_matrix_unchecked(given);
+    }
     let notes = if error > 1e-15 {
         vec![format!(
             "the rotation was {error:.1e} from orthonormal and was made exactly orthonormal"

@@ -28,9 +28,10 @@ use crate::progress::Stretches;
 /// (a FEDRAT holds from the next GOTO on); the default feed only where the file gives none.
 /// The "wrote ..." lines go to standard error.
 ///
-/// Exit status: 0 when the motion keeps every limit, 3 when the robot cannot run the program
-/// as planned (a sample over a limit, a point out of reach, a stretch that cannot be corrected
-/// or scheduled; nothing is written then), 1 when the file cannot be read.
+/// Exit status: 0 when the motion keeps every limit; 3 when the robot cannot run the program
+/// as planned: a sample over a limit (the files are written, for inspection), or a point out
+/// of reach or a stretch that cannot be corrected or scheduled (nothing is written); 1 when
+/// the file cannot be read.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"

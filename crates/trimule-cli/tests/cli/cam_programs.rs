@@ -100,6 +100,14 @@ fn the_printed_placement_pastes_back() {
     assert_eq!(code, 0);
     let given = again.lines().find(|l| l.starts_with("placement given: ")).unwrap();
     assert_eq!(given["placement given: ".len()..], line["placement automatic: ".len()..]);
+    // `fix` records the placement in its output, and `check` of that uses it bit for bit.
+    let dir = tempfile::tempdir().unwrap();
+    let fixed = dir.path().join("fixed.cls");
+    trimule().arg("fix").arg(clsf("feeds_nx.cls")).arg("-o").arg(&fixed).assert().success();
+    let (code, recheck) = stdout_of(trimule().arg("check").arg(&fixed));
+    assert_eq!(code, 0);
+    let stored = recheck.lines().find(|l| l.starts_with("placement from the file: ")).unwrap();
+    assert_eq!(stored["placement from the file: ".len()..], line["placement automatic: ".len()..]);
     // A rotation rounded to 7 decimals is made orthonormal, with a note.
     let s = 0.5f64.sin();
     let c = 0.5f64.cos();
