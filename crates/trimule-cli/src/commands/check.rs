@@ -15,10 +15,11 @@ use crate::global::Global;
 use crate::io::{robot_config, write_stdout};
 
 /// Check a cutter-location file against the robot, per operation and per continuous cutting
-/// move (between RAPIDs): singular domains (Eq. 29: lines, u range, min eps), joint jumps and
-/// joint-limit violations at the programmed feed, and points out of reach (beyond the leg
-/// stroke, exactly singular); points whose wrist centre leaves the task workspace are listed as
-/// warnings.
+/// move (between RAPIDs): singular domains (lines where the tool axis comes within the cone of
+/// the robot's singular direction, and how close; --verbose adds the paper's u range and eps),
+/// joint jumps, points out of reach (beyond the leg stroke, exactly singular), and, as
+/// warnings, joint speeds and accelerations over their limits at the programmed feeds and
+/// points whose wrist centre leaves the task workspace.
 ///
 /// Exit status: 0 when the robot can run the program as `plan` would plan it, 3 when it
 /// cannot (a singular domain, a point out of reach, a joint jump), 1 when the file cannot be

@@ -123,6 +123,13 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             t
         }
     };
+    let summary = if matches!(parsed, Parsed::Csv) && placement.source == "automatic" {
+        format!(
+            "{summary}note: a CSV file cannot record its placement: check and plan the output with the options above, since an automatic placement of the new axes may differ\n"
+        )
+    } else {
+        summary
+    };
     if to_stdout {
         eprint!("{summary}");
     } else {
