@@ -7,7 +7,7 @@ use nalgebra::Matrix3;
 use trimule::cam::{AutoPlacement, PLACEMENT_MARGIN_RAD, ProgramCheck, auto_placement_detail};
 use trimule::formats::{ClProgram, ClsfFile, ProgramOptions, parse_clsf, read_cl_csv};
 use trimule::motion::{Periods, ScheduleSettings};
-use trimule::path::CorrectionSettings;
+use trimule::path::{CorrectionMethod, CorrectionSettings};
 use trimule::robot::WorkpieceFrame;
 use trimule::robot::trimule::WorkpieceConfig;
 use trimule::{CamJob, CamSettings, RobotConfig, TriMule};
@@ -53,8 +53,9 @@ pub(crate) struct CamArgs {
     /// Samples of the path parameter per span between CAM points, at least (Eq. 28).
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub(crate) samples_per_span: usize,
-    /// Samples of the path parameter per millimetre of path, at least: a singular domain
-    /// shorter than their spacing can be missed. At least 10^4 per move in any case.
+    /// Samples of the path parameter per millimetre of path, at least. A singular domain
+    /// between samples is found anyway (the detection bounds how fast eps can change);
+    /// denser samples refine the figures. At least 10^4 per move in any case.
     #[arg(long, default_value_t = 20.0, value_name = "N")]
     pub(crate) samples_per_mm: f64,
     /// Feed where the file gives none (or gives it per revolution), mm/s.
@@ -73,6 +74,32 @@ pub(crate) struct CamArgs {
     /// CIRCLE records themselves are never rewritten).
     #[arg(long, default_value_t = 0.01, value_name = "MM")]
     pub(crate) chord_tolerance: f64,
+    /// How far fix, plan and report turn the tool axis at each singular domain: only as far
+    /// as it needs to clear [eps] (1 + 2 10^-3), or the paper's Eq. 26, [eps]/(1 + mu).
+    #[arg(long, value_enum, default_value_t = Rotation::Minimal)]
+    pub(crate) rotation: Rotation,
+    /// The largest rotation of the tool axis a correction may make, rad; a domain that needs
+    /// more is left as it is and named (exit status 3). Ten times [eps] by default.
+    #[arg(long, value_name = "RAD")]
+    pub(crate) max_rotation: Option<f64>,
+}
+
+/// The rotation rule of the correction (Sec. 3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum Rotation {
+    /// The smallest rotation that clears the cone with its margin.
+    Minimal,
+    /// Eq. 26: eps_w = [eps]/(1 + mu), refined where the check finds it short.
+    Paper,
+}
+
+impl Rotation {
+    pub(crate) fn method(self) -> CorrectionMethod {
+        match self {
+            Self::Minimal => CorrectionMethod::Minimal,
+            Self::Paper => CorrectionMethod::VariableSingularAxis,
+        }
+    }
 }
 
 /// A CAM file read and placed.
@@ -217,6 +244,9 @@ impl CamArgs {
         positive("period", self.period)?;
         positive("chord-tolerance", self.chord_tolerance)?;
         positive("samples-per-mm", self.samples_per_mm)?;
+        if let Some(limit) = self.max_rotation {
+            positive("max-rotation", limit)?;
+        }
         if !(self.limit_fraction > 0.0 && self.limit_fraction <= 1.0) {
             return Err(miette!("--limit-fraction must lie in (0, 1]"));
         }
@@ -229,6 +259,12 @@ impl CamArgs {
         let settings = CamSettings {
             correction: CorrectionSettings {
                 eps_threshold: self.eps_threshold,
+                method: self.rotation.method(),
+                max_rotation: self
+                    .max_rotation
+                    .map_or(CorrectionSettings::default().max_rotation, |limit| {
+                        limit / self.eps_threshold
+                    }),
                 keep_samples: false,
                 ..CorrectionSettings::default()
             },

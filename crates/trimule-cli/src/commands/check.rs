@@ -324,9 +324,7 @@ fn move_json(m: &MoveCheck) -> serde_json::Value {
         "lowest_feed_mm_s": m.lowest_feed_mm_s,
         "default_feed_lines": m.default_feed_lines,
         "over_limits_at_programmed_feed": m.over_limits_at_programmed_feed(),
-        "singular_domains": m.domains.iter().map(|d| json!({
-            "first_line": d.first_line, "last_line": d.last_line, "u_f": d.u_f, "u_g": d.u_g, "eps_min": d.eps_min,
-        })).collect::<Vec<_>>(),
+        "singular_domains": m.domains.iter().map(super::fix::domain_json).collect::<Vec<_>>(),
         "unreachable": m.unreachable.iter().map(|u| json!({ "line": u.line, "problem": u.problem.to_string() })).collect::<Vec<_>>(),
         "outside_workspace": m.outside_workspace.iter().map(|u| json!({ "line": u.line, "problem": u.problem.to_string() })).collect::<Vec<_>>(),
         "joint_jumps": m.jumps.iter().map(|j| json!({ "line": j.line, "t": j.t, "joint": j.joint.name(), "delta": j.delta })).collect::<Vec<_>>(),

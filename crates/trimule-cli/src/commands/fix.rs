@@ -6,8 +6,9 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
-use trimule::cam::ProgramFix;
+use trimule::cam::{DomainFinding, ProgramFix};
 use trimule::formats::{placement_comment, read_cl_csv, rewrite_cl_csv};
+use trimule::path::OutsideReason;
 use trimule::{CamJob, CamSettings};
 
 use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement};
@@ -23,7 +24,9 @@ use crate::progress::Stretches;
 /// not change is written byte for byte (CLSF) or line for line (CSV). The output is read back
 /// and checked: if rounding the new axes to the file's decimals left a point in the cone, the
 /// correction is made again with a margin eight times wider (up to three times), and the
-/// summary says whether any singular domain remains.
+/// summary says whether any singular domain remains. A domain the correction cannot clear
+/// (it would need more than --max-rotation) is left as it is and named; every other domain
+/// is still corrected and the file written.
 ///
 /// A CLSF output starts with a `$$ trimule placement ...` comment that records the placement
 /// it was corrected for, in full precision: `check` and `plan` of it use that placement when
@@ -82,11 +85,13 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             }
         };
         let remaining = if fix.moves.is_empty() {
-            0
+            Vec::new()
         } else {
             remaining_domains(&job, &args.cam, &bytes, &placement, &settings)?
         };
-        if remaining == 0 || attempts == MAX_ATTEMPTS {
+        // Domains the correction left are not a rounding problem: a wider margin cannot help.
+        let left: usize = fix.moves.iter().map(|m| m.left.len()).sum();
+        if remaining.len() <= left || attempts == MAX_ATTEMPTS {
             break (fix, bytes, restored, remaining);
         }
         attempts += 1;
@@ -106,7 +111,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             &placement,
             &fix,
             restored,
-            remaining,
+            &remaining,
             margin,
         ),
         OutputFormat::Json => {
@@ -115,7 +120,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
                 &placement,
                 &fix,
                 restored,
-                remaining,
+                &remaining,
                 margin,
             ))
             .into_diagnostic()?;
@@ -136,7 +141,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         write_stdout(&summary)?;
         eprintln!("wrote {}", args.output.display());
     }
-    Ok(if remaining == 0 { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
+    Ok(if remaining.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(exit::PROBLEMS) })
 }
 
 /// Corrections with a margin eight times wider after a written file failed its check.
@@ -149,7 +154,7 @@ fn remaining_domains(
     bytes: &[u8],
     placement: &Placement,
     settings: &CamSettings,
-) -> Result<usize> {
+) -> Result<Vec<DomainFinding>> {
     let program = if job.is_csv {
         read_cl_csv(bytes).map_err(|e| miette!("the corrected file does not read back: {e}"))?
     } else {
@@ -160,7 +165,7 @@ fn remaining_domains(
         file.program(&options).map_err(|e| miette!("the corrected file does not read back: {e}"))?
     };
     CamJob::new(&job.robot, &program, &placement.frame, settings)
-        .count_singular_domains()
+        .singular_domains()
         .map_err(|e| miette!("the corrected file: {e}"))
 }
 
@@ -170,7 +175,7 @@ fn text_summary(
     placement: &Placement,
     fix: &ProgramFix,
     restored: usize,
-    remaining: usize,
+    remaining: &[DomainFinding],
     margin: f64,
 ) -> String {
     let mut out = String::new();
@@ -194,12 +199,30 @@ fn text_summary(
         );
         let _ = writeln!(
             out,
-            "  lines {}-{}: {} singular domain(s); tool axes turned by {:.4} degrees at most; {lines}; {error}",
+            "  lines {}-{}: {} singular domain(s); tool axis turned by {:.4} degrees at most along the path ({:.4} at the CAM points); {lines}; {error}",
             m.first_line,
             m.last_line,
             m.domains,
+            m.axis_change_on_path.to_degrees(),
             m.max_axis_change.to_degrees(),
         );
+        if !m.outside_span.is_empty() {
+            let near =
+                m.outside_span.iter().filter(|o| o.reason == OutsideReason::NearMiss).count();
+            let _ = writeln!(
+                out,
+                "    {} axis control points changed outside Eq. 31's a-p..b ranges: {near} for near misses inside the corrected support, {} by refinement passes",
+                m.outside_span.len(),
+                m.outside_span.len() - near
+            );
+        }
+        for d in &m.left {
+            let _ = writeln!(
+                out,
+                "    singular domain left as it was: lines {}-{}, u {:.5}-{:.5}, min eps {:.3e} rad (it needs more than the rotation limit, or did not converge)",
+                d.first_line, d.last_line, d.u_f, d.u_g, d.eps_min
+            );
+        }
         if m.generated_points_skipped > 0 {
             let _ = writeln!(
                 out,
@@ -214,10 +237,16 @@ fn text_summary(
             "  {restored} three-number GOTOs after changed ones were given their own axis explicitly"
         );
     }
-    let verdict = if remaining == 0 {
+    let verdict = if remaining.is_empty() {
         "checked again: no singular domain remains".to_owned()
     } else {
-        format!("checked again: {remaining} singular domain(s) remain")
+        let lines: Vec<String> =
+            remaining.iter().map(|d| format!("lines {}-{}", d.first_line, d.last_line)).collect();
+        format!(
+            "checked again: {} singular domain(s) remain, at {}",
+            remaining.len(),
+            lines.join(", ")
+        )
     };
     let _ = writeln!(
         out,
@@ -233,7 +262,7 @@ fn json_summary(
     placement: &Placement,
     fix: &ProgramFix,
     restored: usize,
-    remaining: usize,
+    remaining: &[DomainFinding],
     margin: f64,
 ) -> serde_json::Value {
     json!({
@@ -241,7 +270,8 @@ fn json_summary(
         "placement": placement.to_json(),
         "axes_changed": fix.changes.len(),
         "restored_gotos": restored,
-        "remaining_singular_domains": remaining,
+        "remaining_singular_domains": remaining.len(),
+        "remaining": remaining.iter().map(domain_json).collect::<Vec<_>>(),
         "refine_margin": margin,
         "corrections": fix.moves.iter().map(|m| json!({
             "first_line": m.first_line,
@@ -249,9 +279,24 @@ fn json_summary(
             "singular_domains": m.domains,
             "changed_lines": m.changed_lines,
             "max_axis_change_deg": m.max_axis_change.to_degrees(),
-            "rotation_used_rad": m.rotation_used,
+            "axis_change_on_path_rad": m.axis_change_on_path,
             "surface_error_mm": m.surface_error_mm,
             "generated_points_skipped": m.generated_points_skipped,
+            "control_points_outside_eq31": m.outside_span.iter().map(|o| json!({
+                "control_point": o.control_point,
+                "reason": match o.reason {
+                    OutsideReason::NearMiss => "near miss",
+                    OutsideReason::Refinement => "refinement",
+                },
+            })).collect::<Vec<_>>(),
+            "domains_left": m.left.iter().map(domain_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
+    })
+}
+
+/// A singular domain by its lines, as the JSON summaries give it.
+pub(crate) fn domain_json(d: &DomainFinding) -> serde_json::Value {
+    json!({
+        "first_line": d.first_line, "last_line": d.last_line, "u_f": d.u_f, "u_g": d.u_g, "eps_min": d.eps_min,
     })
 }

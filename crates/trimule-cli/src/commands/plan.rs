@@ -12,6 +12,7 @@ use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement};
 use super::words::{feed_range, joint_label, line_list};
+use super::fix::domain_json;
 use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_motion, write_stdout};
@@ -26,12 +27,14 @@ use crate::progress::Stretches;
 /// prints a summary: per move its cycle time, programmed and lowest feed and corrections; the
 /// peak of every joint against its limit. Every move keeps to the feed in force at each point
 /// (a FEDRAT holds from the next GOTO on); the default feed only where the file gives none.
-/// The "wrote ..." lines go to standard error.
+/// The "wrote ..." lines go to standard error. A singular domain the correction cannot clear
+/// (it would need more than --max-rotation) is named and left, every other one corrected; a
+/// stretch it makes impossible to move through is left out of the motion.
 ///
-/// Exit status: 0 when the motion keeps every limit; 3 when the robot cannot run the program
-/// as planned: a sample over a limit (the files are written, for inspection), or a point out
-/// of reach or a stretch that cannot be corrected or scheduled (nothing is written); 1 when
-/// the file cannot be read.
+/// Exit status: 0 when the motion keeps every limit and every domain was corrected; 3 when the
+/// robot cannot run the program as planned: a sample over a limit or a singular domain left
+/// (the files are written, for inspection), or a point out of reach or a stretch that cannot
+/// be scheduled (nothing is written); 1 when the file cannot be read.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"
@@ -97,7 +100,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         }
     };
     write_stdout(&text)?;
-    Ok(if plan.limits.samples_in_violation == 0 {
+    Ok(if plan.limits.samples_in_violation == 0 && plan.is_complete() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(exit::PROBLEMS)
@@ -136,6 +139,23 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
                 line_list(&m.default_feed_lines)
             );
         }
+        for d in &m.domains_left {
+            let _ = writeln!(
+                out,
+                "    singular domain left uncorrected: lines {}-{}, min eps {:.3e} rad",
+                d.first_line, d.last_line, d.eps_min
+            );
+        }
+    }
+    for n in &plan.not_planned {
+        let _ = writeln!(
+            out,
+            "  lines {}-{}: NOT PLANNED: {} singular domain(s) could not be cleared ({}); the rapids go around it",
+            n.first_line,
+            n.last_line,
+            n.domains_left.len(),
+            n.reason
+        );
     }
     let peaks: Vec<String> = plan
         .limits
@@ -171,6 +191,13 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
         "samples": plan.samples.len(),
         "rapids": plan.rapids,
         "limit_violations": plan.limits.samples_in_violation,
+        "complete": plan.is_complete(),
+        "not_planned": plan.not_planned.iter().map(|n| json!({
+            "first_line": n.first_line,
+            "last_line": n.last_line,
+            "singular_domains_left": n.domains_left.iter().map(domain_json).collect::<Vec<_>>(),
+            "reason": n.reason,
+        })).collect::<Vec<_>>(),
         "peak_ratio": plan.limits.peaks.iter().map(|p| (p.joint.name().to_owned(), json!(JointPeak::ratio(p)))).collect::<serde_json::Map<_, _>>(),
         "moves": plan.moves.iter().map(|m| json!({
             "first_line": m.first_line,
@@ -183,6 +210,7 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "default_feed_lines": m.default_feed_lines,
             "min_feed_mm_s": m.min_feed_mm_s,
             "singular_domains_corrected": m.domains_corrected,
+            "singular_domains_left": m.domains_left.iter().map(domain_json).collect::<Vec<_>>(),
             "max_deviation_mm": m.max_deviation_mm,
         })).collect::<Vec<_>>(),
     })

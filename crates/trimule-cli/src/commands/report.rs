@@ -177,7 +177,7 @@ fn page(
         if let Some(first) = f.with_mu.rotations.first() {
             row(
                 "mu at u_d, eps_w used, rad",
-                format!("{:.4}, {:.4e}", first.mu, f.with_mu.rotation_used()),
+                format!("{:.4}, {:.4e}", first.mu, f.with_mu.max_axis_change()),
                 "",
             );
             if let Some(r) = f.tool_radius {
@@ -185,8 +185,8 @@ fn page(
                     "surface error (Eq. 36), with mu / mu = 0, um",
                     format!(
                         "{:.3} / {:.3} (r = {r} mm)",
-                        1e3 * surface_error(r, f.with_mu.rotation_used()),
-                        1e3 * surface_error(r, f.without_mu.rotation_used())
+                        1e3 * surface_error(r, f.with_mu.max_axis_change()),
+                        1e3 * surface_error(r, f.without_mu.max_axis_change())
                     ),
                     "",
                 );

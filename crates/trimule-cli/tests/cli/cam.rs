@@ -278,3 +278,113 @@ fn report_of_a_cam_file_is_one_self_contained_page() {
         assert!(!html.contains(external), "{external}");
     }
 }
+
+/// Generated crossings of each kind (`crossings.rs`), written as CSV and as CLSF at a slow
+/// feed (6 mm/min, so the C axis's turn past the singular axis stays within its limits at
+/// the programmed feed): `fix` then `check` exits 0 with no singular domain.
+#[test]
+fn fix_then_check_is_clean_on_generated_crossings_of_each_kind() {
+    use crate::crossings::{Kind, Spec, clsf, csv};
+    let base = |kind: f64, graze: f64, at: f64| {
+        let mut spec = Spec::from_unit(
+            &[kind, 0.1, at, graze, 0.5, 0.4, 0.3, 0.5, 0.2, 0.7, 0.5, 0.02],
+            false,
+        );
+        spec.points = 20;
+        spec
+    };
+    let cases = [
+        ("arc", base(0.1, 0.9, 0.6)),
+        ("line", base(0.5, 0.9, 0.6)),
+        ("pair", base(0.9, 0.9, 0.6)),
+        ("graze", base(0.1, 0.2, 0.6)),
+        ("first span", base(0.5, 0.9, 0.1)),
+        ("last span", base(0.1, 0.9, 0.25)),
+    ];
+    assert_eq!(cases[2].1.kind, Kind::Pair);
+    assert!(cases[3].1.graze.is_some());
+    let dir = tempfile::tempdir().unwrap();
+    for (name, spec) in cases {
+        let poses = spec.poses();
+        for (ext, text) in [("csv", csv(&poses, 6.0)), ("cls", clsf(&poses, 6.0))] {
+            let input = dir.path().join(format!("{}.{ext}", name.replace(' ', "_")));
+            std::fs::write(&input, text).unwrap();
+            let (code, v) =
+                json(trimule().arg("check").arg(&input).args(PAPER).args(["--format", "json"]));
+            let domains = v["summary"]["singular_domains"].as_u64().unwrap();
+            assert!(code == 3 && domains >= 1, "{name} {ext}: {v}");
+            let out = dir.path().join(format!("fixed_{}.{ext}", name.replace(' ', "_")));
+            let (code, v) = json(
+                trimule()
+                    .arg("fix")
+                    .arg(&input)
+                    .args(PAPER)
+                    .arg("-o")
+                    .arg(&out)
+                    .args(["--format", "json"]),
+            );
+            assert_eq!(
+                (code, v["remaining_singular_domains"].as_u64()),
+                (0, Some(0)),
+                "{name} {ext}: {v}"
+            );
+            let (code, v) =
+                json(trimule().arg("check").arg(&out).args(PAPER).args(["--format", "json"]));
+            assert_eq!(v["summary"]["singular_domains"], 0, "{name} {ext}: {v}");
+            assert_eq!(code, 0, "{name} {ext}: {v}");
+        }
+    }
+}
+
+/// A domain the correction may not clear (here: it would need more than --max-rotation) is
+/// named; `fix` still writes the file and `plan` its motion, and both exit 3.
+#[test]
+fn a_domain_left_is_named_and_exits_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("left.cls");
+    let (code, v) = json(
+        trimule()
+            .arg("fix")
+            .arg(arc())
+            .args(PAPER)
+            .args(["--max-rotation", "5e-4"])
+            .arg("-o")
+            .arg(&out)
+            .args(["--format", "json"]),
+    );
+    assert_eq!(code, 3, "{v}");
+    assert_eq!(v["corrections"][0]["domains_left"][0]["first_line"], 57, "{v}");
+    assert_eq!(v["remaining_singular_domains"], 1);
+    assert_eq!(std::fs::read(arc()).unwrap(), std::fs::read(&out).unwrap());
+    let program = dir.path().join("left.nc");
+    let (code, v) = json(
+        trimule()
+            .arg("plan")
+            .arg(arc())
+            .args(PAPER)
+            .args(["--max-rotation", "5e-4"])
+            .arg("--program")
+            .arg(&program)
+            .args(["--format", "json"]),
+    );
+    assert_eq!(code, 3, "{v}");
+    assert_eq!(v["complete"], false);
+    let named = v["not_planned"].as_array().unwrap().len()
+        + v["moves"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["singular_domains_left"].as_array().unwrap().len())
+            .sum::<usize>();
+    assert_eq!(named, 1, "{v}");
+    assert!(program.exists());
+    // The paper's rule is there on the command line too, and gives the same clean result.
+    trimule()
+        .arg("fix")
+        .arg(arc())
+        .args(PAPER)
+        .args(["--rotation", "paper", "-o"])
+        .arg(dir.path().join("paper.cls"))
+        .assert()
+        .success();
+}

@@ -3,6 +3,9 @@
 
 mod cam;
 mod cam_programs;
+/// The library's generated crossings, shared with its tests.
+#[path = "../../../trimule/tests/library/crossings.rs"]
+mod crossings;
 mod kinematics;
 mod paper;
 mod report_browser;

@@ -6,7 +6,7 @@ use crate::formats::ClProgram;
 use crate::motion::{
     ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
 };
-use crate::path::{ToolPath, find_singular_domains};
+use crate::path::{SingularDomain, ToolPath, find_singular_domains};
 use crate::robot::{Joint, KinematicsError, Robot};
 
 use super::segments::{PathSegment, map_segments, path_segments};
@@ -225,24 +225,27 @@ pub(super) fn check_program<R: Robot + Sync>(
     Ok(ProgramCheck { operations })
 }
 
-pub(super) fn count_singular_domains<R: Robot + Sync>(
+pub(super) fn singular_domains<R: Robot + Sync>(
     job: &CamJob<'_, R>,
-) -> Result<usize, CamError> {
+) -> Result<Vec<DomainFinding>, CamError> {
     let CamJob { robot, program, frame, settings, .. } = *job;
     let segments = path_segments(program, frame)?;
-    map_segments(&segments, &(), |segment| {
-        let Some(path) = segment.tool_path()? else { return Ok(0) };
-        find_singular_domains(
+    let parts = map_segments(&segments, &(), |segment| {
+        let Some(path) = segment.tool_path()? else { return Ok(Vec::new()) };
+        let (domains, _) = find_singular_domains(
             robot,
             &path,
             segment.samples(settings),
             settings.correction.eps_threshold,
         )
-        .map(|(domains, _)| domains.len())
-        .map_err(|e| segment.path_error(e))
-    })
-    .into_iter()
-    .sum()
+        .map_err(|e| segment.path_error(e))?;
+        Ok(domains.iter().map(|d| domain_finding(program, segment, &path, d)).collect())
+    });
+    let mut all = Vec::new();
+    for part in parts {
+        all.extend(part?);
+    }
+    Ok(all)
 }
 
 impl MoveCheck {
@@ -312,16 +315,9 @@ fn check_segment<R: Robot>(
     let m = segment.samples(settings);
     match find_singular_domains(robot, &path, m, settings.correction.eps_threshold) {
         Ok((domains, _)) => {
-            for d in domains {
-                let (first, last) = lines_around(&path, d.u_f, d.u_g);
-                check.domains.push(DomainFinding {
-                    first_line: line(first),
-                    last_line: line(last),
-                    u_f: d.u_f,
-                    u_g: d.u_g,
-                    eps_min: d.eps_min,
-                });
-            }
+            check
+                .domains
+                .extend(domains.iter().map(|d| domain_finding(program, segment, &path, d)));
         }
         Err(e) => check
             .notes
@@ -366,6 +362,24 @@ fn check_segment<R: Robot>(
             .map(|v| nearest_line(trajectory.samples[v.index].u)),
     });
     Ok(())
+}
+
+/// A singular domain of a segment's path by the CAM lines around it.
+pub(super) fn domain_finding(
+    program: &ClProgram,
+    segment: &PathSegment,
+    path: &ToolPath,
+    d: &SingularDomain,
+) -> DomainFinding {
+    let (first, last) = lines_around(path, d.u_f, d.u_g);
+    let line = |k: usize| program.points[segment.points[k]].line;
+    DomainFinding {
+        first_line: line(first),
+        last_line: line(last),
+        u_f: d.u_f,
+        u_g: d.u_g,
+        eps_min: d.eps_min,
+    }
 }
 
 /// The CAM points (by index in the segment) in `[u_f, u_g]`, or the two around it when none

@@ -1,11 +1,12 @@
 //! `fix`: every singular domain of a program corrected, as new CAM tool axes at the points
 //! whose axes changed.
 
-use crate::cam::{CamError, CamJob, CamSettings};
+use crate::cam::{CamError, CamJob, CamSettings, DomainFinding};
 use crate::formats::{AxisChange, ClProgram};
-use crate::path::surface_error;
+use crate::path::{OutsideChange, surface_error};
 use crate::robot::{Robot, WorkpieceFrame, cone_angle};
 
+use super::check::domain_finding;
 use super::segments::{PathSegment, map_segments, path_segments};
 
 /// What `fix` changed in one stretch of a move.
@@ -21,16 +22,22 @@ pub struct MoveFix {
     pub last_line: u64,
     /// Singular domains found in it.
     pub domains: usize,
-    /// The largest rotation of any axis control point, rad.
-    pub rotation_used: f64,
+    /// The largest change of the tool axis along the corrected path, measured on the curve,
+    /// rad ([`crate::path::Correction::max_axis_change`]).
+    pub axis_change_on_path: f64,
     /// Lines whose tool axis changed.
     pub changed_lines: Vec<u64>,
     /// The largest change of a CAM tool axis, rad.
     pub max_axis_change: f64,
-    /// The surface error of Eq. 36 for the operation's end mill, mm, when `TLDATA` gives it.
+    /// The surface error of Eq. 36 for the operation's end mill, mm, when `TLDATA` gives it:
+    /// `r sin` of the largest change on the curve.
     pub surface_error_mm: Option<f64>,
     /// Points on `CIRCLE` arcs inside the domain, which have no record to change.
     pub generated_points_skipped: usize,
+    /// Axis control points changed outside the Eq. 31 ranges of the domains, and why.
+    pub outside_span: Vec<OutsideChange>,
+    /// Singular domains that could not be cleared (left as they were).
+    pub left: Vec<DomainFinding>,
 }
 
 /// The corrections of a whole program.
@@ -70,42 +77,35 @@ fn fix_segment<R: Robot>(
 ) -> Result<Option<(MoveFix, Vec<AxisChange>)>, CamError> {
     let Some(path) = segment.tool_path()? else { return Ok(None) };
     let correction = segment.correct(robot, &path, settings)?;
-    if correction.rotations.is_empty() {
+    if correction.domains.is_empty() {
         return Ok(None);
     }
     let corrected = &correction.path;
-    let knots = corrected.axis_spline().knots();
-    let degree = corrected.axis_spline().degree();
-    let last = corrected.axis_spline().control_points().len() - 1;
-    let supports: Vec<(f64, f64, bool)> = correction
-        .rotations
-        .iter()
-        .map(|r| {
-            let (lo, hi) = (*r.span.control_points.start(), *r.span.control_points.end());
-            (knots[lo], knots[hi + degree + 1], hi == last)
-        })
-        .collect();
     let mut record = MoveFix {
         operation: segment.operation,
         move_index: segment.move_index,
         first_line: segment.first_line,
         last_line: segment.last_line,
         domains: correction.domains.len(),
-        rotation_used: correction.rotation_used(),
+        axis_change_on_path: correction.max_axis_change(),
         changed_lines: Vec::new(),
         max_axis_change: 0.0,
         surface_error_mm: program.operations[segment.operation]
             .tool_radius()
-            .map(|r| surface_error(r, correction.rotation_used())),
+            .map(|r| surface_error(r, correction.max_axis_change())),
         generated_points_skipped: 0,
+        outside_span: correction.outside_span.clone(),
+        left: correction
+            .unresolved
+            .iter()
+            .map(|d| domain_finding(program, segment, &path, d))
+            .collect(),
     };
     let mut changes = Vec::new();
     for (k, &u) in corrected.params().iter().enumerate() {
-        // The support is [start, end), and the last control point also reaches u = 1.
-        let inside = supports
-            .iter()
-            .any(|&(start, end, at_end)| u >= start && (u < end || (at_end && u <= end)));
-        if !inside {
+        let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
+        // Outside the rotated control points' support the axis is bit for bit the same.
+        if pose.axis() == path.pose_at(u).map_err(|e| segment.path_error(e))?.axis() {
             continue;
         }
         let point = &program.points[segment.points[k]];
@@ -113,7 +113,6 @@ fn fix_segment<R: Robot>(
             record.generated_points_skipped += 1;
             continue;
         }
-        let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
         let axis = frame.cam_axis(&pose.axis().into_inner());
         let old = nalgebra::Unit::new_normalize(point.axis);
         record.max_axis_change =

@@ -1,7 +1,9 @@
 //! One job on one program: the robot, the program, where the part sits and the settings,
 //! with check, fix, plan and the study of one stretch as its methods.
 
-use crate::cam::{CamError, CamSettings, ProgramCheck, ProgramFix, ProgramPlan, StretchStudy};
+use crate::cam::{
+    CamError, CamSettings, DomainFinding, ProgramCheck, ProgramFix, ProgramPlan, StretchStudy,
+};
 use crate::formats::ClProgram;
 use crate::progress::Progress;
 use crate::robot::{Robot, WorkpieceFrame};
@@ -80,19 +82,21 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
         super::check::check_program(self)
     }
 
-    /// Counts the singular domains of the program (Eq. 29), stretch by stretch, without the
-    /// rest of [`CamJob::check`]: what `fix` asks of the file it wrote.
+    /// The singular domains of the program (Eq. 29, found between samples too), stretch by
+    /// stretch, by their lines, without the rest of [`CamJob::check`]: what `fix` asks of the
+    /// file it wrote.
     ///
     /// # Errors
     /// [`CamError`] for a stretch that cannot be interpolated or sampled.
-    pub fn count_singular_domains(&self) -> Result<usize, CamError> {
-        super::check::count_singular_domains(self)
+    pub fn singular_domains(&self) -> Result<Vec<DomainFinding>, CamError> {
+        super::check::singular_domains(self)
     }
 
     /// Corrects every singular domain of the program (Sec. 3) and gives the new CAM tool
     /// axes: at every CAM point within the support of a rotated axis control point the
     /// corrected `w(u_bar_k)`, mapped back to the program frame as a CAM axis (tip to
-    /// spindle). Positions never change, nor any axis outside those supports.
+    /// spindle). Positions never change, nor any axis outside those supports. A domain the
+    /// correction cannot clear is left as it was and named in [`crate::cam::MoveFix::left`].
     ///
     /// # Errors
     /// [`CamError::Path`] for a stretch that cannot be interpolated or corrected, with its
@@ -107,6 +111,10 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
     /// 1 ms machining-error simulation of each stretch. The C axis of each stretch is started
     /// on the `2 pi` branch nearest where the previous one ended, so a rapid never turns it
     /// needlessly.
+    ///
+    /// A singular domain the correction cannot clear is named in
+    /// [`crate::cam::PlannedMove::domains_left`]; a stretch it leaves without a joint motion is
+    /// listed in [`ProgramPlan::not_planned`] and the rapids go around it.
     ///
     /// # Errors
     /// [`CamError`] naming the lines of a stretch that cannot be corrected, scheduled or

@@ -26,7 +26,7 @@ pub use job::CamJob;
 pub use placement::{
     AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
 };
-pub use plan::{PlannedMove, ProgramPlan, joint_rapid};
+pub use plan::{NotPlanned, PlannedMove, ProgramPlan, joint_rapid};
 pub use segments::{PathSegment, path_segments};
 pub use study::StretchStudy;
 
@@ -57,8 +57,8 @@ pub struct CamSettings {
 }
 
 impl Default for CamSettings {
-    /// The paper's `[eps] = 10^-3` rad and method, 2 samples per span, 20 per mm and at least
-    /// 10^4 per path,
+    /// The paper's `[eps] = 10^-3` rad, the minimal rotation, 2 samples per span, 20 per mm
+    /// and at least 10^4 per path,
     /// 20 mm/s where the file gives no feed, 200 mm/s², 10 ms and 1 ms.
     fn default() -> Self {
         Self {

@@ -10,6 +10,7 @@ use crate::motion::{
 };
 use crate::robot::{JointLimits, Joints, Robot};
 
+use super::check::{DomainFinding, domain_finding};
 use super::segments::{PathSegment, map_segments, path_segments};
 
 /// One planned stretch of a cutting move.
@@ -42,6 +43,8 @@ pub struct PlannedMove {
     pub min_feed_mm_s: f64,
     /// Singular domains corrected in it.
     pub domains_corrected: usize,
+    /// Singular domains left in it: the correction could not clear them ([`crate::Correction::unresolved`]).
+    pub domains_left: Vec<DomainFinding>,
     /// The largest simulated tip deviation, mm, when the simulation was run.
     pub max_deviation_mm: Option<f64>,
 }
@@ -57,6 +60,31 @@ pub struct ProgramPlan {
     pub rapids: usize,
     /// The joint limits over the whole motion.
     pub limits: LimitReport,
+    /// Stretches left out of the motion: a singular domain the correction could not clear
+    /// made their joint motion impossible. The rapids join the stretches around them.
+    pub not_planned: Vec<NotPlanned>,
+}
+
+/// A stretch left out of a plan, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NotPlanned {
+    /// First line of the stretch.
+    pub first_line: u64,
+    /// Last line of the stretch.
+    pub last_line: u64,
+    /// The singular domains left in it.
+    pub domains_left: Vec<DomainFinding>,
+    /// Why its motion could not be planned.
+    pub reason: String,
+}
+
+impl ProgramPlan {
+    /// Whether the plan is safe to run as it is: no singular domain left, no stretch left
+    /// out.
+    #[must_use]
+    pub fn is_complete(&self) -> bool {
+        self.not_planned.is_empty() && self.moves.iter().all(|m| m.domains_left.is_empty())
+    }
 }
 
 /// A rapid in joint space from rest to rest: every joint moves along the same normalised
@@ -108,10 +136,15 @@ pub(super) fn plan_program<R: Robot + Sync>(
     let mut samples: Vec<(f64, Joints)> = Vec::new();
     let mut moves = Vec::new();
     let mut rapids = 0;
+    let mut not_planned = Vec::new();
     for (segment, piece) in segments.iter().zip(pieces) {
         let (mut joints, times, planned) = match piece? {
             Piece::Point(joints) => {
                 append_rapid(&mut samples, &mut rapids, joints, robot.limits(), period);
+                continue;
+            }
+            Piece::Left(left) => {
+                not_planned.push(left);
                 continue;
             }
             Piece::Stretch { joints, times, planned } => (joints, times, planned),
@@ -140,13 +173,15 @@ pub(super) fn plan_program<R: Robot + Sync>(
     }
     let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
     let limits = check_joint_limits(&joints, period, robot.limits());
-    Ok(ProgramPlan { samples, moves, rapids, limits })
+    Ok(ProgramPlan { samples, moves, rapids, limits, not_planned })
 }
 
-/// One stretch planned on its own: a lone point to go to, or a motion from rest to rest.
+/// One stretch planned on its own: a lone point to go to, a motion from rest to rest, or a
+/// stretch whose uncleared singular domain leaves it without a motion.
 enum Piece {
     Point(Joints),
     Stretch { joints: Vec<Joints>, times: Vec<f64>, planned: PlannedMove },
+    Left(NotPlanned),
 }
 
 fn plan_segment<R: Robot>(
@@ -166,6 +201,8 @@ fn plan_segment<R: Robot>(
         return Ok(Piece::Point(solution.joints));
     };
     let correction = segment.correct(robot, &path, settings)?;
+    let domains_left: Vec<DomainFinding> =
+        correction.unresolved.iter().map(|d| domain_finding(program, segment, &path, d)).collect();
     let path = correction.path;
     let motion = || -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;
@@ -184,8 +221,18 @@ fn plan_segment<R: Robot>(
         let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, arc.length());
         Ok((arc.length(), trajectory, deviation, min_feed, feeds))
     };
-    let (length, trajectory, deviation, min_feed, feeds) =
-        motion().map_err(|e| segment.motion_error(e))?;
+    let (length, trajectory, deviation, min_feed, feeds) = match motion() {
+        Ok(m) => m,
+        Err(e) if !domains_left.is_empty() => {
+            return Ok(Piece::Left(NotPlanned {
+                first_line: segment.first_line,
+                last_line: segment.last_line,
+                domains_left,
+                reason: e.to_string(),
+            }));
+        }
+        Err(e) => return Err(segment.motion_error(e)),
+    };
     Ok(Piece::Stretch {
         joints: trajectory.joints(),
         times: trajectory.samples.iter().map(|s| s.t).collect(),
@@ -201,7 +248,8 @@ fn plan_segment<R: Robot>(
             feeds,
             default_feed_lines: programmed.defaulted_lines,
             min_feed_mm_s: min_feed,
-            domains_corrected: correction.domains.len(),
+            domains_corrected: correction.domains.len() - domains_left.len(),
+            domains_left,
             max_deviation_mm: deviation,
         },
     })

@@ -16,8 +16,8 @@ use crate::robot::trimule::{PassiveLimb, TaskWorkspace, TriMule};
 /// What the reproduction may vary: the threshold, the sampling, the feed and the periods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReproductionSettings {
-    /// The correction (`[eps]`, `m`); its method is the paper's, and reference [8]'s is run
-    /// beside it.
+    /// The correction (`[eps]`, `m`, the rotation rule); the paper's Eq. 26 and reference
+    /// [8]'s rule are run beside it.
     pub correction: CorrectionSettings,
     /// The trapezoid's feed, mm/s (Section 4: 20).
     pub feed: f64,
@@ -79,8 +79,10 @@ pub struct Reproduction {
     pub case: PaperCase,
     /// The settings it was computed with.
     pub settings: ReproductionSettings,
-    /// The paper's correction, `eps_w = [eps]/(1 + mu)` (Eq. 26), samples kept.
+    /// The correction by the settings' rule (the minimal rotation by default), samples kept.
     pub with_mu: Correction,
+    /// The paper's correction, `eps_w = [eps]/(1 + mu)` (Eq. 26) and the check's refinement.
+    pub paper_rule: Correction,
     /// Reference [8]'s correction, `eps_w = [eps]`.
     pub without_mu: Correction,
     /// The smallest `eps` Eq. 26 alone leaves, before the check's refinement, rad.
@@ -144,14 +146,16 @@ impl Reproduction {
             CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
         let without_mu = correct_path(robot, &path, &fixed)?;
         end();
-        let end = step("Eq. 26 alone");
-        // One pass only: what Eq. 26 leaves before the check refines it.
-        let single = CorrectionSettings { max_passes: 1, keep_samples: false, ..correction };
-        let min_eps_eq26_only = match correct_path(robot, &path, &single) {
-            Ok(c) => c.min_eps_after(),
-            Err(PathError::NotResolved { eps_min, .. }) => eps_min,
-            Err(e) => return Err(e.into()),
+        let end = step("correcting it by Eq. 26");
+        let eq26 = CorrectionSettings {
+            method: CorrectionMethod::VariableSingularAxis,
+            keep_samples: false,
+            ..correction
         };
+        let paper_rule = correct_path(robot, &path, &eq26)?;
+        // What Eq. 26 leaves before the check refines it.
+        let min_eps_eq26_only =
+            paper_rule.pass_min_eps.first().copied().unwrap_or(paper_rule.min_eps_after());
         end();
         let constant =
             |p| constant_feed_motion(robot, p, settings.feed, settings.accel, settings.periods);
@@ -181,6 +185,7 @@ impl Reproduction {
             motion_after,
             scheduled,
             with_mu,
+            paper_rule,
             without_mu,
             min_eps_eq26_only,
         })

@@ -12,7 +12,7 @@ use crate::robot::trimule::TriMule;
 pub struct SweepRow {
     /// `[eps]`, rad.
     pub eps_threshold: f64,
-    /// The largest rotation of the paper's correction, rad.
+    /// The largest change of the tool axis of the correction (measured on the curve), rad.
     pub eps_w: f64,
     /// The same with `mu = 0` (reference [8]), rad.
     pub eps_w_mu0: f64,
@@ -56,12 +56,12 @@ pub fn sweep_threshold(
         let corrected = correct_path(robot, &path, &correction)?;
         let fixed =
             CorrectionSettings { method: CorrectionMethod::FixedSingularAxis, ..correction };
-        let eps_w_mu0 = correct_path(robot, &path, &fixed)?.rotation_used();
+        let eps_w_mu0 = correct_path(robot, &path, &fixed)?.max_axis_change();
         let scheduled =
             scheduled_motion(robot, &corrected.path, &settings.schedule(), settings.periods)?;
         rows.push(SweepRow {
             eps_threshold,
-            eps_w: corrected.rotation_used(),
+            eps_w: corrected.max_axis_change(),
             eps_w_mu0,
             cycle_time: scheduled.motion.cycle_time(),
             min_feed: scheduled.min_feed,

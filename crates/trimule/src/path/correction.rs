@@ -1,18 +1,27 @@
 //! The non-singular correction of Sec. 3.2: rotation of the axis control points of each
-//! singular domain (Eqs. 26, 31-33), checked and refined.
+//! singular domain (Eqs. 26, 31-33), checked and refined until every changed stretch clears
+//! the cone with its margin.
+
+use std::collections::BTreeMap;
+use std::ops::RangeInclusive;
 
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use super::domain::DomainTracker;
+use super::scan::{Found, Minimum, Scanner, brent};
 use crate::path::{KnotSpan, PathError, PathSample, SingularDomain, ToolPath, covering_knot_span};
-use crate::robot::Robot;
+use crate::robot::{Robot, cone_angle};
 
-/// How the tool axis's rotation angle is chosen.
+/// How far the tool axis is turned at each singular domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CorrectionMethod {
+    /// Turn each domain only as far as it needs to clear `[eps] (1 + 2 refine_margin)`:
+    /// `([eps] (1 + 2 refine_margin) - eps_min)/(1 + mu)` for one domain, so a graze at
+    /// `eps_min` close to `[eps]` is turned far less than Eq. 26's `eps_w`; domains whose
+    /// supports overlap are turned together by the smallest rotations that clear them all.
+    #[default]
+    Minimal,
     /// The paper's rule (Eq. 26): `eps_w = [eps]/(1 + mu)`, because the singular axis turns
     /// back by `mu eps_w` as the tool axis turns by `eps_w` (Eq. 25).
-    #[default]
     VariableSingularAxis,
     /// The paper's reference [8], for comparison: `eps_w = [eps]`, as if the singular axis
     /// were fixed in space (`mu = 0`), as on a serial A/C machine.
@@ -28,13 +37,17 @@ pub struct CorrectionSettings {
     pub samples: usize,
     /// The rotation rule.
     pub method: CorrectionMethod,
-    /// How many detect-and-rotate passes may be made before giving up.
+    /// How many correction passes may be made before a domain is given up.
     pub max_passes: usize,
-    /// How far above `[eps]` the corrected path must stay, as a fraction of `[eps]`: the
-    /// check after the rotation asks `eps_new > [eps] (1 + refine_margin)`, so that rounding
-    /// the new axes to a file's decimals cannot bring them back into the cone. Also the extra
-    /// rotation of each refinement pass.
+    /// How far above `[eps]` the corrected path must stay, as a fraction of `[eps]`: every
+    /// changed stretch must have `eps > [eps] (1 + refine_margin)`, so that rounding the new
+    /// axes to a file's decimals cannot bring them back into the cone. Rotations aim at
+    /// `[eps] (1 + 2 refine_margin)`, so that the first-order model's error stays inside the
+    /// gap.
     pub refine_margin: f64,
+    /// The largest rotation a correction may give a run of control points, as a multiple of
+    /// `[eps]`; a domain that needs more is left as it was and reported.
+    pub max_rotation: f64,
     /// Keep every sample of the path before and after (for plots and Fig. 7's data). Without
     /// them the correction scans the path in constant memory, as a file of a million points
     /// needs.
@@ -42,53 +55,77 @@ pub struct CorrectionSettings {
 }
 
 impl Default for CorrectionSettings {
-    /// `[eps] = 10^-3` rad (the paper, after its reference [7]), `m = 10^4`, the paper's
-    /// method, at most 10 passes, refinement margin `10^-3 [eps]`, samples kept.
+    /// `[eps] = 10^-3` rad (the paper, after its reference [7]), `m = 10^4`, the minimal
+    /// rotation, at most 10 passes, margin `10^-3 [eps]`, rotations up to `10 [eps]`, samples
+    /// kept.
     fn default() -> Self {
         Self {
             eps_threshold: 1e-3,
             samples: 10_000,
-            method: CorrectionMethod::VariableSingularAxis,
+            method: CorrectionMethod::Minimal,
             max_passes: 10,
             refine_margin: 1e-3,
+            max_rotation: 10.0,
             keep_samples: true,
         }
     }
 }
 
-/// Which rule gave the rotation axis `s`.
+/// Which direction the tool axis was pushed in at the domain's deepest minimum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RotationAxisRule {
-    /// Eq. 32: `s = n x w / |n x w|` at `u_d`.
+    /// Eq. 32: away from the singular axis, `s = n x w / |n x w|`, where the located minimum
+    /// of `eps` is at least `[eps] 10^-2`: there `w - n` is normal to their relative motion.
     NormalToAxes,
-    /// Eq. 33, when `eps(u_d) <= [eps] 10^-2`: `s` along `n x (w(u_{d+1}) x w(u_{d-1}))`, the
-    /// direction the tool axis moves in.
-    ToolAxisMotion,
-    /// Our extension for a tool axis that does not move near `u_d` (a fixed-axis path whose
-    /// singular axis sweeps across it): `s` along the motion of `w` relative to `n`,
-    /// `(w - n)(u_{d+1}) - (w - n)(u_{d-1})`, made normal to `w`.
+    /// Eq. 33 for a moving singular axis: `s` along the motion of `w` relative to `n`, so
+    /// that `w` is pushed across its track relative to `n`, where the minimum is under
+    /// `[eps] 10^-2` (a crossing). With `n` fixed this is Eq. 33.
     RelativeMotion,
-    /// Last resort when neither axis moves: any direction normal to `w`.
+    /// Neither axis moves relative to the other (a tool held on its singular axis): any
+    /// direction normal to `n`.
     AnyNormal,
 }
 
 /// One rotation of a run of axis control points (Eq. 31).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisRotation {
-    /// 0 for the paper's rotation, 1 and up for refinements after the check failed.
+    /// 0 for the first pass, 1 and up for refinements after the check found the corrected
+    /// path under the target.
     pub pass: usize,
-    /// The domain (or merged domains) corrected, on the path as it was at this pass.
+    /// The domain (or merged domains, or near miss) corrected, on the path as it was at
+    /// this pass.
     pub domain: SingularDomain,
     /// Its knot span and the control points rotated.
     pub span: KnotSpan,
-    /// `mu` at `u_d` (Eq. 32).
+    /// `mu` at the domain's deepest minimum (Eq. 32).
     pub mu: f64,
     /// The rotation axis.
     pub s: Unit<Vector3<f64>>,
-    /// The rule that gave `s`.
+    /// The rule that gave the direction at the deepest minimum.
     pub rule: RotationAxisRule,
     /// The angle turned, rad.
     pub angle: f64,
+}
+
+/// Why a control point outside the Eq. 31 ranges `a - p ..= b` of the original domains was
+/// changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutsideReason {
+    /// A near miss (`[eps] < eps <= [eps] (1 + refine_margin)`) within the support of a
+    /// corrected domain was corrected with it, with its own knot span.
+    NearMiss,
+    /// A refinement pass found the corrected path under the target there and turned that
+    /// stretch's knot span.
+    Refinement,
+}
+
+/// A control point changed outside the Eq. 31 ranges of the original domains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutsideChange {
+    /// Its index.
+    pub control_point: usize,
+    /// Why.
+    pub reason: OutsideReason,
 }
 
 /// The outcome of [`correct_path`].
@@ -99,18 +136,27 @@ pub struct Correction {
     pub path: ToolPath,
     /// The singular domains of the original path.
     pub domains: Vec<SingularDomain>,
-    /// Every rotation made, in order.
+    /// Every rotation kept, in order.
     pub rotations: Vec<AxisRotation>,
+    /// Singular domains left in the corrected path: each could not be cleared within the
+    /// passes or the rotation limit, and its control points are as they were.
+    pub unresolved: Vec<SingularDomain>,
+    /// Control points changed outside the original domains' Eq. 31 ranges, and why.
+    pub outside_span: Vec<OutsideChange>,
+    /// The smallest `eps` on the changed stretches after each pass (the first entry is what
+    /// the first pass alone left).
+    pub pass_min_eps: Vec<f64>,
     /// The original path's samples, when [`CorrectionSettings::keep_samples`] is set.
     pub samples_before: Vec<PathSample>,
-    /// The corrected path's samples, every `eps` above `[eps]`, when kept.
+    /// The corrected path's samples, when kept.
     pub samples_after: Vec<PathSample>,
     min_eps_before: f64,
     min_eps_after: f64,
+    max_axis_change: f64,
 }
 
 impl Correction {
-    /// The smallest `eps` along the original path.
+    /// The smallest `eps` along the original path, located between samples.
     ///
     /// ```
     /// # use trimule::{PaperCase, TriMule};
@@ -125,7 +171,7 @@ impl Correction {
         self.min_eps_before
     }
 
-    /// The smallest `eps` along the corrected path.
+    /// The smallest `eps` along the corrected path, located between samples.
     ///
     /// ```
     /// # use trimule::{PaperCase, TriMule};
@@ -140,7 +186,7 @@ impl Correction {
         self.min_eps_after
     }
 
-    /// The axis control points that were rotated, in order.
+    /// The axis control points that were changed, in order.
     ///
     /// ```
     /// # use trimule::{PaperCase, TriMule};
@@ -159,28 +205,22 @@ impl Correction {
         all
     }
 
-    /// The largest total angle any control point was turned through (the sum of its
-    /// rotations' angles): the `eps_w` actually used, rad.
+    /// The largest change of the tool axis along the corrected path, measured on the curve
+    /// (the angle between `w(u)` before and after, at its largest), rad: the `eps_w` actually
+    /// used, which Eq. 36's surface error needs.
     ///
     /// ```
     /// # use trimule::{PaperCase, TriMule};
     /// # use trimule::path::{CorrectionSettings, PathError, correct_path};
     /// let case = PaperCase::default();
     /// let c = correct_path(&TriMule::default(), &case.tool_path()?, &CorrectionSettings::default())?;
-    /// // Eq. 26 plus a refinement of about 10^-3 [eps] (see correct_path).
-    /// assert!((c.rotation_used() - 1e-3 / 1.35).abs() < 2e-6);
+    /// // [eps] (1 + 2 10^-3) / (1 + mu), with mu = 0.35 at the crossing.
+    /// assert!((c.max_axis_change() - 1.002e-3 / 1.35).abs() < 1e-8);
     /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     #[must_use]
-    pub fn rotation_used(&self) -> f64 {
-        let n = self.path.axis_spline().control_points().len();
-        let mut total = vec![0.0; n];
-        for r in &self.rotations {
-            for i in r.span.control_points.clone() {
-                total[i] += r.angle;
-            }
-        }
-        total.into_iter().fold(0.0, f64::max)
+    pub fn max_axis_change(&self) -> f64 {
+        self.max_axis_change
     }
 }
 
@@ -197,25 +237,31 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 }
 
 /// Non-singular tool path generation (Sec. 3.2): samples the path (Eq. 28), finds every
-/// singular domain (Eqs. 29-30), and rotates the axis control points `a - p ..= b` of each
-/// about `s` (Eqs. 31-33) by `[eps]/(1 + mu)` (Eq. 26), or by `[eps]` with
-/// [`CorrectionMethod::FixedSingularAxis`]. The rotation is exact (Rodrigues); Eq. 31's
-/// `E + eps_w [s x]` is its first-order form.
+/// singular domain between samples too (Eqs. 29-30, with the bound of the detection), and
+/// rotates the axis control points `a - p ..= b` of each (Eq. 31) so that the tool axis
+/// passes its singular axis at `[eps] (1 + 2 refine_margin)`.
 ///
-/// Then it checks: Eq. 26 is first order, so the new path is sampled again and any sample
-/// with `eps_new <= [eps] (1 + refine_margin)` starts a refinement pass, which turns the
-/// control points of that (small) domain by the shortfall, `([eps] (1 + refine_margin) -
-/// eps_min)/(1 + mu)` plus `refine_margin [eps]`. Every sample of the result is beyond that
-/// target, "slightly larger than [eps]" as the paper asks.
-/// Domains whose control-point ranges overlap are merged into one rotation about the axis of
-/// their most singular sample; a domain that touches an end of the path rotates the first or
-/// last control points, so the end pose's axis changes too. Control points outside the
-/// rotated ranges, and every sample outside their support, are left bit for bit unchanged,
-/// so a refinement pass samples only the supports of the control points just rotated; a last
-/// pass over the whole path confirms the result.
+/// The direction: at the located minimum of `eps`, `w` is pushed away from `n` (Eq. 32),
+/// or, at a crossing, across the motion of `w` relative to `n` (Eq. 33 generalised to a
+/// moving `n`, [`RotationAxisRule`]); the choice depends on the true minimum, not on where the
+/// samples fall. The angle: [`CorrectionMethod`] (the smallest rotation that clears, or
+/// Eq. 26). Both come from the first-order model of Eq. 25: turning `w` by `delta w` moves
+/// `n` by `-mu delta w`, so `w - n` moves by `(1 + mu) delta w`. The rotation is exact
+/// (Rodrigues).
+///
+/// The model is first order, so every changed stretch is scanned again with the
+/// guaranteed detection at the target `[eps] (1 + refine_margin)`, and each stretch still
+/// under it starts a refinement pass: the smallest further rotation of its knot span that
+/// clears it. Domains whose rotated control points' supports overlap are corrected together:
+/// one least-squares rotation field (one rotation per run of control points, all solved at
+/// once against every minimum of the group), so that one pass cannot undo another.
+///
+/// A domain not cleared within `max_passes`, or needing more than `max_rotation [eps]`, is
+/// restored and listed in [`Correction::unresolved`]; every other domain is still corrected.
+/// Control points outside the rotated runs, and every sample outside their support, are left
+/// bit for bit unchanged.
 ///
 /// # Errors
-/// [`PathError::NotResolved`] when `max_passes` passes leave a sample in the cone;
 /// [`PathError::InvalidSettings`]; the sampling errors of [`ToolPath::sample`].
 ///
 /// ```
@@ -226,6 +272,7 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 /// let c = correct_path(&robot, &path, &CorrectionSettings::default())?;
 /// assert_eq!(c.domains.len(), 1);
 /// assert_eq!((c.rotations[0].span.a, c.rotations[0].span.b), (51, 53));
+/// assert!(c.unresolved.is_empty());
 /// # Ok::<(), trimule::path::PathError>(())
 /// ```
 pub fn correct_path<R: Robot>(
@@ -242,101 +289,63 @@ pub fn correct_path<R: Robot>(
     if !(settings.refine_margin.is_finite() && settings.refine_margin > 0.0) {
         return Err(PathError::InvalidSettings { reason: "refine_margin must be positive".into() });
     }
+    if !(settings.max_rotation.is_finite() && settings.max_rotation > 0.0) {
+        return Err(PathError::InvalidSettings { reason: "max_rotation must be positive".into() });
+    }
     let m = settings.samples;
     if m == 0 {
         return Err(PathError::InvalidSettings { reason: "at least one segment (m >= 1)".into() });
     }
-    let degree = path.axis_spline().degree();
-    // Where the corrected path must stay beyond; the original domains use [eps] itself (Eq. 29).
-    let target = threshold * (1.0 + settings.refine_margin);
     let before = Scanner::new(robot, path, m, threshold).scan(0..=m, settings.keep_samples)?;
-    let (domains_before, min_eps_before) = (before.domains.clone(), before.min_eps);
-
-    let mut current = path.clone();
-    let mut domains = domains_before.clone();
-    let mut rotations = Vec::new();
-    let mut pass = 0;
-    while !domains.is_empty() {
-        if pass == settings.max_passes {
-            let worst =
-                domains.iter().min_by(|a, b| a.eps_min.total_cmp(&b.eps_min)).expect("non-empty");
-            return Err(PathError::NotResolved {
-                passes: pass,
-                u: worst.u_d,
-                eps_min: worst.eps_min,
-            });
-        }
-        let scanner = Scanner::new(robot, &current, m, threshold);
-        let mut control_points = current.axis_spline().control_points().to_vec();
-        let mut rotated = Vec::new();
-        for (domain, span) in merged_domains(&domains, current.axis_spline().knots(), degree) {
-            let at = scanner.sample(domain.d)?;
-            let (s, rule) = rotation_axis(&scanner, &at, domain.d, threshold)?;
-            let mu = match settings.method {
-                CorrectionMethod::VariableSingularAxis => at.mu,
-                CorrectionMethod::FixedSingularAxis => 0.0,
-            };
-            // Eq. 26 on the first pass; the shortfall, with a margin, on refinements.
-            let angle = if pass == 0 {
-                threshold / (1.0 + mu)
-            } else {
-                (target - domain.eps_min) / (1.0 + mu) + settings.refine_margin * threshold
-            };
-            let rotation = Rotation3::from_axis_angle(&s, angle);
-            for q in &mut control_points[span.control_points.clone()] {
-                *q = rotation * *q;
-            }
-            rotated.push(span.control_points.clone());
-            rotations.push(AxisRotation { pass, domain, span, mu: at.mu, s, rule, angle });
-        }
-        current =
-            current.with_axis_spline(current.axis_spline().with_control_points(control_points))?;
-        // Only the supports of the rotated control points can have changed; overlapping
-        // supports are scanned as one, so that no domain is cut in two.
-        let scanner = Scanner::new(robot, &current, m, target);
-        let knots = current.axis_spline().knots();
-        let mut ranges: Vec<std::ops::RangeInclusive<usize>> = rotated
-            .iter()
-            .map(|r| scanner.index_range(knots[*r.start()], knots[*r.end() + degree + 1]))
-            .collect();
-        ranges.sort_by_key(|r| *r.start());
-        let mut merged: Vec<std::ops::RangeInclusive<usize>> = Vec::new();
-        for r in ranges {
-            match merged.last_mut() {
-                Some(last) if r.start() <= last.end() => {
-                    *last = *last.start()..=*last.end().max(r.end())
-                }
-                _ => merged.push(r),
-            }
-        }
-        domains = Vec::new();
-        for range in merged {
-            domains.extend(scanner.scan(range, false)?.domains);
-        }
-        pass += 1;
+    let domains: Vec<SingularDomain> = before.found.iter().map(|f| f.domain).collect();
+    if domains.is_empty() {
+        return Ok(Correction {
+            path: path.clone(),
+            domains,
+            rotations: Vec::new(),
+            unresolved: Vec::new(),
+            outside_span: Vec::new(),
+            pass_min_eps: Vec::new(),
+            samples_after: before.samples.clone(),
+            samples_before: before.samples,
+            min_eps_before: before.min_eps,
+            min_eps_after: before.min_eps,
+            max_axis_change: 0.0,
+        });
     }
-    let after = if rotations.is_empty() {
-        Scan { samples: before.samples.clone(), ..before.clone() }
-    } else {
-        Scanner::new(robot, &current, m, target).scan(0..=m, settings.keep_samples)?
-    };
-    if !after.domains.is_empty() {
-        let worst = &after.domains[0];
-        return Err(PathError::NotResolved { passes: pass, u: worst.u_d, eps_min: worst.eps_min });
-    }
+    let mut job = Job::new(robot, path, settings);
+    job.run(&domains)?;
+    let (current, zone) = job.restore_unresolved()?;
+    let after = Scanner::new(robot, &current, m, threshold).scan(0..=m, settings.keep_samples)?;
+    let max_axis_change = largest_axis_change(path, &current, &zone, m)?;
     Ok(Correction {
         path: current,
-        domains: domains_before,
-        rotations,
+        domains,
+        rotations: job.rotations,
+        unresolved: after.found.iter().map(|f| f.domain).collect(),
+        outside_span: job
+            .outside
+            .into_iter()
+            .map(|(control_point, reason)| OutsideChange { control_point, reason })
+            .collect(),
+        pass_min_eps: job.pass_min_eps,
         samples_before: before.samples,
         samples_after: after.samples,
-        min_eps_before,
+        min_eps_before: before.min_eps,
         min_eps_after: after.min_eps,
+        max_axis_change,
     })
 }
 
-/// Every singular domain of a path sampled at `m + 1` parameters (Eqs. 28-30) and the
-/// smallest `eps` found, in constant memory: the samples are not kept.
+/// Every singular domain of a path sampled at `m + 1` parameters (Eqs. 28-30), found between
+/// samples too, and the smallest `eps`, in constant memory: the samples are not kept.
+///
+/// The guarantee: between two samples `eps` changes at most by `L du`, where `L` bounds the
+/// rates of the tool axis (the convex hull of the axis spline's derivative) and of the
+/// singular axis ([`Robot::singular_axis_rate`]); wherever that bound lets `eps` dip under
+/// `[eps]`, the interval is bisected until it is shown clear (to `10^-6 [eps]`) or a point
+/// in the cone is found. So a domain is found whatever the sampling density; two domains
+/// closer than the sample spacing are reported as one.
 ///
 /// # Errors
 /// [`PathError::InvalidSettings`] for `m = 0`, and the sampling errors of
@@ -349,6 +358,10 @@ pub fn correct_path<R: Robot>(
 /// let (domains, min_eps) = find_singular_domains(&TriMule::default(), &path, 10_000, 1e-3)?;
 /// assert_eq!((domains.len(), domains[0].d), (1, 5000));
 /// assert!(min_eps < 1e-12);
+/// // Sampled 20 times only, the domain (0.85 mm of a 174.5 mm arc) is still found.
+/// let (sparse, _) = find_singular_domains(&TriMule::default(), &path, 20, 1e-3)?;
+/// assert_eq!(sparse.len(), 1);
+/// assert!((sparse[0].u_d - 0.5).abs() < 1e-9);
 /// # Ok::<(), trimule::path::PathError>(())
 /// ```
 pub fn find_singular_domains<R: Robot>(
@@ -361,126 +374,593 @@ pub fn find_singular_domains<R: Robot>(
         return Err(PathError::InvalidSettings { reason: "at least one segment (m >= 1)".into() });
     }
     let scan = Scanner::new(robot, path, m, eps_threshold).scan(0..=m, false)?;
-    Ok((scan.domains, scan.min_eps))
+    Ok((scan.found.into_iter().map(|f| f.domain).collect(), scan.min_eps))
 }
 
-/// Samples a path at `u_k = k/m` one at a time (Eq. 28), so that a long path is scanned in
-/// constant memory.
-struct Scanner<'a, R> {
+/// A run of control points turned together in one pass, with the domains it is for.
+#[derive(Debug, Clone)]
+struct Member {
+    domain: SingularDomain,
+    span: KnotSpan,
+    minima: Vec<Minimum>,
+}
+
+/// One linearised clearance condition at a minimum: `sum_m c_m . sigma_m >= b`, where
+/// `sigma_m` is member `m`'s rotation vector.
+#[derive(Debug, Clone)]
+struct Row {
+    c: Vec<Vector3<f64>>,
+    b: f64,
+}
+
+/// The first-order model of `w - n` at a minimum of `eps`.
+#[derive(Debug, Clone)]
+struct Local {
+    /// Unit direction, normal to `n`, that `w - n` should grow along.
+    e: Vector3<f64>,
+    rule: RotationAxisRule,
+    w: Vector3<f64>,
+    n: Vector3<f64>,
+    mu: f64,
+    /// `w - n` in the plane normal to `n` (chord).
+    d: Vector3<f64>,
+    /// The direction of the motion of `w` relative to `n`, where it moves, at an interior
+    /// minimum (at an end of the path the track leaves from `d`).
+    motion: Option<Vector3<f64>>,
+    /// `(1 + mu) / |w(u)|`: Eq. 25 moves `n` by `-mu` times `w`'s move, so `w - n` moves by
+    /// `(1 + mu)` times it.
+    scale: f64,
+    /// `(i, N_i(u), Q_i)` of the control points active at `u`.
+    active: Vec<(usize, f64, Vector3<f64>)>,
+}
+
+/// A run's rotation vector with the model at its deepest minimum.
+type Turn = (Vector3<f64>, Local);
+
+/// The state of one correction.
+struct Job<'a, R> {
     robot: &'a R,
-    path: &'a ToolPath,
-    m: usize,
-    threshold: f64,
+    original: &'a ToolPath,
+    settings: &'a CorrectionSettings,
+    current: ToolPath,
+    /// Supports of the control points changed so far (merged, in order of `u`).
+    zone: Vec<(f64, f64)>,
+    /// Supports of groups given up.
+    failed: Vec<(f64, f64)>,
+    /// Regions still under the target when the passes ran out.
+    remaining: Vec<(f64, f64)>,
+    /// The Eq. 31 ranges of the original domains.
+    eq31: Vec<RangeInclusive<usize>>,
+    rotations: Vec<AxisRotation>,
+    outside: BTreeMap<usize, OutsideReason>,
+    pass_min_eps: Vec<f64>,
 }
 
-/// What a scan of samples found.
-#[derive(Clone)]
-struct Scan {
-    domains: Vec<SingularDomain>,
-    min_eps: f64,
-    samples: Vec<PathSample>,
-}
-
-impl<'a, R: Robot> Scanner<'a, R> {
-    fn new(robot: &'a R, path: &'a ToolPath, m: usize, threshold: f64) -> Self {
-        Self { robot, path, m, threshold }
+impl<'a, R: Robot> Job<'a, R> {
+    fn new(robot: &'a R, original: &'a ToolPath, settings: &'a CorrectionSettings) -> Self {
+        Self {
+            robot,
+            original,
+            settings,
+            current: original.clone(),
+            zone: Vec::new(),
+            failed: Vec::new(),
+            remaining: Vec::new(),
+            eq31: Vec::new(),
+            rotations: Vec::new(),
+            outside: BTreeMap::new(),
+            pass_min_eps: Vec::new(),
+        }
     }
 
-    fn u(&self, k: usize) -> f64 {
-        #[allow(clippy::cast_precision_loss)]
-        let u = k as f64 / self.m as f64;
-        u
+    fn degree(&self) -> usize {
+        self.original.axis_spline().degree()
     }
 
-    fn sample(&self, k: usize) -> Result<PathSample, PathError> {
-        self.path.sample_at(self.robot, self.u(k))
+    fn knots(&self) -> &[f64] {
+        self.original.axis_spline().knots()
     }
 
-    /// The sample indices with `lo <= u_k <= hi`.
-    fn index_range(&self, lo: f64, hi: f64) -> std::ops::RangeInclusive<usize> {
-        #[allow(
-            clippy::cast_precision_loss,
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss
-        )]
-        let (a, b) = ((lo * self.m as f64).floor() as usize, (hi * self.m as f64).ceil() as usize);
-        a.min(self.m)..=b.min(self.m)
+    fn target(&self) -> f64 {
+        self.settings.eps_threshold * (1.0 + self.settings.refine_margin)
     }
 
-    /// Every singular domain among samples `range` (Eq. 29), and the smallest `eps`.
-    fn scan(&self, range: std::ops::RangeInclusive<usize>, keep: bool) -> Result<Scan, PathError> {
-        let mut scan = Scan { domains: Vec::new(), min_eps: f64::INFINITY, samples: Vec::new() };
-        let mut tracker = DomainTracker::new(self.threshold);
-        for k in range {
-            let sample = self.sample(k)?;
-            scan.min_eps = scan.min_eps.min(sample.eps);
-            tracker.push(k, &sample);
-            if keep {
-                scan.samples.push(sample);
+    /// The chord `|w - n|` the rotations aim at.
+    fn aim_chord(&self) -> f64 {
+        2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 2.0 * self.settings.refine_margin)).sin()
+    }
+
+    /// The support `[u_lo, u_hi]` of control points `range`.
+    fn support(&self, range: &RangeInclusive<usize>) -> (f64, f64) {
+        let knots = self.knots();
+        (knots[*range.start()], knots[*range.end() + self.degree() + 1])
+    }
+
+    /// The passes: every domain's first rotation, then refinements until every changed
+    /// stretch clears the target.
+    fn run(&mut self, domains: &[SingularDomain]) -> Result<(), PathError> {
+        let base = self.members(domains.iter().map(|d| (*d, Vec::new())).collect());
+        self.eq31 = base.iter().map(|m| m.span.control_points.clone()).collect();
+        let supports: Vec<(f64, f64)> =
+            self.eq31.iter().map(|r| self.support(r)).collect::<Vec<_>>();
+        for s in supports {
+            add_interval(&mut self.zone, s);
+        }
+        let m = self.settings.samples;
+        let target = self.target();
+        for pass in 0..=self.settings.max_passes {
+            let scanner = Scanner::new(self.robot, &self.current, m, target);
+            let mut found: Vec<Found> = Vec::new();
+            let mut zone_min = f64::INFINITY;
+            for &(lo, hi) in &self.zone {
+                let scan = scanner.scan(scanner.index_range(lo, hi), false)?;
+                zone_min = zone_min.min(scan.min_eps);
+                found.extend(scan.found);
+            }
+            if pass > 0 {
+                self.pass_min_eps.push(zone_min);
+            }
+            found.retain(|f| {
+                !self.failed.iter().any(|&iv| overlaps(iv, (f.domain.u_f, f.domain.u_g)))
+            });
+            if found.is_empty() {
+                return Ok(());
+            }
+            if pass == self.settings.max_passes {
+                self.remaining = found.iter().map(|f| (f.domain.u_f, f.domain.u_g)).collect();
+                return Ok(());
+            }
+            let members = if pass == 0 {
+                self.first_members(domains, found)
+            } else {
+                self.members(found.into_iter().map(|f| (f.domain, f.minima)).collect())
+            };
+            self.correct(pass, members)?;
+        }
+        Ok(())
+    }
+
+    /// The first pass's runs: the Eq. 31 ranges of the domains with their minima and, for
+    /// the minimal rule, the near misses inside their supports.
+    fn first_members(&self, domains: &[SingularDomain], found: Vec<Found>) -> Vec<Member> {
+        let threshold = self.settings.eps_threshold;
+        let mut items: Vec<(SingularDomain, Vec<Minimum>)> =
+            domains.iter().map(|d| (*d, Vec::new())).collect();
+        for f in found {
+            if f.domain.eps_min <= threshold {
+                // A domain, seen at the target: its minima go with its own Eq. 31 range.
+                if let Some(item) = items.iter_mut().find(|(d, _)| {
+                    d.eps_min <= threshold && overlaps((d.u_f, d.u_g), (f.domain.u_f, f.domain.u_g))
+                }) {
+                    item.1.extend(f.minima);
+                }
+            } else if self.settings.method == CorrectionMethod::Minimal {
+                items.push((f.domain, f.minima));
             }
         }
-        scan.domains = tracker.finish();
-        Ok(scan)
+        for (domain, minima) in &mut items {
+            if minima.is_empty() {
+                minima.push(Minimum { u: domain.u_d, eps: domain.eps_min });
+            }
+        }
+        self.members(items)
+    }
+
+    /// Domains with their knot spans and minima, merging those whose control-point ranges
+    /// overlap; a merged domain runs from the first `f` to the last `g` and keeps the
+    /// deepest minimum.
+    fn members(&self, mut items: Vec<(SingularDomain, Vec<Minimum>)>) -> Vec<Member> {
+        let (knots, degree) = (self.knots(), self.degree());
+        items.sort_by(|a, b| a.0.u_f.total_cmp(&b.0.u_f));
+        let mut merged: Vec<Member> = Vec::with_capacity(items.len());
+        for (domain, minima) in items {
+            let span = covering_knot_span(knots, degree, domain.u_f, domain.u_g);
+            if let Some(last) = merged.last_mut()
+                && span.control_points.start() <= last.span.control_points.end()
+            {
+                let deeper = domain.eps_min < last.domain.eps_min;
+                let worst = if deeper { domain } else { last.domain };
+                last.domain = SingularDomain {
+                    f: last.domain.f.min(domain.f),
+                    g: last.domain.g.max(domain.g),
+                    d: worst.d,
+                    u_f: last.domain.u_f.min(domain.u_f),
+                    u_g: last.domain.u_g.max(domain.u_g),
+                    u_d: worst.u_d,
+                    eps_min: worst.eps_min,
+                };
+                last.span = covering_knot_span(knots, degree, last.domain.u_f, last.domain.u_g);
+                last.minima.extend(minima);
+                continue;
+            }
+            merged.push(Member { domain, span, minima });
+        }
+        for member in &mut merged {
+            member.minima.sort_by(|a, b| a.eps.total_cmp(&b.eps));
+        }
+        merged
+    }
+
+    /// One pass: the runs grouped where their supports overlap, each group's rotations
+    /// solved together and applied, or the group given up.
+    fn correct(&mut self, pass: usize, members: Vec<Member>) -> Result<(), PathError> {
+        let mut control_points = self.current.axis_spline().control_points().to_vec();
+        let mut start = 0;
+        while start < members.len() {
+            let mut end = start + 1;
+            while end < members.len()
+                && self.support(&members[end - 1].span.control_points).1
+                    > self.support(&members[end].span.control_points).0
+            {
+                end += 1;
+            }
+            let group = &members[start..end];
+            start = end;
+            let support = (
+                self.support(&group[0].span.control_points).0,
+                self.support(&group[group.len() - 1].span.control_points).1,
+            );
+            let limit = self.settings.max_rotation * self.settings.eps_threshold;
+            let rotations = match self.solve(pass, group)? {
+                Some(r) if r.iter().all(|(sigma, _)| sigma.norm() <= limit) => r,
+                _ => {
+                    self.failed.push(support);
+                    continue;
+                }
+            };
+            for (member, (sigma, local)) in group.iter().zip(rotations) {
+                let angle = sigma.norm();
+                let Some(s) = Unit::try_new(sigma, 1e-300) else { continue };
+                let rotation = Rotation3::from_axis_angle(&s, angle);
+                for i in member.span.control_points.clone() {
+                    control_points[i] = rotation * control_points[i];
+                    if !self.eq31.iter().any(|r| r.contains(&i)) {
+                        let reason = if pass == 0 {
+                            OutsideReason::NearMiss
+                        } else {
+                            OutsideReason::Refinement
+                        };
+                        self.outside.entry(i).or_insert(reason);
+                    }
+                }
+                let support = self.support(&member.span.control_points);
+                add_interval(&mut self.zone, support);
+                self.rotations.push(AxisRotation {
+                    pass,
+                    domain: member.domain,
+                    span: member.span.clone(),
+                    mu: local.mu,
+                    s,
+                    rule: local.rule,
+                    angle,
+                });
+            }
+        }
+        self.current = self
+            .current
+            .with_axis_spline(self.current.axis_spline().with_control_points(control_points))?;
+        Ok(())
+    }
+
+    /// The rotation vector of each member of a group, with the model at its deepest
+    /// minimum; `None` when no rotation clears the group.
+    fn solve(
+        &self,
+        pass: usize,
+        group: &[Member],
+    ) -> Result<Option<Vec<Turn>>, PathError> {
+        let mut deepest = Vec::with_capacity(group.len());
+        for member in group {
+            let u = member.minima.first().map_or(member.domain.u_d, |m| m.u);
+            deepest.push(self.local(u)?);
+        }
+        let eq26 = match self.settings.method {
+            _ if pass > 0 => None,
+            CorrectionMethod::Minimal => None,
+            CorrectionMethod::VariableSingularAxis => Some(true),
+            CorrectionMethod::FixedSingularAxis => Some(false),
+        };
+        if let Some(with_mu) = eq26 {
+            // Eq. 26 at each run's deepest minimum, pushing w along e there: s = w x e.
+            let threshold = self.settings.eps_threshold;
+            return Ok(Some(
+                deepest
+                    .into_iter()
+                    .map(|l| {
+                        let mu = if with_mu { l.mu } else { 0.0 };
+                        let s = l.w.cross(&l.e).normalize();
+                        (s * (threshold / (1.0 + mu)), l)
+                    })
+                    .collect(),
+            ));
+        }
+        let aim = self.aim_chord();
+        let mut locals = Vec::new();
+        for minimum in group.iter().flat_map(|m| &m.minima).take(MAX_ROWS) {
+            locals.push(self.local(minimum.u)?);
+        }
+        let rows: Vec<(f64, Row)> =
+            locals.iter().map(|l| (l.e.dot(&l.d), Row { c: l.row(&l.e, group), b: aim })).collect();
+        let Some(mut sigmas) = least_rotations(&rows) else { return Ok(None) };
+        // The clearance of a minimum is |w - n|, not its part along one direction: linearise
+        // again where the first solution moves each minimum to (an end of the path, pushed
+        // sideways, clears without being pushed along its own direction too).
+        let chord_threshold = 2.0 * (0.5 * self.settings.eps_threshold).sin();
+        for _ in 0..4 {
+            let rows: Vec<Row> = locals
+                .iter()
+                .map(|l| {
+                    let moved = l.predict(group, &sigmas);
+                    let (e, _) = l.direction(moved, None, chord_threshold);
+                    let e = if moved.norm() < 1e-2 * chord_threshold { l.e } else { e };
+                    Row { c: l.row(&e, group), b: aim - e.dot(&l.d) }
+                })
+                .collect();
+            match least_norm(&rows) {
+                Some(next) => sigmas = next,
+                None => break,
+            }
+        }
+        Ok(Some(sigmas.into_iter().zip(deepest).collect()))
+    }
+
+    /// The first-order model at `u` on the current path.
+    fn local(&self, u: f64) -> Result<Local, PathError> {
+        let path = &self.current;
+        let (at, axis_norm) = path.sample_with_axis_norm(self.robot, u)?;
+        let (w, n) = (at.pose.axis().into_inner(), at.n.into_inner());
+        let tangent = |x: Vector3<f64>| x - x.dot(&n) * n;
+        let d = tangent(w - n);
+        // The motion of w relative to n, by central differences over 10^-7 of u.
+        let h = 1e-7;
+        let (ua, ub) = ((u - h).max(0.0), (u + h).min(1.0));
+        let (sa, sb) = (path.sample_at(self.robot, ua)?, path.sample_at(self.robot, ub)?);
+        let rel = |s: &PathSample| s.pose.axis().into_inner() - s.n.into_inner();
+        let v = tangent((rel(&sb) - rel(&sa)) / (ub - ua));
+        let boundary = u <= 1e-9 || u >= 1.0 - 1e-9;
+        let motion = if boundary { None } else { v.try_normalize(1e-300) };
+        let spline = path.axis_spline();
+        let span = spline.find_span(u);
+        let basis = spline.basis_functions(span, u);
+        let first = span - spline.degree();
+        let q = spline.control_points();
+        let active = (0..=spline.degree()).map(|r| (first + r, basis[r], q[first + r])).collect();
+        let mut local = Local {
+            e: Vector3::zeros(),
+            rule: RotationAxisRule::AnyNormal,
+            w,
+            n,
+            mu: at.mu,
+            d,
+            motion,
+            scale: (1.0 + at.mu) / axis_norm,
+            active,
+        };
+        let chord_threshold = 2.0 * (0.5 * self.settings.eps_threshold).sin();
+        (local.e, local.rule) = local.direction(d, v.try_normalize(1e-300), chord_threshold);
+        Ok(local)
+    }
+
+    /// Restores the control points of every connected changed stretch that holds a group
+    /// given up or a region still under the target, drops their rotations, and gives the
+    /// path with the supports of what stays changed.
+    fn restore_unresolved(&mut self) -> Result<(ToolPath, Vec<(f64, f64)>), PathError> {
+        let original = self.original.axis_spline().control_points();
+        let mut control_points = self.current.axis_spline().control_points().to_vec();
+        let degree = self.degree();
+        let mut components: Vec<RangeInclusive<usize>> = Vec::new();
+        for i in (0..control_points.len()).filter(|&i| control_points[i] != original[i]) {
+            match components.last_mut() {
+                // Supports [u_i, u_{i+p+1}) overlap when the indices are closer than p + 1.
+                Some(last) if i <= last.end() + degree => *last = *last.start()..=i,
+                _ => components.push(i..=i),
+            }
+        }
+        let mut zone = Vec::new();
+        for component in components {
+            let support = self.support(&component);
+            let given_up =
+                self.failed.iter().chain(&self.remaining).any(|&iv| overlaps(iv, support));
+            if !given_up {
+                zone.push(support);
+                continue;
+            }
+            control_points[component.clone()].copy_from_slice(&original[component.clone()]);
+            let inside = |r: &RangeInclusive<usize>| {
+                r.start() <= component.end() && component.start() <= r.end()
+            };
+            self.rotations.retain(|r| !inside(&r.span.control_points));
+            self.outside.retain(|i, _| !component.contains(i));
+        }
+        let path = self
+            .current
+            .with_axis_spline(self.current.axis_spline().with_control_points(control_points))?;
+        Ok((path, zone))
     }
 }
 
-/// Domains with their knot spans, merging those whose control-point ranges overlap; a
-/// merged domain runs from the first `f` to the last `g` and keeps the most singular `d`.
-fn merged_domains(
-    domains: &[SingularDomain],
-    knots: &[f64],
-    degree: usize,
-) -> Vec<(SingularDomain, KnotSpan)> {
-    let mut merged: Vec<(SingularDomain, KnotSpan)> = Vec::with_capacity(domains.len());
-    for domain in domains {
-        let span = covering_knot_span(knots, degree, domain.u_f, domain.u_g);
-        if let Some((last, last_span)) = merged.last_mut()
-            && span.control_points.start() <= last_span.control_points.end()
-        {
-            let worst = if domain.eps_min < last.eps_min { domain } else { &*last };
-            let joined = SingularDomain {
-                f: last.f,
-                g: domain.g,
-                d: worst.d,
-                u_f: last.u_f,
-                u_g: domain.u_g,
-                u_d: worst.u_d,
-                eps_min: worst.eps_min,
-            };
-            *last_span = covering_knot_span(knots, degree, joined.u_f, joined.u_g);
-            *last = joined;
+impl Local {
+    /// The direction to grow `w - n` along when it is `d`: away from `n` normal to the
+    /// relative motion (Eq. 32), or, where `d` is under `10^-2 [eps]`, across the relative
+    /// motion `v` (Eq. 33 for a moving `n`), or any normal to `n`.
+    fn direction(
+        &self,
+        d: Vector3<f64>,
+        v: Option<Vector3<f64>>,
+        chord_threshold: f64,
+    ) -> (Vector3<f64>, RotationAxisRule) {
+        let normal = self.motion.map_or(d, |m| d - d.dot(&m) * m);
+        if normal.norm() >= 1e-2 * chord_threshold {
+            (normal.normalize(), RotationAxisRule::NormalToAxes)
+        } else if let Some(v) = v {
+            (self.n.cross(&v).normalize(), RotationAxisRule::RelativeMotion)
+        } else {
+            let helper = if self.n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            (self.n.cross(&helper).normalize(), RotationAxisRule::AnyNormal)
+        }
+    }
+
+    /// How `e . (w - n)` grows per unit of each member's rotation vector (first order):
+    /// `(1 + mu) / |w| sum_i N_i(u) (Q_i x e_w)`, with `e_w` the part of `e` normal to `w`.
+    fn row(&self, e: &Vector3<f64>, members: &[Member]) -> Vec<Vector3<f64>> {
+        let e_w = e - e.dot(&self.w) * self.w;
+        members
+            .iter()
+            .map(|member| {
+                self.active
+                    .iter()
+                    .filter(|(i, _, _)| member.span.control_points.contains(i))
+                    .map(|(_, basis, q)| *basis * self.scale * q.cross(&e_w))
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// `w - n` after the members turn by `sigmas` (first order), in the plane normal to `n`.
+    fn predict(&self, members: &[Member], sigmas: &[Vector3<f64>]) -> Vector3<f64> {
+        let mut moved = Vector3::zeros();
+        for (member, sigma) in members.iter().zip(sigmas) {
+            for (i, basis, q) in &self.active {
+                if member.span.control_points.contains(i) {
+                    moved += *basis * sigma.cross(q);
+                }
+            }
+        }
+        let moved = moved - moved.dot(&self.w) * self.w;
+        let d = self.d + self.scale * moved;
+        d - d.dot(&self.n) * self.n
+    }
+}
+
+/// Adds `[lo, hi]` to a sorted list of disjoint intervals, merging where they overlap.
+fn add_interval(list: &mut Vec<(f64, f64)>, (lo, hi): (f64, f64)) {
+    list.push((lo, hi));
+    list.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut merged: Vec<(f64, f64)> = Vec::with_capacity(list.len());
+    for &(a, b) in list.iter() {
+        match merged.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => merged.push((a, b)),
+        }
+    }
+    *list = merged;
+}
+
+fn overlaps(a: (f64, f64), b: (f64, f64)) -> bool {
+    a.0 <= b.1 && b.0 <= a.1
+}
+
+/// The smallest rotations (least sum of squares) that satisfy every row's clearance
+/// `along + c . sigma >= b` with `e` or `-e`: each minimum may be pushed to either side of
+/// its track, and every choice of sides is tried for the six deepest (the others are pushed
+/// to the side they are on); at most [`MAX_ROWS`] minima, the deepest, are taken (a
+/// refinement pass sees to the rest). `None` when no choice can be satisfied.
+fn least_rotations(rows: &[(f64, Row)]) -> Option<Vec<Vector3<f64>>> {
+    const FREE: usize = 6;
+    let free = rows.len().min(FREE);
+    let mut best: Option<(f64, Vec<Vector3<f64>>)> = None;
+    for pattern in 0..1usize << free {
+        let signed: Vec<Row> = rows
+            .iter()
+            .enumerate()
+            .map(|(j, (along, row))| {
+                let flip = j < free && pattern >> j & 1 == 1;
+                let sign = if flip { -1.0 } else { 1.0 };
+                Row { c: row.c.iter().map(|c| sign * c).collect(), b: row.b - sign * along }
+            })
+            .collect();
+        if let Some(x) = least_norm(&signed) {
+            let cost: f64 = x.iter().map(Vector3::norm_squared).sum();
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, x));
+            }
+        }
+    }
+    best.map(|(_, x)| x)
+}
+
+/// Minima a group's rotations are solved against at once.
+const MAX_ROWS: usize = 8;
+
+/// `min sum |x_m|^2` subject to `c_j . x >= b_j`, exactly, by its active sets: for each set
+/// of rows taken as equalities, the least-norm solution `x = C^T (C C^T)^-1 b`, kept when its
+/// multipliers are non-negative and every other row holds (the KKT conditions, which only
+/// the optimum meets). A handful of rows, so the enumeration is cheap, and unlike an
+/// iterative method it does not slow down on nearly parallel rows (the two crossings of an
+/// out-and-back track). `None` when no set qualifies (the rows contradict each other).
+fn least_norm(rows: &[Row]) -> Option<Vec<Vector3<f64>>> {
+    let members = rows.first()?.c.len();
+    let scale = rows.iter().map(|r| r.b.abs()).fold(0.0, f64::max);
+    let dot = |c: &[Vector3<f64>], x: &[Vector3<f64>]| -> f64 {
+        c.iter().zip(x).map(|(c, x)| c.dot(x)).sum()
+    };
+    let zero = vec![Vector3::zeros(); members];
+    if rows.iter().all(|r| r.b <= 0.0) {
+        return Some(zero);
+    }
+    let tolerance = 1e-9 * scale;
+    let mut best: Option<(f64, Vec<Vector3<f64>>)> = None;
+    let k = rows.len();
+    for set in 1usize..1 << k {
+        let active: Vec<usize> = (0..k).filter(|j| set >> j & 1 == 1).collect();
+        if active.len() > 3 * members {
             continue;
         }
-        merged.push((*domain, span));
+        let gram = nalgebra::DMatrix::from_fn(active.len(), active.len(), |a, b| {
+            dot(&rows[active[a]].c, &rows[active[b]].c)
+        });
+        let rhs = nalgebra::DVector::from_iterator(active.len(), active.iter().map(|&j| rows[j].b));
+        let Some(lambda) = gram.cholesky().map(|ch| ch.solve(&rhs)) else { continue };
+        if lambda.iter().any(|&l| l < -1e-12) {
+            continue;
+        }
+        let mut x = zero.clone();
+        for (&j, &l) in active.iter().zip(lambda.iter()) {
+            for (x, c) in x.iter_mut().zip(&rows[j].c) {
+                *x += l * c;
+            }
+        }
+        if rows.iter().all(|r| dot(&r.c, &x) >= r.b - tolerance) {
+            let cost: f64 = x.iter().map(Vector3::norm_squared).sum();
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, x));
+            }
+        }
     }
-    merged
+    best.map(|(_, x)| x)
 }
 
-/// The rotation axis `s` at the most singular sample `d` (Eqs. 32-33).
-fn rotation_axis<R: Robot>(
-    scanner: &Scanner<'_, R>,
-    at: &PathSample,
-    d: usize,
-    eps_threshold: f64,
-) -> Result<(Unit<Vector3<f64>>, RotationAxisRule), PathError> {
-    const TINY: f64 = 1e-14;
-    let w = at.pose.axis().into_inner();
-    let n = at.n.into_inner();
-    if at.eps > eps_threshold * 1e-2
-        && let Some(s) = Unit::try_new(n.cross(&w), TINY)
-    {
-        return Ok((s, RotationAxisRule::NormalToAxes));
+/// The largest angle between the tool axes of two paths over the stretches `zone`, sampled
+/// at `u_k = k/m` and refined between samples around the largest (Brent).
+fn largest_axis_change(
+    before: &ToolPath,
+    after: &ToolPath,
+    zone: &[(f64, f64)],
+    m: usize,
+) -> Result<f64, PathError> {
+    let change = |u: f64| -> Result<f64, PathError> {
+        Ok(cone_angle(&before.pose_at(u)?.axis(), &after.pose_at(u)?.axis()))
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let mf = m as f64;
+    let mut best = (0.0, 0.0);
+    for &(lo, hi) in zone {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let (a, b) = ((lo * mf).floor() as usize, ((hi * mf).ceil() as usize).min(m));
+        for k in a..=b {
+            #[allow(clippy::cast_precision_loss)]
+            let u = k as f64 / mf;
+            let c = change(u)?;
+            if c > best.1 {
+                best = (u, c);
+            }
+        }
     }
-    let prev = scanner.sample(d.saturating_sub(1))?;
-    let next = scanner.sample((d + 1).min(scanner.m))?;
-    let (w_prev, w_next) = (prev.pose.axis().into_inner(), next.pose.axis().into_inner());
-    if let Some(s) = Unit::try_new(n.cross(&w_next.cross(&w_prev)), TINY) {
-        return Ok((s, RotationAxisRule::ToolAxisMotion));
+    if best.1 == 0.0 {
+        return Ok(0.0);
     }
-    let t = (w_next - next.n.into_inner()) - (w_prev - prev.n.into_inner());
-    if let Some(s) = Unit::try_new(t - t.dot(&w) * w, TINY) {
-        return Ok((s, RotationAxisRule::RelativeMotion));
-    }
-    let helper = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    Ok((Unit::new_normalize(w.cross(&helper)), RotationAxisRule::AnyNormal))
+    let (u, c) = best;
+    let (lo, hi) = ((u - 1.0 / mf).max(0.0), (u + 1.0 / mf).min(1.0));
+    let (_, negative) = brent(lo, u, hi, -c, |x| change(x).map(|c| -c))?;
+    Ok((-negative).max(c))
 }

@@ -20,18 +20,6 @@ pub enum PathError {
         /// What went wrong.
         source: KinematicsError,
     },
-    /// The correction passes did not bring every sample out of the singular cone.
-    #[error(
-        "the path is still singular after {passes} correction passes: eps = {eps_min:.3e} rad at u = {u}"
-    )]
-    NotResolved {
-        /// Passes made.
-        passes: usize,
-        /// Parameter of the worst remaining sample.
-        u: f64,
-        /// Its `eps`, rad.
-        eps_min: f64,
-    },
     /// A setting is out of range.
     #[error("invalid setting: {reason}")]
     InvalidSettings {

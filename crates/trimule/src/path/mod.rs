@@ -1,5 +1,5 @@
 //! The tool path of Sec. 3: tips and axes interpolated by B-splines, its samples with `eps`
-//! and `mu` (Eqs. 28-29), its singular domains (Eq. 30), and the non-singular correction by
+//! and `mu` (Eqs. 28-29), its singular domains (Eq. 30, found between samples too), and the non-singular correction by
 //! the rotation of axis control points (Eqs. 26, 31-33).
 //!
 //! Uses [`crate::spline`], [`crate::robot`] and [`crate::math`].
@@ -7,11 +7,12 @@
 mod correction;
 mod domain;
 mod error;
+mod scan;
 mod toolpath;
 
 pub use correction::{
-    AxisRotation, Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, correct_path,
-    find_singular_domains, surface_error,
+    AxisRotation, Correction, CorrectionMethod, CorrectionSettings, OutsideChange, OutsideReason,
+    RotationAxisRule, correct_path, find_singular_domains, surface_error,
 };
 pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
 pub use error::PathError;

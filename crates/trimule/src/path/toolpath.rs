@@ -229,10 +229,26 @@ impl ToolPath {
     /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn sample_at<R: Robot>(&self, robot: &R, u: f64) -> Result<PathSample, PathError> {
-        let pose = self.pose_at(u)?;
+        self.sample_with_axis_norm(robot, u).map(|(sample, _)| sample)
+    }
+
+    /// [`ToolPath::sample_at`] and `|w(u)|` before normalisation, from one basis evaluation:
+    /// the detection's bound on the tool axis's rate needs the length.
+    pub(crate) fn sample_with_axis_norm<R: Robot>(
+        &self,
+        robot: &R,
+        u: f64,
+    ) -> Result<(PathSample, f64), PathError> {
+        let span = self.tip.find_span(u);
+        let basis = self.tip.basis_functions(span, u);
+        let axis = self.axis.combine(span, &basis);
+        let pose = Pose::try_new(self.tip.combine(span, &basis), axis)
+            .map_err(|source| PathError::Kinematics { u, source })?;
         let n = robot
             .singular_axis(&pose)
             .map_err(|source: KinematicsError| PathError::Kinematics { u, source })?;
-        Ok(PathSample { u, pose, n, eps: cone_angle(&pose.axis(), &n), mu: robot.mu(&pose) })
+        let sample =
+            PathSample { u, pose, n, eps: cone_angle(&pose.axis(), &n), mu: robot.mu(&pose) };
+        Ok((sample, axis.norm()))
     }
 }

@@ -87,6 +87,21 @@ pub trait Robot {
     /// `mu`, the ratio of the singular axis's rotation to the tool axis's (Eq. 25).
     fn mu(&self, pose: &Pose) -> f64;
 
+    /// A bound on how fast the singular axis turns, `|dn/du|` in rad per unit of path
+    /// parameter, anywhere on a motion from `from` to `to` that takes `du` of the parameter
+    /// with the tip moving at most `tip_rate` mm and the tool axis turning at most `axis_rate`
+    /// rad per unit of it. It makes the detection of singular domains between samples a
+    /// guarantee (`eps` changes at most by the sum of the two axes' rates). `None` when no
+    /// bound holds: the motion might pass a pose whose singular axis is undefined.
+    fn singular_axis_rate(
+        &self,
+        from: &Pose,
+        to: &Pose,
+        du: f64,
+        tip_rate: f64,
+        axis_rate: f64,
+    ) -> Option<f64>;
+
     /// The joint speed and acceleration limits.
     fn limits(&self) -> &JointLimits;
 

@@ -53,9 +53,11 @@ fn fix_changes_only_the_axes_in_the_domain_and_check_then_finds_none() {
     // file's 4 decimals leave point 46 at u = 0.45999988, just outside, and point 55 at
     // 0.54999991, just inside: CAM points 47..=55, lines 54-62.
     assert_eq!(m.changed_lines, (54..=62).collect::<Vec<u64>>());
-    assert!((m.max_axis_change - 1e-3 / 1.35).abs() < 1e-5, "{}", m.max_axis_change);
+    assert!((m.max_axis_change - 1.002e-3 / 1.35).abs() < 1e-5, "{}", m.max_axis_change);
     let e = m.surface_error_mm.unwrap();
-    assert!((e - 10.0 * m.rotation_used.sin()).abs() < 1e-15);
+    assert!((e - 10.0 * m.axis_change_on_path.sin()).abs() < 1e-15);
+    assert!((m.axis_change_on_path - 1.002e-3 / 1.35).abs() < 1e-8, "{}", m.axis_change_on_path);
+    assert!(m.left.is_empty() && m.outside_span.is_empty());
 
     let mut out = Vec::new();
     file.write(&fix.changes, &mut out).unwrap();

@@ -11,6 +11,7 @@ mod clsf_program;
 mod clsf_proptest;
 mod clsf_records;
 mod clsf_writer;
+mod crossings;
 mod kinematics;
 mod motion;
 mod path;

@@ -6,8 +6,10 @@ use proptest::prelude::*;
 use trimule::paper::PAPER_FIGURES;
 use trimule::path::{
     Correction, CorrectionMethod, CorrectionSettings, RotationAxisRule, ToolPath, correct_path,
-    singular_domains,
+    find_singular_domains, singular_domains,
 };
+
+use crate::crossings;
 use trimule::robot::precession_nutation;
 use trimule::{PaperCase, Pose, Robot, TriMule};
 
@@ -211,12 +213,28 @@ fn papers_section4_case() {
     assert_eq!((d.f, d.g, d.d), (4976, 5024, 5000));
     assert!(d.eps_min < 1e-12);
 
-    // At theta = 0, r_Q = (0, 0, 1000): mu = 0.35 and Eq. 33 gives s, since eps is ~0.
+    // At theta = 0, r_Q = (0, 0, 1000): mu = 0.35, and s follows the relative motion (Eq. 33
+    // for a moving n), since the located minimum of eps is ~0. The minimal rule turns once, to
+    // [eps] (1 + 2 10^-3) / (1 + mu), the chord of that angle.
     assert!((first.mu - 0.35).abs() < 1e-9);
-    assert_eq!(first.rule, RotationAxisRule::ToolAxisMotion);
-    assert!((first.angle - 1e-3 / 1.35).abs() < 1e-15);
-    assert!(c.min_eps_after() > 1e-3 && c.min_eps_after() < 1.01e-3);
-    assert!((c.rotation_used() - 1e-3 / 1.35).abs() < 2e-6);
+    assert_eq!(first.rule, RotationAxisRule::RelativeMotion);
+    assert_eq!(c.rotations.len(), 1);
+    let aim = 1.002e-3 / 1.35;
+    assert!((first.angle - aim).abs() < 1e-9, "{}", first.angle);
+    assert!(c.min_eps_after() > 1.001e-3 && c.min_eps_after() < 1.0021e-3, "{}", c.min_eps_after());
+    assert!((c.max_axis_change() - first.angle).abs() < 1e-12);
+
+    // The paper's rule: Eq. 26 exactly, 5.4e-11 rad short of [eps], then the check's pass
+    // turns by the shortfall to the same place.
+    let eq26 = CorrectionSettings {
+        method: CorrectionMethod::VariableSingularAxis,
+        ..CorrectionSettings::default()
+    };
+    let p = correct_path(&robot, &path, &eq26).unwrap();
+    assert!((p.rotations[0].angle - 1e-3 / 1.35).abs() < 1e-15);
+    assert!(p.pass_min_eps[0] < 1e-3 && p.pass_min_eps[0] > 1e-3 - 1e-10, "{:?}", p.pass_min_eps);
+    assert_eq!(p.rotations.len(), 2);
+    assert!((p.max_axis_change() - c.max_axis_change()).abs() < 1e-9);
 
     // Reference [8]'s fixed-axis rule turns the tool by [eps] and overshoots to
     // eps = (1 + mu)[eps]: a 35 % larger surface error for nothing.
@@ -226,7 +244,7 @@ fn papers_section4_case() {
     };
     let c0 = correct_path(&robot, &path, &fixed).unwrap();
     assert_eq!(c0.rotations.len(), 1);
-    assert!((c0.rotation_used() - 1e-3).abs() < 1e-15);
+    assert!((c0.max_axis_change() - 1e-3).abs() < 1e-12);
     assert!((c0.min_eps_after() - 1.35e-3).abs() < 1e-5, "{}", c0.min_eps_after());
 }
 
@@ -276,4 +294,174 @@ fn correction_without_samples_is_the_same_correction() {
     assert_eq!(lean.min_eps_after(), kept.min_eps_after());
     let from_samples = kept.samples_after.iter().map(|s| s.eps).fold(f64::INFINITY, f64::min);
     assert_eq!(kept.min_eps_after(), from_samples);
+}
+
+/// The correction on the generated family of crossings (`crossings.rs`): arcs in random
+/// planes (R_c 100 to 2000 mm), lines with a sweeping axis and the singular axis moving at up
+/// to 60 degrees to it, out-and-back pairs 0.5 to 5 spans apart, grazes at 0.5 to 0.999 [eps],
+/// crossings anywhere (first and last spans included) on 20 to 800 points. Each is checked
+/// independently ([`crossings::verdict`]: 50 samples per knot span plus every local minimum
+/// refined): `correct_path` clears every domain, `eps >= [eps]` everywhere, the tips are
+/// bit for bit the same, and the largest change of the tool axis is at most 1.05 Eq. 26's
+/// `eps_w` at a crossing (for a pair whose two passes straddle `n`, plus the straddle, which
+/// any rotation of the shared control points must add), below `eps_w` for a graze with the
+/// minimal rule.
+///
+/// 12 cases by default; `TRIMULE_FAMILY_CASES=10000 cargo test --release -p trimule --test
+/// library family` runs the full set, 10^4-point paths included. The seed is fixed.
+fn check_case(spec: &crossings::Spec, method: CorrectionMethod) -> Result<(), TestCaseError> {
+    let path = ToolPath::interpolate(&spec.poses()).unwrap();
+    let settings = CorrectionSettings {
+        samples: 10_000usize.max(2 * (spec.points - 1)),
+        method,
+        keep_samples: false,
+        ..CorrectionSettings::default()
+    };
+    let c = correct_path(&TriMule::default(), &path, &settings)
+        .map_err(|e| TestCaseError::fail(format!("{e}")))?;
+    prop_assert!(!c.domains.is_empty(), "no domain found");
+    prop_assert!(c.unresolved.is_empty(), "left {:?}", c.unresolved);
+    let v = crossings::verdict(&path, &c.path);
+    prop_assert!(v.tips_unchanged);
+    prop_assert!(v.eps_min_after >= crossings::EPS, "{v:?}");
+    let ratio = v.axis_change / v.eps_w();
+    let straddle =
+        if spec.kind == crossings::Kind::Pair { v.eps_min_before / crossings::EPS } else { 0.0 };
+    if spec.is_crossing() || method != CorrectionMethod::Minimal {
+        prop_assert!(ratio <= 1.05 + straddle, "ratio {ratio}: {v:?}");
+    } else {
+        prop_assert!(ratio < 1.0, "graze turned by {ratio} eps_w: {v:?}");
+    }
+    // What the correction reports is what the curve shows.
+    prop_assert!((c.max_axis_change() - v.axis_change).abs() <= 1e-3 * v.axis_change, "{v:?}");
+    Ok(())
+}
+
+fn family_config() -> ProptestConfig {
+    let cases = std::env::var("TRIMULE_FAMILY_CASES").ok().and_then(|c| c.parse().ok());
+    ProptestConfig {
+        cases: cases.unwrap_or(12),
+        failure_persistence: None,
+        rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x1200_c055),
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(family_config())]
+
+    #[test]
+    fn family(x in proptest::array::uniform12(0.0..1.0f64), paper in 0.0..1.0f64) {
+        let dense = std::env::var("TRIMULE_FAMILY_CASES").is_ok();
+        let spec = crossings::Spec::from_unit(&x, dense);
+        let method =
+            if paper < 0.25 { CorrectionMethod::VariableSingularAxis } else { CorrectionMethod::Minimal };
+        check_case(&spec, method)?;
+    }
+}
+
+/// A dense path (10^4 CAM points, 0.03 mm apart), which the default run of [`family`] leaves
+/// out; the full run has them of every kind. About 25 s in the debug profile:
+/// `cargo test --release -p trimule --test library -- --ignored a_dense_path`.
+#[test]
+#[ignore = "a 10^4-point path checked at 50 samples per span; run with --ignored"]
+fn a_dense_path() {
+    let mut spec = crossings::Spec::from_unit(
+        &[0.5, 0.5, 0.5, 0.9, 0.5, 0.3, 0.3, 0.5, 0.2, 0.9, 0.5, 0.5],
+        false,
+    );
+    assert_eq!(spec.kind, crossings::Kind::Line);
+    spec.points = 10_000;
+    spec.at_span = 4321.37;
+    check_case(&spec, CorrectionMethod::Minimal).unwrap();
+}
+
+/// The paper's arc with the crossing moved off the sampling grid by a fraction of a sample:
+/// the same rotation at every phase (the first example turned by 2 to 9 eps_w).
+#[test]
+fn a_crossing_between_samples_is_corrected_the_same_way() {
+    let robot = TriMule::default();
+    let mut angles = Vec::new();
+    for phase in [0.0, 0.13, 0.5, 0.77, 0.999] {
+        let mut case = PaperCase::default();
+        case.central_angle *= 1.0 + phase * 1e-4 / 0.5;
+        let path = case.tool_path().unwrap();
+        let c = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap();
+        assert!(c.unresolved.is_empty() && c.min_eps_after() > 1.001e-3);
+        angles.push(c.max_axis_change());
+    }
+    for a in &angles {
+        assert!((a - angles[0]).abs() < 1e-3 * angles[0], "{angles:?}");
+    }
+}
+
+/// A graze at 0.995 [eps] is turned by what it needs, not by Eq. 26's eps_w.
+#[test]
+fn a_graze_is_turned_only_as_far_as_it_needs() {
+    let spec = crossings::Spec {
+        graze: Some(0.995),
+        ..crossings::Spec::from_unit(
+            &[0.1, 0.5, 0.5, 0.9, 0.5, 0.3, 0.3, 0.5, 0.2, 0.5, 0.5, 0.5],
+            false,
+        )
+    };
+    assert_eq!(spec.kind, crossings::Kind::Arc);
+    let path = ToolPath::interpolate(&spec.poses()).unwrap();
+    let c = correct_path(&TriMule::default(), &path, &CorrectionSettings::default()).unwrap();
+    let v = crossings::verdict(&path, &c.path);
+    assert!(v.eps_min_before > 0.99e-3 && v.eps_min_before < 1e-3, "{v:?}");
+    // (1.002 - 0.995) [eps] / (1 + mu): under 1 % of Eq. 26's eps_w.
+    assert!(v.axis_change < 0.01 * v.eps_w(), "{v:?}");
+    assert!(v.eps_min_after >= 1.001e-3);
+}
+
+/// The detection finds a domain between samples however sparse they are, and only there.
+#[test]
+fn detection_between_samples_is_guaranteed() {
+    let robot = TriMule::default();
+    let path = PaperCase::default().tool_path().unwrap();
+    for m in [3, 7, 20, 101, 1000] {
+        let (domains, min_eps) = find_singular_domains(&robot, &path, m, 1e-3).unwrap();
+        assert_eq!(domains.len(), 1, "m = {m}");
+        assert!((domains[0].u_d - 0.5).abs() < 1e-8 && min_eps < 1e-9, "m = {m}: {domains:?}");
+        // A cone a little narrower than the graze of a corrected path finds nothing.
+        let c = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap();
+        let (none, _) = find_singular_domains(&robot, &c.path, m, 1.0015e-3).unwrap();
+        assert!(none.is_empty(), "m = {m}");
+    }
+}
+
+/// A domain that needs more than the rotation limit is left as it was and reported; the
+/// other domain of the path is still corrected.
+#[test]
+fn a_domain_that_cannot_be_cleared_is_left_and_the_others_corrected() {
+    // Crossings at t = 0 and t = 1 (u = 0.25 and 0.75) with Q moving along n, from
+    // |r_Q| = 1100 to 700 mm: mu = 0.32 and 0.5, so they need 0.76 and 0.67 [eps].
+    let n0 = Vector3::new(0.1, -0.2, 1.0);
+    let drift = -400.0 * n0.normalize();
+    let poses =
+        sweep(n0, 1100.0, 0.4, drift, (-0.5, 1.5), 81, |t| 0.1 * (std::f64::consts::PI * t).sin());
+    let path = ToolPath::interpolate(&poses).unwrap();
+    let robot = TriMule::default();
+    let c = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap();
+    assert_eq!(c.domains.len(), 2);
+    // Limit the rotation to 0.72 [eps]: the first crossing is left, the second corrected.
+    let limited = CorrectionSettings { max_rotation: 0.72, ..CorrectionSettings::default() };
+    let l = correct_path(&robot, &path, &limited).unwrap();
+    assert_eq!(l.unresolved.len(), 1, "{:?}", l.unresolved);
+    let left = l.unresolved[0];
+    assert!((left.u_d - c.domains[0].u_d).abs() < 1e-6, "{left:?}");
+    // Its control points are as they were; the other domain is corrected.
+    let knots = path.axis_spline().knots();
+    let span = trimule::path::covering_knot_span(knots, 3, left.u_f, left.u_g);
+    for i in span.control_points.clone() {
+        assert_eq!(
+            path.axis_spline().control_points()[i],
+            l.path.axis_spline().control_points()[i]
+        );
+    }
+    assert!(!l.rotations.is_empty());
+    assert!(l.rotations.iter().all(|r| r.angle <= 0.72e-3));
+    assert!(l.min_eps_after() < 1e-9 && l.max_axis_change() > 0.6e-3);
 }

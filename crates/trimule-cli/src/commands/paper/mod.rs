@@ -15,6 +15,7 @@ use trimule::motion::Periods;
 use trimule::paper::{Reproduction, ReproductionSettings, sweep_threshold};
 use trimule::path::CorrectionSettings;
 
+use super::cam::Rotation;
 use crate::global::Global;
 use crate::io::{robot_config, write_file, write_motion, write_stdout};
 use crate::progress::Steps;
@@ -24,9 +25,9 @@ use crate::progress::Steps;
 /// The case: a circular arc of radius 1000 mm and central angle 10 degrees, given as 101 CAM
 /// points, placed by Eq. 34 so that it passes the singular pose at theta = 0; cubic B-splines
 /// through the points (Eqs. 19-21), m + 1 samples (Eq. 28), the singular domain at
-/// eps <= [eps] (Eq. 29), and the correction of Eq. 31 with the paper's eps_w = [eps]/(1 + mu)
-/// and, for comparison, reference [8]'s eps_w = [eps] (mu = 0). Where our number differs from
-/// the paper's, a note says why.
+/// eps <= [eps] (Eq. 29), and the correction of Eq. 31 by --rotation (the minimal rotation, or
+/// the paper's eps_w = [eps]/(1 + mu)) beside the paper's rule and reference [8]'s
+/// eps_w = [eps] (mu = 0). Where our number differs from the paper's, a note says why.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  trimule paper\n  trimule paper --format json\n  trimule paper --csv fig7.csv\n  trimule paper --report report.html"
@@ -80,6 +81,10 @@ pub(crate) struct Args {
     /// discretisation of the schedule.
     #[arg(long, default_value_t = 0.99, value_name = "FRACTION")]
     limit_fraction: f64,
+    /// How far the tool axis is turned: only as far as it needs to clear [eps] (1 + 2 10^-3),
+    /// or the paper's Eq. 26, [eps]/(1 + mu). The table shows the paper's rule beside it.
+    #[arg(long, value_enum, default_value_t = Rotation::Minimal)]
+    rotation: Rotation,
     /// Instead of the comparison with the paper, print the trade-off of the threshold [eps]:
     /// surface error (Eq. 36), cycle time under the joint limits, lowest feed, deviation.
     #[arg(long)]
@@ -118,6 +123,7 @@ impl Args {
             correction: CorrectionSettings {
                 eps_threshold: self.eps_threshold,
                 samples: self.samples,
+                method: self.rotation.method(),
                 ..CorrectionSettings::default()
             },
             feed: self.feed,

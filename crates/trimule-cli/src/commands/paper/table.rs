@@ -91,7 +91,18 @@ pub(super) fn comparison(r: &Reproduction, tool_radius: f64) -> Comparison {
     );
     row("mu at u_d (Eq. 32)", format!("{:.4}", first.mu), "-".into(), "[2]");
     row("s rule", format!("{:?}", first.rule), "Eq. 33".into(), "[3]");
-    row("eps_w = [eps]/(1+mu) (Eq. 26), rad", format!("{:.4e}", first.angle), "-".into(), "[1]");
+    row(
+        "eps_w = [eps]/(1+mu) (Eq. 26), rad",
+        format!("{:.4e}", thr / (1.0 + first.mu)),
+        "-".into(),
+        "[1]",
+    );
+    row(
+        &format!("first rotation, rule {:?}, rad", r.settings.correction.method),
+        format!("{:.4e}", first.angle),
+        "-".into(),
+        "[4]",
+    );
     row("min eps before, rad", format!("{:.3e}", c.min_eps_before()), "~0".into(), "");
     row(
         "min eps after Eq. 26 alone, rad",
@@ -99,7 +110,18 @@ pub(super) fn comparison(r: &Reproduction, tool_radius: f64) -> Comparison {
         "> [eps]".into(),
         "[4]",
     );
-    row("eps_w used after the check, rad", format!("{:.4e}", c.rotation_used()), "-".into(), "[4]");
+    row(
+        "largest axis change on the path, rad",
+        format!("{:.4e}", c.max_axis_change()),
+        "-".into(),
+        "[4]",
+    );
+    row(
+        "  same, Eq. 26 and the check",
+        format!("{:.4e}", r.paper_rule.max_axis_change()),
+        "-".into(),
+        "[4]",
+    );
     row("min eps after, with mu, rad", format!("{:.6e}", c.min_eps_after()), "> [eps]".into(), "");
     row(
         "min eps after, mu = 0 (ref. [8]), rad",
@@ -109,13 +131,13 @@ pub(super) fn comparison(r: &Reproduction, tool_radius: f64) -> Comparison {
     );
     row(
         &format!("surface error e = r sin eps_w (Eq. 36), r = {tool_radius} mm, um"),
-        format!("{:.3}", 1e3 * surface_error(tool_radius, c.rotation_used())),
+        format!("{:.3}", 1e3 * surface_error(tool_radius, c.max_axis_change())),
         "-".into(),
         "[6]",
     );
     row(
         "  same with mu = 0, um",
-        format!("{:.3}", 1e3 * surface_error(tool_radius, r.without_mu.rotation_used())),
+        format!("{:.3}", 1e3 * surface_error(tool_radius, r.without_mu.max_axis_change())),
         "-".into(),
         "[6]",
     );
@@ -253,7 +275,7 @@ fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
             bound.to_degrees(),
             0.5 - half_u,
             0.5 + half_u,
-            first.angle.to_degrees(),
+            (thr / (1.0 + first.mu)).to_degrees(),
         ),
         format!(
             "d_w / |r_Q| with |r_Q| = {:.1} mm at the most singular sample. Fig. 10's 0.3525 is for
@@ -262,18 +284,24 @@ fn notes(r: &Reproduction, tool_radius: f64) -> Vec<String> {
             r.d_w / r.mu_max_paper_point,
         ),
         format!(
-            "eps(u_d) = {:.1e} rad <= [eps] 10^-2, so s comes from Eq. 33: along the tool axis's motion,
-    which moves the axis sideways past the singular axis instead of along its own track (Eq. 32's
-    s = n x w is undefined there).",
+            "The minimum of eps located between samples is {:.1e} rad <= [eps] 10^-2, so s comes from
+    Eq. 33 for a moving singular axis: along the motion of w relative to n (with n fixed, Eq. 33
+    itself), which moves the axis sideways past the singular axis instead of along its own track
+    (Eq. 32's s = n x w is undefined there). The choice is made on the located minimum, not on
+    the nearest sample, so it does not depend on where the samples fall (docs/conventions.md).",
             domain.eps_min,
         ),
         format!(
-            "Eq. 26 is first order: it lands eps_new on [eps] at the worst sample only to first order
-    (here {:.1e} rad short), so the check finds it a hair inside the cone and a refinement pass
-    turns the control points of that tiny domain by the shortfall to [eps] (1 + 10^-3), which the
-    corrected path must clear so that rounding new axes to a file's digits cannot undo it, plus
-    10^-3 [eps] (NOTES.md).",
+            "Eq. 26 is first order: it lands eps_new on [eps] only to first order (here {:.1e} rad
+    short), so the check finds it a hair inside the cone and a refinement pass turns the control
+    points by the shortfall. Every corrected stretch must clear [eps] (1 + 10^-3), so that
+    rounding new axes to a file's digits cannot undo it, and rotations aim at [eps] (1 + 2 10^-3)
+    (NOTES.md). The minimal rule aims there in one rotation; for a crossing it ends
+    where Eq. 26 and the check end ({:.4e} against {:.4e} rad), and a graze needs less than
+    Eq. 26. The rotation reported is the largest change of the tool axis measured on the curve.",
             thr - r.min_eps_eq26_only,
+            c.max_axis_change(),
+            r.paper_rule.max_axis_change(),
         ),
         "Reference [8] treats the singular axis as fixed and turns the tool by [eps]; the singular axis
     then turns back by mu [eps] as well, overshooting to (1 + mu) [eps]."

@@ -175,6 +175,33 @@ impl Robot for TriMule {
         self.geometry.d_w / inverse::r_q(&self.geometry, pose).norm()
     }
 
+    /// `n = r_Q / |r_Q|` with `r_Q = r_C - d_w w` (Eq. 22), so `|n'| <= |r_Q'| / |r_Q|` with
+    /// `|r_Q'| <= tip_rate + d_w axis_rate`, and `|r_Q|` is at least the mean of its values at
+    /// the ends less half of `|r_Q'| du`.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{Pose, Robot, TriMule};
+    /// let robot = TriMule::default();
+    /// let pose = Pose::new(Vector3::new(0.0, 0.0, 1350.0), Vector3::z());
+    /// // Q 1000 mm from B4: the tip alone turns n by at most 10/1000 rad per unit.
+    /// let rate = robot.singular_axis_rate(&pose, &pose, 0.0, 10.0, 0.0).unwrap();
+    /// assert!((rate - 0.01).abs() < 1e-15);
+    /// ```
+    fn singular_axis_rate(
+        &self,
+        from: &Pose,
+        to: &Pose,
+        du: f64,
+        tip_rate: f64,
+        axis_rate: f64,
+    ) -> Option<f64> {
+        let q_rate = tip_rate + self.geometry.d_w * axis_rate;
+        let (a, b) = (inverse::r_q(&self.geometry, from), inverse::r_q(&self.geometry, to));
+        let nearest = 0.5 * (a.norm() + b.norm() - q_rate * du);
+        (nearest > 0.0 && q_rate.is_finite()).then(|| q_rate / nearest)
+    }
+
     fn limits(&self) -> &JointLimits {
         &self.limits
     }

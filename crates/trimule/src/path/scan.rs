@@ -1,0 +1,508 @@
+//! Singular-domain detection with a guarantee: Eq. 29's samples, plus a bound on how fast
+//! `eps` can change between two of them, so that no domain is missed between samples; and the
+//! true minimum of `eps` located between samples (Brent's method) instead of the nearest one.
+
+use std::ops::RangeInclusive;
+
+use crate::path::{PathError, PathSample, SingularDomain, ToolPath};
+use crate::robot::Robot;
+use crate::spline::BSpline;
+
+/// The guarantee's resolution: a sample interval is cleared once the bound shows
+/// `eps > threshold (1 - RESOLUTION)` on it.
+const RESOLUTION: f64 = 1e-6;
+
+/// Evaluations a search between two samples may make before it gives up proving the interval
+/// clear and reports its lowest point as a possible domain (decided before the work starts,
+/// so a scan's work is bounded by its number of samples).
+const SEARCH_BUDGET: usize = 4096;
+
+/// Local minima of one domain closer in `eps` than this fraction of the threshold to the
+/// highest `eps` between them are one minimum (a plateau, or noise on a flat stretch).
+const PROMINENCE: f64 = 0.05;
+
+/// At most this many minima are kept per domain; shallower ones are merged into neighbours.
+const MAX_MINIMA: usize = 32;
+
+/// Per knot span, bounds on `|r_C'(u)|` and `|w'(u)|` (the axis spline before
+/// normalisation): the largest control point of each derivative curve active on the span
+/// (the convex hull property).
+pub(crate) struct RateBounds {
+    degree: usize,
+    tip: Vec<f64>,
+    axis: Vec<f64>,
+}
+
+impl RateBounds {
+    pub(crate) fn new(path: &ToolPath) -> Self {
+        let per_span = |spline: &BSpline| -> Vec<f64> {
+            let p = spline.degree();
+            let n = spline.control_points().len() - 1;
+            match spline.derivative() {
+                Ok(d) => {
+                    let norms: Vec<f64> = d.control_points().iter().map(|q| q.norm()).collect();
+                    (p..=n).map(|j| norms[j - p..j].iter().copied().fold(0.0, f64::max)).collect()
+                }
+                Err(_) => vec![f64::INFINITY; n + 1 - p],
+            }
+        };
+        Self {
+            degree: path.tip_spline().degree(),
+            tip: per_span(path.tip_spline()),
+            axis: per_span(path.axis_spline()),
+        }
+    }
+
+    /// `(max |r_C'|, max |w'|)` over `[a, b]`.
+    fn over(&self, path: &ToolPath, a: f64, b: f64) -> (f64, f64) {
+        let spline = path.tip_spline();
+        let (first, last) = (spline.find_span(a) - self.degree, spline.find_span(b) - self.degree);
+        (first..=last).fold((0.0, 0.0), |(t, w), j| (t.max(self.tip[j]), w.max(self.axis[j])))
+    }
+}
+
+/// A local minimum of `eps` along the path, located between samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Minimum {
+    pub(crate) u: f64,
+    pub(crate) eps: f64,
+}
+
+/// A domain (a stretch with `eps <= threshold`) and its local minima, deepest first.
+#[derive(Debug, Clone)]
+pub(crate) struct Found {
+    pub(crate) domain: SingularDomain,
+    pub(crate) minima: Vec<Minimum>,
+}
+
+/// What a scan found.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scan {
+    pub(crate) found: Vec<Found>,
+    /// The smallest `eps` of the samples, refined between samples around the smallest.
+    pub(crate) min_eps: f64,
+    pub(crate) samples: Vec<PathSample>,
+}
+
+/// One evaluated point.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    u: f64,
+    eps: f64,
+    axis_norm: f64,
+    sample: PathSample,
+}
+
+/// A sampled local minimum inside a run: the sample and its neighbours' parameters.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    lo: f64,
+    u: f64,
+    hi: f64,
+    eps: f64,
+}
+
+/// A run of samples inside the threshold being scanned.
+struct Run {
+    f: usize,
+    u_f: f64,
+    candidates: Vec<Candidate>,
+    /// The highest `eps` since the last kept candidate.
+    peak: f64,
+}
+
+/// Samples a path at `u_k = k/m` one at a time (Eq. 28), in constant memory, and finds every
+/// stretch with `eps <= threshold` (Eq. 29), between samples too.
+pub(crate) struct Scanner<'a, R> {
+    robot: &'a R,
+    path: &'a ToolPath,
+    m: usize,
+    threshold: f64,
+    rates: RateBounds,
+}
+
+impl<'a, R: Robot> Scanner<'a, R> {
+    pub(crate) fn new(robot: &'a R, path: &'a ToolPath, m: usize, threshold: f64) -> Self {
+        Self { robot, path, m, threshold, rates: RateBounds::new(path) }
+    }
+
+    pub(crate) fn u(&self, k: usize) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let u = k as f64 / self.m as f64;
+        u
+    }
+
+    /// The sample indices with `lo <= u_k <= hi`, widened to the nearest samples outside.
+    pub(crate) fn index_range(&self, lo: f64, hi: f64) -> RangeInclusive<usize> {
+        #[allow(
+            clippy::cast_precision_loss,
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss
+        )]
+        let (a, b) = (
+            (lo.max(0.0) * self.m as f64).floor() as usize,
+            (hi.max(0.0) * self.m as f64).ceil() as usize,
+        );
+        a.min(self.m)..=b.min(self.m)
+    }
+
+    fn point(&self, u: f64) -> Result<Point, PathError> {
+        let (sample, axis_norm) = self.path.sample_with_axis_norm(self.robot, u)?;
+        Ok(Point { u, eps: sample.eps, axis_norm, sample })
+    }
+
+    fn eps(&self, u: f64) -> Result<f64, PathError> {
+        Ok(self.path.sample_at(self.robot, u)?.eps)
+    }
+
+    /// Every stretch with `eps <= threshold` among samples `range` and between them, with
+    /// its located minima, and the smallest `eps`.
+    ///
+    /// The guarantee: between two consecutive samples `a`, `b`, `eps(u) >= (eps_a + eps_b -
+    /// L (b - a)) / 2`, where `L` bounds `|w'| + |n'|` there ([`RateBounds`] and
+    /// [`Robot::singular_axis_rate`]). Where that bound dips under the threshold, the interval
+    /// is bisected (with the same `L`) until every piece is shown clear to within
+    /// [`RESOLUTION`] or a point inside the threshold is found. Domains closer together than
+    /// the sample spacing are reported as one.
+    pub(crate) fn scan(&self, range: RangeInclusive<usize>, keep: bool) -> Result<Scan, PathError> {
+        let (lo, hi) = (*range.start(), *range.end());
+        let mut scan = Scan { min_eps: f64::INFINITY, ..Scan::default() };
+        let mut prev: Option<Point> = None;
+        let mut prev2_eps = f64::INFINITY;
+        let mut run: Option<Run> = None;
+        // The smallest sample and its neighbours, for the minimum between samples.
+        let mut lowest: Option<Candidate> = None;
+        let mut lowest_pending = false;
+        for k in range {
+            let point = self.point(self.u(k))?;
+            if keep {
+                scan.samples.push(point.sample);
+            }
+            if lowest_pending {
+                if let Some(c) = lowest.as_mut() {
+                    c.hi = point.u;
+                }
+                lowest_pending = false;
+            }
+            if point.eps < scan.min_eps {
+                scan.min_eps = point.eps;
+                lowest = Some(Candidate {
+                    lo: prev.map_or(point.u, |p| p.u),
+                    u: point.u,
+                    hi: point.u,
+                    eps: point.eps,
+                });
+                lowest_pending = true;
+            }
+            let inside = point.eps <= self.threshold;
+            match prev {
+                None if inside => {
+                    run = Some(Run { f: k, u_f: point.u, candidates: Vec::new(), peak: point.eps });
+                }
+                None => {}
+                Some(p) => {
+                    let was_inside = p.eps <= self.threshold;
+                    if let Some(r) = run.as_mut() {
+                        // Is sample k - 1 a local minimum of the run?
+                        if prev2_eps >= p.eps && p.eps <= point.eps {
+                            let lo_u = if k - 1 == lo { p.u } else { self.u(k - 2) };
+                            push_candidate(
+                                r,
+                                Candidate { lo: lo_u, u: p.u, hi: point.u, eps: p.eps },
+                                self.threshold,
+                            );
+                        }
+                        r.peak = r.peak.max(point.eps);
+                    }
+                    match (was_inside, inside) {
+                        (false, false) => {
+                            if let Some(x) = self.search_between(&p, &point)? {
+                                scan.found.push(self.found_between(k, &p, &point, x)?);
+                            }
+                        }
+                        (false, true) => {
+                            let u_f = self.crossing(point.u, p.u)?;
+                            run = Some(Run { f: k, u_f, candidates: Vec::new(), peak: point.eps });
+                        }
+                        (true, false) => {
+                            let u_g = self.crossing(p.u, point.u)?;
+                            let r = run.take().expect("a run is open while inside");
+                            scan.found.push(self.close(r, k - 1, u_g)?);
+                        }
+                        (true, true) => {}
+                    }
+                }
+            }
+            prev2_eps = prev.map_or(f64::INFINITY, |p| p.eps);
+            prev = Some(point);
+        }
+        if let (Some(mut r), Some(p)) = (run.take(), prev) {
+            // The run reaches the end of the range: its last sample may be a minimum.
+            if prev2_eps >= p.eps {
+                let lo_u = if hi == lo { p.u } else { self.u(hi - 1) };
+                let c = Candidate { lo: lo_u, u: p.u, hi: p.u, eps: p.eps };
+                push_candidate(&mut r, c, self.threshold);
+            }
+            scan.found.push(self.close(r, hi, p.u)?);
+        }
+        // The smallest eps between samples, unless a domain's minimum already is it.
+        let found_min = scan
+            .found
+            .iter()
+            .flat_map(|f| f.minima.first())
+            .map(|m| m.eps)
+            .fold(f64::INFINITY, f64::min);
+        if let Some(c) = lowest
+            && found_min > c.eps
+        {
+            scan.min_eps = self.minimise(c.lo, c.u, c.hi, c.eps)?.eps;
+        }
+        scan.min_eps = scan.min_eps.min(found_min);
+        Ok(scan)
+    }
+
+    /// A bound `L` on `|d eps/du|` between two points (`INFINITY` where none holds).
+    fn rate(&self, a: &Point, b: &Point) -> f64 {
+        let du = b.u - a.u;
+        let (tip_rate, axis_rate) = self.rates.over(self.path, a.u, b.u);
+        let shortest_axis = 0.5 * (a.axis_norm + b.axis_norm - axis_rate * du);
+        if !(shortest_axis > 0.0) {
+            return f64::INFINITY;
+        }
+        let w_rate = axis_rate / shortest_axis;
+        let n_rate = self
+            .robot
+            .singular_axis_rate(&a.sample.pose, &b.sample.pose, du, tip_rate, w_rate)
+            .unwrap_or(f64::INFINITY);
+        w_rate + n_rate
+    }
+
+    /// A point between two samples outside the threshold where `eps <= threshold`, if the
+    /// bound cannot rule one out; when the search budget runs out first, its lowest point
+    /// (which may lie just outside the threshold).
+    fn search_between(&self, a: &Point, b: &Point) -> Result<Option<Minimum>, PathError> {
+        let floor = self.threshold * (1.0 - RESOLUTION);
+        let rate = self.rate(a, b);
+        let clear = |ua: f64, ea: f64, ub: f64, eb: f64| 0.5 * (ea + eb - rate * (ub - ua)) > floor;
+        if clear(a.u, a.eps, b.u, b.eps) {
+            return Ok(None);
+        }
+        let mut stack = vec![(a.u, a.eps, b.u, b.eps)];
+        let mut lowest = Minimum { u: a.u, eps: a.eps };
+        if b.eps < a.eps {
+            lowest = Minimum { u: b.u, eps: b.eps };
+        }
+        let mut evaluations = 0;
+        while let Some((ua, ea, ub, eb)) = stack.pop() {
+            if clear(ua, ea, ub, eb) {
+                continue;
+            }
+            let um = 0.5 * (ua + ub);
+            if um <= ua || um >= ub {
+                continue; // the interval is down to adjacent floating-point numbers
+            }
+            if evaluations == SEARCH_BUDGET {
+                return Ok(Some(lowest));
+            }
+            evaluations += 1;
+            let em = self.eps(um)?;
+            if em < lowest.eps {
+                lowest = Minimum { u: um, eps: em };
+            }
+            if em <= self.threshold {
+                return Ok(Some(Minimum { u: um, eps: em }));
+            }
+            // The half with the lower bound is searched first.
+            if ea < eb {
+                stack.push((um, em, ub, eb));
+                stack.push((ua, ea, um, em));
+            } else {
+                stack.push((ua, ea, um, em));
+                stack.push((um, em, ub, eb));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The domain around a point `x` found between samples `k - 1` and `k`.
+    fn found_between(
+        &self,
+        k: usize,
+        a: &Point,
+        b: &Point,
+        x: Minimum,
+    ) -> Result<Found, PathError> {
+        let (u_f, u_g) = if x.eps <= self.threshold {
+            (self.crossing(x.u, a.u)?, self.crossing(x.u, b.u)?)
+        } else {
+            (x.u, x.u)
+        };
+        let min = self.minimise(a.u, x.u, b.u, x.eps)?;
+        let d = if min.u - a.u <= b.u - min.u { k - 1 } else { k };
+        Ok(Found {
+            domain: SingularDomain { f: k - 1, g: k, d, u_f, u_g, u_d: min.u, eps_min: min.eps },
+            minima: vec![min],
+        })
+    }
+
+    /// The domain of a run of samples `f..=g` with ends `u_f`, `u_g`, its minima located.
+    fn close(&self, run: Run, g: usize, u_g: f64) -> Result<Found, PathError> {
+        let mut minima = run
+            .candidates
+            .iter()
+            .map(|c| self.minimise(c.lo, c.u, c.hi, c.eps))
+            .collect::<Result<Vec<_>, _>>()?;
+        minima.sort_by(|a, b| a.eps.total_cmp(&b.eps));
+        // A run always holds a sampled minimum; the fallback only keeps this total.
+        let deepest =
+            minima.first().copied().unwrap_or(Minimum { u: run.u_f, eps: self.threshold });
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let d = ((deepest.u * self.m as f64).round() as usize).clamp(run.f, g);
+        Ok(Found {
+            domain: SingularDomain {
+                f: run.f,
+                g,
+                d,
+                u_f: run.u_f,
+                u_g,
+                u_d: deepest.u,
+                eps_min: deepest.eps,
+            },
+            minima,
+        })
+    }
+
+    /// The parameter where `eps` crosses the threshold between `inside` (at or under it) and
+    /// `outside` (over it), by bisection; the end of the final bracket toward `outside`, so
+    /// that `[inside, crossing]` covers the domain's side.
+    fn crossing(&self, mut inside: f64, mut outside: f64) -> Result<f64, PathError> {
+        for _ in 0..64 {
+            let mid = 0.5 * (inside + outside);
+            if mid == inside || mid == outside {
+                break;
+            }
+            if self.eps(mid)? <= self.threshold {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        Ok(outside)
+    }
+
+    /// The minimum of `eps` on `[lo, hi]` near `u` (where `eps(u) = eps`), by Brent's method.
+    fn minimise(&self, lo: f64, u: f64, hi: f64, eps: f64) -> Result<Minimum, PathError> {
+        brent(lo, u, hi, eps, |x| self.eps(x)).map(|(u, eps)| Minimum { u, eps })
+    }
+}
+
+/// Keeps a sampled minimum of a run, merging it with the previous one when the `eps`
+/// between them does not rise by [`PROMINENCE`] of the threshold above both.
+fn push_candidate(run: &mut Run, c: Candidate, threshold: f64) {
+    let full = run.candidates.len() == MAX_MINIMA;
+    if let Some(last) = run.candidates.last_mut()
+        && (full || run.peak - last.eps.max(c.eps) < PROMINENCE * threshold)
+    {
+        if c.eps < last.eps {
+            *last = c;
+            run.peak = c.eps;
+        }
+        return;
+    }
+    run.candidates.push(c);
+    run.peak = c.eps;
+}
+
+/// Brent's minimisation on `[a, b]` from `x` (`f(x) = fx`), to `10^-12` of the parameter
+/// (Numerical Recipes' `brent`, golden sections safeguarding parabolic steps). Hand-rolled: it
+/// is one short routine, and the crates that have it bring a whole optimisation framework.
+pub(crate) fn brent(
+    mut a: f64,
+    x: f64,
+    mut b: f64,
+    fx: f64,
+    mut f: impl FnMut(f64) -> Result<f64, PathError>,
+) -> Result<(f64, f64), PathError> {
+    const GOLDEN: f64 = 0.381_966_011_250_105_1;
+    const TOL: f64 = 1e-12;
+    let (mut x, mut w, mut v) = (x, x, x);
+    let (mut fx, mut fw, mut fv) = (fx, fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let xm = 0.5 * (a + b);
+        let tol1 = TOL * x.abs() + 1e-15;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // A parabola through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let trial = x + d;
+                if trial - a < tol2 || b - trial < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = GOLDEN * e;
+        }
+        let trial = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let trial = trial.clamp(a, b);
+        let ft = f(trial)?;
+        if ft <= fx {
+            if trial >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, w, x) = (w, x, trial);
+            (fv, fw, fx) = (fw, fx, ft);
+        } else {
+            if trial < x {
+                a = trial;
+            } else {
+                b = trial;
+            }
+            if ft <= fw || w == x {
+                (v, w) = (w, trial);
+                (fv, fw) = (fw, ft);
+            } else if ft <= fv || v == x || v == w {
+                v = trial;
+                fv = ft;
+            }
+        }
+    }
+    Ok((x, fx))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::brent;
+
+    #[test]
+    fn brent_finds_a_smooth_and_a_kinked_minimum() {
+        let (x, fx) = brent(0.0, 0.1, 1.0, 0.3f64.powi(2), |x| Ok((x - 0.4f64).powi(2))).unwrap();
+        assert!((x - 0.4).abs() < 1e-7 && fx < 1e-14, "{x} {fx}");
+        // |x - 1/3|: eps near a crossing is a V, not a parabola.
+        let third = 1.0 / 3.0;
+        let (x, fx) = brent(0.0, 0.9, 1.0, 0.9 - third, |x| Ok((x - third).abs())).unwrap();
+        assert!((x - third).abs() < 1e-11 && fx < 1e-11, "{x} {fx}");
+        // A minimum at the end of the bracket.
+        let (x, _) = brent(0.2, 0.2, 1.0, 0.2, Ok).unwrap();
+        assert!((x - 0.2).abs() < 1e-11, "{x}");
+    }
+}
