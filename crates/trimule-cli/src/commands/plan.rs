@@ -11,8 +11,8 @@ use trimule::cam::ProgramPlan;
 use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement};
-use super::words::{feed_range, joint_label, line_list};
 use super::fix::domain_json;
+use super::words::{feed_range, joint_label, line_list};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_motion, write_stdout};

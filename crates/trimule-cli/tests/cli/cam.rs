@@ -355,7 +355,11 @@ fn a_domain_left_is_named_and_exits_3() {
     assert_eq!(code, 3, "{v}");
     assert_eq!(v["corrections"][0]["domains_left"][0]["first_line"], 57, "{v}");
     assert_eq!(v["remaining_singular_domains"], 1);
-    assert_eq!(std::fs::read(arc()).unwrap(), std::fs::read(&out).unwrap());
+    // Every byte is kept; only the placement comment is added in front.
+    let written = std::fs::read_to_string(&out).unwrap();
+    let (comment, rest) = written.split_once('\n').unwrap();
+    assert!(comment.starts_with("$$ trimule placement "), "{comment}");
+    assert_eq!(std::fs::read_to_string(arc()).unwrap(), rest);
     let program = dir.path().join("left.nc");
     let (code, v) = json(
         trimule()

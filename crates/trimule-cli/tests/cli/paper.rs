@@ -37,7 +37,10 @@ fn json_has_the_papers_keys_and_values() {
     assert_eq!(cps, (48..=53).collect::<Vec<_>>());
     let f = |key: &str| v[key].as_f64().unwrap_or_else(|| panic!("{key}"));
     assert!((f("mu") - 0.35).abs() < 1e-9);
-    assert!((f("eps_w") - 1e-3 / 1.35).abs() < 1e-12);
+    assert!((f("eps_w_eq26") - 1e-3 / 1.35).abs() < 1e-12);
+    // The direction from the motion of w relative to n turns a little further than Eq. 26's
+    // fixed-n angle (docs/conventions.md); on the paper's case by 0.2 %.
+    assert!((f("eps_w") / f("eps_w_eq26") - 1.0).abs() < 5e-3, "{}", f("eps_w"));
     assert!(f("min_eps_before") < 1e-12);
     assert!(f("min_eps_after") > 1e-3);
     assert!((f("min_eps_after_mu0") - 1.35e-3).abs() < 1e-5);

@@ -644,11 +644,7 @@ impl<'a, R: Robot> Job<'a, R> {
 
     /// The rotation vector of each member of a group, with the model at its deepest
     /// minimum; `None` when no rotation clears the group.
-    fn solve(
-        &self,
-        pass: usize,
-        group: &[Member],
-    ) -> Result<Option<Vec<Turn>>, PathError> {
+    fn solve(&self, pass: usize, group: &[Member]) -> Result<Option<Vec<Turn>>, PathError> {
         let mut deepest = Vec::with_capacity(group.len());
         for member in group {
             let u = member.minima.first().map_or(member.domain.u_d, |m| m.u);

@@ -387,8 +387,8 @@ fn shared_files_check_fix_and_recheck_clean() {
         };
         assert_eq!(again, frame);
         let q = fixed.program(&ProgramOptions::default()).unwrap();
-        let domains = CamJob::new(&robot, &q, &again, &settings).count_singular_domains().unwrap();
-        assert_eq!(domains, 0, "{}", path.display());
+        let domains = CamJob::new(&robot, &q, &again, &settings).singular_domains().unwrap();
+        assert!(domains.is_empty(), "{domains:?} in {}", path.display());
     }
 }
 
