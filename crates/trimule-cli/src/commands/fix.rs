@@ -243,7 +243,7 @@ fn text_summary(
         let lines: Vec<String> =
             remaining.iter().map(|d| format!("lines {}-{}", d.first_line, d.last_line)).collect();
         format!(
-            "checked again: {} singular domain(s) remain, at {}",
+            "checked again: {} singular domain(s) remain, at {} of the written file",
             remaining.len(),
             lines.join(", ")
         )
