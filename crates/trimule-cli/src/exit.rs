@@ -1,5 +1,7 @@
 //! Exit statuses, in one place: what a script or a CI gate may rely on. 0 (`ExitCode::SUCCESS`)
-//! means the command did its job and found nothing wrong: its output is safe to run.
+//! means the command did its job and found nothing wrong: its output is safe to run. A closed
+//! standard output (`trimule ik poses.csv | head`) ends a command quietly, with status 0: the
+//! reader has what it wanted (the Unix tools' way, without their 141).
 
 /// The command could not do its job: bad input, an unreadable file, an invalid option.
 pub(crate) const ERROR: u8 = 1;

@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+use miette::Result;
+
+use crate::options;
+
 /// Options shared by every command.
 #[derive(Debug, clap::Args)]
 pub(crate) struct Global {
@@ -9,10 +13,22 @@ pub(crate) struct Global {
     #[arg(long, global = true, value_name = "FILE")]
     pub(crate) robot: Option<PathBuf>,
 
-    /// Threads for the work done in parallel (stretches of a CAM file, batches of poses);
-    /// all the machine's cores by default.
+    /// Threads for the work done in parallel (stretches of a CAM file, batches of poses),
+    /// 1 to 1024; all the machine's cores by default.
     #[arg(long, global = true, value_name = "N")]
     pub(crate) threads: Option<usize>,
+
+    /// The most samples a CAM job may take, estimated from the file's lengths and feeds
+    /// before any work starts: path samples (Eq. 28) and, apart, control samples at --period
+    /// (1 to 1e10; the default 1e7 keeps a plan within about 1 GiB). A larger estimate is an
+    /// error naming the stretch, its length or its feed.
+    #[arg(long, global = true, default_value_t = 10_000_000, value_name = "N")]
+    pub(crate) max_samples: usize,
+
+    /// The largest input read, MiB (1 to 65536). A file that holds a NUL byte is refused at
+    /// the first one: it is not text.
+    #[arg(long, global = true, default_value_t = crate::io::MAX_INPUT_MIB, value_name = "MIB")]
+    pub(crate) max_input_mib: u64,
 
     /// No progress bars on standard error (they are also hidden when it is not a terminal).
     #[arg(long, short, global = true)]
@@ -22,4 +38,22 @@ pub(crate) struct Global {
     /// ^wR_0 and ^w d.
     #[arg(long, short, global = true)]
     pub(crate) verbose: bool,
+}
+
+impl Global {
+    /// Checks the shared options' ranges, before any command starts.
+    pub(crate) fn validate(&self) -> Result<()> {
+        if let Some(threads) = self.threads {
+            options::THREADS.check_count(threads)?;
+        }
+        options::MAX_SAMPLES.check_count(self.max_samples)?;
+        #[allow(clippy::cast_precision_loss)]
+        options::MAX_INPUT_MIB.check(self.max_input_mib as f64)?;
+        Ok(())
+    }
+
+    /// The input cap in bytes.
+    pub(crate) fn max_input_bytes(&self) -> u64 {
+        self.max_input_mib << 20
+    }
 }

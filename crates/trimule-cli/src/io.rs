@@ -21,24 +21,59 @@ pub(crate) struct Input {
     pub(crate) bytes: Vec<u8>,
 }
 
-/// Reads a whole input: `None` or `-` is standard input.
-pub(crate) fn read_input(path: Option<&Path>) -> Result<Input> {
+/// The largest input read, MiB, unless `--max-input-mib` says otherwise: a cutter-location
+/// file of a long job is tens of MiB; the analysis needs a few times the file's size.
+pub(crate) const MAX_INPUT_MIB: u64 = 512;
+
+/// Reads a whole input: `None` or `-` is standard input. It stops at the first line that
+/// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip) and at `max_bytes`,
+/// before the rest is read.
+pub(crate) fn read_input(path: Option<&Path>, max_bytes: u64) -> Result<Input> {
     match path {
-        None => read_stdin(),
-        Some(p) if p.as_os_str() == "-" => read_stdin(),
+        None => read_stdin(max_bytes),
+        Some(p) if p.as_os_str() == "-" => read_stdin(max_bytes),
         Some(p) => {
-            let bytes = fs::read(p)
+            let name = p.display().to_string();
+            let file = fs::File::open(p)
                 .into_diagnostic()
-                .wrap_err_with(|| format!("cannot read {}", p.display()))?;
-            Ok(Input { name: p.display().to_string(), bytes })
+                .wrap_err_with(|| format!("cannot read {name}"))?;
+            let bytes = read_text(file, max_bytes).map_err(|e| miette!("{name}: {e}"))?;
+            Ok(Input { name, bytes })
         }
     }
 }
 
-fn read_stdin() -> Result<Input> {
+fn read_stdin(max_bytes: u64) -> Result<Input> {
+    let name = "<stdin>".to_owned();
+    let bytes = read_text(io::stdin().lock(), max_bytes).map_err(|e| miette!("{name}: {e}"))?;
+    Ok(Input { name, bytes })
+}
+
+/// Reads `reader` to its end in blocks, refusing a NUL byte (naming its line) and more than
+/// `max_bytes`.
+fn read_text(mut reader: impl Read, max_bytes: u64) -> std::result::Result<Vec<u8>, String> {
     let mut bytes = Vec::new();
-    io::stdin().read_to_end(&mut bytes).into_diagnostic().wrap_err("cannot read standard input")?;
-    Ok(Input { name: "<stdin>".into(), bytes })
+    let mut block = vec![0u8; 1 << 16];
+    loop {
+        let n = match reader.read(&mut block) {
+            Ok(0) => return Ok(bytes),
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(format!("cannot read: {e}")),
+        };
+        if let Some(k) = block[..n].iter().position(|&b| b == 0) {
+            bytes.extend_from_slice(&block[..k]);
+            let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+            return Err(format!(
+                "line {line}: a NUL byte (offset {}): not a text file",
+                bytes.len()
+            ));
+        }
+        if (bytes.len() + n) as u64 > max_bytes {
+            return Err(format!("larger than {} MiB (--max-input-mib)", max_bytes >> 20));
+        }
+        bytes.extend_from_slice(&block[..n]);
+    }
 }
 
 /// The robot configuration: `--robot FILE`, or the paper's TriMule.
@@ -60,23 +95,112 @@ pub(crate) fn robot(global: &Global) -> Result<TriMule> {
 }
 
 /// Writes a command's whole output to standard output at once, so that a failure part way
-/// leaves nothing behind that looks like a result.
+/// leaves nothing behind that looks like a result. A closed pipe (`trimule ik | head`) comes
+/// back as the bare [`io::Error`], which `main` ends on quietly.
 pub(crate) fn write_stdout(text: &str) -> Result<()> {
     let mut out = io::stdout().lock();
-    out.write_all(text.as_bytes()).and_then(|()| out.flush()).into_diagnostic()
+    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|e| {
+        if e.kind() == io::ErrorKind::BrokenPipe {
+            miette::Report::from_err(e)
+        } else {
+            miette::Report::from_err(e).wrap_err("cannot write standard output")
+        }
+    })
 }
 
-/// Writes a file, naming it in any error.
-pub(crate) fn write_file(path: &PathBuf, text: &str) -> Result<()> {
-    fs::write(path, text)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("cannot write {}", path.display()))
+/// The files a command writes, each staged in a temporary file beside its target (so that the
+/// rename stays on one file system), written in full and flushed to the disk; only
+/// [`Outputs::commit`] renames them into place, all of them once every one is complete.
+///
+/// A run that fails, or is killed, before the commit leaves every target as it was: a killed
+/// run can leave a hidden `.NAME.*.tmp` file beside it, never a truncated target. Reading a
+/// file and writing it back (`fix X -o X`) is safe: the input is read whole first.
+#[derive(Default)]
+pub(crate) struct Outputs {
+    staged: Vec<(PathBuf, tempfile::NamedTempFile)>,
 }
 
-/// Writes a joint motion where asked: the trajectory as CSV and the joint NC program, whose
+impl Outputs {
+    /// Stages `bytes` for `path`: a new file gets the permissions `fs::write` would give it,
+    /// an existing one keeps its own.
+    pub(crate) fn stage(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        let fail = |e: io::Error| {
+            miette::Report::from_err(e).wrap_err(format!("cannot write {}", path.display()))
+        };
+        // A symbolic link stays one: the file it points to is replaced.
+        let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        let dir = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let file_name = target.file_name().map_or_else(
+            || Err(fail(io::Error::other("not a file name"))),
+            |n| Ok(n.to_string_lossy().into_owned()),
+        )?;
+        if target.is_dir() {
+            return Err(fail(io::Error::other("it is a directory")));
+        }
+        let mut temp = tempfile::Builder::new()
+            .prefix(&format!(".{file_name}."))
+            .suffix(".tmp")
+            .tempfile_in(&dir)
+            .map_err(fail)?;
+        temp.write_all(bytes).and_then(|()| temp.as_file().sync_all()).map_err(fail)?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = match fs::metadata(&target) {
+                Ok(m) => m.permissions().mode() & 0o7777,
+                Err(_) => 0o666 & !umask(),
+            };
+            fs::set_permissions(temp.path(), fs::Permissions::from_mode(mode)).map_err(fail)?;
+        }
+        self.staged.push((target, temp));
+        Ok(())
+    }
+
+    /// Renames every staged file into place and flushes the directories.
+    pub(crate) fn commit(self) -> Result<()> {
+        for (target, temp) in self.staged {
+            temp.persist(&target).map_err(|e| {
+                miette::Report::from_err(e.error)
+                    .wrap_err(format!("cannot write {}", target.display()))
+            })?;
+            // The rename itself reaches the disk with the directory.
+            if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+                let _ = fs::File::open(dir).and_then(|d| d.sync_all());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The process's file-creation mask, read from `/proc` (Linux) and else assumed `022`: what
+/// `fs::write` would leave off a new file's `0666`.
+#[cfg(unix)]
+fn umask() -> u32 {
+    fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("Umask:"))
+                .and_then(|v| u32::from_str_radix(v.trim(), 8).ok())
+        })
+        .unwrap_or(0o022)
+}
+
+/// Writes one file atomically (see [`Outputs`]).
+pub(crate) fn write_file(path: &Path, text: &str) -> Result<()> {
+    let mut outputs = Outputs::default();
+    outputs.stage(path, text.as_bytes())?;
+    outputs.commit()
+}
+
+/// Stages a joint motion where asked: the trajectory as CSV and the joint NC program, whose
 /// header comments carry `about` (what the program is), how to read its address words, and the
 /// robot configuration.
-pub(crate) fn write_motion(
+pub(crate) fn stage_motion(
+    outputs: &mut Outputs,
     trajectory: Option<&PathBuf>,
     program: Option<&PathBuf>,
     samples: &[(f64, Joints)],
@@ -84,7 +208,7 @@ pub(crate) fn write_motion(
     config: &RobotConfig,
 ) -> Result<()> {
     if let Some(path) = trajectory {
-        write_file(path, &write_trajectory_csv(samples))?;
+        outputs.stage(path, write_trajectory_csv(samples).as_bytes())?;
     }
     if let Some(path) = program {
         let mut about = about.into_iter();
@@ -97,22 +221,29 @@ pub(crate) fn write_motion(
             config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
         );
         let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
-        write_file(
-            path,
-            &write_joint_program(
-                &joints,
-                &ProgramSettings { header, ..ProgramSettings::default() },
-            ),
-        )?;
+        let text =
+            write_joint_program(&joints, &ProgramSettings { header, ..ProgramSettings::default() });
+        outputs.stage(path, text.as_bytes())?;
     }
     Ok(())
 }
 
 /// Whether an error is a closed pipe on standard output (`trimule ... | head`): a normal end.
 pub(crate) fn is_broken_pipe(report: &miette::Report) -> bool {
-    report.chain().any(|e| {
-        e.downcast_ref::<io::Error>().is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe)
-    })
+    report.downcast_ref::<io::Error>().is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe)
+}
+
+/// A count with thousands separators: `999,990`.
+pub(crate) fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// Output formats of the table-producing commands (`ik`, `fk`).
@@ -221,4 +352,26 @@ pub(crate) fn read_table<const N: usize>(input: &Input, columns: [&str; N]) -> R
         read_columns(&input.bytes, columns)
     };
     table.map_err(|e| miette!("{}: {e}", input.name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thousands_separators() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(999_990), "999,990");
+        assert_eq!(thousands(1_234_567), "1,234,567");
+    }
+
+    #[test]
+    fn text_stops_at_the_first_nul_and_at_the_cap() {
+        let e = read_text(&b"GOTO/1,2,3\nGOTO/\0\0\0"[..], 1 << 20).unwrap_err();
+        assert_eq!(e, "line 2: a NUL byte (offset 16): not a text file");
+        let e = read_text(std::io::repeat(b'x'), 1 << 20).unwrap_err();
+        assert!(e.contains("larger than 1 MiB"), "{e}");
+        assert_eq!(read_text(&b"a\nb\n"[..], 4).unwrap(), b"a\nb\n");
+    }
 }

@@ -5,6 +5,7 @@ mod exit;
 mod global;
 mod html;
 mod io;
+mod options;
 mod plots;
 mod progress;
 #[cfg(test)]
@@ -50,11 +51,14 @@ fn main() -> ExitCode {
     }))
     .expect("the report handler is set once");
     let cli = Cli::parse();
+    if let Err(report) = cli.global.validate() {
+        eprintln!("{report:?}");
+        return ExitCode::from(exit::ERROR);
+    }
     if let Some(threads) = cli.global.threads
-        && (threads == 0
-            || rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().is_err())
+        && rayon::ThreadPoolBuilder::new().num_threads(threads).build_global().is_err()
     {
-        eprintln!("error: --threads must be at least 1");
+        eprintln!("error: cannot start {threads} threads");
         return ExitCode::from(exit::ERROR);
     }
     let result = match &cli.command {
@@ -70,6 +74,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(report) => {
+            // `trimule ... | head`: the reader has what it wanted; end quietly, with status 0.
             if io::is_broken_pipe(&report) {
                 return ExitCode::SUCCESS;
             }

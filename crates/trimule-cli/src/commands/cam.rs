@@ -12,7 +12,9 @@ use trimule::robot::WorkpieceFrame;
 use trimule::robot::trimule::WorkpieceConfig;
 use trimule::{CamJob, CamSettings, RobotConfig, TriMule};
 
+use crate::global::Global;
 use crate::io::{Input, read_input};
+use crate::options;
 use crate::progress::Stretches;
 
 /// Output formats of the CAM commands' summaries.
@@ -47,39 +49,42 @@ pub(crate) struct CamArgs {
         allow_hyphen_values = true
     )]
     pub(crate) workpiece_rotation: Option<Vec<f64>>,
-    /// The cone half-angle [eps] of the singular test (Eq. 29), rad.
+    /// The cone half-angle [eps] of the singular test (Eq. 29), rad, in [1e-6, 0.5).
     #[arg(long, default_value_t = 1e-3, value_name = "RAD")]
     pub(crate) eps_threshold: f64,
-    /// Samples of the path parameter per span between CAM points, at least (Eq. 28).
+    /// Samples of the path parameter per span between CAM points, at least (Eq. 28); 1 to
+    /// 1000.
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub(crate) samples_per_span: usize,
-    /// Samples of the path parameter per millimetre of path, at least. A singular domain
-    /// between samples is found anyway (the detection bounds how fast eps can change);
-    /// denser samples refine the figures. At least 10^4 per move in any case.
+    /// Samples of the path parameter per millimetre of path, at least, in (0, 1000]. A
+    /// singular domain between samples is found anyway (the detection bounds how fast eps can
+    /// change); denser samples refine the figures. At least 10^4 per 174.5 mm (the paper's
+    /// arc) in any case, 16 per move at the least.
     #[arg(long, default_value_t = 20.0, value_name = "N")]
     pub(crate) samples_per_mm: f64,
-    /// Feed where the file gives none (or gives it per revolution), mm/s.
+    /// Feed where the file gives none (or gives it per revolution), mm/s, in [0.01, 2000].
     #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]
     pub(crate) default_feed: f64,
-    /// Path acceleration of the feed profiles, mm/s^2.
+    /// Path acceleration of the feed profiles, mm/s^2, in [1, 1e5].
     #[arg(long, default_value_t = 200.0, value_name = "MM_PER_S2")]
     pub(crate) accel: f64,
-    /// Control period of the joint commands, s.
+    /// Control period of the joint commands, s, in [1e-4, 1].
     #[arg(long, default_value_t = 0.01, value_name = "S")]
     pub(crate) period: f64,
-    /// Fraction of each joint limit a feed schedule plans for.
+    /// Fraction of each joint limit a feed schedule plans for, in (0, 1].
     #[arg(long, default_value_t = 0.99, value_name = "FRACTION")]
     pub(crate) limit_fraction: f64,
     /// Chord tolerance for expanding CIRCLE records into points for analysis, mm (the
-    /// CIRCLE records themselves are never rewritten).
+    /// CIRCLE records themselves are never rewritten), in [1e-6, 10].
     #[arg(long, default_value_t = 0.01, value_name = "MM")]
     pub(crate) chord_tolerance: f64,
     /// How far fix, plan and report turn the tool axis at each singular domain: only as far
     /// as it needs to clear [eps] (1 + 2 10^-3), or the paper's Eq. 26, [eps]/(1 + mu).
     #[arg(long, value_enum, default_value_t = Rotation::Minimal)]
     pub(crate) rotation: Rotation,
-    /// The largest rotation of the tool axis a correction may make, rad; a domain that needs
-    /// more is left as it is and named (exit status 3). Ten times [eps] by default.
+    /// The largest rotation of the tool axis a correction may make, rad, in (0, 3.14159]; a
+    /// domain that needs more is left as it is and named (exit status 3). Ten times [eps] by
+    /// default.
     #[arg(long, value_name = "RAD")]
     pub(crate) max_rotation: Option<f64>,
 }
@@ -229,31 +234,25 @@ fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
 }
 
 impl CamArgs {
-    /// Reads the input and settles the settings.
-    pub(crate) fn job(&self, config: RobotConfig) -> Result<Job> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(miette!("--{name} must be a positive number"))
-            }
-        };
-        positive("eps-threshold", self.eps_threshold)?;
-        positive("default-feed", self.default_feed)?;
-        positive("accel", self.accel)?;
-        positive("period", self.period)?;
-        positive("chord-tolerance", self.chord_tolerance)?;
-        positive("samples-per-mm", self.samples_per_mm)?;
+    /// Checks every option's range, then reads the input and settles the settings.
+    pub(crate) fn job(&self, global: &Global, config: RobotConfig) -> Result<Job> {
+        options::EPS_THRESHOLD.check(self.eps_threshold)?;
+        options::DEFAULT_FEED.check(self.default_feed)?;
+        options::ACCEL.check(self.accel)?;
+        options::PERIOD.check(self.period)?;
+        options::CHORD_TOLERANCE.check(self.chord_tolerance)?;
+        options::SAMPLES_PER_MM.check(self.samples_per_mm)?;
+        options::LIMIT_FRACTION.check(self.limit_fraction)?;
+        options::SAMPLES_PER_SPAN.check_count(self.samples_per_span)?;
         if let Some(limit) = self.max_rotation {
-            positive("max-rotation", limit)?;
+            options::MAX_ROTATION.check(limit)?;
         }
-        if !(self.limit_fraction > 0.0 && self.limit_fraction <= 1.0) {
-            return Err(miette!("--limit-fraction must lie in (0, 1]"));
+        if let Some(d) = &self.workpiece_offset
+            && let Some(v) = d.iter().find(|v| !v.is_finite())
+        {
+            return Err(miette!("--workpiece-offset must be finite numbers of mm, not {v}"));
         }
-        if self.samples_per_span == 0 {
-            return Err(miette!("--samples-per-span must be at least 1"));
-        }
-        let input = read_input(Some(&self.input))?;
+        let input = read_input(Some(&self.input), global.max_input_bytes())?;
         let is_csv = self.input.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
             || input.bytes.trim_ascii_start().starts_with(b"x,");
         let settings = CamSettings {
@@ -277,6 +276,7 @@ impl CamArgs {
                 limit_fraction: self.limit_fraction,
                 ..ScheduleSettings::default()
             },
+            max_samples: global.max_samples,
             ..CamSettings::default()
         };
         Ok(Job { input, is_csv, robot: TriMule::from_config(&config), config, settings })

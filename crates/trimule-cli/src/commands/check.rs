@@ -12,7 +12,7 @@ use super::cam::{CamArgs, OutputFormat, Placement};
 use super::words::{feed_range, joint_amount, joint_label, line_list, over_limits};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{robot_config, write_stdout};
+use crate::io::{robot_config, thousands, write_stdout};
 
 /// Check a cutter-location file against the robot, per operation and per continuous cutting
 /// move (between RAPIDs): singular domains (lines where the tool axis comes within the cone of
@@ -42,7 +42,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(global)?)?;
+    let job = args.cam.job(global, robot_config(global)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &parsed, &program)?;
     let check = job.check(global.quiet, &program, &placement)?;
@@ -277,8 +277,11 @@ fn move_report(out: &mut String, m: &MoveCheck, view: View) {
         }
         _ => {}
     }
-    for n in &m.notes {
+    for n in m.notes.iter().take(LISTED) {
         let _ = writeln!(out, "    note: {n}");
+    }
+    if m.notes.len() > LISTED {
+        let _ = writeln!(out, "    ... and {} more notes", thousands(m.notes.len() - LISTED));
     }
 }
 
@@ -336,6 +339,7 @@ fn move_json(m: &MoveCheck) -> serde_json::Value {
                 "speed": p.speed, "speed_limit": p.speed_limit, "accel": p.accel, "accel_limit": p.accel_limit,
             }))).collect::<serde_json::Map<_, _>>(),
         })),
-        "notes": m.notes,
+        "notes": m.notes.iter().take(LISTED).collect::<Vec<_>>(),
+        "more_notes": m.notes.len().saturating_sub(LISTED),
     })
 }

@@ -49,7 +49,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(global)?)?;
+    let job = args.cam.job(global, robot_config(global)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &parsed, &program)?;
     // Rounding the new axes to the file's decimals can bring a corrected point back into the

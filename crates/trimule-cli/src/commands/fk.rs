@@ -33,14 +33,14 @@ const COLUMNS: &[&str] = &["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", 
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
-    let input = read_input(args.input.as_deref())?;
+    let input = read_input(args.input.as_deref(), global.max_input_bytes())?;
     let joints = read_table(&input, ["q1", "q2", "q3", "theta4", "theta5"])?;
     let mut out: [Vec<f64>; 10] = std::array::from_fn(|_| Vec::with_capacity(joints.len()));
     let mut seed = robot.home();
     for k in 0..joints.len() {
         let q = Joints::from_array(std::array::from_fn(|c| joints.values[c][k]));
         let fk = robot
-            .forward(&q, &seed)
+            .forward_within_stroke(&q, &seed)
             .map_err(|e| miette!("{}: line {}: {e}", input.name, joints.lines[k]))?;
         seed = fk.passive;
         let (r, w, p) = (fk.pose.tip(), fk.pose.axis(), fk.passive);

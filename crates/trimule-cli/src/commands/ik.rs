@@ -41,7 +41,7 @@ pub(crate) const COLUMNS: &[&str] =
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
-    let input = read_input(args.input.as_deref())?;
+    let input = read_input(args.input.as_deref(), global.max_input_bytes())?;
     let poses = read_table(&input, ["x", "y", "z", "wx", "wy", "wz"])?;
     let at = |k: usize, e: &trimule::robot::KinematicsError| {
         miette!("{}: line {}: {e}", input.name, poses.lines[k])

@@ -7,15 +7,16 @@ use std::process::ExitCode;
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
 use trimule::CamJob;
-use trimule::cam::ProgramPlan;
+use trimule::cam::{CamError, ProgramPlan};
+use trimule::math::Sig;
 use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement};
 use super::fix::domain_json;
-use super::words::{feed_range, joint_label, line_list};
+use super::words::{feed_range, joint_label, line_list, mm_min};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{robot_config, write_motion, write_stdout};
+use crate::io::{Outputs, robot_config, stage_motion, thousands, write_stdout};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -31,10 +32,19 @@ use crate::progress::Stretches;
 /// (it would need more than --max-rotation) is named and left, every other one corrected; a
 /// stretch it makes impossible to move through is left out of the motion.
 ///
-/// Exit status: 0 when the motion keeps every limit and every domain was corrected; 3 when the
-/// robot cannot run the program as planned: a sample over a limit or a singular domain left
-/// (the files are written, for inspection), or a point out of reach or a stretch that cannot
-/// be scheduled (nothing is written); 1 when the file cannot be read.
+/// Every planned sample is checked before anything is written: legs within their stroke,
+/// joints finite, every joint within its speed and acceleration limits (the model's C and A
+/// axes turn freely, so they have no range to check). The outputs are written together,
+/// each to a temporary file renamed into place once all are complete; a run that writes
+/// nothing leaves the files already there as they were.
+///
+/// Exit status: 0 when the motion is safe to run, complete and written. 3 when the robot
+/// cannot run the program as planned: (a) a singular domain left or a stretch left out, every
+/// sample within reach and limits: the files are written, their header says what is missing,
+/// and the summary names it; (b) a CAM point out of reach (found before anything is
+/// sampled), a planned sample beyond the stroke or over a joint limit, or a stretch that
+/// cannot be scheduled: nothing is written. 1 when the file cannot be read or written, an
+/// option is out of its range, or the work would exceed --max-samples.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  trimule plan part.cls --program part.nc --trajectory part-joints.csv --simulate"
@@ -58,37 +68,24 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
-    let job = args.cam.job(robot_config(global)?)?;
+    let job = args.cam.job(global, robot_config(global)?)?;
     let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
     let placement = args.cam.placement(&job, &parsed, &program)?;
     let bar = Stretches::new(global.quiet, "planning");
-    let plan = match CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
+    let planned = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)
-        .plan(args.simulate)
-    {
+        .plan(args.simulate);
+    drop(bar);
+    let plan = match planned {
         Ok(plan) => plan,
+        // A cap on the work is the run's settings, not the robot's reach.
+        Err(e @ CamError::TooMuchWork { .. }) => return Err(cam_error(&job.input.name, &e)),
         Err(e) => {
             // The file read well: what fails now is the robot, which cannot run it as planned.
-            drop(bar);
-            eprintln!("{:?}", miette!("{}: {e}", job.input.name));
+            eprintln!("{:?}", miette!("{}: {e}; nothing written", job.input.name));
             return Ok(ExitCode::from(exit::PROBLEMS));
         }
     };
-    let about = vec![
-        format!("joint program of {}", job.input.name),
-        format!("one block every {} s; feed scheduled within the joint limits", args.cam.period),
-        format!("placement {}", placement.describe()),
-    ];
-    write_motion(
-        args.trajectory.as_ref(),
-        args.program.as_ref(),
-        &plan.samples,
-        about,
-        &job.config,
-    )?;
-    for path in args.program.iter().chain(&args.trajectory) {
-        eprintln!("wrote {}", path.display());
-    }
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
         OutputFormat::Json => {
@@ -99,12 +96,116 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             t
         }
     };
+    if !plan.is_safe() {
+        write_stdout(&text)?;
+        eprint!("{}", unsafe_report(&job.input.name, &plan));
+        return Ok(ExitCode::from(exit::PROBLEMS));
+    }
+    let mut about = vec![
+        format!("joint program of {}", job.input.name),
+        format!("one block every {} s; feed scheduled within the joint limits", args.cam.period),
+        format!("placement {}", placement.describe()),
+    ];
+    about.extend(incomplete_lines(&plan));
+    let mut outputs = Outputs::default();
+    stage_motion(
+        &mut outputs,
+        args.trajectory.as_ref(),
+        args.program.as_ref(),
+        &plan.samples,
+        about,
+        &job.config,
+    )?;
+    outputs.commit()?;
+    for path in args.program.iter().chain(&args.trajectory) {
+        eprintln!("wrote {}", path.display());
+    }
     write_stdout(&text)?;
-    Ok(if plan.limits.samples_in_violation == 0 && plan.is_complete() {
-        ExitCode::SUCCESS
+    if plan.is_complete() {
+        Ok(ExitCode::SUCCESS)
     } else {
-        ExitCode::from(exit::PROBLEMS)
-    })
+        for line in incomplete_lines(&plan) {
+            eprintln!("{}: {line}", job.input.name);
+        }
+        Ok(ExitCode::from(exit::PROBLEMS))
+    }
+}
+
+/// What an incomplete plan leaves undone, for the joint program's header and standard error:
+/// every sample of it is safe to run, but it does not cut the whole part as programmed.
+fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
+    let mut lines = Vec::new();
+    for m in &plan.moves {
+        for d in &m.domains_left {
+            lines.push(format!(
+                "INCOMPLETE: singular domain left uncorrected at lines {}-{} (moved through at the feed the joint limits allow)",
+                d.first_line, d.last_line
+            ));
+        }
+    }
+    for n in &plan.not_planned {
+        lines.push(format!(
+            "INCOMPLETE: lines {}-{} not planned (a singular domain could not be cleared); the rapids go around them",
+            n.first_line, n.last_line
+        ));
+    }
+    lines
+}
+
+/// Why a plan is not safe to run, by time and lines: samples beyond the stroke, and the
+/// joint limits.
+fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
+    let mut out = String::new();
+    if plan.samples_out_of_reach > 0 {
+        let _ = writeln!(
+            out,
+            "{name}: {} planned samples are out of the robot's reach:",
+            plan.samples_out_of_reach
+        );
+        for f in &plan.out_of_reach {
+            let _ = writeln!(
+                out,
+                "  t = {} s (lines {}-{}): {}",
+                Sig(f.t),
+                f.lines.0,
+                f.lines.1,
+                f.problem
+            );
+        }
+        if plan.samples_out_of_reach > plan.out_of_reach.len() {
+            let _ = writeln!(
+                out,
+                "  and {} more",
+                thousands(plan.samples_out_of_reach - plan.out_of_reach.len())
+            );
+        }
+    }
+    if plan.limits.samples_in_violation > 0 {
+        let first = plan.limits.violations.first();
+        let _ = writeln!(
+            out,
+            "{name}: {} planned samples are over a joint limit{}",
+            plan.limits.samples_in_violation,
+            first.map_or_else(String::new, |v| format!(
+                " (first at t = {} s: {} {:?} {} against {})",
+                Sig(v.t),
+                joint_label(v.joint),
+                v.kind,
+                Sig(v.value),
+                Sig(v.limit)
+            ))
+        );
+    }
+    let _ = writeln!(out, "{name}: not safe to run; nothing written");
+    out
+}
+
+/// The error of a plan, with a hint at the option that raises a cap.
+fn cam_error(name: &str, e: &CamError) -> miette::Report {
+    match e {
+        CamError::TooMuchWork { .. } => miette!("{name}: {e} (--max-samples)"),
+        _ => miette!("{name}: {e}"),
+    }
 }
 
 fn cycle_time(plan: &ProgramPlan) -> f64 {
@@ -124,13 +225,13 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         };
         let _ = writeln!(
             out,
-            "  lines {}-{}: {:.1} mm in {:.2} s, programmed feed {}, lowest planned {:.0} mm/min{corrected}{deviation}",
+            "  lines {}-{}: {:.1} mm in {:.2} s, programmed feed {}, lowest planned {} mm/min{corrected}{deviation}",
             m.first_line,
             m.last_line,
             m.length_mm,
             m.end_t - m.start_t,
             feed_range(m.feeds.lowest(), m.feeds.highest()),
-            60.0 * m.min_feed_mm_s
+            mm_min(m.min_feed_mm_s)
         );
         if !m.default_feed_lines.is_empty() {
             let _ = writeln!(
@@ -142,8 +243,10 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         for d in &m.domains_left {
             let _ = writeln!(
                 out,
-                "    singular domain left uncorrected: lines {}-{}, min eps {:.3e} rad",
-                d.first_line, d.last_line, d.eps_min
+                "    singular domain left uncorrected: lines {}-{}, min eps {} rad",
+                d.first_line,
+                d.last_line,
+                Sig(d.eps_min)
             );
         }
     }
@@ -172,13 +275,14 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         .collect();
     let _ = writeln!(
         out,
-        "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; highest use of each joint's limits: {}; samples over a limit: {}",
+        "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; highest use of each joint's limits: {}; samples over a limit: {}; samples out of reach: {}",
         plan.moves.len(),
         plan.rapids,
         plan.samples.len(),
         cycle_time(plan),
         peaks.join("; "),
-        plan.limits.samples_in_violation
+        plan.limits.samples_in_violation,
+        plan.samples_out_of_reach
     );
     out
 }
@@ -191,6 +295,8 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
         "samples": plan.samples.len(),
         "rapids": plan.rapids,
         "limit_violations": plan.limits.samples_in_violation,
+        "samples_out_of_reach": plan.samples_out_of_reach,
+        "safe": plan.is_safe(),
         "complete": plan.is_complete(),
         "not_planned": plan.not_planned.iter().map(|n| json!({
             "first_line": n.first_line,

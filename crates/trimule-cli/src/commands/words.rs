@@ -1,6 +1,7 @@
 //! How the CAM commands name things for a CAM programmer: joints by their letters in the joint
 //! program, amounts in millimetres and degrees, speed and acceleration said in words.
 
+use trimule::math::Sig;
 use trimule::motion::JointPeak;
 use trimule::robot::Joint;
 
@@ -43,12 +44,15 @@ pub(crate) fn over_limits(peaks: &[JointPeak]) -> String {
 
 /// A feed range in mm/min, as CAM systems write it: "250 mm/min" or "125-8565 mm/min".
 pub(crate) fn feed_range(lowest_mm_s: f64, highest_mm_s: f64) -> String {
-    let (lo, hi) = (lowest_mm_s * 60.0, highest_mm_s * 60.0);
-    if (hi - lo).abs() < 0.05 {
-        format!("{hi:.0} mm/min")
-    } else {
-        format!("{lo:.0}-{hi:.0} mm/min")
-    }
+    let (lo, hi) = (mm_min(lowest_mm_s), mm_min(highest_mm_s));
+    if lo == hi { format!("{hi} mm/min") } else { format!("{lo}-{hi} mm/min") }
+}
+
+/// A feed in mm/min: whole numbers from 10 mm/min up, as CAM systems write them; below, its
+/// significant digits (a feed of 0.06 mm/min is not "0").
+pub(crate) fn mm_min(mm_s: f64) -> String {
+    let v = mm_s * 60.0;
+    if v.abs() >= 10.0 { format!("{v:.0}") } else { Sig(v).to_string() }
 }
 
 /// Lines as ranges, at most five of them: "lines 2-395", "line 7", "lines 3, 7-9 and 4 more
@@ -72,5 +76,18 @@ pub(crate) fn line_list(lines: &[u64]) -> String {
         format!("{word} {} and {more} more ranges", shown.join(", "))
     } else {
         format!("{word} {}", shown.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::feed_range;
+
+    #[test]
+    fn feeds_keep_their_digits_below_10_mm_min() {
+        assert_eq!(feed_range(125.0 / 60.0, 8565.2 / 60.0), "125-8565 mm/min");
+        assert_eq!(feed_range(250.0 / 60.0, 250.0 / 60.0), "250 mm/min");
+        assert_eq!(feed_range(0.001, 0.001), "0.06 mm/min");
+        assert_eq!(feed_range(0.001, 10.0), "0.06-600 mm/min");
     }
 }

@@ -116,7 +116,9 @@ fn bad_input_names_the_line_and_writes_nothing() {
         .assert()
         .code(1)
         .stdout("")
-        .stderr(predicate::str::contains("line 3: forward kinematics did not converge"));
+        .stderr(predicate::str::contains(
+            "line 3: leg 1 would be 1e9 mm, outside its stroke [580, 1310] mm",
+        ));
 }
 
 #[test]

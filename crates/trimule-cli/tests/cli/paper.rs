@@ -85,7 +85,7 @@ fn bad_settings_are_errors() {
         .args(["paper", "--samples", "0"])
         .assert()
         .code(1)
-        .stderr(predicate::str::contains("m >= 1"));
+        .stderr(predicate::str::contains("--samples (m) must lie in [10, 1e6], not 0"));
     trimule()
         .args(["paper", "--tool-radius=-1"])
         .assert()

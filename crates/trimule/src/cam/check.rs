@@ -1,7 +1,7 @@
 //! `check`: what a program asks of the robot, move by move.
 
 use crate::cam::StretchFeeds;
-use crate::cam::{CamError, CamJob, CamSettings};
+use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
 use crate::formats::ClProgram;
 use crate::motion::{
     ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
@@ -175,6 +175,7 @@ pub(super) fn check_program<R: Robot + Sync>(
 ) -> Result<ProgramCheck, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
+    estimate_work(program, &segments, settings, true)?;
     let parts = map_segments(&segments, progress, |segment| {
         let feeds = segment.feeds(program, settings.default_feed);
         let feed = feeds.highest();
@@ -230,6 +231,7 @@ pub(super) fn singular_domains<R: Robot + Sync>(
 ) -> Result<Vec<DomainFinding>, CamError> {
     let CamJob { robot, program, frame, settings, .. } = *job;
     let segments = path_segments(program, frame)?;
+    estimate_work(program, &segments, settings, false)?;
     let parts = map_segments(&segments, &(), |segment| {
         let Some(path) = segment.tool_path()? else { return Ok(Vec::new()) };
         let (domains, _) = find_singular_domains(

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 
+use crate::math::Sig;
 use crate::motion::MotionError;
 use crate::path::PathError;
 use crate::robot::KinematicsError;
@@ -18,6 +19,20 @@ pub enum CamError {
         /// Why.
         source: KinematicsError,
     },
+    /// CAM points the robot cannot reach, found before anything is sampled.
+    #[error(
+        "{count} CAM point(s) out of reach, on line(s) {}{}; the first: {problem}",
+        lines.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
+        if *count > lines.len() { format!(" and {} more", count - lines.len()) } else { String::new() }
+    )]
+    OutOfReach {
+        /// The lines of the first of them.
+        lines: Vec<u64>,
+        /// How many in all.
+        count: usize,
+        /// What is wrong with the first.
+        problem: KinematicsError,
+    },
     /// A stretch of a move could not be interpolated or corrected.
     #[error("lines {first_line}-{last_line}: {source}")]
     Path {
@@ -27,6 +42,26 @@ pub enum CamError {
         last_line: u64,
         /// Why.
         source: PathError,
+    },
+    /// The job would take more samples than allowed ([`crate::cam::CamSettings::max_samples`]),
+    /// estimated before any work; the stretch named asks for the most.
+    #[error(
+        "lines {first_line}-{last_line}: {cause}; the whole program would take {} {what}, over the cap of {cap}",
+        Sig(*estimate)
+    )]
+    TooMuchWork {
+        /// First line of the stretch that asks the most.
+        first_line: u64,
+        /// Its last line.
+        last_line: u64,
+        /// Which samples: "path samples" or "control samples".
+        what: &'static str,
+        /// The estimate over the whole program.
+        estimate: f64,
+        /// The cap.
+        cap: usize,
+        /// What in the stretch asks for so much: its length, the point far away, its feed.
+        cause: String,
     },
     /// A stretch of a move could not be turned into joint motion.
     #[error("lines {first_line}-{last_line}: {source}")]

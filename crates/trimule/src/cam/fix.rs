@@ -1,7 +1,7 @@
 //! `fix`: every singular domain of a program corrected, as new CAM tool axes at the points
 //! whose axes changed.
 
-use crate::cam::{CamError, CamJob, CamSettings, DomainFinding};
+use crate::cam::{CamError, CamJob, CamSettings, DomainFinding, estimate_work};
 use crate::formats::{AxisChange, ClProgram};
 use crate::path::{OutsideChange, surface_error};
 use crate::robot::{Robot, WorkpieceFrame, cone_angle};
@@ -52,6 +52,7 @@ pub struct ProgramFix {
 pub(super) fn fix_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramFix, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
     let segments = path_segments(program, frame)?;
+    estimate_work(program, &segments, settings, false)?;
     let fixes = map_segments(&segments, progress, |segment| {
         fix_segment(robot, program, frame, settings, segment)
     });

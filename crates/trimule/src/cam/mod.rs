@@ -6,6 +6,7 @@
 //! The top layer: uses [`crate::formats`], [`crate::motion`], [`crate::path`] and
 //! [`crate::robot`].
 
+mod budget;
 mod check;
 mod error;
 mod feeds;
@@ -16,6 +17,7 @@ mod plan;
 mod segments;
 mod study;
 
+pub use budget::{WorkEstimate, estimate_work};
 pub use check::{
     DomainFinding, JumpFinding, LimitSummary, MoveCheck, OperationCheck, PointFinding, ProgramCheck,
 };
@@ -26,7 +28,7 @@ pub use job::CamJob;
 pub use placement::{
     AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
 };
-pub use plan::{NotPlanned, PlannedMove, ProgramPlan, joint_rapid};
+pub use plan::{LISTED_SAMPLES, NotPlanned, PlannedMove, ProgramPlan, SampleFinding, joint_rapid};
 pub use segments::{PathSegment, path_segments};
 pub use study::StretchStudy;
 
@@ -44,7 +46,10 @@ pub struct CamSettings {
     /// At least this many samples of `u` per millimetre of path: a singular domain narrower
     /// than their spacing can be missed (the paper's arc, 174.5 mm, has a domain 0.85 mm long).
     pub samples_per_mm: f64,
-    /// At least this many segments of `u` per path (the paper's `m = 10^4`).
+    /// At least this many segments of `u` for a path as long as the paper's arc
+    /// ([`PAPER_ARC_MM`], whose `m` is 10^4), proportionally fewer for a shorter one (but at
+    /// least [`MIN_SAMPLES_FLOOR`]), never more for a longer one: a move's least sampling
+    /// density, not a fixed count that 20,000 short moves would each pay.
     pub min_samples: usize,
     /// Feed where the file gives none or gives it per revolution, mm/s.
     pub default_feed: f64,
@@ -54,12 +59,22 @@ pub struct CamSettings {
     pub periods: Periods,
     /// The joint-limited feed schedule (its `feed` and `path_accel` are set per move).
     pub schedule: ScheduleSettings,
+    /// The most path samples (Eq. 28), and separately the most control samples, a job may
+    /// take over the whole program: [`estimate_work`] checks its estimate against it before
+    /// any sampling starts.
+    pub max_samples: usize,
 }
+
+/// The length of the paper's arc, mm: a path this long gets [`CamSettings::min_samples`].
+pub const PAPER_ARC_MM: f64 = 174.5;
+
+/// The fewest segments of `u` any path gets.
+pub const MIN_SAMPLES_FLOOR: usize = 16;
 
 impl Default for CamSettings {
     /// The paper's `[eps] = 10^-3` rad, the minimal rotation, 2 samples per span, 20 per mm
-    /// and at least 10^4 per path,
-    /// 20 mm/s where the file gives no feed, 200 mm/s², 10 ms and 1 ms.
+    /// and at least 10^4 per 174.5 mm, 20 mm/s where the file gives no feed, 200 mm/s²,
+    /// 10 ms and 1 ms, at most 10^7 samples.
     fn default() -> Self {
         Self {
             correction: CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() },
@@ -70,22 +85,39 @@ impl Default for CamSettings {
             path_accel: 200.0,
             periods: Periods::default(),
             schedule: ScheduleSettings::default(),
+            max_samples: 10_000_000,
         }
     }
 }
 
 impl CamSettings {
-    /// `m` (Eq. 28) for a path of `spans` knot spans and `length_mm` of chords.
+    /// `m` (Eq. 28) for a path of `spans` knot spans and `length_mm` of chords: the largest of
+    /// the per-span and per-millimetre counts and the minimum for its length.
     ///
     /// ```
     /// let settings = trimule::CamSettings::default();
     /// assert_eq!(settings.samples_for(100, 174.5), 10_000); // the paper's case
     /// assert_eq!(settings.samples_for(8_000, 400.0), 16_000);
+    /// assert_eq!(settings.samples_for(2, 1.0), 58); // a 1 mm move: 10^4 / 174.5 per mm
     /// ```
     #[must_use]
     pub fn samples_for(&self, spans: usize, length_mm: f64) -> usize {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let by_length = (self.samples_per_mm * length_mm).ceil().min(1e12) as usize;
-        self.min_samples.max(self.samples_per_span.saturating_mul(spans)).max(by_length).max(1)
+        let m = self.samples_estimate(spans, length_mm).min(1e12) as usize;
+        m
+    }
+
+    /// [`CamSettings::samples_for`] as a real number, which does not saturate: what an
+    /// absurd length would ask for.
+    #[must_use]
+    pub fn samples_estimate(&self, spans: usize, length_mm: f64) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let (min, spans) = (self.min_samples as f64, spans as f64);
+        let length = if length_mm.is_nan() { f64::INFINITY } else { length_mm.max(0.0) };
+        #[allow(clippy::cast_precision_loss)]
+        let floor = (min * length / PAPER_ARC_MM).ceil().min(min).max(MIN_SAMPLES_FLOOR as f64);
+        let by_span = (self.samples_per_span as f64) * spans;
+        let by_length = (self.samples_per_mm * length).ceil();
+        floor.max(by_span).max(by_length)
     }
 }

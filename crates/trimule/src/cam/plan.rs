@@ -2,13 +2,13 @@
 
 use std::f64::consts::TAU;
 
-use crate::cam::{CamError, CamJob, CamSettings};
+use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
 use crate::formats::ClProgram;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, ScheduleSettings, Trapezoid,
     check_joint_limits, joint_trajectory, sample_times, schedule_feed_along, simulate_machining,
 };
-use crate::robot::{JointLimits, Joints, Robot};
+use crate::robot::{JointLimits, Joints, KinematicsError, Robot};
 
 use super::check::{DomainFinding, domain_finding};
 use super::segments::{PathSegment, map_segments, path_segments};
@@ -63,6 +63,11 @@ pub struct ProgramPlan {
     /// Stretches left out of the motion: a singular domain the correction could not clear
     /// made their joint motion impossible. The rapids join the stretches around them.
     pub not_planned: Vec<NotPlanned>,
+    /// The first [`LISTED_SAMPLES`] samples outside the robot's reach (a leg beyond its
+    /// stroke, a joint not finite), in time order.
+    pub out_of_reach: Vec<SampleFinding>,
+    /// How many samples are outside the robot's reach in all.
+    pub samples_out_of_reach: usize,
 }
 
 /// A stretch left out of a plan, and why.
@@ -78,9 +83,43 @@ pub struct NotPlanned {
     pub reason: String,
 }
 
+/// At most this many samples outside the robot's reach are kept in a [`ProgramPlan`].
+pub const LISTED_SAMPLES: usize = 10;
+
+/// A planned sample the robot cannot take: every sample is checked before anything is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleFinding {
+    /// Its time, s.
+    pub t: f64,
+    /// The lines of the stretch it belongs to, or of the stretch the rapid it belongs to leads
+    /// to.
+    pub lines: (u64, u64),
+    /// What is wrong.
+    pub problem: KinematicsError,
+}
+
 impl ProgramPlan {
-    /// Whether the plan is safe to run as it is: no singular domain left, no stretch left
-    /// out.
+    /// Whether the robot can run the motion as planned: every sample within the stroke and
+    /// every joint within its speed and acceleration limits. A safe plan may still be
+    /// incomplete ([`ProgramPlan::is_complete`]).
+    ///
+    /// ```
+    /// use trimule::cam::{CamJob, auto_placement};
+    /// use trimule::formats::read_cl_csv;
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n5,0,0,0.1,0,1\n")?;
+    /// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
+    /// let frame = auto_placement(&robot, &program);
+    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
+    /// assert!(plan.is_safe() && plan.is_complete());
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn is_safe(&self) -> bool {
+        self.samples_out_of_reach == 0 && self.limits.samples_in_violation == 0
+    }
+
+    /// Whether the plan carries out the whole program: no singular domain left, no stretch
+    /// left out.
     #[must_use]
     pub fn is_complete(&self) -> bool {
         self.not_planned.is_empty() && self.moves.iter().all(|m| m.domains_left.is_empty())
@@ -129,6 +168,8 @@ pub(super) fn plan_program<R: Robot + Sync>(
     let CamJob { robot, program, frame, settings, progress } = *job;
     let period = settings.periods.control;
     let segments = path_segments(program, frame)?;
+    reject_unreachable(robot, program, &segments)?;
+    estimate_work(program, &segments, settings, true)?;
     // The stretches are planned side by side, then joined in order.
     let pieces = map_segments(&segments, progress, |segment| {
         plan_segment(robot, program, settings, simulate, segment)
@@ -173,7 +214,73 @@ pub(super) fn plan_program<R: Robot + Sync>(
     }
     let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
     let limits = check_joint_limits(&joints, period, robot.limits());
-    Ok(ProgramPlan { samples, moves, rapids, limits, not_planned })
+    let (out_of_reach, samples_out_of_reach) = check_reach(robot, &samples, &moves);
+    Ok(ProgramPlan {
+        samples,
+        moves,
+        rapids,
+        limits,
+        not_planned,
+        out_of_reach,
+        samples_out_of_reach,
+    })
+}
+
+/// Every CAM point of the program within reach (or exactly singular, which the correction
+/// mends), before any stretch is sampled: the lines of those that are not (the first
+/// [`LISTED_SAMPLES`]) and what is wrong with the first.
+fn reject_unreachable<R: Robot + Sync>(
+    robot: &R,
+    program: &ClProgram,
+    segments: &[PathSegment],
+) -> Result<(), CamError> {
+    let mut lines = Vec::new();
+    let mut count = 0;
+    let mut first = None;
+    for segment in segments {
+        for (pose, &index) in segment.poses.iter().zip(&segment.points) {
+            // A singular point is no problem here: the correction moves the tool off it.
+            if let Err(problem) = robot.inverse_within_stroke(pose)
+                && !matches!(problem, KinematicsError::Singular { .. })
+            {
+                count += 1;
+                if lines.len() < LISTED_SAMPLES {
+                    lines.push(program.points[index].line);
+                }
+                first.get_or_insert(problem);
+            }
+        }
+    }
+    match first {
+        None => Ok(()),
+        Some(problem) => Err(CamError::OutOfReach { lines, count, problem }),
+    }
+}
+
+/// The samples outside the stroke or not finite: the first [`LISTED_SAMPLES`], and the count.
+fn check_reach<R: Robot>(
+    robot: &R,
+    samples: &[(f64, Joints)],
+    moves: &[PlannedMove],
+) -> (Vec<SampleFinding>, usize) {
+    let mut found = Vec::new();
+    let mut count = 0;
+    for &(t, joints) in samples {
+        let problem = if joints.to_array().iter().all(|v| v.is_finite()) {
+            robot.check_stroke(&joints).err()
+        } else {
+            Some(KinematicsError::NonFinite { what: "planned joint" })
+        };
+        let Some(problem) = problem else { continue };
+        count += 1;
+        if found.len() < LISTED_SAMPLES {
+            // The stretch under way at t, or the one the rapid under way leads to.
+            let m = moves.iter().find(|m| t <= m.end_t).or(moves.last());
+            let lines = m.map_or((0, 0), |m| (m.first_line, m.last_line));
+            found.push(SampleFinding { t, lines, problem });
+        }
+    }
+    (found, count)
 }
 
 /// One stretch planned on its own: a lone point to go to, a motion from rest to rest, or a

@@ -103,8 +103,12 @@ impl PathSegment {
 /// Tips closer than this are one point for the spline.
 const SAME_TIP_MM: f64 = 1e-9;
 
-/// The cutting moves of a program, as spline segments in the robot frame. A move is split
-/// where two consecutive points share a tip (a reorientation in place); its arcs and curves
+/// Unit axes closer than this, component by component, are one axis: a repeated point.
+const SAME_AXIS: f64 = 1e-12;
+
+/// The cutting moves of a program, as spline segments in the robot frame. A point that
+/// repeats the one before (tip and axis) is left out; a move is split where two consecutive
+/// points share a tip with different axes (a reorientation in place); its arcs and curves
 /// come as the points they were sampled into.
 ///
 /// # Errors
@@ -147,6 +151,15 @@ pub fn path_segments(
                     .poses
                     .last()
                     .is_some_and(|last: &Pose| (last.tip() - pose.tip()).norm() < SAME_TIP_MM);
+                // A repeated point (same tip, same axis) adds nothing: the tool does not turn.
+                let repeated = same_tip
+                    && current.poses.last().is_some_and(|last: &Pose| {
+                        (last.axis().into_inner() - pose.axis().into_inner()).amax() < SAME_AXIS
+                    });
+                if repeated {
+                    current.last_line = point.line;
+                    continue;
+                }
                 if same_tip {
                     current.break_reason = Some("the tool turns in place");
                     segments.push(std::mem::replace(&mut current, empty()));

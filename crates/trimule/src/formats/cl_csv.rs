@@ -68,15 +68,8 @@ pub fn read_cl_csv(bytes: &[u8]) -> Result<ClProgram, ParseError> {
 
 fn point(record: usize, line: u64, v: &[f64], feed: Option<Feed>) -> Result<ClPoint, ParseError> {
     let axis = Vector3::new(v[3], v[4], v[5]);
-    if axis.norm() < crate::formats::clsf::MIN_AXIS_LENGTH {
-        return Err(ParseError::at(
-            line,
-            "i",
-            format!(
-                "the tool axis ({},{},{}) has zero length: expected a direction",
-                v[3], v[4], v[5]
-            ),
-        ));
+    if let Some(problem) = crate::formats::clsf::axis_problem("tool axis", &axis) {
+        return Err(ParseError::at(line, "i", problem));
     }
     Ok(ClPoint {
         record,

@@ -1,9 +1,14 @@
-//! Numerics shared by every layer: a fast, accurate `atan2` and the unwrapping of angles.
+//! Numerics shared by every layer: a fast, accurate `atan2`, the unwrapping of angles, the
+//! normalisation of vectors of any magnitude and numbers for messages.
 //!
 //! The bottom layer: it uses nothing of the crate, and any layer may use it.
 
 mod angle;
 mod atan2;
+mod normalise;
+mod sig;
 
 pub use angle::unwrap_near;
 pub use atan2::fast_atan2;
+pub use normalise::normalise;
+pub use sig::Sig;

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 
+use crate::math::Sig;
 use crate::path::PathError;
 use crate::robot::KinematicsError;
 use crate::spline::SplineError;
@@ -29,6 +30,23 @@ pub enum MotionError {
     Path {
         /// Time, s.
         t: f64,
+        /// What went wrong.
+        source: PathError,
+    },
+    /// Kinematics failed at a point of the path, before any time is assigned to it (the feed
+    /// schedule works along the path, not in time).
+    #[error("at s = {} mm along the path: {source}", Sig(*s_mm))]
+    KinematicsAlongPath {
+        /// Arc length from the start of the path, mm.
+        s_mm: f64,
+        /// What went wrong.
+        source: KinematicsError,
+    },
+    /// The path failed at a point given by its arc length.
+    #[error("at s = {} mm along the path: {source}", Sig(*s_mm))]
+    PathAlongPath {
+        /// Arc length from the start of the path, mm.
+        s_mm: f64,
         /// What went wrong.
         source: PathError,
     },

@@ -68,7 +68,7 @@ impl Default for ScheduleSettings {
 /// itself. The derivatives are central differences of inverse kinematics along the arc length.
 ///
 /// # Errors
-/// [`MotionError::Kinematics`] where a pose along the path has no inverse kinematics (a
+/// [`MotionError::KinematicsAlongPath`] where a pose along the path has no inverse kinematics (a
 /// singular path must be corrected first); [`MotionError::InvalidSettings`].
 ///
 /// ```
@@ -233,10 +233,10 @@ fn joints_at<R: Robot>(
     reference: Option<&Joints>,
 ) -> Result<[f64; 5], MotionError> {
     let u = arc_length.u_at(s);
-    let pose = path.pose_at(u).map_err(|source| MotionError::Path { t: f64::NAN, source })?;
+    let pose = path.pose_at(u).map_err(|source| MotionError::PathAlongPath { s_mm: s, source })?;
     let mut joints = robot
         .inverse(&pose)
-        .map_err(|source| MotionError::Kinematics { t: f64::NAN, source })?
+        .map_err(|source| MotionError::KinematicsAlongPath { s_mm: s, source })?
         .joints;
     if let Some(r) = reference {
         joints.theta4 = crate::math::unwrap_near(joints.theta4, r.theta4);

@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::math::Sig;
+
 /// Errors of the kinematics: inverse, forward, and the checks on their inputs and outputs.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -31,7 +33,12 @@ pub enum KinematicsError {
         reason: String,
     },
     /// A leg is outside its stroke.
-    #[error("leg {leg} would be {length_mm:.3} mm, outside its stroke [{min_mm}, {max_mm}] mm")]
+    #[error(
+        "leg {leg} would be {} mm, outside its stroke [{}, {}] mm",
+        Sig(*length_mm),
+        Sig(*min_mm),
+        Sig(*max_mm)
+    )]
     StrokeExceeded {
         /// Leg number, 1 to 3.
         leg: usize,
@@ -43,7 +50,12 @@ pub enum KinematicsError {
         max_mm: f64,
     },
     /// The pose puts the wrist centre outside the task workspace.
-    #[error("the wrist centre ({x:.1}, {y:.1}, {z:.1}) mm is outside the task workspace")]
+    #[error(
+        "the wrist centre ({}, {}, {}) mm is outside the task workspace",
+        Sig(*x),
+        Sig(*y),
+        Sig(*z)
+    )]
     OutsideWorkspace {
         /// Wrist centre x0, mm.
         x: f64,

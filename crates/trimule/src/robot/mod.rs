@@ -67,7 +67,8 @@ pub trait Robot {
     /// Forward kinematics: joints to pose, by iteration from `seed`.
     ///
     /// # Errors
-    /// [`KinematicsError::NotConverged`] and non-finite joints.
+    /// [`KinematicsError::NotConverged`] and non-finite joints. The stroke is not checked
+    /// here; see [`Robot::forward_within_stroke`].
     fn forward(
         &self,
         joints: &Joints,
@@ -132,5 +133,19 @@ pub trait Robot {
         let solution = self.inverse(pose)?;
         self.check_stroke(&solution.joints)?;
         Ok(solution)
+    }
+
+    /// The stroke check followed by forward kinematics: legs the robot cannot have are
+    /// refused before any iteration, as [`Robot::inverse_within_stroke`] refuses poses.
+    ///
+    /// # Errors
+    /// Those of [`Robot::check_stroke`] and [`Robot::forward`].
+    fn forward_within_stroke(
+        &self,
+        joints: &Joints,
+        seed: &Self::Passive,
+    ) -> Result<ForwardSolution<Self::Passive>, KinematicsError> {
+        self.check_stroke(joints)?;
+        self.forward(joints, seed)
     }
 }

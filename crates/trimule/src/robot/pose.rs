@@ -2,6 +2,7 @@
 
 use nalgebra::{Unit, Vector3};
 
+use crate::math::normalise;
 use crate::robot::KinematicsError;
 
 /// A tool pose in the robot's reference frame {R0}: the tool tip `r_C` (mm) and the unit
@@ -17,11 +18,13 @@ pub struct Pose {
 }
 
 impl Pose {
-    /// Builds a pose from a tip and an axis of any non-zero length, which is normalised.
+    /// Builds a pose from a tip and an axis of any non-zero length, which is normalised
+    /// without overflow or underflow ([`normalise`]): `(1e155, 1e155, 1e155)` and
+    /// `(1e-300, 0, 0)` are axes like any other.
     ///
     /// # Errors
     /// [`KinematicsError::NonFinite`] for a non-finite component and
-    /// [`KinematicsError::ZeroAxis`] for an axis too short to normalise.
+    /// [`KinematicsError::ZeroAxis`] for the zero axis.
     ///
     /// ```
     /// use nalgebra::Vector3;
@@ -38,8 +41,7 @@ impl Pose {
         if !axis.iter().all(|c| c.is_finite()) {
             return Err(KinematicsError::NonFinite { what: "tool axis" });
         }
-        let axis =
-            Unit::try_new(axis, f64::MIN_POSITIVE.sqrt()).ok_or(KinematicsError::ZeroAxis)?;
+        let axis = normalise(&axis).ok_or(KinematicsError::ZeroAxis)?;
         Ok(Self { tip, axis })
     }
 

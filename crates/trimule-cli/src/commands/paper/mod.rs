@@ -17,7 +17,8 @@ use trimule::path::CorrectionSettings;
 
 use super::cam::Rotation;
 use crate::global::Global;
-use crate::io::{robot_config, write_file, write_motion, write_stdout};
+use crate::io::{Outputs, robot_config, stage_motion, write_stdout};
+use crate::options;
 use crate::progress::Steps;
 
 /// Reproduce the paper's Section 4 simulation and print our numbers beside the paper's.
@@ -36,14 +37,15 @@ pub(crate) struct Args {
     /// Output: a table for people or one JSON object for programs.
     #[arg(long, value_enum, default_value_t = PaperFormat::Table)]
     format: PaperFormat,
-    /// The cone half-angle [eps], rad.
+    /// The cone half-angle [eps], rad, in [1e-6, 0.5).
     #[arg(long, default_value_t = 1e-3, value_name = "RAD")]
     eps_threshold: f64,
-    /// m: segments of the path parameter sampled (Eq. 28).
+    /// m: segments of the path parameter sampled (Eq. 28), 10 to 10^6 (its samples are kept
+    /// for the figures).
     #[arg(long, default_value_t = 10_000, value_name = "M")]
     samples: usize,
     /// End-mill radius r for the surface error e = r sin(eps_w) of Eq. 36, mm. The paper
-    /// gives none; 10 mm is our assumption.
+    /// gives none; 10 mm is our assumption. In (0, 1000].
     #[arg(long, default_value_t = 10.0, value_name = "MM")]
     tool_radius: f64,
     /// Write the sampled path before and after the correction (Fig. 7's data) as CSV:
@@ -55,16 +57,17 @@ pub(crate) struct Args {
     /// violations, and the robot configuration.
     #[arg(long, value_name = "FILE", conflicts_with = "sweep_threshold")]
     report: Option<PathBuf>,
-    /// Programmed feed F of the trapezoidal profile, mm/s.
+    /// Programmed feed F of the trapezoidal profile, mm/s, in [0.01, 2000].
     #[arg(long, default_value_t = 20.0, value_name = "MM_PER_S")]
     feed: f64,
-    /// Path acceleration A of the trapezoidal profile, mm/s^2.
+    /// Path acceleration A of the trapezoidal profile, mm/s^2, in [1, 1e5].
     #[arg(long, default_value_t = 200.0, value_name = "MM_PER_S2")]
     accel: f64,
-    /// Interpolation period of the joint commands, s.
+    /// Interpolation period of the joint commands, s, in [1e-4, 1].
     #[arg(long, default_value_t = 0.01, value_name = "S")]
     period: f64,
-    /// Period of the machining-error simulation (joints interpolated linearly, FK), s.
+    /// Period of the machining-error simulation (joints interpolated linearly, FK), s, in
+    /// [1e-5, 0.1] and no longer than --period.
     #[arg(long, default_value_t = 0.001, value_name = "S")]
     sim_period: f64,
     /// Write the corrected path's joint trajectory as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
@@ -78,7 +81,7 @@ pub(crate) struct Args {
     #[arg(long, value_enum, default_value_t = FeedMode::Scheduled)]
     feed_mode: FeedMode,
     /// Fraction of each joint limit the feed schedule plans for; the rest covers the
-    /// discretisation of the schedule.
+    /// discretisation of the schedule. In (0, 1].
     #[arg(long, default_value_t = 0.99, value_name = "FRACTION")]
     limit_fraction: f64,
     /// How far the tool axis is turned: only as far as it needs to clear [eps] (1 + 2 10^-3),
@@ -89,7 +92,7 @@ pub(crate) struct Args {
     /// surface error (Eq. 36), cycle time under the joint limits, lowest feed, deviation.
     #[arg(long)]
     sweep_threshold: bool,
-    /// The thresholds [eps] of --sweep-threshold, rad.
+    /// The thresholds [eps] of --sweep-threshold, rad, each in [1e-6, 0.5).
     #[arg(
         long,
         value_delimiter = ',',
@@ -117,6 +120,22 @@ enum PaperFormat {
 }
 
 impl Args {
+    /// Checks every option's range before any work.
+    fn validate(&self) -> Result<()> {
+        options::EPS_THRESHOLD.check(self.eps_threshold)?;
+        options::PAPER_SAMPLES.check_count(self.samples)?;
+        options::TOOL_RADIUS.check(self.tool_radius)?;
+        options::FEED.check(self.feed)?;
+        options::ACCEL.check(self.accel)?;
+        options::PERIOD.check(self.period)?;
+        options::sim_period(self.sim_period, self.period)?;
+        options::LIMIT_FRACTION.check(self.limit_fraction)?;
+        for &eps in &self.sweep_values {
+            options::EPS_THRESHOLD.check(eps).map_err(|e| miette!("--sweep-values: {e}"))?;
+        }
+        Ok(())
+    }
+
     /// The library's settings of the reproduction.
     fn settings(&self) -> ReproductionSettings {
         ReproductionSettings {
@@ -135,12 +154,7 @@ impl Args {
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
-    if !(args.tool_radius.is_finite() && args.tool_radius > 0.0) {
-        return Err(miette!("--tool-radius must be a positive number of millimetres"));
-    }
-    if !(args.limit_fraction > 0.0 && args.limit_fraction <= 1.0) {
-        return Err(miette!("--limit-fraction must lie in (0, 1]"));
-    }
+    args.validate()?;
     let config = robot_config(global)?;
     let robot = TriMule::from_config(&config);
     if args.sweep_threshold {
@@ -166,14 +180,16 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let results = Reproduction::compute(&robot, &args.settings(), &steps)
         .into_diagnostic()
         .wrap_err("cannot reproduce the paper's case")?;
+    // Every file is staged, and all are renamed into place once every one is complete.
+    let mut outputs = Outputs::default();
     if let Some(path) = &args.report {
         let html =
             steps.step("drawing the figures", || page::page(&robot, &results, args, &config))?;
-        steps.step("writing the report", || write_file(path, &html))?;
+        steps.step("writing the report", || outputs.stage(path, html.as_bytes()))?;
     }
     drop(steps);
     if let Some(path) = &args.csv {
-        write_file(path, &fig7_csv(&results))?;
+        outputs.stage(path, fig7_csv(&results).as_bytes())?;
     }
     let written = match args.feed_mode {
         FeedMode::Scheduled => &results.scheduled.motion,
@@ -191,7 +207,15 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         "joint program of the paper's Section 4 arc, corrected".to_owned(),
         format!("one block every {} s; {feed}, acceleration {} mm/s^2", args.period, args.accel),
     ];
-    write_motion(args.trajectory.as_ref(), args.program.as_ref(), &samples, about, &config)?;
+    stage_motion(
+        &mut outputs,
+        args.trajectory.as_ref(),
+        args.program.as_ref(),
+        &samples,
+        about,
+        &config,
+    )?;
+    outputs.commit()?;
     let text = match args.format {
         PaperFormat::Table => table::table(&results, args.tool_radius),
         PaperFormat::Json => {

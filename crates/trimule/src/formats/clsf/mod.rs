@@ -77,7 +77,7 @@ pub use records::{
 };
 pub use writer::{AxisChange, WriteError, WriteSummary};
 
-pub(crate) use records::MIN_AXIS_LENGTH;
+pub(crate) use records::axis_problem;
 
 use crate::formats::ParseError;
 use crate::formats::cl_program::ClProgram;

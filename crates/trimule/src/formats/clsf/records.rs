@@ -5,6 +5,7 @@ use std::borrow::Cow;
 use nalgebra::Vector3;
 
 use crate::formats::ParseError;
+use crate::math::Sig;
 
 use super::frame::{Frame, ORTHONORMAL_TOLERANCE};
 use super::lexer::{Field, Lexed, Statement, quoted};
@@ -12,6 +13,25 @@ use super::number::{NumberError, parse_number};
 
 /// Shorter than this, a tool axis is taken as zero: it names no direction.
 pub(crate) const MIN_AXIS_LENGTH: f64 = 1e-6;
+
+/// Longer than this, a tool axis is no direction either: CAM axes are unit vectors, give or
+/// take their rounding, and a length of `1e308` is a corrupted number.
+pub(crate) const MAX_AXIS_LENGTH: f64 = 1e3;
+
+/// What is wrong with a CAM tool axis (`noun` in the message), if anything: its length (computed without overflow)
+/// must lie in [`MIN_AXIS_LENGTH`, `MAX_AXIS_LENGTH`].
+pub(crate) fn axis_problem(noun: &str, axis: &Vector3<f64>) -> Option<String> {
+    let largest = axis.amax();
+    let length = if largest > 0.0 { largest * (axis / largest).norm() } else { 0.0 };
+    let shown = format!("({},{},{})", Sig(axis.x), Sig(axis.y), Sig(axis.z));
+    if !(length >= MIN_AXIS_LENGTH) {
+        Some(format!("the {noun} {shown} has zero length: expected a direction"))
+    } else if length > MAX_AXIS_LENGTH {
+        Some(format!("the {noun} {shown} is {} long: expected a unit direction", Sig(length)))
+    } else {
+        None
+    }
+}
 
 /// One record of a CLSF file: its exact text and what it says.
 ///
@@ -358,15 +378,9 @@ impl<'a> Parser<'_, 'a> {
         axis: Vector3<f64>,
         first: Option<Field<'_>>,
     ) -> Result<Vector3<f64>, ParseError> {
-        if axis.norm() < MIN_AXIS_LENGTH {
+        if let Some(problem) = axis_problem("axis", &axis) {
             let offset = first.map_or(self.st.end(), |f| f.start);
-            return Err(self.error(
-                offset,
-                format!(
-                    "{what}: the axis ({},{},{}) has zero length: expected a direction",
-                    axis.x, axis.y, axis.z
-                ),
-            ));
+            return Err(self.error(offset, format!("{what}: {problem}")));
         }
         Ok(axis)
     }

@@ -6,6 +6,7 @@ use thiserror::Error;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
+use crate::math::Sig;
 use crate::robot::trimule::{ForwardSettings, Geometry, Stroke, TaskWorkspace};
 use crate::robot::{JointLimits, WorkpieceFrame};
 
@@ -96,18 +97,13 @@ impl WorkpieceConfig {
         let m = Matrix3::new(
             r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
         );
-        let error = (m.transpose() * m - Matrix3::identity()).amax();
-        if !(error < 1e-6 && m.determinant() > 0.0) {
-            return Err(ConfigError::Invalid {
-                key: "workpiece.rotation",
-                value: error,
-                reason: "must be a rotation matrix (orthonormal rows, determinant +1)",
-            });
+        if let Some(problem) = rotation_problem(&m) {
+            return Err(ConfigError::NotRotation { key: "workpiece.rotation", problem });
         }
-        if !self.offset_mm.iter().all(|v| v.is_finite()) {
+        if let Some(k) = self.offset_mm.iter().position(|v| !v.is_finite()) {
             return Err(ConfigError::Invalid {
                 key: "workpiece.offset_mm",
-                value: f64::NAN,
+                value: self.offset_mm[k],
                 reason: "must be finite",
             });
         }
@@ -258,7 +254,7 @@ pub enum ConfigError {
     #[error("{0}")]
     Toml(String),
     /// A value is out of its range.
-    #[error("{key} = {value}: {reason}")]
+    #[error("{key} = {}: {reason}", Sig(*value))]
     Invalid {
         /// The TOML key, with its table.
         key: &'static str,
@@ -267,4 +263,33 @@ pub enum ConfigError {
         /// What it must be.
         reason: &'static str,
     },
+    /// A matrix that should be a rotation is not one.
+    #[error("{key} is not a rotation matrix: {problem}")]
+    NotRotation {
+        /// The TOML key, with its table.
+        key: &'static str,
+        /// What it fails: by how much it is not orthonormal, or that it is a reflection.
+        problem: String,
+    },
+}
+
+/// Rows further than this from orthonormal are not a rounded rotation.
+const ORTHONORMAL_TOLERANCE: f64 = 1e-6;
+
+/// What keeps `m` from being a rotation: `None` for a rotation (to [`ORTHONORMAL_TOLERANCE`]).
+fn rotation_problem(m: &Matrix3<f64>) -> Option<String> {
+    if !m.iter().all(|v| v.is_finite()) {
+        return Some("an entry is not finite".to_owned());
+    }
+    let error = (m.transpose() * m - Matrix3::identity()).amax();
+    if !(error < ORTHONORMAL_TOLERANCE) {
+        return Some(format!(
+            "not orthonormal: R^T R differs from the identity by {} (at most {} allowed)",
+            Sig(error),
+            Sig(ORTHONORMAL_TOLERANCE)
+        ));
+    }
+    let det = m.determinant();
+    (det < 0.0)
+        .then(|| format!("a reflection (determinant {}): a rotation has determinant +1", Sig(det)))
 }

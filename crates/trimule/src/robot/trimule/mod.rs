@@ -35,6 +35,16 @@ pub struct PassiveLimb {
 /// The TriMule hybrid robot: a 1T2R parallel mechanism (three telescopic legs and a passive
 /// RP limb) carrying an A/C wrist (Sec. 2.1).
 ///
+/// The wrist's branch: a tool axis `w` is reached by two wrist settings, `(theta4, theta5)`
+/// and `(theta4 + pi, -theta5)`, which put the wrist centre P on either side of Q. Inverse
+/// kinematics takes the one of Eq. 6 (P the nearer to B4, `r_Q . v > 0`), which is
+/// `sin theta5 > -d_v / |r_P|`; it returns `theta4` in `(-pi, pi]` and `theta5` in
+/// `(-pi, pi]`. Over the documented joint ranges, legs within the stroke, `theta4` in
+/// `(-pi, pi]` and `theta5` in `[0, pi]`, inverse kinematics undoes forward kinematics:
+/// `ik(fk(q)) = q` (a property test checks it). Joints with `theta5 < 0` or `> pi` are the
+/// other branch's, or this branch's with the legs of another pose: forward kinematics
+/// accepts them, inverse kinematics never returns them.
+///
 /// ```
 /// use nalgebra::Vector3;
 /// use trimule::{Pose, Robot, TriMule};

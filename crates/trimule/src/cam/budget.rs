@@ -1,0 +1,181 @@
+//! The work a job will do, estimated from the chords and feeds of the program before any
+//! sampling, and checked against [`CamSettings::max_samples`]: an absurd feed or point is an
+//! error naming it, not hours of work or an exhausted memory.
+
+use crate::cam::{CamError, CamSettings};
+use crate::formats::ClProgram;
+use crate::math::Sig;
+
+use super::segments::PathSegment;
+
+/// What a job on a program will sample, estimated before it starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorkEstimate {
+    /// Path samples (Eq. 28) over all stretches.
+    pub path_samples: f64,
+    /// Control samples of the motion at the programmed feeds over all stretches (each span
+    /// at its feed, each stretch at least a trapezoid at its highest feed and the path
+    /// acceleration); the joint-limited schedule of `plan` can only be slower, and is bounded
+    /// again when it is sampled.
+    pub control_samples: f64,
+}
+
+/// Estimates the samples a job on `segments` will take and checks them against
+/// `settings.max_samples`; `timed` jobs (check, plan) also sample the motion in time.
+///
+/// # Errors
+/// [`CamError::TooMuchWork`] naming the stretch that asks the most and why: its length (and
+/// the point furthest from the one before), or its feed.
+///
+/// ```
+/// use trimule::cam::{estimate_work, path_segments};
+/// use trimule::formats::read_cl_csv;
+/// use trimule::robot::WorkpieceFrame;
+/// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
+/// let settings = trimule::CamSettings::default();
+/// let slow = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,0.06\n1000,0,0,0,0,1,0.06\n")?;
+/// let err = estimate_work(&slow, &path_segments(&slow, &frame).unwrap(), &settings, true).unwrap_err();
+/// assert!(err.to_string().contains("a feed of 0.001 mm/s (0.06 mm/min)"), "{err}");
+/// let far = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1e300,0,0,0,0,1\n")?;
+/// let err = estimate_work(&far, &path_segments(&far, &frame).unwrap(), &settings, false).unwrap_err();
+/// assert!(err.to_string().contains("line 3 lies 1e300 mm from the point before"), "{err}");
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+pub fn estimate_work(
+    program: &ClProgram,
+    segments: &[PathSegment],
+    settings: &CamSettings,
+    timed: bool,
+) -> Result<WorkEstimate, CamError> {
+    let mut estimate = WorkEstimate { path_samples: 0.0, control_samples: 0.0 };
+    // The stretch asking the most of each kind, with its count.
+    let mut largest_path: Option<(usize, f64)> = None;
+    let mut largest_time: Option<(usize, f64)> = None;
+    for (k, segment) in segments.iter().enumerate() {
+        if segment.poses.len() < 2 {
+            continue;
+        }
+        let length = chords(segment).sum::<f64>();
+        let m = settings.samples_estimate(segment.poses.len() - 1, length);
+        estimate.path_samples += m;
+        if largest_path.is_none_or(|(_, n)| m > n) {
+            largest_path = Some((k, m));
+        }
+        if timed {
+            let feeds = segment.feeds(program, settings.default_feed);
+            let n = duration(segment, &feeds.spans, settings.path_accel) / settings.periods.control;
+            estimate.control_samples += n;
+            if largest_time.is_none_or(|(_, most)| n > most) {
+                largest_time = Some((k, n));
+            }
+        }
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let cap = settings.max_samples as f64;
+    if let Some((k, m)) = largest_path.filter(|_| !(estimate.path_samples <= cap)) {
+        let segment = &segments[k];
+        let (far, chord) = chords(segment)
+            .enumerate()
+            .fold((0, 0.0), |best, (i, c)| if c > best.1 || c.is_nan() { (i, c) } else { best });
+        let line = program.points[segment.points[far + 1]].line;
+        return Err(too_much(
+            segment,
+            "path samples",
+            estimate.path_samples,
+            settings.max_samples,
+            format!(
+                "{} mm of path (the point of line {line} lies {} mm from the point before) asks for {} path samples",
+                Sig(chords(segment).sum::<f64>()),
+                Sig(chord),
+                Sig(m)
+            ),
+        ));
+    }
+    if let Some((k, n)) = largest_time.filter(|_| !(estimate.control_samples <= cap)) {
+        let segment = &segments[k];
+        let feeds = segment.feeds(program, settings.default_feed);
+        // The span that takes longest names the feed to blame.
+        let (slow, _) = chords(segment)
+            .zip(&feeds.spans)
+            .map(|(c, f)| c / f)
+            .enumerate()
+            .fold((0, 0.0), |best, (i, t)| if t > best.1 || t.is_nan() { (i, t) } else { best });
+        let feed = feeds.spans[slow];
+        let line = program.points[segment.points[slow + 1]].line;
+        return Err(too_much(
+            segment,
+            "control samples",
+            estimate.control_samples,
+            settings.max_samples,
+            format!(
+                "{} mm, the span to line {line} at a feed of {} mm/s ({} mm/min), take {} s, {} control samples at {} s",
+                Sig(chords(segment).sum::<f64>()),
+                Sig(feed),
+                Sig(feed * 60.0),
+                Sig(n * settings.periods.control),
+                Sig(n),
+                Sig(settings.periods.control)
+            ),
+        ));
+    }
+    Ok(estimate)
+}
+
+fn too_much(
+    segment: &PathSegment,
+    what: &'static str,
+    estimate: f64,
+    cap: usize,
+    cause: String,
+) -> CamError {
+    CamError::TooMuchWork {
+        first_line: segment.first_line,
+        last_line: segment.last_line,
+        what,
+        estimate,
+        cap,
+        cause,
+    }
+}
+
+/// The chords between a segment's consecutive tips, mm.
+fn chords(segment: &PathSegment) -> impl Iterator<Item = f64> + '_ {
+    segment.poses.windows(2).map(|w| {
+        let d = w[1].tip() - w[0].tip();
+        // Scaled, so that a chord of 1e200 mm is not infinite.
+        let largest = d.amax();
+        if largest > 0.0 { largest * (d / largest).norm() } else { 0.0 }
+    })
+}
+
+/// The least time a stretch can take, s: no span faster than its feed, and the whole no
+/// faster than a trapezoid at its highest feed. A lower bound, so that no program the cap
+/// allows is refused; the schedule's own samples are counted again before they are taken.
+fn duration(segment: &PathSegment, spans: &[f64], accel: f64) -> f64 {
+    let at_feeds: f64 = chords(segment).zip(spans).map(|(c, f)| c / f).sum();
+    let highest = spans.iter().copied().fold(0.0, f64::max);
+    at_feeds.max(trapezoid_duration(chords(segment).sum(), highest, accel))
+}
+
+/// How long a trapezoid at `feed` and `accel` takes over `length`, s: a triangle when the
+/// path is too short to reach the feed.
+fn trapezoid_duration(length: f64, feed: f64, accel: f64) -> f64 {
+    if length * accel >= feed * feed {
+        length / feed + feed / accel
+    } else {
+        2.0 * (length / accel).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::trapezoid_duration;
+
+    #[test]
+    fn trapezoid_and_triangle_durations() {
+        // 100 mm at 20 mm/s and 200 mm/s^2: 0.1 s to reach the feed, 4.9 s at it, 0.1 s down.
+        assert!((trapezoid_duration(100.0, 20.0, 200.0) - 5.1).abs() < 1e-12);
+        // 1 mm: a triangle, 2 sqrt(1 / 200) s.
+        assert!((trapezoid_duration(1.0, 20.0, 200.0) - 2.0 * 0.005f64.sqrt()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,65 @@
+//! Numbers for messages: a sensible count of significant digits, never hundreds of them.
+
+use std::fmt;
+
+/// Displays an `f64` with at most six significant digits: plainly between `1e-4` and `1e6`,
+/// in exponent form beyond (Rust's `{}` would print all 309 digits of `1e308`), trailing zeros
+/// dropped.
+///
+/// ```
+/// use trimule::math::Sig;
+/// assert_eq!(Sig(1369.912_345).to_string(), "1369.91");
+/// assert_eq!(Sig(1e308).to_string(), "1e308");
+/// assert_eq!(Sig(-2.5e-7).to_string(), "-2.5e-7");
+/// assert_eq!(Sig(1310.0).to_string(), "1310");
+/// assert_eq!(Sig(0.06).to_string(), "0.06");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sig(pub f64);
+
+/// Significant digits shown.
+const DIGITS: i32 = 6;
+
+impl fmt::Display for Sig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if !v.is_finite() || v == 0.0 {
+            return write!(f, "{}", v + 0.0);
+        }
+        let magnitude = v.abs().log10().floor();
+        if (-4.0..6.0).contains(&magnitude) {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let decimals = (f64::from(DIGITS - 1) - magnitude).max(0.0) as usize;
+            let text = format!("{v:.decimals$}");
+            let text = if text.contains('.') {
+                text.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                &text
+            };
+            f.write_str(text)
+        } else {
+            let text = format!("{v:.5e}");
+            let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+            let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+            write!(f, "{mantissa}e{exponent}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Sig;
+
+    #[test]
+    fn never_more_than_six_significant_digits() {
+        for v in [1e308, -1e-300, 123_456_789.0, 1.0 / 3.0, 5e-324, f64::MAX, 999_999.5, 0.000_1] {
+            let text = Sig(v).to_string();
+            let digits = text.split('e').next().unwrap().chars().filter(char::is_ascii_digit);
+            assert!(digits.count() <= 7, "{v}: {text}"); // six, and a leading 0 below 1
+            let back: f64 = text.parse().unwrap();
+            assert!(((back - v) / v).abs() < 1e-5, "{v}: {text}");
+        }
+        assert_eq!(Sig(f64::NAN).to_string(), "NaN");
+        assert_eq!(Sig(-0.0).to_string(), "0");
+    }
+}
