@@ -96,17 +96,31 @@ pub(crate) fn robot(global: &Global) -> Result<TriMule> {
 
 /// Writes a command's whole output to standard output at once, so that a failure part way
 /// leaves nothing behind that looks like a result. A closed pipe (`trimule ik | head`) comes
-/// back as the bare [`io::Error`], which `main` ends on quietly.
+/// back as [`ClosedPipe`], which `main` ends on quietly.
 pub(crate) fn write_stdout(text: &str) -> Result<()> {
     let mut out = io::stdout().lock();
     out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|e| {
         if e.kind() == io::ErrorKind::BrokenPipe {
-            miette::Report::from_err(e)
+            miette::Report::new(ClosedPipe)
         } else {
             miette::Report::from_err(e).wrap_err("cannot write standard output")
         }
     })
 }
+
+/// Standard output was closed by its reader: not a failure of the command.
+#[derive(Debug)]
+pub(crate) struct ClosedPipe;
+
+impl std::fmt::Display for ClosedPipe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("standard output was closed")
+    }
+}
+
+impl std::error::Error for ClosedPipe {}
+
+impl miette::Diagnostic for ClosedPipe {}
 
 /// The files a command writes, each staged in a temporary file beside its target (so that the
 /// rename stays on one file system), written in full and flushed to the disk; only
@@ -230,7 +244,7 @@ pub(crate) fn stage_motion(
 
 /// Whether an error is a closed pipe on standard output (`trimule ... | head`): a normal end.
 pub(crate) fn is_broken_pipe(report: &miette::Report) -> bool {
-    report.downcast_ref::<io::Error>().is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe)
+    report.downcast_ref::<ClosedPipe>().is_some()
 }
 
 /// A count with thousands separators: `999,990`.

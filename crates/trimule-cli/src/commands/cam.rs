@@ -4,8 +4,11 @@ use std::path::PathBuf;
 
 use miette::{Result, miette};
 use nalgebra::Matrix3;
-use trimule::cam::{AutoPlacement, PLACEMENT_MARGIN_RAD, ProgramCheck, auto_placement_detail};
+use trimule::cam::{
+    AutoPlacement, CamError, PLACEMENT_MARGIN_RAD, ProgramCheck, auto_placement_detail,
+};
 use trimule::formats::{ClProgram, ClsfFile, ProgramOptions, parse_clsf, read_cl_csv};
+use trimule::math::Exact;
 use trimule::motion::{Periods, ScheduleSettings};
 use trimule::path::{CorrectionMethod, CorrectionSettings};
 use trimule::robot::WorkpieceFrame;
@@ -126,19 +129,20 @@ pub(crate) struct Placement {
 }
 
 impl Placement {
-    /// The placement as the options that give it again, every number in full precision.
+    /// The placement as the options that give it again, every number in the shortest form
+    /// that reads back to it exactly (1e300, not 301 digits).
     pub(crate) fn describe(&self) -> String {
         let m = self.frame.rotation.matrix();
         let d = self.frame.offset;
         let rotation: Vec<String> =
-            (0..3).flat_map(|r| (0..3).map(move |c| format!("{}", m[(r, c)] + 0.0))).collect();
+            (0..3).flat_map(|r| (0..3).map(move |c| Exact(m[(r, c)]).to_string())).collect();
         format!(
             "{}: --workpiece-rotation={} --workpiece-offset={},{},{}",
             self.source,
             rotation.join(","),
-            d.x + 0.0,
-            d.y + 0.0,
-            d.z + 0.0
+            Exact(d.x),
+            Exact(d.y),
+            Exact(d.z)
         )
     }
 
@@ -231,6 +235,7 @@ fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
         ));
     }
     notes
+
 }
 
 impl CamArgs {
@@ -329,6 +334,14 @@ impl CamArgs {
     }
 }
 
+/// A job's error naming the file, with a hint at the option that raises a cap.
+pub(crate) fn cam_error(name: &str, e: &CamError) -> miette::Report {
+    match e {
+        CamError::TooMuchWork { .. } => miette!("{name}: {e} (--max-samples)"),
+        _ => miette!("{name}: {e}"),
+    }
+}
+
 /// The parsed file: CLSF records (kept for writing back) or a CSV path.
 pub(crate) enum Parsed<'a> {
     Clsf(ClsfFile<'a>),
@@ -347,7 +360,7 @@ impl Job {
         CamJob::new(&self.robot, program, &placement.frame, &self.settings)
             .with_progress(&bar)
             .check()
-            .map_err(|e| miette!("{}: {e}", self.input.name))
+            .map_err(|e| cam_error(&self.input.name, &e))
     }
 
     /// Parses the input into its program, naming the file in any error.

@@ -11,7 +11,7 @@ use trimule::formats::{placement_comment, read_cl_csv, rewrite_cl_csv};
 use trimule::path::OutsideReason;
 use trimule::{CamJob, CamSettings};
 
-use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement};
+use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement, cam_error};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_file, write_stdout};
@@ -31,6 +31,9 @@ use crate::progress::Stretches;
 /// A CLSF output starts with a `$$ trimule placement ...` comment that records the placement
 /// it was corrected for, in full precision: `check` and `plan` of it use that placement when
 /// none is given. The "wrote ..." line goes to standard error, as for every command.
+///
+/// The output is written to a temporary file beside it and renamed into place only when it is
+/// complete, so `-o` may name the input itself: a failed or killed run leaves it as it was.
 ///
 /// Exit status: 0 when the output has no singular domain, 3 when one remains, 1 when the
 /// file cannot be read, corrected or written.
@@ -61,7 +64,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         let fix = CamJob::new(&job.robot, &program, &placement.frame, &settings)
             .with_progress(&bar)
             .fix()
-            .map_err(|e| miette!("{}: {e}", job.input.name))?;
+            .map_err(|e| cam_error(&job.input.name, &e))?;
         let (bytes, restored) = match &parsed {
             Parsed::Clsf(file) => {
                 let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());

@@ -4,7 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
+use nalgebra::Vector3;
 use trimule::Robot;
+use trimule::math::normalise;
 use trimule::robot::Joints;
 use trimule::robot::trimule::PoseSlices;
 
@@ -14,7 +16,7 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 /// Inverse kinematics: tool poses to joint values (Eqs. 4-15).
 ///
 /// Reads CSV with the header `x,y,z,wx,wy,wz`: the tool tip (mm) and the tool axis from
-/// spindle to tip, in the robot frame {R0}; the axis is normalised. A NumPy `.npy` input is
+/// spindle to tip, in the robot frame {R0}; the axis is normalised, whatever its magnitude. A NumPy `.npy` input is
 /// recognised by its first bytes: a structured array with those fields, or an `N x 6`
 /// `float64` array in that column order. Writes one row per pose:
 /// `q1,q2,q3` (legs, mm), `q4` (passive limb, mm), `theta1,theta2` (passive limb, rad),
@@ -23,6 +25,10 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 ///
 /// A pose on the singular axis, out of reach or with a leg beyond its stroke is an error that
 /// names its line; nothing is written then.
+///
+/// The wrist's branch is Eq. 6's (the wrist centre nearer B4): `theta4` comes out in
+/// (-pi, pi] and `theta5` with `sin theta5 > -d_v / |r_P|`; over `theta5` in [0, pi],
+/// `trimule fk` and `trimule ik` undo each other.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  printf 'x,y,z,wx,wy,wz\\n0,10,1350,0,0,1\\n' | trimule ik\n  trimule ik poses.npy --format npy > joints.npy"
@@ -42,7 +48,8 @@ pub(crate) const COLUMNS: &[&str] =
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
     let input = read_input(args.input.as_deref(), global.max_input_bytes())?;
-    let poses = read_table(&input, ["x", "y", "z", "wx", "wy", "wz"])?;
+    let mut poses = read_table(&input, ["x", "y", "z", "wx", "wy", "wz"])?;
+    normalise_extreme_axes(&mut poses.values);
     let at = |k: usize, e: &trimule::robot::KinematicsError| {
         miette!("{}: line {}: {e}", input.name, poses.lines[k])
     };
@@ -73,4 +80,20 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     Table { columns: COLUMNS, values }.write_stdout(args.format)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// Normalises, without overflow or underflow, the axes whose squared length the batch
+/// inverse could not form: (1e155, 1e155, 1e155) is then (1, 1, 1) and (0, 0, 1e-300) a
+/// direction. Every other axis is left to the batch, bit for bit.
+fn normalise_extreme_axes(values: &mut [Vec<f64>; 6]) {
+    let [.., wx, wy, wz] = values;
+    for ((x, y), z) in wx.iter_mut().zip(wy.iter_mut()).zip(wz.iter_mut()) {
+        let squared = *x * *x + *y * *y + *z * *z;
+        if squared.is_finite() && squared >= f64::MIN_POSITIVE {
+            continue;
+        }
+        if let Some(u) = normalise(&Vector3::new(*x, *y, *z)) {
+            (*x, *y, *z) = (u.x, u.y, u.z);
+        }
+    }
 }

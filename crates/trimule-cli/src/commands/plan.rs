@@ -11,7 +11,7 @@ use trimule::cam::{CamError, ProgramPlan};
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
 
-use super::cam::{CamArgs, OutputFormat, Placement};
+use super::cam::{CamArgs, OutputFormat, Placement, cam_error};
 use super::fix::domain_json;
 use super::words::{feed_range, joint_label, line_list, mm_min};
 use crate::exit;
@@ -198,14 +198,6 @@ fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
     }
     let _ = writeln!(out, "{name}: not safe to run; nothing written");
     out
-}
-
-/// The error of a plan, with a hint at the option that raises a cap.
-fn cam_error(name: &str, e: &CamError) -> miette::Report {
-    match e {
-        CamError::TooMuchWork { .. } => miette!("{name}: {e} (--max-samples)"),
-        _ => miette!("{name}: {e}"),
-    }
 }
 
 fn cycle_time(plan: &ProgramPlan) -> f64 {

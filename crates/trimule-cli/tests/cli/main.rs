@@ -9,6 +9,7 @@ mod crossings;
 mod kinematics;
 mod paper;
 mod report_browser;
+mod safety;
 
 use assert_cmd::Command;
 

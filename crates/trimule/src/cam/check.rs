@@ -302,6 +302,21 @@ fn check_segment<R: Robot>(
             check.outside_workspace.push(PointFinding { line: line(k), problem });
         }
     }
+    // A point out of reach (not merely singular, which `fix` mends) is not sampled around: a
+    // part placed 1e20 mm away would only cost time and memory to find nothing more.
+    let beyond = check
+        .unreachable
+        .iter()
+        .filter(|u| !matches!(u.problem, KinematicsError::Singular { .. }))
+        .count();
+    if beyond > 0 {
+        check.notes.push(format!(
+            "lines {}-{}: not sampled: {beyond} point(s) out of reach",
+            segment.first_line, segment.last_line
+        ));
+        check.limits = None;
+        return Ok(());
+    }
     let path = match segment.tool_path() {
         Ok(Some(path)) => path,
         Ok(None) => return Ok(()),

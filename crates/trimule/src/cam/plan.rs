@@ -382,3 +382,47 @@ fn append_rapid(
     #[allow(clippy::cast_precision_loss)]
     samples.extend(steps.into_iter().enumerate().map(|(k, j)| (t0 + (k + 1) as f64 * period, j)));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::trimule::TriMule;
+
+    #[test]
+    fn samples_beyond_the_stroke_are_found_with_their_time_and_lines() {
+        let robot = TriMule::default();
+        let inside = Joints { q1: 900.0, q2: 900.0, q3: 900.0, theta4: 0.0, theta5: 0.5 };
+        let beyond = Joints { q2: 1369.9, ..inside };
+        let nan = Joints { theta4: f64::NAN, ..inside };
+        let mut samples: Vec<(f64, Joints)> =
+            (0..30).map(|k| (0.01 * f64::from(k), inside)).collect();
+        for k in 10..25 {
+            samples[k].1 = beyond;
+        }
+        samples[27].1 = nan;
+        let planned = |first_line, last_line, start_t, end_t| PlannedMove {
+            operation: 0,
+            move_index: 0,
+            first_line,
+            last_line,
+            start_t,
+            end_t,
+            length_mm: 1.0,
+            feed_mm_s: 20.0,
+            min_feed_mm_s: 20.0,
+            domains_corrected: 0,
+            max_deviation_mm: None,
+        };
+        let moves = [planned(7, 20, 0.0, 0.12), planned(30, 40, 0.2, 0.29)];
+        let (found, count) = check_reach(&robot, &samples, &moves);
+        assert_eq!(count, 16);
+        assert_eq!(found.len(), LISTED_SAMPLES);
+        assert_eq!(found[0].lines, (7, 20));
+        assert!((found[0].t - 0.1).abs() < 1e-12);
+        assert!(matches!(found[0].problem, KinematicsError::StrokeExceeded { leg: 2, .. }));
+        // Samples of the rapid between the moves belong to the move it leads to.
+        assert_eq!(found[5].lines, (30, 40));
+        let (found, _) = check_reach(&robot, &samples[26..], &moves);
+        assert!(matches!(found[0].problem, KinematicsError::NonFinite { .. }));
+    }
+}

@@ -1,4 +1,5 @@
-//! Numbers for messages: a sensible count of significant digits, never hundreds of them.
+//! Numbers for messages: a sensible count of significant digits, never hundreds of them; and
+//! numbers to paste back, exact and still short.
 
 use std::fmt;
 
@@ -46,9 +47,44 @@ impl fmt::Display for Sig {
     }
 }
 
+/// Displays an `f64` in the shortest form that reads back to the same value: plainly between
+/// `1e-5` and `1e16`, in exponent form beyond (`{}` would print `1e300` with 301 digits and
+/// `1e-17` with 17 zeros). Negative zero shows as `0`.
+///
+/// ```
+/// use trimule::math::Exact;
+/// assert_eq!(Exact(1.0 / 3.0).to_string(), "0.3333333333333333");
+/// assert_eq!(Exact(1e300).to_string(), "1e300");
+/// assert_eq!(Exact(-1.2e-17).to_string(), "-1.2e-17");
+/// assert_eq!(Exact(-0.0).to_string(), "0");
+/// assert_eq!(Exact(1400.0).to_string(), "1400");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exact(pub f64);
+
+impl fmt::Display for Exact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0 + 0.0;
+        if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Sig;
+    use super::{Exact, Sig};
+
+    #[test]
+    fn exact_reads_back_bit_for_bit() {
+        for v in [1e308, -1e-300, 5e-324, f64::MAX, 0.1, 1.0 / 3.0, -2.5, 1e16, 9.999e15, 1e-5] {
+            let text = Exact(v).to_string();
+            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
+            assert!(text.len() <= 24, "{text}");
+        }
+    }
 
     #[test]
     fn never_more_than_six_significant_digits() {

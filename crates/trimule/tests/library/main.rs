@@ -15,6 +15,7 @@ mod crossings;
 mod kinematics;
 mod motion;
 mod path;
+mod safety;
 mod schedule;
 mod spline;
 

@@ -4,6 +4,7 @@
 //! `f64`, so the placement survives the round trip exactly.
 
 use crate::formats::ParseError;
+use crate::math::Exact;
 use crate::robot::WorkpieceFrame;
 
 use super::ClsfFile;
@@ -42,14 +43,14 @@ pub struct StoredPlacement {
 pub fn placement_comment(frame: &WorkpieceFrame) -> String {
     let m = frame.rotation.matrix();
     let rotation: Vec<String> =
-        (0..3).flat_map(|r| (0..3).map(move |c| format!("{}", m[(r, c)] + 0.0))).collect();
+        (0..3).flat_map(|r| (0..3).map(move |c| Exact(m[(r, c)]).to_string())).collect();
     let d = frame.offset;
     format!(
         "$$ {MARK} rotation={} offset={},{},{}",
         rotation.join(","),
-        d.x + 0.0,
-        d.y + 0.0,
-        d.z + 0.0
+        Exact(d.x),
+        Exact(d.y),
+        Exact(d.z)
     )
 }
 

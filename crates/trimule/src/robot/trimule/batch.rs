@@ -281,7 +281,9 @@ fn solve_lanes(
 impl TriMule {
     /// Inverse kinematics of many poses (Eqs. 4-15): the same results as
     /// [`Robot::inverse`] pose by pose, to a few ulp ([`fast_atan2`]), in a layout the
-    /// compiler vectorises. The stroke is not checked, as in [`Robot::inverse`].
+    /// compiler vectorises. The stroke is not checked, as in [`Robot::inverse`]. Each axis is
+    /// normalised by its squared length, without the scaling of [`crate::math::normalise`]:
+    /// normalise axes whose components pass `1e150` or fall below `1e-150` first.
     ///
     /// # Errors
     /// [`BatchError`] naming the first pose that has no inverse kinematics, and why; a

@@ -1,0 +1,216 @@
+//! What issue 14 asked of the library: nothing unsafe planned with a clean bill, work
+//! estimated before it starts, numerics that neither overflow nor underflow, the wrist's
+//! branch documented and kept, and messages without NaN or hundreds of digits.
+
+use std::f64::consts::PI;
+
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use trimule::cam::{CamError, path_segments};
+use trimule::formats::{ClProgram, ProgramOptions, parse_clsf, read_cl_csv, read_numeric_csv};
+use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
+use trimule::robot::trimule::WorkpieceConfig;
+use trimule::robot::{Joints, KinematicsError, WorkpieceFrame};
+use trimule::{CamJob, CamSettings, PaperCase, Pose, Robot, RobotConfig, TriMule};
+
+const ARC: &[u8] = include_bytes!("../fixtures/clsf/paper_arc.cls");
+
+fn program(bytes: &[u8]) -> ClProgram {
+    parse_clsf(bytes).unwrap().program(&ProgramOptions::default()).unwrap()
+}
+
+/// The paper's placement (Eq. 34) with the part `dz` mm further along z.
+fn frame_at(dz: f64) -> WorkpieceFrame {
+    let mut frame = PaperCase::default().frame;
+    frame.offset.z += dz;
+    frame
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, max_global_rejects: 20_000, ..ProptestConfig::default() })]
+
+    /// ik(fk(q)) = q over the documented joint ranges: legs of a wrist centre in the task
+    /// workspace, `theta4` in (-pi, pi], `theta5` in [0, pi].
+    #[test]
+    fn inverse_undoes_forward_over_the_documented_joint_ranges(
+        radial in 0.0..1.0f64, phi in 0.0..(2.0 * PI), z in 1050.0..1250.0f64,
+        theta4 in -PI..PI, theta5 in 0.0..=PI,
+    ) {
+        let robot = TriMule::default();
+        let ws = robot.workspace();
+        let rho = ws.radius * radial.sqrt();
+        // Any pose with this tip gives the legs of some wrist centre near it.
+        let tip = Vector3::new(rho * phi.cos(), rho * phi.sin() - ws.offset_y, z + 350.0);
+        let Ok(ik) = robot.inverse(&Pose::new(tip, Vector3::new(0.1, 0.2, 1.0))) else {
+            return Err(TestCaseError::reject("no inverse"));
+        };
+        prop_assume!(robot.check_stroke(&ik.joints).is_ok());
+        let q = Joints { theta4, theta5, ..ik.joints };
+        let fk = robot.forward_within_stroke(&q, &robot.home()).unwrap();
+        let back = robot.inverse(&fk.pose).unwrap().joints;
+        for (a, b) in q.legs().iter().zip(back.legs()) {
+            prop_assert!((a - b).abs() < 1e-7, "legs {q:?} -> {back:?}");
+        }
+        prop_assert!(wrap(back.theta4 - q.theta4).abs() < 1e-9, "theta4 {q:?} -> {back:?}");
+        prop_assert!(wrap(back.theta5 - q.theta5).abs() < 1e-9, "theta5 {q:?} -> {back:?}");
+    }
+
+    /// An axis scaled by any power of ten, 1e-300 to 1e300, is the same direction to an ulp
+    /// or two: the scaling cannot overflow or underflow.
+    #[test]
+    fn axes_of_any_magnitude_normalise_alike(
+        x in -1.0..1.0f64, y in -1.0..1.0f64, z in 0.1..1.0f64, exponent in -300i32..=300,
+    ) {
+        let v = Vector3::new(x, y, z);
+        let unit = Pose::try_new(Vector3::zeros(), v).unwrap().axis();
+        let scaled = Pose::try_new(Vector3::zeros(), v * 10f64.powi(exponent)).unwrap().axis();
+        prop_assert!((unit.into_inner() - scaled.into_inner()).amax() < 4e-16, "{unit:?} {scaled:?}");
+    }
+}
+
+#[test]
+fn the_other_wrist_branch_is_not_given_back() {
+    // theta5 = -pi/2 puts the wrist centre on the far side of Q: the documented range stops
+    // at 0, and inverse kinematics gives the other legs of the same tool pose.
+    let robot = TriMule::default();
+    let ik = robot.inverse(&Pose::new(Vector3::new(0.0, -100.0, 1450.0), Vector3::z())).unwrap();
+    let q = Joints { theta5: -PI / 2.0, ..ik.joints };
+    let fk = robot.forward(&q, &robot.home()).unwrap();
+    let back = robot.inverse(&fk.pose).unwrap().joints;
+    assert!((back.q1 - q.q1).abs() > 1.0, "{q:?} -> {back:?}");
+    assert!(back.theta5 > -0.5 * PI, "{back:?}");
+}
+
+#[test]
+fn forward_kinematics_checks_the_stroke_first() {
+    let robot = TriMule::default();
+    let q = Joints { q1: 5000.0, q2: 5000.0, q3: 5000.0, theta4: 0.0, theta5: 0.0 };
+    let e = robot.forward_within_stroke(&q, &robot.home()).unwrap_err();
+    assert!(matches!(e, KinematicsError::StrokeExceeded { leg: 1, .. }), "{e:?}");
+    assert_eq!(e.to_string(), "leg 1 would be 5000 mm, outside its stroke [580, 1310] mm");
+}
+
+#[test]
+fn huge_and_tiny_axes_are_directions_and_zero_is_not() {
+    let tip = Vector3::new(0.0, 10.0, 1350.0);
+    let robot = TriMule::default();
+    let one = robot.inverse(&Pose::new(tip, Vector3::new(1.0, 1.0, 1.0))).unwrap();
+    let big = robot.inverse(&Pose::new(tip, Vector3::new(1e155, 1e155, 1e155))).unwrap();
+    assert_eq!(one, big);
+    let z = Pose::new(tip, Vector3::new(0.0, 0.0, 1e-300)).axis();
+    assert_eq!(z.into_inner(), Vector3::z());
+    let sub = Pose::new(tip, Vector3::new(5e-324, 0.0, 0.0)).axis();
+    assert_eq!(sub.into_inner(), Vector3::x());
+    assert_eq!(Pose::try_new(tip, Vector3::zeros()), Err(KinematicsError::ZeroAxis));
+}
+
+#[test]
+fn cam_axes_must_be_directions() {
+    let e = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,1e308,0,1\n").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "line 2, column i: the tool axis (1e308,0,1) is 1e308 long: expected a unit direction"
+    );
+    let clsf = b"TOOL PATH/A,TOOL,X\nGOTO/0,0,0,1e308,1e308,1e308\nEND-OF-PATH\n";
+    let e = parse_clsf(clsf).and_then(|f| f.program(&ProgramOptions::default())).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "line 2, column 12: GOTO: the axis (1e308,1e308,1e308) is 1.73205e308 long: expected a unit direction"
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_by_every_csv_reader() {
+    let rows = read_numeric_csv(&b"\xef\xbb\xbfa,b\n1,2\n"[..], ["a", "b"]).unwrap();
+    assert_eq!(rows[0].values, [1.0, 2.0]);
+    let program = read_cl_csv(b"\xef\xbb\xbfx,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n").unwrap();
+    assert_eq!(program.points.len(), 2);
+}
+
+#[test]
+fn rotation_errors_say_what_the_matrix_fails() {
+    let config = |rotation| WorkpieceConfig { rotation, offset_mm: [0.0, 0.0, 1350.0] };
+    let reflection = config([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]).to_frame();
+    let e = reflection.unwrap_err().to_string();
+    assert!(e.contains("a reflection (determinant -1)"), "{e}");
+    let scaled = config([[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]]).to_frame();
+    let e = scaled.unwrap_err().to_string();
+    assert!(e.contains("not orthonormal: R^T R differs from the identity by 3"), "{e}");
+    let far = WorkpieceConfig {
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        offset_mm: [0.0, f64::INFINITY, 0.0],
+    };
+    assert_eq!(
+        far.to_frame().unwrap_err().to_string(),
+        "workpiece.offset_mm = inf: must be finite"
+    );
+}
+
+#[test]
+fn the_schedule_names_a_place_on_the_path_not_a_time_it_does_not_have() {
+    // The uncorrected arc passes the singular pose exactly: the schedule cannot be made there.
+    let robot = TriMule::default();
+    let path = PaperCase::default().tool_path().unwrap();
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let e = schedule_feed(&robot, &path, &arc, &ScheduleSettings::default()).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("mm along the path") && !text.contains("NaN"), "{text}");
+}
+
+#[test]
+fn minimum_samples_are_proportional_to_the_length_below_the_papers_arc() {
+    let s = CamSettings::default();
+    assert_eq!(s.samples_for(100, 174.5), 10_000);
+    let (short, twice) = (s.samples_for(2, 10.0), s.samples_for(2, 20.0));
+    assert!((1.9..=2.1).contains(&(twice as f64 / short as f64)), "{short} {twice}");
+    assert_eq!(s.samples_for(1, 0.0), 16);
+    assert_eq!(s.samples_for(200, 10_000.0), 200_000, "20 per mm beyond");
+}
+
+#[test]
+fn work_is_estimated_and_capped_before_it_starts() {
+    let robot = TriMule::default();
+    let slow = String::from_utf8_lossy(ARC).replace("FEDRAT/MMPM,1200.0000", "FEDRAT/MMPM,0.06");
+    let program = program(slow.as_bytes());
+    let settings = CamSettings::default();
+    let start = std::time::Instant::now();
+    let e = CamJob::new(&robot, &program, &frame_at(0.0), &settings).check().unwrap_err();
+    assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{e:?}");
+    let text = e.to_string();
+    assert!(text.contains("lines 7-107") && text.contains("(0.06 mm/min)"), "{text}");
+    assert!(start.elapsed().as_secs() < 5, "decided before the work");
+    // A cap of 100 samples stops even the paper's arc; the default does not.
+    let tight = CamSettings { max_samples: 100, ..settings };
+    let program = self::program(ARC);
+    let e = CamJob::new(&robot, &program, &frame_at(0.0), &tight).fix().unwrap_err();
+    assert!(e.to_string().contains("path samples"), "{e}");
+    assert!(CamJob::new(&robot, &program, &frame_at(0.0), &settings).fix().is_ok());
+}
+
+#[test]
+fn plan_refuses_points_out_of_reach_before_sampling() {
+    let robot = TriMule::default();
+    let program = program(ARC);
+    let e = CamJob::new(&robot, &program, &frame_at(600.0), &CamSettings::default())
+        .plan(false)
+        .unwrap_err();
+    let CamError::OutOfReach { lines, count, problem } = &e else { panic!("{e:?}") };
+    assert!(*count > 10 && lines.len() == 10, "{e}");
+    assert!(matches!(problem, KinematicsError::StrokeExceeded { .. }), "{e}");
+    assert!(e.to_string().contains(&format!("and {} more", count - 10)), "{e}");
+}
+
+#[test]
+fn a_plan_within_reach_is_safe_and_says_so() {
+    let robot = TriMule::default();
+    let program = program(ARC);
+    let plan =
+        CamJob::new(&robot, &program, &frame_at(0.0), &CamSettings::default()).plan(false).unwrap();
+    assert!(plan.is_safe());
+    assert_eq!((plan.samples_out_of_reach, plan.out_of_reach.len()), (0, 0));
+    assert!(plan.samples.iter().all(|(_, j)| robot.check_stroke(j).is_ok()));
+}
