@@ -1,9 +1,11 @@
 //! `plan`: a whole program as one joint motion, stretch by stretch, joined by joint rapids.
 
 use std::f64::consts::TAU;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
 use crate::formats::ClProgram;
+use crate::math::Sig;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, ScheduleSettings, Trapezoid,
     check_joint_limits, joint_trajectory, sample_times, schedule_feed_along, simulate_machining,
@@ -170,9 +172,11 @@ pub(super) fn plan_program<R: Robot + Sync>(
     let segments = path_segments(program, frame)?;
     reject_unreachable(robot, program, &segments)?;
     estimate_work(program, &segments, settings, true)?;
-    // The stretches are planned side by side, then joined in order.
+    // The stretches are planned side by side, then joined in order; the control samples of
+    // their schedules, slower than the estimate's programmed feed, are counted as they come.
+    let sampled = AtomicUsize::new(0);
     let pieces = map_segments(&segments, progress, |segment| {
-        plan_segment(robot, program, settings, simulate, segment)
+        plan_segment(robot, program, settings, simulate, segment, &sampled)
     });
     let mut samples: Vec<(f64, Joints)> = Vec::new();
     let mut moves = Vec::new();
@@ -297,6 +301,7 @@ fn plan_segment<R: Robot>(
     settings: &CamSettings,
     simulate: bool,
     segment: &PathSegment,
+    sampled: &AtomicUsize,
 ) -> Result<Piece, CamError> {
     let period = settings.periods.control;
     let programmed = segment.feeds(program, settings.default_feed);
@@ -311,12 +316,33 @@ fn plan_segment<R: Robot>(
     let domains_left: Vec<DomainFinding> =
         correction.unresolved.iter().map(|d| domain_finding(program, segment, &path, d)).collect();
     let path = correction.path;
-    let motion = || -> Result<_, MotionError> {
+    // Where the motion cannot be planned through a domain left, the stretch is left out.
+    let unplanned = |domains_left: Vec<DomainFinding>, e: MotionError| {
+        if domains_left.is_empty() {
+            Err(segment.motion_error(e))
+        } else {
+            Ok(Piece::Left(NotPlanned {
+                first_line: segment.first_line,
+                last_line: segment.last_line,
+                domains_left,
+                reason: e.to_string(),
+            }))
+        }
+    };
+    let schedule = || -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;
         let feeds = programmed.along(&path, &arc)?;
         let schedule_settings =
             ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
         let (schedule, _) = schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds)?;
+        Ok((arc, feeds, schedule))
+    };
+    let (arc, feeds, schedule) = match schedule() {
+        Ok(s) => s,
+        Err(e) => return unplanned(domains_left, e),
+    };
+    count_samples(segment, settings, schedule.duration(), arc.length(), sampled)?;
+    let motion = || -> Result<_, MotionError> {
         let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
         let deviation = if simulate {
             let sim =
@@ -325,21 +351,14 @@ fn plan_segment<R: Robot>(
         } else {
             None
         };
-        let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, arc.length());
-        Ok((arc.length(), trajectory, deviation, min_feed, feeds))
+        Ok((trajectory, deviation))
     };
-    let (length, trajectory, deviation, min_feed, feeds) = match motion() {
+    let (trajectory, deviation) = match motion() {
         Ok(m) => m,
-        Err(e) if !domains_left.is_empty() => {
-            return Ok(Piece::Left(NotPlanned {
-                first_line: segment.first_line,
-                last_line: segment.last_line,
-                domains_left,
-                reason: e.to_string(),
-            }));
-        }
-        Err(e) => return Err(segment.motion_error(e)),
+        Err(e) => return unplanned(domains_left, e),
     };
+    let length = arc.length();
+    let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, length);
     Ok(Piece::Stretch {
         joints: trajectory.joints(),
         times: trajectory.samples.iter().map(|s| s.t).collect(),
@@ -359,6 +378,39 @@ fn plan_segment<R: Robot>(
             domains_left,
             max_deviation_mm: deviation,
         },
+    })
+}
+
+/// Counts a schedule's control samples against what is left of the cap, before it is
+/// sampled: the joint-limited schedule can be far slower than the estimate's programmed feed.
+fn count_samples(
+    segment: &PathSegment,
+    settings: &CamSettings,
+    duration: f64,
+    length: f64,
+    sampled: &AtomicUsize,
+) -> Result<(), CamError> {
+    let period = settings.periods.control;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let samples = (duration / period).ceil().min(1e15) as usize + 1;
+    let total = sampled.fetch_add(samples, Ordering::Relaxed).saturating_add(samples);
+    if total <= settings.max_samples {
+        return Ok(());
+    }
+    #[allow(clippy::cast_precision_loss)]
+    Err(CamError::TooMuchWork {
+        first_line: segment.first_line,
+        last_line: segment.last_line,
+        what: "control samples",
+        estimate: total as f64,
+        cap: settings.max_samples,
+        cause: format!(
+            "the feed schedule within the joint limits takes {} s over {} mm ({} samples at {} s)",
+            Sig(duration),
+            Sig(length),
+            samples,
+            Sig(period)
+        ),
     })
 }
 
@@ -396,8 +448,8 @@ mod tests {
         let nan = Joints { theta4: f64::NAN, ..inside };
         let mut samples: Vec<(f64, Joints)> =
             (0..30).map(|k| (0.01 * f64::from(k), inside)).collect();
-        for k in 10..25 {
-            samples[k].1 = beyond;
+        for sample in &mut samples[10..25] {
+            sample.1 = beyond;
         }
         samples[27].1 = nan;
         let planned = |first_line, last_line, start_t, end_t| PlannedMove {
@@ -409,8 +461,11 @@ mod tests {
             end_t,
             length_mm: 1.0,
             feed_mm_s: 20.0,
+            feeds: FeedSteps::constant(20.0),
+            default_feed_lines: Vec::new(),
             min_feed_mm_s: 20.0,
             domains_corrected: 0,
+            domains_left: Vec::new(),
             max_deviation_mm: None,
         };
         let moves = [planned(7, 20, 0.0, 0.12), planned(30, 40, 0.2, 0.29)];

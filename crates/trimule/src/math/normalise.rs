@@ -18,7 +18,7 @@ use nalgebra::{Unit, Vector3};
 #[must_use]
 pub fn normalise(v: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
     let largest = v.amax();
-    if !(largest.is_finite() && largest > 0.0) || !v.iter().all(|c| c.is_finite()) {
+    if !(v.iter().all(|c| c.is_finite()) && largest > 0.0) {
         return None;
     }
     let squared = v.norm_squared();

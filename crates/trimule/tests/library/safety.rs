@@ -6,12 +6,12 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use trimule::cam::{CamError, path_segments};
+use trimule::cam::CamError;
 use trimule::formats::{ClProgram, ProgramOptions, parse_clsf, read_cl_csv, read_numeric_csv};
 use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
 use trimule::robot::trimule::WorkpieceConfig;
 use trimule::robot::{Joints, KinematicsError, WorkpieceFrame};
-use trimule::{CamJob, CamSettings, PaperCase, Pose, Robot, RobotConfig, TriMule};
+use trimule::{CamJob, CamSettings, PaperCase, Pose, Robot, TriMule};
 
 const ARC: &[u8] = include_bytes!("../fixtures/clsf/paper_arc.cls");
 
@@ -213,4 +213,18 @@ fn a_plan_within_reach_is_safe_and_says_so() {
     assert!(plan.is_safe());
     assert_eq!((plan.samples_out_of_reach, plan.out_of_reach.len()), (0, 0));
     assert!(plan.samples.iter().all(|(_, j)| robot.check_stroke(j).is_ok()));
+}
+
+#[test]
+fn the_schedule_is_counted_against_the_cap_before_it_is_sampled() {
+    // At 0.1 ms the programmed feed asks for about 88,000 control samples, under a cap of
+    // 100,000; the schedule within the joint limits is slower (10.5 s) and asks for more.
+    let robot = TriMule::default();
+    let program = program(ARC);
+    let mut settings = CamSettings { max_samples: 100_000, ..CamSettings::default() };
+    settings.periods.control = 1e-4;
+    let e = CamJob::new(&robot, &program, &frame_at(0.0), &settings).plan(false).unwrap_err();
+    let text = e.to_string();
+    assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{text}");
+    assert!(text.contains("the feed schedule within the joint limits takes"), "{text}");
 }
