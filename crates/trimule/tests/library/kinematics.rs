@@ -18,7 +18,8 @@ fn pose_about_axis(n: &Unit<Vector3<f64>>, rho: f64, psi: f64, eps: f64) -> Pose
     Pose::from_unit(r_q + TriMule::default().geometry().d_w * w.into_inner(), w)
 }
 
-fn wrap(a: f64) -> f64 {
+/// An angle in [-pi, pi).
+pub(crate) fn wrap(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
 

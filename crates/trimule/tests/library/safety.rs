@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 
+use crate::kinematics::wrap;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use trimule::cam::CamError;
@@ -24,10 +25,6 @@ fn frame_at(dz: f64) -> WorkpieceFrame {
     let mut frame = PaperCase::default().frame;
     frame.offset.z += dz;
     frame
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 proptest! {
