@@ -498,3 +498,43 @@ fn a_closed_pipe_ends_the_command_quietly_with_status_0() {
     assert_eq!(out.status.code(), Some(0));
     assert_eq!(String::from_utf8_lossy(&out.stderr), "");
 }
+
+#[test]
+fn the_coarsest_period_writes_no_turn_of_the_c_axis() {
+    // At one block a second (the longest --period), no block may turn C further than its
+    // speed limit allows in a second (1.5 rad/s, 85.9 deg), and the retract does not turn it
+    // a whole turn back (as it did: C 180 -> 360 -> 0).
+    let dir = tempfile::tempdir().unwrap();
+    let program = dir.path().join("p.nc");
+    let out = trimule()
+        .arg("plan")
+        .arg(arc())
+        .args(paper_at(1350.0))
+        .args(["--period", "1", "--program"])
+        .arg(&program)
+        .timeout(QUICK)
+        .output()
+        .unwrap();
+    match out.status.code() {
+        Some(0) => {
+            let text = std::fs::read_to_string(&program).unwrap();
+            let c: Vec<f64> = text
+                .lines()
+                .filter(|l| l.contains(" G01 "))
+                .map(|l| l.split(" C").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap())
+                .collect();
+            assert!(c.len() > 5);
+            for w in c.windows(2) {
+                assert!(
+                    (w[1] - w[0]).abs() <= 1.5f64.to_degrees() + 1e-6,
+                    "C {} -> {}",
+                    w[0],
+                    w[1]
+                );
+            }
+        }
+        // Over a limit between such coarse samples: refused, and nothing written.
+        Some(3) => assert!(!program.exists()),
+        other => panic!("{other:?}: {}", String::from_utf8_lossy(&out.stderr)),
+    }
+}

@@ -109,8 +109,8 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
     /// feed scheduled within the joint limits from its programmed feed (TOPP-RA), sampled at
     /// the control period, and joined to the next by a joint-space rapid; `simulate` adds the
     /// 1 ms machining-error simulation of each stretch. The C axis of each stretch is started
-    /// on the `2 pi` branch nearest where the previous one ended, so a rapid never turns it
-    /// needlessly.
+    /// on the `2 pi` branch nearest where the previous one ended (and so is each lone point a
+    /// rapid goes to), so a rapid never turns it needlessly.
     ///
     /// A singular domain the correction cannot clear is named in
     /// [`crate::cam::PlannedMove::domains_left`]; a stretch it leaves without a joint motion is

@@ -185,7 +185,11 @@ pub(super) fn plan_program<R: Robot + Sync>(
     for (segment, piece) in segments.iter().zip(pieces) {
         let (mut joints, times, planned) = match piece? {
             Piece::Point(joints) => {
-                append_rapid(&mut samples, &mut rapids, joints, robot.limits(), period);
+                let mut to = [joints];
+                if let Some(&(_, previous)) = samples.last() {
+                    nearest_branch(&previous, &mut to);
+                }
+                append_rapid(&mut samples, &mut rapids, to[0], robot.limits(), period);
                 continue;
             }
             Piece::Left(left) => {
@@ -195,13 +199,7 @@ pub(super) fn plan_program<R: Robot + Sync>(
             Piece::Stretch { joints, times, planned } => (joints, times, planned),
         };
         if let Some(&(_, previous)) = samples.last() {
-            // Start the C and A axes on the branch nearest where the machine is.
-            let turns4 = ((previous.theta4 - joints[0].theta4) / TAU).round();
-            let turns5 = ((previous.theta5 - joints[0].theta5) / TAU).round();
-            for j in &mut joints {
-                j.theta4 += TAU * turns4;
-                j.theta5 += TAU * turns5;
-            }
+            nearest_branch(&previous, &mut joints);
             append_rapid(&mut samples, &mut rapids, joints[0], robot.limits(), period);
         }
         // The stretch's first sample is where the rapid ended; time runs on from there.
@@ -285,6 +283,17 @@ fn check_reach<R: Robot>(
         }
     }
     (found, count)
+}
+
+/// Moves the C and A axes of `joints` by whole turns so that they start on the branch nearest
+/// `previous`, where the machine is: a rapid never turns them needlessly.
+fn nearest_branch(previous: &Joints, joints: &mut [Joints]) {
+    let turns4 = ((previous.theta4 - joints[0].theta4) / TAU).round();
+    let turns5 = ((previous.theta5 - joints[0].theta5) / TAU).round();
+    for j in joints {
+        j.theta4 += TAU * turns4;
+        j.theta5 += TAU * turns5;
+    }
 }
 
 /// One stretch planned on its own: a lone point to go to, a motion from rest to rest, or a

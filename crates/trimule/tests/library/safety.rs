@@ -225,3 +225,19 @@ fn the_schedule_is_counted_against_the_cap_before_it_is_sampled() {
     assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{text}");
     assert!(text.contains("the feed schedule within the joint limits takes"), "{text}");
 }
+
+#[test]
+fn a_rapid_to_a_lone_point_takes_the_nearest_turn_of_the_wrist() {
+    // The arc ends with C near +-pi after its singular crossing; the retract point's inverse
+    // kinematics gives C in (-pi, pi]: the rapid must not turn C a whole turn to get there.
+    let robot = TriMule::default();
+    let program = program(ARC);
+    let plan =
+        CamJob::new(&robot, &program, &frame_at(0.0), &CamSettings::default()).plan(false).unwrap();
+    let end_of_arc = plan.moves[0].end_t;
+    let at_end = plan.samples.iter().find(|(t, _)| *t >= end_of_arc).unwrap().1;
+    let last = plan.samples.last().unwrap().1;
+    assert!((last.theta4 - at_end.theta4).abs() <= PI, "{at_end:?} -> {last:?}");
+    assert!((last.theta5 - at_end.theta5).abs() <= PI, "{at_end:?} -> {last:?}");
+    assert!(plan.samples.windows(2).all(|w| (w[1].1.theta4 - w[0].1.theta4).abs() < 0.1));
+}
