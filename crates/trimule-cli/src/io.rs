@@ -26,8 +26,8 @@ pub(crate) struct Input {
 pub(crate) const MAX_INPUT_MIB: u64 = 512;
 
 /// Reads a whole input: `None` or `-` is standard input. It stops at the first line that
-/// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip) and at `max_bytes`,
-/// before the rest is read.
+/// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip; a NumPy `.npy`
+/// file, binary by design, excepted) and at `max_bytes`, before the rest is read.
 pub(crate) fn read_input(path: Option<&Path>, max_bytes: u64) -> Result<Input> {
     match path {
         None => read_stdin(max_bytes),
@@ -61,7 +61,9 @@ fn read_text(mut reader: impl Read, max_bytes: u64) -> std::result::Result<Vec<u
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
             Err(e) => return Err(format!("cannot read: {e}")),
         };
-        if let Some(k) = block[..n].iter().position(|&b| b == 0) {
+        // NumPy's `.npy` (for `ik` and `fk`) is binary by design, recognised by its magic.
+        let binary = bytes.starts_with(b"\x93NUMPY") || block[..n].starts_with(b"\x93NUMPY");
+        if let Some(k) = block[..n].iter().position(|&b| b == 0).filter(|_| !binary) {
             bytes.extend_from_slice(&block[..k]);
             let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
             return Err(format!(
@@ -99,7 +101,12 @@ pub(crate) fn robot(global: &Global) -> Result<TriMule> {
 /// back as [`ClosedPipe`], which `main` ends on quietly.
 pub(crate) fn write_stdout(text: &str) -> Result<()> {
     let mut out = io::stdout().lock();
-    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|e| {
+    stdout_result(out.write_all(text.as_bytes()).and_then(|()| out.flush()))
+}
+
+/// A write to standard output as a report: a closed pipe as [`ClosedPipe`].
+fn stdout_result(result: io::Result<()>) -> Result<()> {
+    result.map_err(|e| {
         if e.kind() == io::ErrorKind::BrokenPipe {
             miette::Report::new(ClosedPipe)
         } else {
@@ -300,19 +307,19 @@ impl Table<'_> {
         }
         let mut out = stdout.lock();
         match format {
-            Format::Json => out.write_all(self.json().as_bytes()).into_diagnostic()?,
+            Format::Json => stdout_result(out.write_all(self.json().as_bytes()))?,
             Format::Csv => {
                 let mut header = Vec::new();
                 push_csv_header(&mut header, self.columns);
-                out.write_all(&header).into_diagnostic()?;
+                stdout_result(out.write_all(&header))?;
                 self.write_pieces(&mut out, |buf, rows| push_csv_rows(buf, &self.values, rows))?;
             }
             Format::Npy => {
-                out.write_all(&npy_header(self.columns, self.rows())).into_diagnostic()?;
+                stdout_result(out.write_all(&npy_header(self.columns, self.rows())))?;
                 self.write_pieces(&mut out, |buf, rows| push_npy_rows(buf, &self.values, rows))?;
             }
         }
-        out.flush().into_diagnostic()
+        stdout_result(out.flush())
     }
 
     /// Formats the rows piece by piece, a batch of pieces side by side, and writes each
@@ -334,7 +341,7 @@ impl Table<'_> {
                 fill(buf, a..b);
             });
             for buf in &buffers {
-                out.write_all(buf).into_diagnostic()?;
+                stdout_result(out.write_all(buf))?;
             }
             start += batch * ROWS_PER_PIECE;
         }
@@ -387,5 +394,7 @@ mod tests {
         let e = read_text(std::io::repeat(b'x'), 1 << 20).unwrap_err();
         assert!(e.contains("larger than 1 MiB"), "{e}");
         assert_eq!(read_text(&b"a\nb\n"[..], 4).unwrap(), b"a\nb\n");
+        let npy = b"\x93NUMPY\x01\x00v\x00{'descr'";
+        assert_eq!(read_text(&npy[..], 1 << 20).unwrap(), npy);
     }
 }

@@ -18,7 +18,11 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 /// (wrist centre at the centre of the task workspace). Writes `x,y,z` (tool tip, mm),
 /// `wx,wy,wz` (tool axis, spindle to tip), `theta1,theta2,q4` (passive limb) and the Newton
 /// `iterations`. The tolerance and iteration limit come from the robot configuration's
-/// `[forward_kinematics]` table; a row that does not converge is an error naming its line.
+/// `[forward_kinematics]` table; a row with a leg outside its stroke, or that does not
+/// converge, is an error naming its line, and nothing is written then.
+///
+/// Inverse kinematics gives back the same joints for `theta4` in (-pi, pi] and `theta5` in
+/// [0, pi]; other wrist angles are the other branch's (see `trimule ik`).
 #[derive(Debug, clap::Args)]
 pub(crate) struct Args {
     /// Input CSV, or `-` for standard input (the default).

@@ -16,9 +16,9 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 /// Inverse kinematics: tool poses to joint values (Eqs. 4-15).
 ///
 /// Reads CSV with the header `x,y,z,wx,wy,wz`: the tool tip (mm) and the tool axis from
-/// spindle to tip, in the robot frame {R0}; the axis is normalised, whatever its magnitude. A NumPy `.npy` input is
-/// recognised by its first bytes: a structured array with those fields, or an `N x 6`
-/// `float64` array in that column order. Writes one row per pose:
+/// spindle to tip, in the robot frame {R0}; the axis is normalised, whatever its magnitude.
+/// A NumPy `.npy` input is recognised by its first bytes: a structured array with those
+/// fields, or an `N x 6` `float64` array in that column order. Writes one row per pose:
 /// `q1,q2,q3` (legs, mm), `q4` (passive limb, mm), `theta1,theta2` (passive limb, rad),
 /// `theta4` (C), `theta5` (A), `eps` (angle to the singular axis, rad) and
 /// `mu = d_w/|r_Q|`.
