@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use crate::kinematics::wrap;
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use trimule::cam::CamError;
+use trimule::cam::{CamError, ProgramPlan};
 use trimule::formats::{ClProgram, ProgramOptions, parse_clsf, read_cl_csv, read_numeric_csv};
 use trimule::motion::{ArcLength, ScheduleSettings, schedule_feed};
 use trimule::robot::trimule::WorkpieceConfig;
@@ -201,12 +201,17 @@ fn plan_refuses_points_out_of_reach_before_sampling() {
     assert!(e.to_string().contains(&format!("and {} more", count - 10)), "{e}");
 }
 
+/// The paper's arc planned at the paper's placement with the default settings.
+fn paper_plan() -> ProgramPlan {
+    let program = program(ARC);
+    let settings = CamSettings::default();
+    CamJob::new(&TriMule::default(), &program, &frame_at(0.0), &settings).plan(false).unwrap()
+}
+
 #[test]
 fn a_plan_within_reach_is_safe_and_says_so() {
     let robot = TriMule::default();
-    let program = program(ARC);
-    let plan =
-        CamJob::new(&robot, &program, &frame_at(0.0), &CamSettings::default()).plan(false).unwrap();
+    let plan = paper_plan();
     assert!(plan.is_safe());
     assert_eq!((plan.samples_out_of_reach, plan.out_of_reach.len()), (0, 0));
     assert!(plan.samples.iter().all(|(_, j)| robot.check_stroke(j).is_ok()));
@@ -230,10 +235,7 @@ fn the_schedule_is_counted_against_the_cap_before_it_is_sampled() {
 fn a_rapid_to_a_lone_point_takes_the_nearest_turn_of_the_wrist() {
     // The arc ends with C near +-pi after its singular crossing; the retract point's inverse
     // kinematics gives C in (-pi, pi]: the rapid must not turn C a whole turn to get there.
-    let robot = TriMule::default();
-    let program = program(ARC);
-    let plan =
-        CamJob::new(&robot, &program, &frame_at(0.0), &CamSettings::default()).plan(false).unwrap();
+    let plan = paper_plan();
     let end_of_arc = plan.moves[0].end_t;
     let at_end = plan.samples.iter().find(|(t, _)| *t >= end_of_arc).unwrap().1;
     let last = plan.samples.last().unwrap().1;
