@@ -8,7 +8,9 @@ pub(crate) const ERROR: u8 = 1;
 
 /// The command did its job and found what the robot cannot run as planned: singular domains,
 /// points out of reach, joint jumps (`check`), singular domains left (`fix`), a limit the plan
-/// could not meet or a stretch it could not plan (`plan`). Joint limits exceeded at the
+/// could not meet or a stretch it could not plan (`plan`). `plan` writes nothing when a sample
+/// would leave the stroke or a limit, and writes an incomplete plan (a domain left, marked
+/// `INCOMPLETE` in its header) only when every sample of it is within reach and limits. Joint limits exceeded at the
 /// programmed feed are only a warning of `check`, since `plan` slows the feed to keep them,
 /// unless `check --strict-feed`.
 pub(crate) const PROBLEMS: u8 = 3;

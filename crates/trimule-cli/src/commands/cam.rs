@@ -235,7 +235,6 @@ fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
         ));
     }
     notes
-
 }
 
 impl CamArgs {

@@ -311,7 +311,7 @@ fn absurd_feeds_and_points_are_refused_before_the_work() {
     // A part placed 1e20 mm away: every point out of reach, none sampled.
     trimule().arg("check").arg(arc()).args(paper_at(1e20)).timeout(QUICK).assert().code(3).stdout(
         predicate::str::contains("lines 7-107: not sampled: 100 point(s) out of reach")
-            .and(predicate::str::contains("^w d = (0, 0, 1e20) mm")),
+            .and(predicate::str::contains("--workpiece-offset=0,0,1e20\n")),
     );
     // `fix` looks for singular domains only, and finds none there, quickly.
     let fixed = dir.path().join("f.cls");
