@@ -180,17 +180,25 @@ impl Outputs {
         Ok(())
     }
 
-    /// Renames every staged file into place and flushes the directories.
+    /// Renames every staged file into place, one rename right after the other (a kill can
+    /// fall between two renames, but not between two flushes of the disk), then flushes the
+    /// directories.
     pub(crate) fn commit(self) -> Result<()> {
+        let mut dirs: Vec<PathBuf> = Vec::new();
         for (target, temp) in self.staged {
             temp.persist(&target).map_err(|e| {
                 miette::Report::from_err(e.error)
                     .wrap_err(format!("cannot write {}", target.display()))
             })?;
-            // The rename itself reaches the disk with the directory.
-            if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
-                let _ = fs::File::open(dir).and_then(|d| d.sync_all());
+            if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty())
+                && !dirs.iter().any(|d| d == dir)
+            {
+                dirs.push(dir.to_path_buf());
             }
+        }
+        // The renames themselves reach the disk with their directories.
+        for dir in dirs {
+            let _ = fs::File::open(dir).and_then(|d| d.sync_all());
         }
         Ok(())
     }
