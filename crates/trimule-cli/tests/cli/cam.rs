@@ -381,7 +381,10 @@ fn a_domain_left_is_named_and_exits_3() {
             .map(|m| m["singular_domains_left"].as_array().unwrap().len())
             .sum::<usize>();
     assert_eq!(named, 1, "{v}");
-    assert!(program.exists());
+    // Every sample is safe, so the program is written; its header says what it leaves out.
+    let written = std::fs::read_to_string(&program).unwrap();
+    let header: Vec<&str> = written.lines().take_while(|l| !l.starts_with('N')).collect();
+    assert!(header.iter().any(|l| l.contains("INCOMPLETE: lines 7-107")), "{header:?}");
     // The paper's rule is there on the command line too, and gives the same clean result.
     trimule()
         .arg("fix")
