@@ -1,0 +1,245 @@
+#!/usr/bin/python3
+"""Headless DISPLAY program for LinuxCNC 2.9: runs one job, writes result.json, exits.
+
+`linuxcnc` starts this (its [DISPLAY] DISPLAY) once HAL and the task are loaded and shuts
+everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB:
+
+  {"mode": "program", "program": PATH, "out": DIR, "deadline": UNIX_TIME}
+  {"mode": "playback", "stream": PATH, "out": DIR, "deadline": UNIX_TIME}
+
+program:  estop reset, machine on, home all joints, open and run PATH to its end.
+playback: the same up to homing, then halstreamer feeds PATH (one line of five joint values
+          per servo period) to streamer.0 and the HAL mux hands the drives to it.
+Either way halsampler records every servo period's drive commands into DIR/samples.txt, and
+every message of LinuxCNC's error channel goes into result.json.
+
+Run by Debian's /usr/bin/python3: the `linuxcnc` module is built for it.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import linuxcnc
+
+ERROR_KINDS = {linuxcnc.NML_ERROR: "error", linuxcnc.OPERATOR_ERROR: "operator error"}
+TEXT_KINDS = {
+    linuxcnc.NML_TEXT: "text",
+    linuxcnc.OPERATOR_TEXT: "operator text",
+    linuxcnc.NML_DISPLAY: "display",
+    linuxcnc.OPERATOR_DISPLAY: "operator display",
+}
+POLL_S = 0.005
+
+
+class Failed(Exception):
+    """A step of the job did not happen; the message says which."""
+
+
+class Job:
+    def __init__(self, spec):
+        self.spec = spec
+        self.out = spec["out"]
+        self.deadline = float(spec["deadline"])
+        self.result = {"mode": spec["mode"], "errors": [], "messages": [], "steps": []}
+        self.stat = None
+        self.command = None
+        self.channel = None
+        self.children = []
+
+    # -- LinuxCNC plumbing -------------------------------------------------------------
+    def connect(self):
+        # The task starts in the background while this program is launched: retry.
+        while True:
+            try:
+                self.stat = linuxcnc.stat()
+                self.stat.poll()
+                self.command = linuxcnc.command()
+                self.channel = linuxcnc.error_channel()
+                return
+            except linuxcnc.error:
+                self.check_deadline("connecting to the task")
+                time.sleep(0.1)
+
+    def drain(self):
+        while True:
+            msg = self.channel.poll()
+            if not msg:
+                return
+            kind, text = msg
+            entry = {"t": round(time.time(), 3), "kind": ERROR_KINDS.get(kind, TEXT_KINDS.get(kind, str(kind))), "text": text}
+            (self.result["errors"] if kind in ERROR_KINDS else self.result["messages"]).append(entry)
+
+    def check_deadline(self, what):
+        if time.time() > self.deadline:
+            raise Failed(f"timed out {what}")
+
+    def wait(self, what, predicate):
+        while True:
+            self.stat.poll()
+            self.drain()
+            if predicate(self.stat):
+                return
+            if self.result["errors"]:
+                raise Failed(f"error while {what}: {self.result['errors'][-1]['text']}")
+            self.check_deadline(what)
+            time.sleep(POLL_S)
+
+    def step(self, name):
+        self.result["steps"].append({"t": round(time.time(), 3), "step": name})
+
+    def halcmd(self, *args):
+        run = subprocess.run(["halcmd", *args], capture_output=True, text=True, timeout=20)
+        if run.returncode != 0:
+            raise Failed(f"halcmd {' '.join(args)}: {run.stderr.strip() or run.stdout.strip()}")
+        return run.stdout.strip()
+
+    def start(self, argv, **kw):
+        proc = subprocess.Popen(argv, **kw)
+        self.children.append(proc)
+        return proc
+
+    # -- the job -------------------------------------------------------------------------
+    def machine_ready(self):
+        self.connect()
+        self.step("connected")
+        self.command.state(linuxcnc.STATE_ESTOP_RESET)
+        self.wait("resetting estop", lambda s: s.task_state == linuxcnc.STATE_ESTOP_RESET)
+        self.command.state(linuxcnc.STATE_ON)
+        self.wait("switching the machine on", lambda s: s.task_state == linuxcnc.STATE_ON)
+        self.command.mode(linuxcnc.MODE_MANUAL)
+        self.command.wait_complete()
+        self.command.home(-1)
+        joints = self.stat.joints
+        self.wait("homing", lambda s: all(s.homed[i] for i in range(joints)))
+        self.step("homed")
+        self.result["home"] = list(self.stat.joint_actual_position[:joints])
+        with open(os.path.join(self.out, "hal-after-homing.txt"), "w") as f:
+            f.write(self.halcmd("show", "sig"))
+
+    def start_sampling(self):
+        path = os.path.join(self.out, "samples.txt")
+        self.sampler = self.start(["halsampler", "-t", path], stderr=subprocess.PIPE)
+        time.sleep(0.2)  # let it attach to the FIFO before the first sample
+        if self.sampler.poll() is not None:
+            raise Failed(f"halsampler exited: {self.sampler.stderr.read().decode().strip()}")
+        self.halcmd("sets", "sampling", "1")
+        self.step("sampling")
+
+    def stop_sampling(self):
+        self.halcmd("sets", "sampling", "0")
+        time.sleep(0.2)  # the FIFO drains to the file
+        self.sampler.send_signal(signal.SIGINT)
+        try:
+            self.sampler.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.sampler.kill()
+            self.sampler.wait()
+        self.result["sampler_overruns"] = int(float(self.halcmd("getp", "sampler.0.overruns")))
+        self.step("sampled")
+
+    def run_program(self):
+        self.command.mode(linuxcnc.MODE_AUTO)
+        self.command.wait_complete()
+        self.command.program_open(self.spec["program"])
+        self.command.wait_complete()
+        self.drain()
+        if self.result["errors"]:
+            raise Failed(f"opening the program: {self.result['errors'][-1]['text']}")
+        self.start_sampling()
+        t0 = time.time()
+        self.command.auto(linuxcnc.AUTO_RUN, 0)
+        self.wait("starting the program", lambda s: s.interp_state != linuxcnc.INTERP_IDLE)
+        self.step("running")
+        self.wait(
+            "running the program",
+            lambda s: s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos,
+        )
+        self.result["wall_s"] = round(time.time() - t0, 3)
+        self.step("program end")
+        time.sleep(0.05)
+        self.stop_sampling()
+
+    def run_playback(self):
+        streamer = self.start(["halstreamer", self.spec["stream"]], stderr=subprocess.PIPE)
+
+        def depth():
+            return int(self.halcmd("getp", "streamer.0.curr-depth"))
+
+        # Fill the FIFO before the drives switch over: all of the stream if it fits (then
+        # halstreamer has exited), else until it is full (halstreamer refills it as it plays).
+        last, since = -1, time.time()
+        while streamer.poll() is None:
+            d = depth()
+            if d != last:
+                last, since = d, time.time()
+            elif d > 0 and time.time() - since > 0.5:
+                break
+            self.check_deadline("filling the streamer FIFO")
+            time.sleep(0.05)
+        if streamer.poll() not in (None, 0):
+            raise Failed(f"halstreamer failed: {streamer.stderr.read().decode().strip()}")
+        self.start_sampling()
+        underruns_before = int(float(self.halcmd("getp", "streamer.0.underruns")))
+        t0 = time.time()
+        self.halcmd("sets", "playback", "1")
+        self.step("playing")
+        while True:
+            self.drain()
+            if streamer.poll() is not None and depth() == 0:
+                break
+            self.check_deadline("playing the stream")
+            time.sleep(0.05)
+        self.result["wall_s"] = round(time.time() - t0, 3)
+        time.sleep(0.05)
+        self.halcmd("sets", "sampling", "0")
+        # Underruns while the FIFO was empty after the last sample are expected; the samples
+        # file shows whether any happened mid-stream (a repeated line).
+        self.result["streamer_underruns_at_end"] = int(float(self.halcmd("getp", "streamer.0.underruns"))) - underruns_before
+        self.stop_sampling()
+        self.halcmd("sets", "playback", "0")
+        self.step("playback end")
+
+    def run(self):
+        try:
+            self.machine_ready()
+            if self.spec["mode"] == "program":
+                self.run_program()
+            elif self.spec["mode"] == "playback":
+                self.run_playback()
+            else:
+                raise Failed(f"unknown mode {self.spec['mode']!r}")
+            self.stat.poll()
+            self.drain()
+            self.result["ok"] = not self.result["errors"]
+        except Failed as exc:
+            self.result["ok"] = False
+            self.result["failure"] = str(exc)
+            if self.command is not None:
+                self.command.abort()
+        except Exception as exc:  # the result file must say what happened
+            self.result["ok"] = False
+            self.result["failure"] = f"{type(exc).__name__}: {exc}"
+        finally:
+            for proc in self.children:
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
+            tmp = os.path.join(self.out, "result.json.tmp")
+            with open(tmp, "w") as f:
+                json.dump(self.result, f, indent=1)
+            os.replace(tmp, os.path.join(self.out, "result.json"))
+
+
+def main():
+    with open(os.environ["TRIMULE_LCNC_JOB"]) as f:
+        spec = json.load(f)
+    Job(spec).run()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
