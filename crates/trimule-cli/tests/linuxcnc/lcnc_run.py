@@ -149,15 +149,22 @@ def read_samples(path):
     """(sample numbers, rows of five joint values, program lines); raises on a gap."""
     numbers, rows, lines = [], [], []
     with open(path) as f:
-        for text in f:
-            fields = text.split()
-            if not fields:
-                continue
-            if fields[0] == "overrun":
-                raise ValueError(f"{path}: the sampler FIFO overran")
-            numbers.append(int(fields[0]))
-            rows.append([float(x) for x in fields[1:6]])
-            lines.append(int(fields[6]))
+        texts = f.read().split("\n")
+    # halsampler is stopped by a signal after sampling was switched off: a last line cut
+    # short is one of the idle samples after the end and is dropped.
+    if texts and len(texts[-1].split()) != 7:
+        texts.pop()
+    for n, text in enumerate(texts, start=1):
+        fields = text.split()
+        if not fields:
+            continue
+        if fields[0] == "overrun":
+            raise ValueError(f"{path}: the sampler FIFO overran")
+        if len(fields) != 7:
+            raise ValueError(f"{path}:{n}: {len(fields)} fields, expected 7")
+        numbers.append(int(fields[0]))
+        rows.append([float(x) for x in fields[1:6]])
+        lines.append(int(fields[6]))
     for a, b in zip(numbers, numbers[1:]):
         if b != a + 1:
             raise ValueError(f"{path}: samples {a} and {b} are not consecutive")
@@ -211,6 +218,34 @@ def compare(rows, period, first, times, planned):
     return worst, at
 
 
+def path_deviation(rows, period, first, last, times, planned, window_s=0.5):
+    """Largest difference of each joint between a LinuxCNC sample and the nearest point of
+    the planned joint path (the polyline through the planned samples), searched within
+    window_s of the aligned time: how far LinuxCNC leaves the path, whatever its timing.
+    mm and degrees count alike in `nearest` (the tolerances are 0.01 of each)."""
+    t0 = times[0]
+    dt = times[1] - times[0] if len(times) > 1 else period
+    w = max(1, int(round(window_s / dt)))
+    worst = [0.0] * 5
+    for i in range(max(first - 1, 0), min(last + 2, len(rows))):
+        x = rows[i]
+        k = int(round(((i - first + 1) * period) / dt))
+        best, best_d = None, None
+        for s in range(max(k - w, 0), min(k + w, len(planned) - 1)):
+            a, b = planned[s], planned[s + 1]
+            ab = [b[j] - a[j] for j in range(5)]
+            den = sum(v * v for v in ab)
+            f = 0.0 if den == 0.0 else max(0.0, min(1.0, sum((x[j] - a[j]) * ab[j] for j in range(5)) / den))
+            d = [x[j] - (a[j] + f * ab[j]) for j in range(5)]
+            n = sum(v * v for v in d)
+            if best_d is None or n < best_d:
+                best, best_d = d, n
+        if best is not None:
+            for j in range(5):
+                worst[j] = max(worst[j], abs(best[j]))
+    return worst
+
+
 def peaks(rows, period, first, last):
     """Largest commanded speed and acceleration of each joint (finite differences)."""
     seg = rows[max(first - 1, 0) : last + 2]
@@ -254,9 +289,13 @@ def main():
                 return 1
             time.sleep(0.5)
     foreign = foreign_linuxcnc()
-    if foreign:
-        print(f"error: another LinuxCNC is running here ({foreign}); not touching it", file=sys.stderr)
-        return 1
+    while foreign:
+        # Another LinuxCNC (not started by this harness) is running: wait for it, never end it.
+        if time.time() - started > a.timeout / 2:
+            print(f"error: another LinuxCNC is running here ({foreign}); not touching it", file=sys.stderr)
+            return 1
+        time.sleep(2.0)
+        foreign = foreign_linuxcnc()
     if os.path.exists(LINUXCNC_LOCK):
         os.remove(LINUXCNC_LOCK)  # stale: no LinuxCNC process is left
 
@@ -364,6 +403,7 @@ def main():
                     worst, at = compare(rows, period, first, times, planned)
                     result["largest_joint_difference"] = worst
                     result["largest_joint_difference_at_s"] = at
+                    result["largest_path_deviation"] = path_deviation(rows, period, first, last, times, planned)
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(result, f, indent=1)
     print(json.dumps({k: v for k, v in result.items() if k not in ("messages", "steps")}, indent=1))
