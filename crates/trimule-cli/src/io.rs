@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use rayon::prelude::*;
 use trimule::formats::{
-    Columns, ProgramSettings, npy_header, push_csv_header, push_csv_rows, push_npy_rows,
-    read_columns, read_npy, write_joint_program, write_trajectory_csv,
+    Columns, LinuxcncSettings, ProgramSettings, npy_header, push_csv_header, push_csv_rows,
+    push_npy_rows, read_columns, read_npy, write_joint_program, write_linuxcnc_config,
+    write_trajectory_csv,
 };
-use trimule::robot::Joints;
+use trimule::robot::{Joints, Robot as _};
 use trimule::{RobotConfig, TriMule};
 
 use crate::global::Global;
@@ -225,34 +226,92 @@ pub(crate) fn write_file(path: &Path, text: &str) -> Result<()> {
     outputs.commit()
 }
 
-/// Stages a joint motion where asked: the trajectory as CSV and the joint NC program, whose
-/// header comments carry `about` (what the program is), how to read its address words, and the
-/// robot configuration.
+/// Where `plan` and `paper` write the joint motion.
+#[derive(Debug, clap::Args)]
+pub(crate) struct MotionArgs {
+    /// Write the joint NC program here: RS274/NGC as LinuxCNC runs it, G93 inverse-time
+    /// blocks of U V W (legs, mm) and C A (wrist, degrees, C unwrapped), F = 60 / block seconds.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) program: Option<PathBuf>,
+    /// Merge consecutive samples into one block of --program while every sample between lies
+    /// within this of the block's time-linear interpolation: mm for the legs, degrees for the
+    /// wrist; 0 writes one block per sample.
+    #[arg(long, default_value_t = 0.001, value_name = "MM_OR_DEG")]
+    pub(crate) program_tolerance: f64,
+    /// Write the joint trajectory here as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) trajectory: Option<PathBuf>,
+    /// Write a LinuxCNC 2.9 configuration for the program into this directory: trimule.ini,
+    /// trimule.hal, trimule.tbl, with homing that puts the joints where the motion starts.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) linuxcnc: Option<PathBuf>,
+}
+
+impl MotionArgs {
+    /// What [`stage_motion`] writes, in order: the program, the trajectory, the LinuxCNC
+    /// configuration's directory.
+    pub(crate) fn written(&self) -> impl Iterator<Item = &PathBuf> {
+        self.program.iter().chain(&self.trajectory).chain(&self.linuxcnc)
+    }
+}
+
+/// Stages a joint motion where asked: the trajectory as CSV, the joint NC program, whose
+/// header comments carry `about` (what the program is), how to read its words, and the robot
+/// configuration, and a LinuxCNC configuration homed at the first sample for blocks of at
+/// least `period` seconds (its directory is created now, its files staged with the others).
 pub(crate) fn stage_motion(
     outputs: &mut Outputs,
-    trajectory: Option<&PathBuf>,
-    program: Option<&PathBuf>,
+    args: &MotionArgs,
     samples: &[(f64, Joints)],
     about: Vec<String>,
     config: &RobotConfig,
+    period: f64,
 ) -> Result<()> {
-    if let Some(path) = trajectory {
+    if !(args.program_tolerance >= 0.0 && args.program_tolerance.is_finite()) {
+        return Err(miette!(
+            "--program-tolerance must be 0 or more, got {}",
+            args.program_tolerance
+        ));
+    }
+    if let Some(path) = &args.trajectory {
         outputs.stage(path, write_trajectory_csv(samples).as_bytes())?;
     }
-    if let Some(path) = program {
-        let mut about = about.into_iter();
-        let title = about.next().unwrap_or_default();
-        let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
-        header.extend(about);
+    let mut about = about.into_iter();
+    let title = about.next().unwrap_or_default();
+    let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
+    header.extend(about);
+    if let Some(path) = &args.program {
+        let mut header = header.clone();
         header.push("U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned());
+        header.push(format!(
+            "G93: F = 60 / the block's seconds; samples merged within {} mm or degrees",
+            args.program_tolerance
+        ));
         header.push("robot configuration:".to_owned());
         header.extend(
             config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
         );
-        let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
-        let text =
-            write_joint_program(&joints, &ProgramSettings { header, ..ProgramSettings::default() });
-        outputs.stage(path, text.as_bytes())?;
+        let settings = ProgramSettings {
+            header,
+            merge_tolerance: args.program_tolerance,
+            ..ProgramSettings::default()
+        };
+        outputs.stage(path, write_joint_program(samples, &settings).as_bytes())?;
+    }
+    if let Some(dir) = &args.linuxcnc {
+        let Some((_, start)) = samples.first() else {
+            return Err(miette!("no motion to write a LinuxCNC configuration for"));
+        };
+        let settings =
+            LinuxcncSettings { shortest_block: period, header, ..LinuxcncSettings::default() };
+        let robot = TriMule::from_config(config);
+        let files = write_linuxcnc_config(robot.limits(), robot.stroke(), start, &settings);
+        fs::create_dir_all(dir)
+            .into_diagnostic()
+            .wrap_err_with(|| format!("cannot create {}", dir.display()))?;
+        outputs.stage(&dir.join("trimule.ini"), files.ini.as_bytes())?;
+        outputs.stage(&dir.join("trimule.hal"), files.hal.as_bytes())?;
+        outputs.stage(&dir.join("trimule.tbl"), files.tool_table.as_bytes())?;
     }
     Ok(())
 }

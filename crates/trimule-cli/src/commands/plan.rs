@@ -1,7 +1,6 @@
 //! `trimule plan`: a CAM file as joint motion the robot can follow.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
@@ -16,7 +15,7 @@ use super::fix::domain_json;
 use super::words::{feed_range, joint_label, line_list, mm_min};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{Outputs, robot_config, stage_motion, thousands, write_stdout};
+use crate::io::{MotionArgs, Outputs, robot_config, stage_motion, thousands, write_stdout};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -52,12 +51,8 @@ use crate::progress::Stretches;
 pub(crate) struct Args {
     #[command(flatten)]
     cam: CamArgs,
-    /// Write the joint NC program here (G01 blocks, legs U V W in mm, C and A in degrees).
-    #[arg(long, value_name = "FILE")]
-    program: Option<PathBuf>,
-    /// Write the joint trajectory here as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
-    #[arg(long, value_name = "FILE")]
-    trajectory: Option<PathBuf>,
+    #[command(flatten)]
+    motion: MotionArgs,
     /// Also run the 1 ms machining-error simulation of every move (forward kinematics of the
     /// interpolated joints) and report its largest tip deviation.
     #[arg(long)]
@@ -108,16 +103,9 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     about.extend(incomplete_lines(&plan));
     let mut outputs = Outputs::default();
-    stage_motion(
-        &mut outputs,
-        args.trajectory.as_ref(),
-        args.program.as_ref(),
-        &plan.samples,
-        about,
-        &job.config,
-    )?;
+    stage_motion(&mut outputs, &args.motion, &plan.samples, about, &job.config, args.cam.period)?;
     outputs.commit()?;
-    for path in args.program.iter().chain(&args.trajectory) {
+    for path in args.motion.written() {
         eprintln!("wrote {}", path.display());
     }
     write_stdout(&text)?;

@@ -177,10 +177,7 @@ fn plan_writes_a_program_within_the_joint_limits() {
     }
     let program = std::fs::read_to_string(&nc).unwrap();
     let trajectory = std::fs::read_to_string(&traj).unwrap();
-    assert_eq!(
-        program.lines().filter(|l| l.contains(" G01 ")).count(),
-        trajectory.lines().count() - 1
-    );
+    crate::assert_program_follows(&program, &trajectory);
     assert_eq!(v["samples"].as_u64().unwrap() as usize, trajectory.lines().count() - 1);
     assert!(program.contains("(placement given:"));
 }

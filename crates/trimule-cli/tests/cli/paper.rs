@@ -130,7 +130,8 @@ fn trajectory_and_program_files() {
     let nc = std::fs::read_to_string(nc).unwrap();
     assert!(nc.starts_with("%\n(trimule "));
     assert!(nc.contains("(  d_w_mm = 350.0)"), "the robot configuration is in the header");
-    assert_eq!(nc.lines().filter(|l| l.contains(" G01 ")).count(), rows);
+    let blocks = crate::assert_program_follows(&nc, &csv);
+    assert!(blocks < rows / 2, "merging within 0.001 leaves {blocks} blocks of {rows} samples");
     // Different feeds give different cycle times.
     let slow = trimule()
         .args(["paper", "--format", "json", "--feed", "10"])

@@ -2,7 +2,7 @@
 """Run one joint program (or one playback stream) in LinuxCNC 2.9's headless simulation.
 
   lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--timeout S]
-  lcnc_run.py CONFIG_DIR OUT_DIR --playback STREAM.txt [--trajectory T.csv] [--timeout S]
+  lcnc_run.py CONFIG_DIR OUT_DIR --playback STREAM.txt|T.csv [--trajectory T.csv] [--timeout S]
 
 CONFIG_DIR holds trimule.ini and the files it names (as `trimule linuxcnc-config` writes
 them). OUT_DIR is emptied and receives a copy of the configuration with this harness's
@@ -256,6 +256,23 @@ def peaks(rows, period, first, last):
     return vmax, amax
 
 
+def stream_file(path, period, out):
+    """The halstreamer input for a playback: the file itself, or, for a trajectory CSV
+    (t,q1,...; s, mm, rad) sampled at the servo period, its joints in mm and degrees."""
+    with open(path) as f:
+        if not f.readline().startswith("t,q1,"):
+            return os.path.abspath(path)
+    times, rows = read_trajectory(path)
+    for t0, t1 in zip(times, times[1:]):
+        if abs((t1 - t0) - period) > 1e-9:
+            raise SystemExit(f"{path}: samples {t1 - t0} s apart, the servo period is {period} s")
+    stream = os.path.join(out, "stream.txt")
+    with open(stream, "w") as f:
+        for r in rows:
+            f.write(" ".join(f"{x:.6f}" for x in r) + "\n")
+    return stream
+
+
 # -- the run ----------------------------------------------------------------------------------
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -308,7 +325,7 @@ def main():
     if a.program:
         job["program"] = os.path.abspath(a.program)
     else:
-        job["stream"] = os.path.abspath(a.playback)
+        job["stream"] = stream_file(a.playback, period, out)
     with open(os.path.join(out, "job.json"), "w") as f:
         json.dump(job, f)
 

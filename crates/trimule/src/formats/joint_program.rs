@@ -1,5 +1,5 @@
-//! Joint programs (G01 blocks of U V W C A) and joint trajectories as CSV, written and read
-//! back.
+//! Joint programs (RS274/NGC inverse-time blocks of U V W C A, as LinuxCNC runs them) and
+//! joint trajectories as CSV, written and read back.
 
 use std::fmt::Write as _;
 
@@ -7,10 +7,11 @@ use crate::formats::ParseError;
 use crate::robot::Joints;
 
 /// How a joint program is written.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ProgramSettings {
     /// The address letters of `q1, q2, q3, theta4, theta5`; `U V W C A` by default (the legs
-    /// are linear axes but not Cartesian ones, so not X Y Z).
+    /// are linear axes but not Cartesian ones, so not X Y Z: on LinuxCNC, X Y Z would also
+    /// let `G64 P` slow the blends, docs/linuxcnc.md).
     pub words: [String; 5],
     /// Block numbers `N<start>`, `N<start + step>`, ..., or none.
     pub block_numbers: Option<(u64, u64)>,
@@ -18,6 +19,11 @@ pub struct ProgramSettings {
     pub leg_decimals: usize,
     /// Decimals of wrist angles (degrees); 5 by default, about 0.2 urad.
     pub angle_decimals: usize,
+    /// Consecutive samples become one block while every sample between lies within this
+    /// distance of the block's time-linear interpolation (mm for the legs, degrees for the
+    /// wrist), so the program keeps the trajectory's timing as well as its path; 0 writes
+    /// one block per sample. 0.001 by default.
+    pub merge_tolerance: f64,
     /// Comment lines for the header: the tool's version, the robot configuration, the sample
     /// period. Parentheses in them are replaced so they cannot end the comment.
     pub header: Vec<String>,
@@ -30,25 +36,36 @@ impl Default for ProgramSettings {
             block_numbers: Some((10, 10)),
             leg_decimals: 4,
             angle_decimals: 5,
+            merge_tolerance: 0.001,
             header: Vec::new(),
         }
     }
 }
 
-/// A joint NC program: `%`, the header as comments, `G90 G21` (absolute, mm), one `G01`
-/// block per sample with the legs in mm and the wrist in degrees, `M30`, `%`. Each block is
-/// one controller period; the period belongs in the header.
+/// The most samples one block takes: bounds the merge's work by O(samples x this).
+const MAX_SAMPLES_PER_BLOCK: usize = 200;
+
+/// A joint NC program in RS274/NGC as LinuxCNC runs it: `%`, the header as comments,
+/// `G21 G90 G64 G93` (mm, absolute, blending, inverse-time feed), then one `G01` block per
+/// merged run of samples with the legs in mm, the wrist in degrees (C unwrapped) and
+/// `F` = 60 / the block's seconds, a `G04 P<seconds>` wherever the joints stand still (a
+/// controller drops a zero-length move and its time with it), `G94`, `M30`, `%`. The first
+/// sample is where the program starts (the joints must be there, e.g. homed there); the
+/// blocks' times add up to the trajectory's duration.
 ///
 /// ```
 /// use trimule::formats::{ProgramSettings, write_joint_program};
 /// use trimule::robot::Joints;
-/// let joints = [Joints { q1: 700.0, q2: 690.5, q3: 690.5, theta4: std::f64::consts::FRAC_PI_2, theta5: -0.1 }];
-/// let program = write_joint_program(&joints, &ProgramSettings::default());
-/// assert!(program.contains("N10 G01 U700.0000 V690.5000 W690.5000 C90.00000 A-5.72958\n"));
+/// let j = |q1| Joints { q1, q2: 690.5, q3: 690.5, theta4: std::f64::consts::FRAC_PI_2, theta5: -0.1 };
+/// let samples = [(0.0, j(700.0)), (0.01, j(700.5)), (0.02, j(701.0)), (0.03, j(701.0))];
+/// let program = write_joint_program(&samples, &ProgramSettings::default());
+/// // The first two steps lie on one line in time: one block of 0.02 s, F = 60 / 0.02.
+/// assert!(program.contains("N10 G01 U701.0000 V690.5000 W690.5000 C90.00000 A-5.72958 F3000.000000\n"));
+/// assert!(program.contains("N20 G04 P0.010000\n"));
 /// ```
 #[must_use]
-pub fn write_joint_program(joints: &[Joints], settings: &ProgramSettings) -> String {
-    let mut out = String::with_capacity(64 * (joints.len() + settings.header.len() + 4));
+pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings) -> String {
+    let mut out = String::with_capacity(72 * (samples.len() + settings.header.len() + 6));
     out.push_str("%\n");
     for line in &settings.header {
         let clean: String = line
@@ -62,51 +79,131 @@ pub fn write_joint_program(joints: &[Joints], settings: &ProgramSettings) -> Str
             .collect();
         let _ = writeln!(out, "({clean})");
     }
-    out.push_str("G90 G21\n");
+    out.push_str("G21 G90 G64 G93\n");
     let w = &settings.words;
     let (ld, ad) = (settings.leg_decimals, settings.angle_decimals);
+    let values: Vec<[f64; 5]> = samples.iter().map(|(_, j)| rounded(j, ld, ad)).collect();
+    let times: Vec<f64> = samples.iter().map(|(t, _)| *t).collect();
     let mut number = settings.block_numbers;
-    for j in joints {
+    for (start, end) in blocks(&times, &values, settings.merge_tolerance) {
         if let Some((n, step)) = number.as_mut() {
             let _ = write!(out, "N{n} ");
             *n += *step;
         }
-        let _ = writeln!(
-            out,
-            "G01 {}{:.ld$} {}{:.ld$} {}{:.ld$} {}{:.ad$} {}{:.ad$}",
-            w[0],
-            j.q1,
-            w[1],
-            j.q2,
-            w[2],
-            j.q3,
-            w[3],
-            j.theta4.to_degrees(),
-            w[4],
-            j.theta5.to_degrees(),
-        );
+        let seconds = times[end] - times[start];
+        let q = &values[end];
+        if values[start] == *q {
+            let _ = writeln!(out, "G04 P{seconds:.6}");
+        } else {
+            let _ = writeln!(
+                out,
+                "G01 {}{:.ld$} {}{:.ld$} {}{:.ld$} {}{:.ad$} {}{:.ad$} F{:.6}",
+                w[0],
+                q[0],
+                w[1],
+                q[1],
+                w[2],
+                q[2],
+                w[3],
+                q[3],
+                w[4],
+                q[4],
+                60.0 / seconds,
+            );
+        }
     }
-    out.push_str("M30\n%\n");
+    out.push_str("G94\nM30\n%\n");
     out
 }
 
+/// A sample's values as the program writes them: legs (mm) and wrist (degrees) rounded to
+/// their decimals, so that merging and the standstill test see what the controller reads.
+fn rounded(j: &Joints, leg_decimals: usize, angle_decimals: usize) -> [f64; 5] {
+    let round = |x: f64, d: usize| {
+        let scale = 10f64.powi(i32::try_from(d).unwrap_or(i32::MAX));
+        (x * scale).round() / scale
+    };
+    [
+        round(j.q1, leg_decimals),
+        round(j.q2, leg_decimals),
+        round(j.q3, leg_decimals),
+        round(j.theta4.to_degrees(), angle_decimals),
+        round(j.theta5.to_degrees(), angle_decimals),
+    ]
+}
+
+/// The program's blocks as (first, last) sample indices, one per sample at a tolerance of
+/// 0; else a standstill runs while the values repeat; a move grows while every sample inside lies within `tolerance` of the time-linear
+/// interpolation between its ends, it never ends where it began, and it takes at most
+/// [`MAX_SAMPLES_PER_BLOCK`] samples.
+fn blocks(times: &[f64], values: &[[f64; 5]], tolerance: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 1 < values.len() {
+        let mut end = i + 1;
+        if tolerance <= 0.0 {
+            // One block per sample.
+        } else if values[end] == values[i] {
+            while end + 1 < values.len() && values[end + 1] == values[i] {
+                end += 1;
+            }
+        } else {
+            while end + 1 < values.len()
+                && end + 1 - i <= MAX_SAMPLES_PER_BLOCK
+                && values[end + 1] != values[i]
+                && (i + 1..=end).all(|k| near_line(times, values, i, end + 1, k, tolerance))
+            {
+                end += 1;
+            }
+        }
+        out.push((i, end));
+        i = end;
+    }
+    out
+}
+
+/// Whether sample `k` lies within `tolerance` of the time-linear interpolation from sample
+/// `a` to sample `b`, joint by joint.
+fn near_line(
+    times: &[f64],
+    values: &[[f64; 5]],
+    a: usize,
+    b: usize,
+    k: usize,
+    tolerance: f64,
+) -> bool {
+    let f = (times[k] - times[a]) / (times[b] - times[a]);
+    (0..5).all(|d| {
+        let line = values[a][d] + f * (values[b][d] - values[a][d]);
+        (line - values[k][d]).abs() <= tolerance
+    })
+}
+
 /// Reads back a joint program written by [`write_joint_program`] with the same address
-/// words: every `G01` block's five values, wrist angles back in radians.
+/// words: the end of every `G01` block as (seconds from the program's start, joints), wrist
+/// angles back in radians; `G04` dwells add their time. Times come from the inverse-time
+/// `F` words (60 / F seconds a block).
 ///
 /// # Errors
-/// [`ParseError`] naming the line of a block with a missing, repeated or unreadable word.
+/// [`ParseError`] naming the line of a block with a missing, repeated or unreadable word, or
+/// a block without a positive `F`.
 ///
 /// ```
 /// use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
 /// use trimule::robot::Joints;
-/// let joints = [Joints { q1: 700.0, q2: 690.5, q3: 690.5, theta4: 1.0, theta5: -0.1 }];
+/// let a = Joints { q1: 700.0, q2: 690.5, q3: 690.5, theta4: 1.0, theta5: -0.1 };
+/// let b = Joints { q1: 701.0, ..a };
 /// let settings = ProgramSettings::default();
-/// let back = parse_joint_program(&write_joint_program(&joints, &settings), &settings.words)?;
-/// assert!((back[0].theta4 - 1.0).abs() < 1e-6);
+/// let back = parse_joint_program(&write_joint_program(&[(0.0, a), (0.5, b)], &settings), &settings.words)?;
+/// assert!((back[0].0 - 0.5).abs() < 1e-9 && (back[0].1.q1 - 701.0).abs() < 1e-9);
 /// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
-pub fn parse_joint_program(text: &str, words: &[String; 5]) -> Result<Vec<Joints>, ParseError> {
-    let mut joints = Vec::new();
+pub fn parse_joint_program(
+    text: &str,
+    words: &[String; 5],
+) -> Result<Vec<(f64, Joints)>, ParseError> {
+    let mut blocks = Vec::new();
+    let mut time = 0.0;
     for (index, raw) in text.lines().enumerate() {
         let line = index as u64 + 1;
         let code = raw.split('(').next().unwrap_or_default().trim();
@@ -114,25 +211,39 @@ pub fn parse_joint_program(text: &str, words: &[String; 5]) -> Result<Vec<Joints
         if fields.peek().is_some_and(|f| f.starts_with('N')) {
             fields.next();
         }
-        if fields.next() != Some("G01") {
-            continue;
+        match fields.next() {
+            Some("G01") => {}
+            Some("G04") => {
+                let p = fields.next().and_then(|f| f.strip_prefix('P'));
+                time += p.and_then(|p| p.parse::<f64>().ok()).filter(|p| *p >= 0.0).ok_or_else(
+                    || ParseError::at(line, "P", "a dwell needs P<seconds>, 0 or more"),
+                )?;
+                continue;
+            }
+            _ => continue,
         }
         let mut values = [None; 5];
+        let mut feed = None;
         for field in fields {
-            let Some(k) = words.iter().position(|w| field.starts_with(w.as_str())) else {
-                return Err(ParseError::at(line, field, "unknown address word"));
-            };
-            let number = &field[words[k].len()..];
+            let (slot, name) =
+                if let Some(k) = words.iter().position(|w| field.starts_with(w.as_str())) {
+                    (Some(k), words[k].as_str())
+                } else if field.starts_with('F') {
+                    (None, "F")
+                } else {
+                    return Err(ParseError::at(line, field, "unknown address word"));
+                };
+            let number = &field[name.len()..];
             let value: f64 =
                 number.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
-                    ParseError::at(
-                        line,
-                        words[k].clone(),
-                        format!("expected a number, found \"{number}\""),
-                    )
+                    ParseError::at(line, name, format!("expected a number, found \"{number}\""))
                 })?;
-            if values[k].replace(value).is_some() {
-                return Err(ParseError::at(line, words[k].clone(), "word given twice"));
+            let cell = match slot {
+                Some(k) => &mut values[k],
+                None => &mut feed,
+            };
+            if cell.replace(value).is_some() {
+                return Err(ParseError::at(line, name, "word given twice"));
             }
         }
         let mut q = [0.0; 5];
@@ -141,15 +252,22 @@ pub fn parse_joint_program(text: &str, words: &[String; 5]) -> Result<Vec<Joints
                 ParseError::at(line, words[k].clone(), "word missing from the block")
             })?;
         }
-        joints.push(Joints {
-            q1: q[0],
-            q2: q[1],
-            q3: q[2],
-            theta4: q[3].to_radians(),
-            theta5: q[4].to_radians(),
-        });
+        let feed = feed
+            .filter(|f| *f > 0.0)
+            .ok_or_else(|| ParseError::at(line, "F", "an inverse-time block needs F above 0"))?;
+        time += 60.0 / feed;
+        blocks.push((
+            time,
+            Joints {
+                q1: q[0],
+                q2: q[1],
+                q3: q[2],
+                theta4: q[3].to_radians(),
+                theta5: q[4].to_radians(),
+            },
+        ));
     }
-    Ok(joints)
+    Ok(blocks)
 }
 
 /// A sampled joint trajectory as CSV: `t,q1,q2,q3,theta4,theta5` (s, mm, rad), full precision.

@@ -1,14 +1,16 @@
 //! Files in and out: NX CLSF / APT cutter-location text (parsed, viewed as a program, and
 //! rewritten byte for byte), CSV tool paths and numeric tables (and NumPy `.npy` for
-//! batches), and joint programs and trajectories. Parsing and formatting only: no file system access.
+//! batches), joint programs and trajectories, and LinuxCNC configurations. Parsing and
+//! formatting only: no file system access.
 //!
-//! Uses [`crate::robot`] (joints) only.
+//! Uses [`crate::robot`] (joints, limits, the TriMule's stroke) only.
 
 mod cl_csv;
 mod cl_program;
 mod clsf;
 mod error;
 mod joint_program;
+mod linuxcnc;
 mod npy;
 mod numeric_csv;
 mod nurbs;
@@ -24,6 +26,7 @@ pub use error::ParseError;
 pub use joint_program::{
     ProgramSettings, parse_joint_program, write_joint_program, write_trajectory_csv,
 };
+pub use linuxcnc::{LinuxcncConfig, LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};
 pub use npy::{npy_header, push_npy_rows, read_npy, write_npy};
 pub use numeric_csv::{
     Columns, NumericRow, push_csv_header, push_csv_rows, push_number, read_columns,

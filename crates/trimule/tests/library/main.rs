@@ -13,6 +13,7 @@ mod clsf_records;
 mod clsf_writer;
 mod crossings;
 mod kinematics;
+mod linuxcnc;
 mod motion;
 mod path;
 mod safety;

@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 use nalgebra::{Unit, Vector3};
+use proptest::prelude::*;
 use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
 use trimule::motion::{
     ArcLength, FeedProfile, LimitKind, Trapezoid, check_joint_limits, joint_trajectory,
@@ -200,22 +201,103 @@ fn joint_program_snapshot_and_read_back() {
             theta5: -0.115_384_1,
         },
         Joints { q1: 846.1, q2: 687.0, q3: 687.2, theta4: 3.0, theta5: -0.115 },
+        Joints { q1: 846.1, q2: 687.0, q3: 687.2, theta4: 3.0, theta5: -0.115 },
     ];
+    let samples = [(0.0, joints[0]), (0.01, joints[1]), (0.03, joints[2])];
     let settings = ProgramSettings {
         header: vec!["trimule test (a header line)".into(), "period 10 ms".into()],
         ..ProgramSettings::default()
     };
-    let program = write_joint_program(&joints, &settings);
+    let program = write_joint_program(&samples, &settings);
     insta::assert_snapshot!(program);
     let back = parse_joint_program(&program, &settings.words).unwrap();
-    assert_eq!(back.len(), 2);
-    for (a, b) in joints.iter().zip(&back) {
-        for (x, y) in a.to_array().iter().zip(b.to_array()) {
-            assert!((x - y).abs() < 1e-4, "{x} vs {y}");
+    assert_eq!(back.len(), 1, "the standstill is a dwell, not a move");
+    assert!((back[0].0 - 0.01).abs() < 1e-9);
+    for (x, y) in joints[1].to_array().iter().zip(back[0].1.to_array()) {
+        assert!((x - y).abs() < 1e-4, "{x} vs {y}");
+    }
+    let err = parse_joint_program("G01 U1 V2 W3 C4 F6000\n", &settings.words).unwrap_err();
+    assert_eq!(err.to_string(), "line 1, column A: word missing from the block");
+    let err = parse_joint_program("G01 U1 V2 W3 C4 A5\n", &settings.words).unwrap_err();
+    assert_eq!(err.to_string(), "line 1, column F: an inverse-time block needs F above 0");
+}
+
+/// A wandering joint motion: smooth stretches, standstills and steps, on a 10 ms grid.
+fn wandering_motion() -> impl Strategy<Value = Vec<(f64, Joints)>> {
+    proptest::collection::vec((-2.0f64..2.0, 0u8..4), 2..120).prop_map(|steps| {
+        let mut q = [800.0, 700.0, 700.0, 0.5, 0.1];
+        let mut v = [0.0; 5];
+        let mut out = vec![(0.0, Joints::from_array(q))];
+        for (k, (kick, kind)) in steps.into_iter().enumerate() {
+            match kind {
+                0 => {} // standstill: nothing moves
+                1 => v = [kick, -kick, 0.5 * kick, 0.01 * kick, -0.004 * kick],
+                _ => {
+                    for (x, dv) in v.iter_mut().zip([0.1, 0.05, -0.1, 0.001, 0.0005]) {
+                        *x += kick * dv;
+                    }
+                }
+            }
+            if kind != 0 {
+                for (x, dx) in q.iter_mut().zip(v) {
+                    *x += dx;
+                }
+            }
+            out.push(((k + 1) as f64 * 0.01, Joints::from_array(q)));
+        }
+        out
+    })
+}
+
+proptest! {
+    #[test]
+    fn merged_program_keeps_every_sample_and_the_time(
+        samples in wandering_motion(),
+        tolerance in prop_oneof![Just(0.0), 0.0005f64..0.05],
+    ) {
+        let settings = ProgramSettings { merge_tolerance: tolerance, ..ProgramSettings::default() };
+        let program = write_joint_program(&samples, &settings);
+        let back = parse_joint_program(&program, &settings.words).unwrap();
+        let total = samples.last().unwrap().0;
+        // Every block ends on a sample, at that sample's time.
+        let degrees = |j: &Joints| {
+            let q = j.to_array();
+            [q[0], q[1], q[2], q[3].to_degrees(), q[4].to_degrees()]
+        };
+        let mut knots = vec![(0.0, degrees(&samples[0].1))];
+        let mut t_prog = 0.0;
+        let mut moves = back.iter();
+        for line in program.lines().filter(|l| l.contains(" G01 ") || l.contains(" G04 ")) {
+            if let Some((_, p)) = line.split_once("G04 P") {
+                t_prog += p.parse::<f64>().unwrap();
+                let last = knots.last().unwrap().1;
+                knots.push((t_prog, last));
+            } else {
+                let q = degrees(&moves.next().unwrap().1);
+                t_prog += 60.0 / line.rsplit_once('F').unwrap().1.parse::<f64>().unwrap();
+                knots.push((t_prog, q));
+            }
+        }
+        // The blocks' times, dwells included, add up to the trajectory's.
+        prop_assert!((t_prog - total).abs() < 1e-6, "{t_prog} vs {total}");
+        // Every sample lies within the tolerance (plus the program's rounding) of the
+        // time-linear interpolation between the knots around it.
+        let slack = tolerance + 1e-4;
+        for (t, j) in &samples {
+            let q = degrees(j);
+            let i = knots.iter().rposition(|k| k.0 <= t + 1e-6).unwrap();
+            let (a, b) = (knots[i], knots[(i + 1).min(knots.len() - 1)]);
+            let f = if b.0 > a.0 { ((t - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { 0.0 };
+            for (d, x) in q.iter().enumerate() {
+                let line = a.1[d] + f * (b.1[d] - a.1[d]);
+                prop_assert!((line - x).abs() <= slack, "t {t} joint {d}: {line} vs {x}");
+            }
+        }
+        if tolerance == 0.0 {
+            // One block per sample.
+            prop_assert_eq!(knots.len(), samples.len());
         }
     }
-    let err = parse_joint_program("G01 U1 V2 W3 C4\n", &settings.words).unwrap_err();
-    assert_eq!(err.to_string(), "line 1, column A: word missing from the block");
 }
 
 #[test]

@@ -17,7 +17,7 @@ use trimule::path::CorrectionSettings;
 
 use super::cam::Rotation;
 use crate::global::Global;
-use crate::io::{Outputs, robot_config, stage_motion, write_stdout};
+use crate::io::{MotionArgs, Outputs, robot_config, stage_motion, write_stdout};
 use crate::options;
 use crate::progress::Steps;
 
@@ -70,12 +70,9 @@ pub(crate) struct Args {
     /// [1e-5, 0.1] and no longer than --period.
     #[arg(long, default_value_t = 0.001, value_name = "S")]
     sim_period: f64,
-    /// Write the corrected path's joint trajectory as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
-    #[arg(long, value_name = "FILE")]
-    trajectory: Option<PathBuf>,
-    /// Write the corrected path's joint NC program (G01 blocks, legs in mm, C and A in degrees).
-    #[arg(long, value_name = "FILE")]
-    program: Option<PathBuf>,
+    /// The corrected path's joint motion: --program, --trajectory, --linuxcnc.
+    #[command(flatten)]
+    motion: MotionArgs,
     /// Which motion --trajectory and --program write: the feed scheduled within the joint
     /// limits (which the machine can follow) or the paper's constant feed.
     #[arg(long, value_enum, default_value_t = FeedMode::Scheduled)]
@@ -207,14 +204,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         "joint program of the paper's Section 4 arc, corrected".to_owned(),
         format!("one block every {} s; {feed}, acceleration {} mm/s^2", args.period, args.accel),
     ];
-    stage_motion(
-        &mut outputs,
-        args.trajectory.as_ref(),
-        args.program.as_ref(),
-        &samples,
-        about,
-        &config,
-    )?;
+    stage_motion(&mut outputs, &args.motion, &samples, about, &config, args.period)?;
     outputs.commit()?;
     let text = match args.format {
         PaperFormat::Table => table::table(&results, args.tool_radius),

@@ -1,0 +1,71 @@
+//! The LinuxCNC configuration: every number of the INI file recomputed from the limits, the
+//! stroke and the start it was written from.
+
+use std::collections::HashMap;
+
+use trimule::formats::{LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};
+use trimule::robot::trimule::Stroke;
+use trimule::robot::{JointLimits, Joints};
+
+/// The INI file's `[SECTION] KEY = value` entries (the first of each key).
+fn ini(text: &str) -> HashMap<(String, String), String> {
+    let mut out = HashMap::new();
+    let mut section = String::new();
+    for line in text.lines().map(str::trim).filter(|l| !l.starts_with('#') && !l.is_empty()) {
+        if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            section = name.to_owned();
+        } else if let Some((k, v)) = line.split_once('=') {
+            out.entry((section.clone(), k.trim().to_owned()))
+                .or_insert_with(|| v.trim().to_owned());
+        }
+    }
+    out
+}
+
+#[test]
+fn the_ini_carries_the_limits_stroke_start_and_planner_factor() {
+    let limits = JointLimits {
+        speed: [200.0, 210.0, 220.0, 1.1, 0.9],
+        accel: [1500.0, 1600.0, 1700.0, 6.0, 5.0],
+    };
+    let stroke = Stroke { leg_min: 600.0, leg_max: 1200.0 };
+    let start = Joints { q1: 800.0, q2: 810.0, q3: 820.0, theta4: -7.0, theta5: 0.3 };
+    let settings = LinuxcncSettings { shortest_block: 0.02, ..LinuxcncSettings::default() };
+    let config = write_linuxcnc_config(&limits, &stroke, &start, &settings);
+    let ini = ini(&config.ini);
+    let get = |s: &str, k: &str| -> f64 {
+        ini.get(&(s.to_owned(), k.to_owned()))
+            .unwrap_or_else(|| panic!("[{s}] {k}"))
+            .parse()
+            .unwrap()
+    };
+    // The C axis binds here: 2 x 1.1 / (6 x 0.02) = 18.33, times 1.8, rounded up.
+    let k = planner_accel_factor(&limits, 0.02);
+    assert_eq!(k, (1.8f64 * 2.0 * 1.1 / (6.0 * 0.02)).ceil());
+    let start = start.to_array();
+    for (j, letter) in ["U", "V", "W", "C", "A"].iter().enumerate() {
+        let unit = |x: f64| if j < 3 { x } else { x.to_degrees() };
+        let (axis, joint) = (format!("AXIS_{letter}"), format!("JOINT_{j}"));
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * (1.0 + b.abs());
+        assert!(close(get(&axis, "MAX_VELOCITY"), unit(limits.speed[j])), "{axis}");
+        assert!(close(get(&joint, "MAX_VELOCITY"), unit(limits.speed[j])), "{joint}");
+        assert!(close(get(&joint, "MAX_ACCELERATION"), unit(limits.accel[j])), "{joint}");
+        assert!(close(get(&axis, "MAX_ACCELERATION"), k * unit(limits.accel[j])), "{axis}");
+        assert!(close(get(&joint, "HOME"), unit(start[j])), "{joint}");
+        assert!(close(get(&joint, "HOME_OFFSET"), unit(start[j])), "{joint}");
+        if j < 3 {
+            assert_eq!(get(&joint, "MIN_LIMIT"), 600.0);
+            assert_eq!(get(&axis, "MAX_LIMIT"), 1200.0);
+        }
+    }
+    assert!((get("TRAJ", "MAX_LINEAR_VELOCITY") - 3f64.sqrt() * 220.0).abs() < 1e-5);
+    assert_eq!(get("EMCMOT", "SERVO_PERIOD"), 1e6);
+    // The HAL file wires all five joints through the playback mux.
+    for j in 0..5 {
+        assert!(
+            config
+                .hal
+                .contains(&format!("net j{j}-drive j{j}-motor.out => joint.{j}.motor-pos-fb\n"))
+        );
+    }
+}
