@@ -66,7 +66,8 @@ pub fn planner_accel_factor(limits: &JointLimits, shortest_block: f64) -> f64 {
     let need = (0..5)
         .map(|j| 2.0 * limits.speed[j] / (limits.accel[j] * shortest_block))
         .fold(1.0, f64::max);
-    (1.8 * need).ceil()
+    // (Less a hair, so that 1.8 x 33.333... = 60.000...01 stays 60.)
+    (1.8 * need - 1e-9).ceil()
 }
 
 /// The configuration: trivkins with joints 0-4 on axes U V W C A (legs in mm, wrist in

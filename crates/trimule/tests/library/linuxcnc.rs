@@ -39,9 +39,11 @@ fn the_ini_carries_the_limits_stroke_start_and_planner_factor() {
             .parse()
             .unwrap()
     };
-    // The C axis binds here: 2 x 1.1 / (6 x 0.02) = 18.33, times 1.8, rounded up.
+    // The C axis binds here: 2 x 1.1 / (6 x 0.02) = 18.33..., times 1.8 = 33 exactly (which
+    // floating point makes 33.000...01: it must not round up to 34).
     let k = planner_accel_factor(&limits, 0.02);
-    assert_eq!(k, (1.8f64 * 2.0 * 1.1 / (6.0 * 0.02)).ceil());
+    assert_eq!(k, 33.0);
+    assert_eq!(planner_accel_factor(&limits, 0.021), (1.8f64 * 2.0 * 1.1 / (6.0 * 0.021)).ceil());
     let start = start.to_array();
     for (j, letter) in ["U", "V", "W", "C", "A"].iter().enumerate() {
         let unit = |x: f64| if j < 3 { x } else { x.to_degrees() };
