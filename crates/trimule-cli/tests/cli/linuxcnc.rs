@@ -1,12 +1,18 @@
 //! The joint programs `paper` and `plan` write, run in LinuxCNC 2.9's headless simulation
 //! by the harness in `tests/linuxcnc/` (docs/linuxcnc.md): with the configuration
-//! `--linuxcnc` writes, LinuxCNC must run each program without an error, in the planned time
-//! within 3 %, on the planned joint path within 0.01 mm and 0.01 degree, and replay the
-//! schedule sampled at the servo period exactly. Skipped, saying why, where LinuxCNC (Debian's
-//! `linuxcnc-uspace`) is not installed.
+//! `--linuxcnc` writes, LinuxCNC must run each program without an error, in the cycle time
+//! trimule reports within 3 %, on the planned joint path within 0.01 mm and 0.01 degree, with
+//! its tool tip (forward kinematics of LinuxCNC's commanded joints) within the plan's own
+//! simulated deviation of the path; and replay the schedule sampled at the servo period
+//! within 0.01 mm and 0.01 degree at the same times. Skipped, saying why, where LinuxCNC
+//! (Debian's `linuxcnc-uspace`) is not installed.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use nalgebra::Vector3;
+use trimule::robot::Joints;
+use trimule::{Robot as _, TriMule};
 
 use crate::trimule;
 
@@ -41,7 +47,7 @@ fn run(config: &Path, out: &Path, job: &[&str], trajectory: &Path) -> Option<ser
     Some(serde_json::from_str(&stdout).unwrap())
 }
 
-fn joints(v: &serde_json::Value, key: &str) -> Vec<f64> {
+fn numbers(v: &serde_json::Value, key: &str) -> Vec<f64> {
     v[key]
         .as_array()
         .unwrap_or_else(|| panic!("no {key} in {v}"))
@@ -50,46 +56,208 @@ fn joints(v: &serde_json::Value, key: &str) -> Vec<f64> {
         .collect()
 }
 
-/// Plans one case with `args` (a `paper` or `plan` command line without its outputs), runs
-/// its program in LinuxCNC and checks the run.
-fn check_program(dir: &Path, name: &str, args: &[&str]) -> bool {
+/// What trimule reported for the program it wrote.
+struct Planned {
+    /// The cycle time, s.
+    cycle_time_s: f64,
+    /// The cutting stretches, s from the start: where the path is programmed.
+    cuts: Vec<(f64, f64)>,
+    /// The largest simulated tip deviation of the plan (1 ms machining simulation), mm.
+    deviation_mm: f64,
+}
+
+/// The paper's figures from `paper --format json`: the scheduled motion it writes.
+fn paper_figures(v: &serde_json::Value) -> Planned {
+    let s = &v["scheduled"];
+    let cycle_time_s = s["cycle_time_s"].as_f64().unwrap();
+    Planned {
+        cycle_time_s,
+        cuts: vec![(0.0, cycle_time_s)],
+        deviation_mm: s["max_deviation_mm"].as_f64().unwrap(),
+    }
+}
+
+/// A file's figures from `plan --simulate --format json`.
+fn plan_figures(v: &serde_json::Value) -> Planned {
+    let moves = v["moves"].as_array().unwrap();
+    Planned {
+        cycle_time_s: v["cycle_time_s"].as_f64().unwrap(),
+        cuts: moves
+            .iter()
+            .map(|m| (m["start_s"].as_f64().unwrap(), m["end_s"].as_f64().unwrap()))
+            .collect(),
+        deviation_mm: moves
+            .iter()
+            .map(|m| m["max_deviation_mm"].as_f64().unwrap())
+            .fold(0.0, f64::max),
+    }
+}
+
+/// Tool tips by forward kinematics, each row solved from the previous one's passive limb.
+fn tips(joints: &[Joints]) -> Vec<Vector3<f64>> {
+    let robot = TriMule::default();
+    let mut seed = robot.home();
+    joints
+        .iter()
+        .map(|q| {
+            let fk = robot.forward(q, &seed).unwrap();
+            seed = fk.passive;
+            fk.pose.tip()
+        })
+        .collect()
+}
+
+/// Rows of a CSV of numbers after its header.
+fn rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+fn distance_to_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let den = ab.norm_squared();
+    let f = if den == 0.0 { 0.0 } else { ((p - a).dot(&ab) / den).clamp(0.0, 1.0) };
+    (p - (a + f * ab)).norm()
+}
+
+/// The tool-tip deviation of LinuxCNC's commanded joints (`joints.csv` of the run, one row
+/// per servo period from the sample before the first move, aligned with the trajectory's
+/// start) inside the cutting stretches `cuts`, from the path: the distance of each tip to the
+/// polyline through the tips of `reference`, the same path planned at 1 ms (each of its
+/// samples is the inverse kinematics of a path point), searched within 0.5 s of the aligned
+/// time; and the polyline's own distance from the path, bounded by the largest sagitta of
+/// three consecutive reference tips (the part of their second difference across the chord).
+fn tip_deviation(run_dir: &Path, reference: &str, period: f64, cuts: &[(f64, f64)]) -> (f64, f64) {
+    let reference = rows(reference);
+    let path = tips(
+        &reference
+            .iter()
+            .map(|r| Joints::from_array(std::array::from_fn(|k| r[k + 1])))
+            .collect::<Vec<_>>(),
+    );
+    let (t0, dt) = (reference[0][0], reference[1][0] - reference[0][0]);
+    let in_cut = |t: f64| cuts.iter().any(|(a, b)| (*a..=*b).contains(&t));
+    let linuxcnc = rows(&std::fs::read_to_string(run_dir.join("joints.csv")).unwrap());
+    let linuxcnc_tips = tips(
+        &linuxcnc
+            .iter()
+            .map(|r| Joints::from_array(std::array::from_fn(|k| r[k])))
+            .collect::<Vec<_>>(),
+    );
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let window = (0.5 / dt).round() as usize;
+    let mut deviation = 0.0_f64;
+    for (i, p) in linuxcnc_tips.iter().enumerate() {
+        #[allow(clippy::cast_precision_loss)]
+        let t = t0 + i as f64 * period;
+        if !in_cut(t) {
+            continue;
+        }
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let k = ((t - t0) / dt).round() as usize;
+        let nearest = (k.saturating_sub(window)..(k + window).min(path.len() - 1))
+            .map(|s| distance_to_segment(p, &path[s], &path[s + 1]))
+            .fold(f64::INFINITY, f64::min);
+        deviation = deviation.max(nearest);
+    }
+    let sagitta = path
+        .windows(3)
+        .zip(&reference[1..])
+        .filter(|(_, r)| in_cut(r[0]))
+        .map(|(w, _)| {
+            let (second, chord) = (w[0] - 2.0 * w[1] + w[2], w[2] - w[0]);
+            let across = if chord.norm() > 0.0 {
+                let e = chord.normalize();
+                second - second.dot(&e) * e
+            } else {
+                second
+            };
+            across.norm() / 8.0
+        })
+        .fold(0.0, f64::max);
+    (deviation, sagitta)
+}
+
+/// Plans one case with `args` (a `paper` or `plan` command line without its outputs, whose
+/// JSON `figures` reads), runs its program in LinuxCNC and checks the run.
+fn check_program(
+    dir: &Path,
+    name: &str,
+    args: &[&str],
+    figures: fn(&serde_json::Value) -> Planned,
+) -> bool {
     let (program, trajectory, config) =
         (dir.join(format!("{name}.ngc")), dir.join(format!("{name}.csv")), dir.join(name));
-    trimule()
+    let output = trimule()
         .args(args)
-        .arg("--program")
+        .args(["--format", "json", "--program"])
         .arg(&program)
         .arg("--trajectory")
         .arg(&trajectory)
         .arg("--linuxcnc")
         .arg(&config)
         .assert()
-        .success();
-    let Some(v) = run(
-        &config,
-        &dir.join(format!("{name}-run")),
-        &["--program", program.to_str().unwrap()],
-        &trajectory,
-    ) else {
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let summary: serde_json::Value = serde_json::from_slice(&output).unwrap();
+    let planned = figures(&summary);
+    // The same path at 1 ms, for its points: at 1 ms more samples may be over a limit by
+    // finite differences (exit 3), which does not move the path.
+    let reference = dir.join(format!("{name}-1ms.csv"));
+    let output = trimule()
+        .args(args)
+        .args(["--period", "0.001", "--format", "json", "--trajectory"])
+        .arg(&reference)
+        .arg("--linuxcnc")
+        .arg(dir.join(format!("{name}-1ms")))
+        .output()
+        .unwrap();
+    assert!(matches!(output.status.code(), Some(0 | 3)), "{output:?}");
+    let at_1ms: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(at_1ms["placement"], summary["placement"], "{name}: the 1 ms path is placed alike");
+    let run_dir = dir.join(format!("{name}-run"));
+    let Some(v) = run(&config, &run_dir, &["--program", program.to_str().unwrap()], &trajectory)
+    else {
         return false;
     };
-    let blocks =
-        std::fs::read_to_string(&program).unwrap().lines().filter(|l| l.contains(" G0")).count();
+    let program_text = std::fs::read_to_string(&program).unwrap();
+    let trajectory_text = std::fs::read_to_string(&trajectory).unwrap();
+    let blocks = crate::assert_program_follows(&program_text, &trajectory_text)
+        + program_text.lines().filter(|l| l.contains(" G04 ")).count();
+    let run_time = v["run_time_s"].as_f64().unwrap();
+    let ratio = run_time / planned.cycle_time_s;
+    let (tip, sagitta) = tip_deviation(
+        &run_dir,
+        &std::fs::read_to_string(&reference).unwrap(),
+        v["servo_period_s"].as_f64().unwrap(),
+        &planned.cuts,
+    );
     eprintln!(
-        "{name}: {blocks} blocks, planned {} s, LinuxCNC {} s, ratio {}, path deviation {:?}, joint difference at the same time {:?}",
-        v["planned_time_s"],
-        v["run_time_s"],
-        v["time_ratio"],
+        "{name}: {blocks} blocks, planned {} s, LinuxCNC {run_time} s, ratio {ratio:.5}, path \
+         deviation {:?}, joint difference at the same time {:?}, tip deviation by FK {tip:.5} mm \
+         (+ {sagitta:.5} mm polyline) against the plan's {:.5} mm",
+        planned.cycle_time_s,
         v["largest_path_deviation"],
-        v["largest_joint_difference"]
+        v["largest_joint_difference"],
+        planned.deviation_mm
     );
     assert_eq!(v["ok"], true, "{name}: {v}");
     assert_eq!(v["errors"].as_array().map(Vec::len), Some(0), "{name}: {v}");
-    let ratio = v["time_ratio"].as_f64().unwrap();
     assert!((ratio - 1.0).abs() <= 0.03, "{name}: LinuxCNC took {ratio} times the planned time");
-    for (k, d) in joints(&v, "largest_path_deviation").iter().enumerate() {
+    for (k, d) in numbers(&v, "largest_path_deviation").iter().enumerate() {
         assert!(*d <= 0.01, "{name}: joint {k} leaves the planned path by {d}");
     }
+    assert!(
+        tip + sagitta <= planned.deviation_mm,
+        "{name}: LinuxCNC's tool tip leaves the path by up to {tip} + {sagitta} mm, the plan \
+         by {} mm",
+        planned.deviation_mm
+    );
     true
 }
 
@@ -102,7 +270,7 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("linuxcnc");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    if !check_program(&dir, "paper", &["paper", "-q"]) {
+    if !check_program(&dir, "paper", &["paper", "-q"], paper_figures) {
         return;
     }
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
@@ -114,18 +282,17 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
             continue;
         }
         let name = file.trim_end_matches(".txt");
-        check_program(&dir, name, &["plan", "-q", path.to_str().unwrap()]);
+        check_program(
+            &dir,
+            name,
+            &["plan", "-q", "--simulate", path.to_str().unwrap()],
+            plan_figures,
+        );
     }
 
     // The playback: the paper's schedule sampled at the servo period, through streamer.0.
+    // check_program wrote it as the paper's reference path.
     let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
-    trimule()
-        .args(["paper", "-q", "--period", "0.001", "--trajectory"])
-        .arg(&trajectory)
-        .arg("--linuxcnc")
-        .arg(&config)
-        .assert()
-        .success();
     let v = run(
         &config,
         &dir.join("paper-playback"),
@@ -139,7 +306,7 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
     );
     assert_eq!(v["ok"], true, "{v}");
     assert!((v["time_ratio"].as_f64().unwrap() - 1.0).abs() < 1e-3, "{v}");
-    for (k, d) in joints(&v, "largest_joint_difference").iter().enumerate() {
+    for (k, d) in numbers(&v, "largest_joint_difference").iter().enumerate() {
         assert!(*d <= 0.01, "playback: joint {k} is {d} off the trajectory at the same time");
     }
 }

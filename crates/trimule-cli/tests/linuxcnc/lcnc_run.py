@@ -7,7 +7,9 @@
 CONFIG_DIR holds trimule.ini and the files it names (as `trimule linuxcnc-config` writes
 them). OUT_DIR is emptied and receives a copy of the configuration with this harness's
 display program and sampler, LinuxCNC's log, samples.txt (one line per servo period: sample
-number, the five drive commands, the program line) and result.json, which is also printed:
+number, the five drive commands, the program line), joints.csv (the commanded joints from
+the sample before the first move to the one after the last, as `trimule fk` reads them) and
+result.json, which is also printed:
 the error channel's messages, the run time measured on the samples and, with --trajectory,
 the comparison with the planned samples.
 
@@ -256,6 +258,15 @@ def peaks(rows, period, first, last):
     return vmax, amax
 
 
+def write_joints(path, rows):
+    """The commanded joints as `trimule fk` reads them (q1,q2,q3,theta4,theta5; mm, rad), one
+    row per servo period from the sample before the first move to the one after the last."""
+    with open(path, "w") as f:
+        f.write("q1,q2,q3,theta4,theta5\n")
+        for r in rows:
+            f.write(f"{r[0]!r},{r[1]!r},{r[2]!r},{math.radians(r[3])!r},{math.radians(r[4])!r}\n")
+
+
 def stream_file(path, period, out):
     """The halstreamer input for a playback: the file itself, or, for a trajectory CSV
     (t,q1,...; s, mm, rad) sampled at the servo period, its joints in mm and degrees."""
@@ -411,6 +422,7 @@ def main():
             if first is not None:
                 result["run_time_s"] = round((last - first + 1) * period, 6)
                 vmax, amax = peaks(rows, period, first, last)
+                write_joints(os.path.join(out, "joints.csv"), rows[max(first - 1, 0) : last + 2])
                 result["peak_speed"] = vmax
                 result["peak_accel"] = amax
                 if a.trajectory:

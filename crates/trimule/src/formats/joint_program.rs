@@ -15,9 +15,11 @@ pub struct ProgramSettings {
     pub words: [String; 5],
     /// Block numbers `N<start>`, `N<start + step>`, ..., or none.
     pub block_numbers: Option<(u64, u64)>,
-    /// Decimals of leg lengths (mm); 4 by default, 0.1 um.
+    /// Decimals of leg lengths (mm); 6 by default, 1 nm: the parallel mechanism's levers
+    /// turn 0.05 um of leg rounding into about 0.1 um at the tool tip, which LinuxCNC's run
+    /// of the paper's case showed beside the plan's 4.4 um deviation.
     pub leg_decimals: usize,
-    /// Decimals of wrist angles (degrees); 5 by default, about 0.2 urad.
+    /// Decimals of wrist angles (degrees); 7 by default, about 2 nrad (2 nm at a metre).
     pub angle_decimals: usize,
     /// Consecutive samples become one block while every sample between lies within this
     /// distance of the block's time-linear interpolation (mm for the legs, degrees for the
@@ -34,12 +36,37 @@ impl Default for ProgramSettings {
         Self {
             words: ["U", "V", "W", "C", "A"].map(String::from),
             block_numbers: Some((10, 10)),
-            leg_decimals: 4,
-            angle_decimals: 5,
+            leg_decimals: 6,
+            angle_decimals: 7,
             merge_tolerance: 0.001,
             header: Vec::new(),
         }
     }
+}
+
+/// The most bytes of a header comment's text on one line: LinuxCNC's interpreter reads
+/// a line into 255 bytes and refuses one that fills them ("Command too long"); 250 keeps a
+/// comment with its parentheses, or an INI comment with `# `, within that, and a pasteable
+/// placement option on one line.
+pub(super) const COMMENT_WIDTH: usize = 250;
+
+/// `text` in pieces of at most `width` bytes (`width` at least 4, a character's most),
+/// broken after the last space that keeps a piece within it, or inside a longer word.
+pub(super) fn wrapped(text: &str, width: usize) -> Vec<&str> {
+    let mut pieces = Vec::new();
+    let mut rest = text.trim_end();
+    while rest.len() > width {
+        let limit = (0..=width).rev().find(|&i| rest.is_char_boundary(i)).unwrap_or(0);
+        let cut = if rest[limit..].starts_with(' ') {
+            limit
+        } else {
+            rest[..limit].rfind(' ').filter(|&i| i > 0).unwrap_or(limit)
+        };
+        pieces.push(rest[..cut].trim_end());
+        rest = rest[cut..].trim_start();
+    }
+    pieces.push(rest);
+    pieces
 }
 
 /// The most samples one block takes: bounds the merge's work by O(samples x this).
@@ -60,7 +87,7 @@ const MAX_SAMPLES_PER_BLOCK: usize = 200;
 /// let samples = [(0.0, j(700.0)), (0.01, j(700.5)), (0.02, j(701.0)), (0.03, j(701.0))];
 /// let program = write_joint_program(&samples, &ProgramSettings::default());
 /// // The first two steps lie on one line in time: one block of 0.02 s, F = 60 / 0.02.
-/// assert!(program.contains("N10 G01 U701.0000 V690.5000 W690.5000 C90.00000 A-5.72958 F3000.000000\n"));
+/// assert!(program.contains("N10 G01 U701.000000 V690.500000 W690.500000 C90.0000000 A-5.7295780 F3000.000000\n"));
 /// assert!(program.contains("N20 G04 P0.010000\n"));
 /// ```
 #[must_use]
@@ -77,7 +104,9 @@ pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings
                 c => c,
             })
             .collect();
-        let _ = writeln!(out, "({clean})");
+        for piece in wrapped(&clean, COMMENT_WIDTH) {
+            let _ = writeln!(out, "({piece})");
+        }
     }
     out.push_str("G21 G90 G64 G93\n");
     let w = &settings.words;

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use crate::formats::joint_program::{COMMENT_WIDTH, wrapped};
 use crate::robot::trimule::Stroke;
 use crate::robot::{JointLimits, Joints};
 
@@ -113,7 +114,9 @@ pub fn write_linuxcnc_config(
     let _ =
         writeln!(w, "# LinuxCNC 2.9 configuration of the TriMule's joints, written by trimule.");
     for line in &settings.header {
-        let _ = writeln!(w, "# {}", line.replace(['\n', '\r'], " "));
+        for piece in wrapped(&line.replace(['\n', '\r'], " "), COMMENT_WIDTH) {
+            let _ = writeln!(w, "# {piece}");
+        }
     }
     let _ = writeln!(
         w,

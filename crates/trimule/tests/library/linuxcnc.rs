@@ -3,7 +3,10 @@
 
 use std::collections::HashMap;
 
-use trimule::formats::{LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};
+use trimule::formats::{
+    LinuxcncSettings, ProgramSettings, planner_accel_factor, write_joint_program,
+    write_linuxcnc_config,
+};
 use trimule::robot::trimule::Stroke;
 use trimule::robot::{JointLimits, Joints};
 
@@ -70,4 +73,42 @@ fn the_ini_carries_the_limits_stroke_start_and_planner_factor() {
                 .contains(&format!("net j{j}-drive j{j}-motor.out => joint.{j}.motor-pos-fb\n"))
         );
     }
+}
+
+#[test]
+fn long_header_lines_are_wrapped_within_linuxcnc_line_length() {
+    // A placement comment as `plan` writes it: longer than LinuxCNC's 255 characters a line.
+    let numbers = (0..9).map(|k| format!("-0.{k}0015759225755090838")).collect::<Vec<_>>();
+    let long = format!("placement automatic: --workpiece-rotation={}", numbers.join(","));
+    let word = "x".repeat(450);
+    let header = vec![long.clone(), format!("{word} é (tail)")];
+    let start = Joints { q1: 800.0, q2: 810.0, q3: 820.0, theta4: -7.0, theta5: 0.3 };
+    let samples = [(0.0, start), (0.01, Joints { q1: 800.5, ..start })];
+    let program = write_joint_program(
+        &samples,
+        &ProgramSettings { header: header.clone(), ..ProgramSettings::default() },
+    );
+    let limits = JointLimits {
+        speed: [200.0, 200.0, 200.0, 1.0, 1.0],
+        accel: [1500.0, 1500.0, 1500.0, 6.0, 6.0],
+    };
+    let config = write_linuxcnc_config(
+        &limits,
+        &Stroke::default(),
+        &start,
+        &LinuxcncSettings { header, ..LinuxcncSettings::default() },
+    );
+    for text in [&program, &config.ini] {
+        assert!(text.lines().all(|l| l.len() < 254), "{text}");
+    }
+    // Nothing is lost: the comments put back together are the header (the placement broken
+    // at the space before its option, the long word inside itself, parentheses as brackets).
+    let comments: String = program
+        .lines()
+        .filter_map(|l| l.strip_prefix('(').and_then(|l| l.strip_suffix(')')))
+        .collect();
+    assert!(comments.contains(&long.replacen(" --", "--", 1)), "{comments}");
+    assert!(program.contains(&format!("\n(--workpiece-rotation={})\n", numbers.join(","))));
+    assert!(comments.contains(&format!("{word} é [tail]")), "{comments}");
+    assert!(program.contains(&format!("\n({})\n", &word[..250])));
 }
