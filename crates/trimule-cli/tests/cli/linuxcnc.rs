@@ -123,22 +123,65 @@ fn distance_to_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> 
     (p - (a + f * ab)).norm()
 }
 
-/// The tool-tip deviation of LinuxCNC's commanded joints (`joints.csv` of the run, one row
-/// per servo period from the sample before the first move, aligned with the trajectory's
-/// start) inside the cutting stretches `cuts`, from the path: the distance of each tip to the
-/// polyline through the tips of `reference`, the same path planned at 1 ms (each of its
-/// samples is the inverse kinematics of a path point), searched within 0.5 s of the aligned
-/// time; and the polyline's own distance from the path, bounded by the largest sagitta of
-/// three consecutive reference tips (the part of their second difference across the chord).
-fn tip_deviation(run_dir: &Path, reference: &str, period: f64, cuts: &[(f64, f64)]) -> (f64, f64) {
-    let reference = rows(reference);
-    let path = tips(
-        &reference
+/// Subdivisions of each control period in the reference path.
+const SUBDIVISIONS: usize = 10;
+
+/// The path through the planned samples' tool tips (each the inverse kinematics of a path
+/// point, so each on the path): a uniform Catmull-Rom cubic through them, evaluated
+/// `SUBDIVISIONS` times per period, with the times of those points. Between samples the
+/// cubic is within O(h^4) of the path, where a chord is within O(h^2).
+fn reference_path(trajectory: &str) -> (Vec<f64>, Vec<Vector3<f64>>) {
+    let rows = rows(trajectory);
+    let points = tips(
+        &rows
             .iter()
             .map(|r| Joints::from_array(std::array::from_fn(|k| r[k + 1])))
             .collect::<Vec<_>>(),
     );
-    let (t0, dt) = (reference[0][0], reference[1][0] - reference[0][0]);
+    let n = points.len();
+    let (mut times, mut path) = (Vec::new(), Vec::new());
+    for k in 0..n - 1 {
+        let (p0, p1, p2, p3) =
+            (points[k.saturating_sub(1)], points[k], points[k + 1], points[(k + 2).min(n - 1)]);
+        for j in 0..SUBDIVISIONS {
+            #[allow(clippy::cast_precision_loss)]
+            let s = j as f64 / SUBDIVISIONS as f64;
+            let q = 0.5
+                * (2.0 * p1
+                    + (p2 - p0) * s
+                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * (s * s)
+                    + (3.0 * p1 - p0 - 3.0 * p2 + p3) * (s * s * s));
+            times.push(rows[k][0] + s * (rows[k + 1][0] - rows[k][0]));
+            path.push(q);
+        }
+    }
+    times.push(rows[n - 1][0]);
+    path.push(points[n - 1]);
+    (times, path)
+}
+
+/// The polyline through a trajectory's tool tips, with their times.
+fn polyline(trajectory: &str) -> (Vec<f64>, Vec<Vector3<f64>>) {
+    let rows = rows(trajectory);
+    let joints: Vec<Joints> =
+        rows.iter().map(|r| Joints::from_array(std::array::from_fn(|k| r[k + 1]))).collect();
+    (rows.iter().map(|r| r[0]).collect(), tips(&joints))
+}
+
+/// The tool-tip deviation of LinuxCNC's commanded joints (`joints.csv` of the run, one row
+/// per servo period from the sample before the first move, aligned with the trajectory's
+/// start) inside the cutting stretches `cuts`, from the reference path `(times, path)`: the
+/// distance of each tip to that polyline, searched near the segment the previous tip was
+/// nearest (2 s of the reference ahead, 0.5 s back: a reference may be timed differently);
+/// and the polyline's own distance from its curve, bounded by the largest sagitta of three
+/// consecutive points (the part of their second difference across the chord).
+fn tip_deviation(
+    run_dir: &Path,
+    (times, path): &(Vec<f64>, Vec<Vector3<f64>>),
+    period: f64,
+    cuts: &[(f64, f64)],
+) -> (f64, f64) {
+    let dt = times[1] - times[0];
     let in_cut = |t: f64| cuts.iter().any(|(a, b)| (*a..=*b).contains(&t));
     let linuxcnc = rows(&std::fs::read_to_string(run_dir.join("joints.csv")).unwrap());
     let linuxcnc_tips = tips(
@@ -148,25 +191,23 @@ fn tip_deviation(run_dir: &Path, reference: &str, period: f64, cuts: &[(f64, f64
             .collect::<Vec<_>>(),
     );
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let window = (0.5 / dt).round() as usize;
-    let mut deviation = 0.0_f64;
+    let (back, ahead) = ((0.5 / dt).round() as usize, (2.0 / dt).round() as usize);
+    let (mut at, mut deviation) = (0_usize, 0.0_f64);
     for (i, p) in linuxcnc_tips.iter().enumerate() {
+        let (s, nearest) = (at.saturating_sub(back)..(at + ahead).min(path.len() - 1))
+            .map(|s| (s, distance_to_segment(p, &path[s], &path[s + 1])))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        at = s;
         #[allow(clippy::cast_precision_loss)]
-        let t = t0 + i as f64 * period;
-        if !in_cut(t) {
-            continue;
+        if in_cut(i as f64 * period) {
+            deviation = deviation.max(nearest);
         }
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let k = ((t - t0) / dt).round() as usize;
-        let nearest = (k.saturating_sub(window)..(k + window).min(path.len() - 1))
-            .map(|s| distance_to_segment(p, &path[s], &path[s + 1]))
-            .fold(f64::INFINITY, f64::min);
-        deviation = deviation.max(nearest);
     }
     let sagitta = path
         .windows(3)
-        .zip(&reference[1..])
-        .filter(|(_, r)| in_cut(r[0]))
+        .zip(&times[1..])
+        .filter(|(_, t)| in_cut(**t))
         .map(|(w, _)| {
             let (second, chord) = (w[0] - 2.0 * w[1] + w[2], w[2] - w[0]);
             let across = if chord.norm() > 0.0 {
@@ -187,6 +228,7 @@ fn check_program(
     dir: &Path,
     name: &str,
     args: &[&str],
+    fine: Option<&str>,
     figures: fn(&serde_json::Value) -> Planned,
 ) -> bool {
     let (program, trajectory, config) =
@@ -206,20 +248,6 @@ fn check_program(
         .clone();
     let summary: serde_json::Value = serde_json::from_slice(&output).unwrap();
     let planned = figures(&summary);
-    // The same path at 1 ms, for its points: at 1 ms more samples may be over a limit by
-    // finite differences (exit 3), which does not move the path.
-    let reference = dir.join(format!("{name}-1ms.csv"));
-    let output = trimule()
-        .args(args)
-        .args(["--period", "0.001", "--format", "json", "--trajectory"])
-        .arg(&reference)
-        .arg("--linuxcnc")
-        .arg(dir.join(format!("{name}-1ms")))
-        .output()
-        .unwrap();
-    assert!(matches!(output.status.code(), Some(0 | 3)), "{output:?}");
-    let at_1ms: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
-    assert_eq!(at_1ms["placement"], summary["placement"], "{name}: the 1 ms path is placed alike");
     let run_dir = dir.join(format!("{name}-run"));
     let Some(v) = run(&config, &run_dir, &["--program", program.to_str().unwrap()], &trajectory)
     else {
@@ -231,12 +259,18 @@ fn check_program(
         + program_text.lines().filter(|l| l.contains(" G04 ")).count();
     let run_time = v["run_time_s"].as_f64().unwrap();
     let ratio = run_time / planned.cycle_time_s;
-    let (tip, sagitta) = tip_deviation(
-        &run_dir,
-        &std::fs::read_to_string(&reference).unwrap(),
-        v["servo_period_s"].as_f64().unwrap(),
-        &planned.cuts,
-    );
+    let period = v["servo_period_s"].as_f64().unwrap();
+    let (tip, sagitta) =
+        tip_deviation(&run_dir, &reference_path(&trajectory_text), period, &planned.cuts);
+    if let Some(fine) = fine {
+        // The cubic through the 10 ms path points against the path planned at 1 ms (whose
+        // polyline is itself within its sagitta of the path): the same deviation.
+        let (at_1ms, sagitta_1ms) = tip_deviation(&run_dir, &polyline(fine), period, &planned.cuts);
+        eprintln!(
+            "{name}: against the 1 ms path {at_1ms:.6} mm (+ {sagitta_1ms:.6}), against the cubic {tip:.6} mm"
+        );
+        assert!((at_1ms - tip).abs() <= 1e-5 + sagitta_1ms, "{name}: {at_1ms} vs {tip}");
+    }
     eprintln!(
         "{name}: {blocks} blocks, planned {} s, LinuxCNC {run_time} s, ratio {ratio:.5}, path \
          deviation {:?}, joint difference at the same time {:?}, tip deviation by FK {tip:.5} mm \
@@ -270,7 +304,18 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("linuxcnc");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    if !check_program(&dir, "paper", &["paper", "-q"], paper_figures) {
+    // The paper's schedule at the servo period: for the playback, and as a check of the
+    // reference path the tip deviation is measured against.
+    let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
+    trimule()
+        .args(["paper", "-q", "--period", "0.001", "--trajectory"])
+        .arg(&trajectory)
+        .arg("--linuxcnc")
+        .arg(&config)
+        .assert()
+        .success();
+    let paper_1ms = std::fs::read_to_string(&trajectory).unwrap();
+    if !check_program(&dir, "paper", &["paper", "-q"], Some(&paper_1ms), paper_figures) {
         return;
     }
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
@@ -286,13 +331,12 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
             &dir,
             name,
             &["plan", "-q", "--simulate", path.to_str().unwrap()],
+            None,
             plan_figures,
         );
     }
 
     // The playback: the paper's schedule sampled at the servo period, through streamer.0.
-    // check_program wrote it as the paper's reference path.
-    let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
     let v = run(
         &config,
         &dir.join("paper-playback"),
