@@ -6,6 +6,10 @@ use miette::Result;
 
 use crate::options;
 
+/// The largest input read, MiB, unless `--max-input-mib` says otherwise: a cutter-location
+/// file of a long job is tens of MiB; the analysis needs a few times the file's size.
+const MAX_INPUT_MIB: u64 = 512;
+
 /// Options shared by every command.
 #[derive(Debug, clap::Args)]
 pub(crate) struct Global {
@@ -27,7 +31,7 @@ pub(crate) struct Global {
 
     /// The largest input read, MiB (1 to 65536). A file that holds a NUL byte is refused at
     /// the first one: it is not text.
-    #[arg(long, global = true, default_value_t = crate::io::MAX_INPUT_MIB, value_name = "MIB")]
+    #[arg(long, global = true, default_value_t = MAX_INPUT_MIB, value_name = "MIB")]
     pub(crate) max_input_mib: u64,
 
     /// No progress bars on standard error (they are also hidden when it is not a terminal).

@@ -22,10 +22,6 @@ pub(crate) struct Input {
     pub(crate) bytes: Vec<u8>,
 }
 
-/// The largest input read, MiB, unless `--max-input-mib` says otherwise: a cutter-location
-/// file of a long job is tens of MiB; the analysis needs a few times the file's size.
-pub(crate) const MAX_INPUT_MIB: u64 = 512;
-
 /// Reads a whole input: `None` or `-` is standard input. It stops at the first line that
 /// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip; a NumPy `.npy`
 /// file, binary by design, excepted) and at `max_bytes`, before the rest is read.
