@@ -92,8 +92,15 @@ pub(crate) const SAMPLES_PER_MM: Range =
     Range { name: "--samples-per-mm", open_low: true, ..Range::closed("", 0.0, 1000.0, "") };
 /// Samples per knot span.
 pub(crate) const SAMPLES_PER_SPAN: Range = Range::closed("--samples-per-span", 1.0, 1000.0, "");
-/// The chord tolerance of CIRCLE expansion.
+/// The chord tolerance: of the planned tip about the programmed path, and of CIRCLE expansion.
 pub(crate) const CHORD_TOLERANCE: Range = Range::closed("--chord-tolerance", 1e-6, 10.0, "mm");
+/// The axis tolerance about the programmed axis: below 1e-6 rad the fit's sampling decides,
+/// above 0.5 rad it would not be a tolerance.
+pub(crate) const AXIS_TOLERANCE: Range = Range::closed("--axis-tolerance", 1e-6, 0.5, "rad");
+/// The corner angle that splits a move: down to a tenth of a degree, up to a full reversal.
+pub(crate) const CORNER_ANGLE: Range = Range::closed("--corner-angle", 0.1, 180.0, "deg");
+/// The turn of the tool axis between two points that splits a move, likewise.
+pub(crate) const AXIS_TURN: Range = Range::closed("--axis-turn", 0.1, 180.0, "deg");
 /// The fraction of each joint limit a schedule plans for.
 pub(crate) const LIMIT_FRACTION: Range =
     Range { name: "--limit-fraction", open_low: true, ..Range::closed("", 0.0, 1.0, "") };

@@ -77,10 +77,25 @@ pub(crate) struct CamArgs {
     /// Fraction of each joint limit a feed schedule plans for, in (0, 1].
     #[arg(long, default_value_t = 0.99, value_name = "FRACTION")]
     pub(crate) limit_fraction: f64,
-    /// Chord tolerance for expanding CIRCLE records into points for analysis, mm (the
-    /// CIRCLE records themselves are never rewritten), in [1e-6, 10].
+    /// Chord tolerance, mm: how far the planned tool tip may stray from the programmed path
+    /// (the CL data's straight lines and arcs) where the operation states no INTOL/OUTTOL;
+    /// the fitted spline may use half of it, the motion between control samples the rest.
+    /// CIRCLE records are also expanded into points at it for analysis (and never rewritten).
+    /// In [1e-6, 10].
     #[arg(long, default_value_t = 0.01, value_name = "MM")]
     pub(crate) chord_tolerance: f64,
+    /// How far the planned tool axis may stray from the programmed axis (interpolated by
+    /// slerp along each line, arc and curve), rad, in [1e-6, 0.5].
+    #[arg(long, default_value_t = 1e-3, value_name = "RAD")]
+    pub(crate) axis_tolerance: f64,
+    /// A move is split at a CL point where consecutive chords turn by more than this, deg:
+    /// each stretch is fitted on its own and passed from rest to rest. In [0.1, 180].
+    #[arg(long, default_value_t = 20.0, value_name = "DEG")]
+    pub(crate) corner_angle: f64,
+    /// A move is split around two CL points between which the tool axis turns by more than
+    /// this, deg, in [0.1, 180].
+    #[arg(long, default_value_t = 10.0, value_name = "DEG")]
+    pub(crate) axis_turn: f64,
     /// How far fix, plan and report turn the tool axis at each singular domain: only as far
     /// as it needs to clear [eps] (1 + 2 10^-3), or the paper's Eq. 26, [eps]/(1 + mu).
     #[arg(long, value_enum, default_value_t = Rotation::Minimal)]
@@ -192,6 +207,11 @@ fn placement_from(
     Ok(Placement { frame, source, notes })
 }
 
+/// A length in mm for a report: 4 decimals, or 3 significant digits below 1 um.
+pub(crate) fn mm(v: f64) -> String {
+    if v > 0.0 && v < 1e-3 { format!("{v:.2e}") } else { format!("{v:.4}") }
+}
+
 /// What automatic placement did, in a CAM programmer's words.
 fn auto_notes(auto: &AutoPlacement) -> Vec<String> {
     let mut notes = Vec::new();
@@ -245,6 +265,9 @@ impl CamArgs {
         options::ACCEL.check(self.accel)?;
         options::PERIOD.check(self.period)?;
         options::CHORD_TOLERANCE.check(self.chord_tolerance)?;
+        options::AXIS_TOLERANCE.check(self.axis_tolerance)?;
+        options::CORNER_ANGLE.check(self.corner_angle)?;
+        options::AXIS_TURN.check(self.axis_turn)?;
         options::SAMPLES_PER_MM.check(self.samples_per_mm)?;
         options::LIMIT_FRACTION.check(self.limit_fraction)?;
         options::SAMPLES_PER_SPAN.check_count(self.samples_per_span)?;
@@ -281,6 +304,10 @@ impl CamArgs {
                 ..ScheduleSettings::default()
             },
             max_samples: global.max_samples,
+            chord_tolerance_mm: self.chord_tolerance,
+            axis_tolerance_rad: self.axis_tolerance,
+            corner_angle_rad: self.corner_angle.to_radians(),
+            axis_turn_rad: self.axis_turn.to_radians(),
             ..CamSettings::default()
         };
         Ok(Job { input, is_csv, robot: TriMule::from_config(&config), config, settings })

@@ -8,7 +8,7 @@ use serde_json::json;
 use trimule::cam::{MoveCheck, ProgramCheck};
 use trimule::formats::{ClProgram, NurbsCurve};
 
-use super::cam::{CamArgs, OutputFormat, Placement};
+use super::cam::{CamArgs, OutputFormat, Placement, mm};
 use super::words::{feed_range, joint_amount, joint_label, line_list, over_limits};
 use crate::exit;
 use crate::global::Global;
@@ -88,6 +88,7 @@ struct Totals {
     outside: usize,
     jumps: usize,
     over_limits: usize,
+    off_path: usize,
     unsampled: usize,
 }
 
@@ -101,6 +102,7 @@ fn totals(check: &ProgramCheck) -> Totals {
         over_limits: moves()
             .filter(|m| m.limits.as_ref().is_some_and(|l| l.samples_in_violation > 0))
             .count(),
+        off_path: moves().filter(|m| !m.fit_within_tolerance).count(),
         unsampled: moves().filter(|m| m.limits.is_none()).count(),
     }
 }
@@ -167,10 +169,11 @@ fn text_report(
     };
     let _ = writeln!(
         out,
-        "\n{verdict}: {} singular domains, {} points out of reach, {} joint jumps{}; warnings: {} moves over a joint limit at the programmed feed, {} points outside the task workspace",
+        "\n{verdict}: {} singular domains, {} points out of reach, {} joint jumps, {} moves whose fit leaves the programmed path's tolerance{}; warnings: {} moves over a joint limit at the programmed feed, {} points outside the task workspace",
         t.domains,
         t.unreachable,
         t.jumps,
+        t.off_path,
         if t.unsampled > 0 {
             format!(", {} moves not sampled", t.unsampled)
         } else {
@@ -202,12 +205,20 @@ fn move_report(out: &mut String, m: &MoveCheck, view: View) {
     };
     let _ = writeln!(
         out,
-        "  move {} lines {}-{} ({} points, {:.1} mm{feed}){verdict}",
+        "  move {} lines {}-{} ({} points, {:.1} mm programmed{feed}){verdict}",
         m.move_index + 1,
         m.first_line,
         m.last_line,
         m.points,
         m.length_mm,
+    );
+    let _ = writeln!(
+        out,
+        "    fit deviation from the programmed path: {} mm, {:.2e} rad (tolerance {} mm, {:.1e} rad, half of it for the fit)",
+        mm(m.fit_deviation.tip_mm),
+        m.fit_deviation.axis_rad,
+        m.tolerance.tip_mm,
+        m.tolerance.axis_rad
     );
     if !m.default_feed_lines.is_empty() && m.points > 1 {
         let _ = writeln!(
@@ -305,6 +316,7 @@ fn json_report(
             "points_outside_workspace": t.outside,
             "joint_jumps": t.jumps,
             "moves_over_limits": t.over_limits,
+            "moves_off_the_programmed_path": t.off_path,
             "moves_not_sampled": t.unsampled,
         },
         "operations": check.operations.iter().map(|op| json!({
@@ -327,6 +339,9 @@ fn move_json(m: &MoveCheck) -> serde_json::Value {
         "lowest_feed_mm_s": m.lowest_feed_mm_s,
         "default_feed_lines": m.default_feed_lines,
         "over_limits_at_programmed_feed": m.over_limits_at_programmed_feed(),
+        "fit_deviation": { "tip_mm": m.fit_deviation.tip_mm, "axis_rad": m.fit_deviation.axis_rad },
+        "tolerance": { "tip_mm": m.tolerance.tip_mm, "axis_rad": m.tolerance.axis_rad },
+        "fit_within_tolerance": m.fit_within_tolerance,
         "singular_domains": m.domains.iter().map(super::fix::domain_json).collect::<Vec<_>>(),
         "unreachable": m.unreachable.iter().map(|u| json!({ "line": u.line, "problem": u.problem.to_string() })).collect::<Vec<_>>(),
         "outside_workspace": m.outside_workspace.iter().map(|u| json!({ "line": u.line, "problem": u.problem.to_string() })).collect::<Vec<_>>(),

@@ -10,7 +10,7 @@ use trimule::cam::{CamError, ProgramPlan};
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
 
-use super::cam::{CamArgs, OutputFormat, Placement, cam_error};
+use super::cam::{CamArgs, OutputFormat, Placement, cam_error, mm};
 use super::fix::domain_json;
 use super::words::{feed_range, joint_label, line_list, mm_min};
 use crate::exit;
@@ -24,8 +24,9 @@ use crate::progress::Stretches;
 /// control period.
 ///
 /// Writes the joint NC program (--program) and the trajectory as CSV (--trajectory), and
-/// prints a summary: per move its cycle time, programmed and lowest feed and corrections; the
-/// peak of every joint against its limit. Every move keeps to the feed in force at each point
+/// prints a summary: per move its programmed length, cycle time, programmed and lowest feed,
+/// corrections, the fit deviation from the programmed path and (--simulate) the simulated
+/// tool's deviation from it; the peak of every joint against its limit. Every move keeps to the feed in force at each point
 /// (a FEDRAT holds from the next GOTO on); the default feed only where the file gives none.
 /// The "wrote ..." lines go to standard error. A singular domain the correction cannot clear
 /// (it would need more than --max-rotation) is named and left, every other one corrected; a
@@ -42,7 +43,8 @@ use crate::progress::Stretches;
 /// sample within reach and limits: the files are written, their header says what is missing,
 /// and the summary names it; (b) a CAM point out of reach (found before anything is
 /// sampled), a planned sample beyond the stroke or over a joint limit, or a stretch that
-/// cannot be scheduled: nothing is written. 1 when the file cannot be read or written, an
+/// cannot be scheduled: nothing is written; (c) a move that leaves the tolerance of the
+/// programmed path even slowed: the files are written, their header names it. 1 when the file cannot be read or written, an
 /// option is out of its range, or the work would exceed --max-samples.
 #[derive(Debug, clap::Args)]
 #[command(
@@ -53,8 +55,9 @@ pub(crate) struct Args {
     cam: CamArgs,
     #[command(flatten)]
     motion: MotionArgs,
-    /// Also run the 1 ms machining-error simulation of every move (forward kinematics of the
-    /// interpolated joints) and report its largest tip deviation.
+    /// Run the full 1 ms machining-error simulation of every move (forward kinematics of the
+    /// interpolated joints, the nearest point found along the spline) for the deviation from
+    /// the programmed path, rather than its quicker upper bound.
     #[arg(long)]
     simulate: bool,
     /// Output of the summary.
@@ -109,7 +112,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         eprintln!("wrote {}", path.display());
     }
     write_stdout(&text)?;
-    if plan.is_complete() {
+    if plan.is_complete() && plan.within_tolerance() {
         Ok(ExitCode::SUCCESS)
     } else {
         for line in incomplete_lines(&plan) {
@@ -120,7 +123,8 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
 }
 
 /// What an incomplete plan leaves undone, for the joint program's header and standard error:
-/// every sample of it is safe to run, but it does not cut the whole part as programmed.
+/// every sample of it is safe to run, but it does not cut the whole part as programmed, or not
+/// within the tolerance.
 fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
     let mut lines = Vec::new();
     for m in &plan.moves {
@@ -135,6 +139,16 @@ fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
         lines.push(format!(
             "INCOMPLETE: lines {}-{} not planned (a singular domain could not be cleared); the rapids go around them",
             n.first_line, n.last_line
+        ));
+    }
+    for m in plan.moves.iter().filter(|m| !m.within_tolerance()) {
+        lines.push(format!(
+            "OUTSIDE THE TOLERANCE: lines {}-{} leave the programmed path by {} mm (fit {} mm), beyond {} mm",
+            m.first_line,
+            m.last_line,
+            mm(m.max_deviation_mm),
+            mm(m.fit_deviation.tip_mm),
+            m.tolerance.tip_mm
         ));
     }
     lines
@@ -196,8 +210,21 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
     let mut out = String::new();
     let _ = write!(out, "{name}: {}", placement.lines(""));
     for m in &plan.moves {
-        let deviation =
-            m.max_deviation_mm.map_or_else(String::new, |d| format!(", max deviation {d:.4} mm"));
+        let deviation = format!(
+            ", deviation from the programmed path {} mm (every {} ms)",
+            mm(m.max_deviation_mm),
+            1e3 * m.deviation_period_s
+        );
+        let slowed = if m.feed_scale < 1.0 {
+            format!(", slowed to {:.3} of the feed to hold the tolerance", m.feed_scale)
+        } else {
+            String::new()
+        };
+        let off = if m.within_tolerance() {
+            String::new()
+        } else {
+            format!(", OUTSIDE the tolerance of {} mm", m.tolerance.tip_mm)
+        };
         let corrected = if m.domains_corrected > 0 {
             format!(", {} singular domain(s) corrected", m.domains_corrected)
         } else {
@@ -205,13 +232,14 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         };
         let _ = writeln!(
             out,
-            "  lines {}-{}: {:.1} mm in {:.2} s, programmed feed {}, lowest planned {} mm/min{corrected}{deviation}",
+            "  lines {}-{}: {:.1} mm programmed in {:.2} s, programmed feed {}, lowest planned {} mm/min{corrected}, fit deviation {} mm{deviation}{slowed}{off}",
             m.first_line,
             m.last_line,
             m.length_mm,
             m.end_t - m.start_t,
             feed_range(m.feeds.lowest(), m.feeds.highest()),
-            mm_min(m.min_feed_mm_s)
+            mm_min(m.min_feed_mm_s),
+            mm(m.fit_deviation.tip_mm)
         );
         if !m.default_feed_lines.is_empty() {
             let _ = writeln!(
@@ -278,6 +306,7 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
         "samples_out_of_reach": plan.samples_out_of_reach,
         "safe": plan.is_safe(),
         "complete": plan.is_complete(),
+        "within_tolerance": plan.within_tolerance(),
         "not_planned": plan.not_planned.iter().map(|n| json!({
             "first_line": n.first_line,
             "last_line": n.last_line,
@@ -297,7 +326,14 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "min_feed_mm_s": m.min_feed_mm_s,
             "singular_domains_corrected": m.domains_corrected,
             "singular_domains_left": m.domains_left.iter().map(domain_json).collect::<Vec<_>>(),
+            "tolerance": { "tip_mm": m.tolerance.tip_mm, "axis_rad": m.tolerance.axis_rad },
+            "fit_deviation": { "tip_mm": m.fit_deviation.tip_mm, "axis_rad": m.fit_deviation.axis_rad },
+            "axis_change_rad": m.axis_change_rad,
             "max_deviation_mm": m.max_deviation_mm,
+            "max_axis_deviation_rad": m.max_axis_deviation_rad,
+            "deviation_period_s": m.deviation_period_s,
+            "feed_scale": m.feed_scale,
+            "within_tolerance": m.within_tolerance(),
         })).collect::<Vec<_>>(),
     })
 }

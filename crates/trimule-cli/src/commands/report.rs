@@ -154,10 +154,23 @@ fn page(
             .to_string(),
         "",
     );
+    let fit_tip = moves.iter().map(|m| m.fit_deviation.tip_mm).fold(0.0, f64::max);
+    let fit_axis = moves.iter().map(|m| m.fit_deviation.axis_rad).fold(0.0, f64::max);
+    row(
+        "fit deviation from the programmed path, largest, mm / rad",
+        format!("{fit_tip:.4} / {fit_axis:.2e}"),
+        "[3]",
+    );
+    row(
+        "moves whose fit leaves the programmed path's tolerance",
+        moves.iter().filter(|m| !m.fit_within_tolerance).count().to_string(),
+        "",
+    );
     let mut figures = Vec::new();
     let mut notes = vec![
         "Given by --workpiece-rotation and --workpiece-offset, the file's $$ trimule placement comment (written by fix), the robot configuration's [workpiece], or automatic: the mean CAM axis turned onto +z0, the bounding box centred on the task workspace, turned or tilted if need be to keep every point 5 degrees from the singular axis.".to_owned(),
         "Our reading of Table 2: a cylinder for the wrist centre P; outside it the legs are still within their stroke.".to_owned(),
+        "The programmed path is the CL data: straight lines between GOTOs and CIRCLE arcs, the tool axis turned by slerp along each; the fit deviation is the fitted spline's distance from it, every deviation below is measured against it too.".to_owned(),
     ];
     if let Some(f) = study {
         notes.push(format!(
@@ -166,8 +179,16 @@ fn page(
         ));
         row(
             "featured stretch",
-            format!("lines {}-{}, feed {:.2} mm/s", f.first_line, f.last_line, f.feed),
-            "[3]",
+            format!(
+                "lines {}-{}, {:.1} mm programmed, feed {:.2} mm/s, fit deviation {:.4} mm / {:.2e} rad",
+                f.first_line,
+                f.last_line,
+                f.path.programmed().length(),
+                f.feed,
+                f.fit_deviation.tip_mm,
+                f.fit_deviation.axis_rad
+            ),
+            "[4]",
         );
         row(
             "its min eps before / after, rad",
@@ -281,7 +302,7 @@ fn push_motion_figures(
     figures.push(Figure {
         id: "fig9".into(),
         caption:
-            "Fig. 9: distance from the simulated tool tip to the path along the featured stretch."
+            "Fig. 9: distance from the simulated tool tip to the programmed path along the featured stretch."
                 .into(),
         svg: fig9(&runs, pass)?,
     });

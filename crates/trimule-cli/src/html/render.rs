@@ -180,8 +180,8 @@ fn motions(out: &mut String, runs: &[Run<'_>]) {
     }
     out.push_str(
         "<h2 id=\"motion\">Motion</h2>\n<p>Joint samples at the control period, joint speeds and \
-         accelerations by finite differences against the limits, and the tool-tip deviation \
-         simulated by forward kinematics between the samples.</p>\n",
+         accelerations by finite differences against the limits, and the tool's deviation from \
+         the programmed path, simulated by forward kinematics between the samples.</p>\n",
     );
     table(
         out,
@@ -192,8 +192,8 @@ fn motions(out: &mut String, runs: &[Run<'_>]) {
             "duration, s",
             "jumps",
             "samples over a limit",
-            "max tip deviation, mm",
-            "max axis deviation, rad",
+            "max tip deviation from the programmed path, mm",
+            "max axis deviation from the programmed axis, rad",
         ],
         runs.iter().map(|run| {
             let (t, l, s) = (&run.motion.trajectory, &run.motion.limits, &run.motion.simulation);

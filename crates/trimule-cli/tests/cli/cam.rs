@@ -392,3 +392,62 @@ fn a_domain_left_is_named_and_exits_3() {
         .assert()
         .success();
 }
+fn programmed(name: &str) -> PathBuf {
+    fixtures().join("programmed").join(name)
+}
+
+#[test]
+fn a_square_is_planned_on_its_sides_and_reported_at_its_programmed_length() {
+    let (code, v) =
+        json(trimule().arg("plan").arg(programmed("square.cls")).args(["--format", "json"]));
+    assert_eq!(code, 0);
+    assert_eq!(v["within_tolerance"], true);
+    let moves = v["moves"].as_array().unwrap();
+    assert_eq!(moves.len(), 4, "split at the corners");
+    let length: f64 = moves.iter().map(|m| m["length_mm"].as_f64().unwrap()).sum();
+    assert!((length - 200.0).abs() < 1e-9, "{length}");
+    for m in moves {
+        assert!(m["max_deviation_mm"].as_f64().unwrap() <= 0.01);
+        assert_eq!(m["deviation_period_s"], 0.001);
+    }
+    trimule().arg("check").arg(programmed("square.cls")).assert().success().stdout(
+        predicate::str::contains("200.0 mm programmed")
+            .and(predicate::str::contains("fit deviation from the programmed path"))
+            .and(predicate::str::contains("a corner of 90.0 degrees")),
+    );
+}
+
+#[test]
+fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
+    let circle = programmed("circle_gotos.cls");
+    let dir = tempfile::tempdir().unwrap();
+    let nc = dir.path().join("circle.nc");
+    let tight = ["--chord-tolerance", "1e-6"];
+    trimule().arg("check").arg(&circle).args(tight).assert().code(3).stdout(
+        predicate::str::contains("1 moves whose fit leaves the programmed path's tolerance"),
+    );
+    trimule()
+        .arg("plan")
+        .arg(&circle)
+        .args(tight)
+        .arg("--program")
+        .arg(&nc)
+        .assert()
+        .code(3)
+        .stdout(predicate::str::contains("OUTSIDE the tolerance of 0.000001 mm"))
+        .stderr(predicate::str::contains("OUTSIDE THE TOLERANCE: lines"));
+    // The motion is within the joint limits, so it is written, and its header says so.
+    let header = std::fs::read_to_string(&nc).unwrap();
+    assert!(header.contains("OUTSIDE THE TOLERANCE"), "{}", &header[..header.len().min(600)]);
+    for (option, value) in
+        [("--axis-tolerance", "0"), ("--corner-angle", "0"), ("--axis-turn", "nan")]
+    {
+        trimule()
+            .arg("plan")
+            .arg(&circle)
+            .args([option, value])
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(format!("{option} must lie in")));
+    }
+}

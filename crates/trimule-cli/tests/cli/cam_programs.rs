@@ -86,7 +86,9 @@ fn a_drilling_cycle_becomes_its_motion() {
         .args(["--workpiece-rotation", "-1,0,0,0,1,0,0,0,-1", "--workpiece-offset", "0,0,1350"])
         .assert()
         .success()
-        .stdout(predicate::str::contains("(2 points, 15.0 mm, feed 80 mm/min)").count(3));
+        .stdout(
+            predicate::str::contains("(2 points, 15.0 mm programmed, feed 80 mm/min)").count(3),
+        );
 }
 
 #[test]

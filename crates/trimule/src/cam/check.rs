@@ -6,7 +6,7 @@ use crate::formats::ClProgram;
 use crate::motion::{
     ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
 };
-use crate::path::{SingularDomain, ToolPath, find_singular_domains};
+use crate::path::{FitDeviation, FitTolerance, SingularDomain, ToolPath, find_singular_domains};
 use crate::robot::{Joint, KinematicsError, Robot};
 
 use super::segments::{PathSegment, map_segments, path_segments};
@@ -73,8 +73,17 @@ pub struct MoveCheck {
     pub last_line: u64,
     /// Its CAM points.
     pub points: usize,
-    /// Its length along the interpolated tips, mm.
+    /// Its programmed length (the CL data's lines and arcs), mm.
     pub length_mm: f64,
+    /// The largest deviation of the fitted splines from the programmed path (the fit
+    /// deviation), over the move's stretches.
+    pub fit_deviation: FitDeviation,
+    /// The tolerance the fit must hold (the chord tolerance and the axis tolerance).
+    pub tolerance: FitTolerance,
+    /// Whether every stretch's fit holds its share ([`crate::cam::FIT_SHARE`]) of the
+    /// tolerance; when one does not, even inserted points could not bring the spline close
+    /// enough to the programmed path.
+    pub fit_within_tolerance: bool,
     /// The highest programmed feed the motion was checked at, mm/s.
     pub feed_mm_s: f64,
     /// The lowest programmed feed, mm/s (the motion keeps to the feed in force at each point).
@@ -99,7 +108,8 @@ pub struct MoveCheck {
 
 impl MoveCheck {
     /// Whether the robot cannot run the move as planned: singular domains, unreachable points,
-    /// jumps, or a stretch whose motion could not be formed. Joint limits exceeded at the
+    /// jumps, a fit that leaves the tolerance of the programmed path, or a stretch whose
+    /// motion could not be formed. Joint limits exceeded at the
     /// programmed feed are not problems (`plan` slows the feed to keep them: see
     /// [`MoveCheck::over_limits_at_programmed_feed`]), nor are points outside the task
     /// workspace (warnings).
@@ -118,6 +128,7 @@ impl MoveCheck {
     #[must_use]
     pub fn has_problems(&self) -> bool {
         !self.domains.is_empty()
+            || !self.fit_within_tolerance
             || !self.unreachable.is_empty()
             || !self.jumps.is_empty()
             || self.limits.is_none()
@@ -174,7 +185,7 @@ pub(super) fn check_program<R: Robot + Sync>(
     job: &CamJob<'_, R>,
 ) -> Result<ProgramCheck, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
-    let segments = path_segments(program, frame)?;
+    let segments = path_segments(program, frame, settings)?;
     estimate_work(program, &segments, settings, true)?;
     let parts = map_segments(&segments, progress, |segment| {
         let feeds = segment.feeds(program, settings.default_feed);
@@ -185,6 +196,9 @@ pub(super) fn check_program<R: Robot + Sync>(
             last_line: segment.last_line,
             points: segment.points.len(),
             length_mm: 0.0,
+            fit_deviation: FitDeviation::default(),
+            tolerance: segment.tolerance,
+            fit_within_tolerance: true,
             feed_mm_s: feed,
             lowest_feed_mm_s: feeds.lowest(),
             default_feed_lines: feeds.defaulted_lines.clone(),
@@ -200,7 +214,7 @@ pub(super) fn check_program<R: Robot + Sync>(
             }),
             notes: Vec::new(),
         };
-        if let Some(reason) = segment.break_reason {
+        if let Some(reason) = &segment.break_reason {
             part.notes.push(format!("split after line {}: {reason}", segment.last_line));
         }
         check_segment(robot, program, segment, &feeds, settings, &mut part).map(|()| part)
@@ -230,14 +244,14 @@ pub(super) fn singular_domains<R: Robot + Sync>(
     job: &CamJob<'_, R>,
 ) -> Result<Vec<DomainFinding>, CamError> {
     let CamJob { robot, program, frame, settings, .. } = *job;
-    let segments = path_segments(program, frame)?;
+    let segments = path_segments(program, frame, settings)?;
     estimate_work(program, &segments, settings, false)?;
     let parts = map_segments(&segments, &(), |segment| {
         let Some(path) = segment.tool_path()? else { return Ok(Vec::new()) };
         let (domains, _) = find_singular_domains(
             robot,
             &path,
-            segment.samples(settings),
+            segment.samples(settings, &path),
             settings.correction.eps_threshold,
         )
         .map_err(|e| segment.path_error(e))?;
@@ -253,18 +267,27 @@ pub(super) fn singular_domains<R: Robot + Sync>(
 impl MoveCheck {
     /// Takes in what a later stretch of the same move found.
     fn absorb(&mut self, part: MoveCheck) {
+        // A stretch split at a corner starts on the point the last one ended on.
+        let shared = usize::from(part.first_line == self.last_line);
+        let before = self.points;
         self.last_line = part.last_line;
-        self.points += part.points;
+        self.points += part.points - shared;
         self.length_mm += part.length_mm;
         self.feed_mm_s = self.feed_mm_s.max(part.feed_mm_s);
         if part.points > 1 {
-            self.lowest_feed_mm_s = if self.points - part.points > 1 {
+            // A lone point before carries no span, so no feed.
+            self.lowest_feed_mm_s = if before > 1 {
                 self.lowest_feed_mm_s.min(part.lowest_feed_mm_s)
             } else {
                 part.lowest_feed_mm_s
             };
         }
         self.default_feed_lines.extend(part.default_feed_lines);
+        self.fit_deviation = FitDeviation {
+            tip_mm: self.fit_deviation.tip_mm.max(part.fit_deviation.tip_mm),
+            axis_rad: self.fit_deviation.axis_rad.max(part.fit_deviation.axis_rad),
+        };
+        self.fit_within_tolerance &= part.fit_within_tolerance;
         self.domains.extend(part.domains);
         self.unreachable.extend(part.unreachable);
         self.outside_workspace.extend(part.outside_workspace);
@@ -317,8 +340,26 @@ fn check_segment<R: Robot>(
         check.limits = None;
         return Ok(());
     }
-    let path = match segment.tool_path() {
-        Ok(Some(path)) => path,
+    let path = match segment.fit() {
+        Ok(Some(fit)) => {
+            check.length_mm = fit.path.programmed().length();
+            check.fit_deviation = fit.deviation;
+            check.fit_within_tolerance = fit.within_tolerance;
+            if !fit.within_tolerance {
+                check.notes.push(format!(
+                    "lines {}-{}: the fitted path leaves the programmed path by {:.4} mm and \
+                     {:.2e} rad, beyond {:.4} mm and {:.2e} rad, even with {} points inserted",
+                    segment.first_line,
+                    segment.last_line,
+                    fit.deviation.tip_mm,
+                    fit.deviation.axis_rad,
+                    segment.tolerance.tip_mm * crate::cam::FIT_SHARE,
+                    segment.tolerance.axis_rad * crate::cam::FIT_SHARE,
+                    fit.points_added
+                ));
+            }
+            fit.path
+        }
         Ok(None) => return Ok(()),
         Err(e) => {
             check.notes.push(format!(
@@ -329,7 +370,7 @@ fn check_segment<R: Robot>(
             return Ok(());
         }
     };
-    let m = segment.samples(settings);
+    let m = segment.samples(settings, &path);
     match find_singular_domains(robot, &path, m, settings.correction.eps_threshold) {
         Ok((domains, _)) => {
             check
@@ -343,7 +384,6 @@ fn check_segment<R: Robot>(
     let motion = ArcLength::new(path.tip_spline())
         .map_err(crate::motion::MotionError::from)
         .and_then(|arc| {
-            check.length_mm += arc.length();
             let steps = feeds.along(&path, &arc)?;
             let profile = programmed_feed_profile(arc.length(), &steps, settings.path_accel)?;
             joint_trajectory(robot, &path, &arc, profile.as_ref(), settings.periods.control)
@@ -402,7 +442,7 @@ pub(super) fn domain_finding(
 /// The CAM points (by index in the segment) in `[u_f, u_g]`, or the two around it when none
 /// falls inside.
 fn lines_around(path: &ToolPath, u_f: f64, u_g: f64) -> (usize, usize) {
-    let params = path.params();
+    let params = path.point_params();
     let first = params.partition_point(|&u| u < u_f);
     let last = params.partition_point(|&u| u <= u_g);
     if last > first {
@@ -414,7 +454,7 @@ fn lines_around(path: &ToolPath, u_f: f64, u_g: f64) -> (usize, usize) {
 
 /// The CAM point whose parameter is nearest `u`.
 fn nearest_point(path: &ToolPath, u: f64) -> usize {
-    let params = path.params();
+    let params = path.point_params();
     let k = params.partition_point(|&p| p < u).min(params.len() - 1);
     if k > 0 && (u - params[k - 1]).abs() < (params[k] - u).abs() { k - 1 } else { k }
 }

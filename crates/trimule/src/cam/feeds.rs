@@ -33,13 +33,17 @@ impl StretchFeeds {
     }
 
     /// The feeds along `path` (the stretch's tool path), stepping where the tips' arc length
-    /// reaches each point.
+    /// reaches each CL point ([`ToolPath::point_params`]: the points a fit inserted between
+    /// them take the feed of the span they lie on).
     ///
     /// # Errors
     /// [`MotionError::InvalidSettings`] for a stretch of one point.
     pub fn along(&self, path: &ToolPath, arc: &ArcLength) -> Result<FeedSteps, MotionError> {
-        let ends: Vec<(f64, f64)> =
-            path.params()[1..].iter().zip(&self.spans).map(|(&u, &f)| (arc.s_at(u), f)).collect();
+        let ends: Vec<(f64, f64)> = path.point_params()[1..]
+            .iter()
+            .zip(&self.spans)
+            .map(|(&u, &f)| (arc.s_at(u), f))
+            .collect();
         FeedSteps::from_ends(&ends)
     }
 }
@@ -49,17 +53,17 @@ impl PathSegment {
     /// `default`.
     ///
     /// ```
-    /// use trimule::cam::path_segments;
+    /// use trimule::cam::{CamSettings, path_segments};
     /// use trimule::formats::read_cl_csv;
     /// use trimule::robot::WorkpieceFrame;
     /// let program = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,600\n1,0,0,0,0,1,60\n2,0,0,0,0,1,600\n")?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
-    /// let feeds = path_segments(&program, &frame).unwrap()[0].feeds(&program, 20.0);
+    /// let feeds = path_segments(&program, &frame, &CamSettings::default()).unwrap()[0].feeds(&program, 20.0);
     /// assert_eq!(feeds.spans, [1.0, 10.0]);
     /// assert!(feeds.defaulted_lines.is_empty());
     /// assert_eq!((feeds.lowest(), feeds.highest()), (1.0, 10.0));
     /// let bare = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n")?;
-    /// let feeds = path_segments(&bare, &frame).unwrap()[0].feeds(&bare, 20.0);
+    /// let feeds = path_segments(&bare, &frame, &CamSettings::default()).unwrap()[0].feeds(&bare, 20.0);
     /// assert_eq!((feeds.spans.as_slice(), feeds.defaulted_lines.len()), ([20.0].as_slice(), 1));
     /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```

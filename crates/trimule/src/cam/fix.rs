@@ -29,6 +29,9 @@ pub struct MoveFix {
     pub changed_lines: Vec<u64>,
     /// The largest change of a CAM tool axis, rad.
     pub max_axis_change: f64,
+    /// The largest angle between the corrected path's axis and the programmed axis anywhere
+    /// along the stretch (the correction and the fit together), rad.
+    pub axis_deviation_rad: f64,
     /// The surface error of Eq. 36 for the operation's end mill, mm, when `TLDATA` gives it:
     /// `r sin` of the largest change on the curve.
     pub surface_error_mm: Option<f64>,
@@ -51,31 +54,41 @@ pub struct ProgramFix {
 
 pub(super) fn fix_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramFix, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
-    let segments = path_segments(program, frame)?;
+    let segments = path_segments(program, frame, settings)?;
     estimate_work(program, &segments, settings, false)?;
     let fixes = map_segments(&segments, progress, |segment| {
         fix_segment(robot, program, frame, settings, segment)
     });
     let mut fix = ProgramFix::default();
+    let mut changes = Vec::new();
     for result in fixes {
-        if let Some((record, changes)) = result? {
+        if let Some((record, found)) = result? {
             fix.moves.push(record);
-            fix.changes.extend(changes);
+            changes.extend(found);
         }
     }
-    fix.changes.sort_by_key(|c| c.record);
+    // A corner point ends one stretch and starts the next: where both corrections turned its
+    // axis, the larger turn is written (each clears its own stretch; `fix`'s check of the
+    // file it wrote says whether the other still does).
+    changes
+        .sort_by(|a: &(AxisChange, f64), b| a.0.record.cmp(&b.0.record).then(b.1.total_cmp(&a.1)));
+    changes.dedup_by_key(|c| c.0.record);
+    fix.changes = changes.into_iter().map(|(change, _)| change).collect();
     Ok(fix)
 }
 
-/// The correction of one stretch and its new CAM axes; `None` when it has no singular
-/// domain.
+/// A new CAM axis and how far it turned from the written one, rad.
+type WeighedChange = (AxisChange, f64);
+
+/// The correction of one stretch and its new CAM axes, each with its change, rad; `None`
+/// when it has no singular domain.
 fn fix_segment<R: Robot>(
     robot: &R,
     program: &ClProgram,
     frame: &WorkpieceFrame,
     settings: &CamSettings,
     segment: &PathSegment,
-) -> Result<Option<(MoveFix, Vec<AxisChange>)>, CamError> {
+) -> Result<Option<(MoveFix, Vec<WeighedChange>)>, CamError> {
     let Some(path) = segment.tool_path()? else { return Ok(None) };
     let correction = segment.correct(robot, &path, settings)?;
     if correction.domains.is_empty() {
@@ -91,6 +104,7 @@ fn fix_segment<R: Robot>(
         axis_change_on_path: correction.max_axis_change(),
         changed_lines: Vec::new(),
         max_axis_change: 0.0,
+        axis_deviation_rad: corrected.fit_deviation().map_err(|e| segment.path_error(e))?.axis_rad,
         surface_error_mm: program.operations[segment.operation]
             .tool_radius()
             .map(|r| surface_error(r, correction.max_axis_change())),
@@ -103,7 +117,7 @@ fn fix_segment<R: Robot>(
             .collect(),
     };
     let mut changes = Vec::new();
-    for (k, &u) in corrected.params().iter().enumerate() {
+    for (k, &u) in corrected.point_params().iter().enumerate() {
         let pose = corrected.pose_at(u).map_err(|e| segment.path_error(e))?;
         // Outside the rotated control points' support the axis is bit for bit the same.
         if pose.axis() == path.pose_at(u).map_err(|e| segment.path_error(e))?.axis() {
@@ -116,10 +130,10 @@ fn fix_segment<R: Robot>(
         }
         let axis = frame.cam_axis(&pose.axis().into_inner());
         let old = nalgebra::Unit::new_normalize(point.axis);
-        record.max_axis_change =
-            record.max_axis_change.max(cone_angle(&nalgebra::Unit::new_normalize(axis), &old));
+        let change = cone_angle(&nalgebra::Unit::new_normalize(axis), &old);
+        record.max_axis_change = record.max_axis_change.max(change);
         record.changed_lines.push(point.line);
-        changes.push(AxisChange { record: point.record, axis });
+        changes.push((AxisChange { record: point.record, axis }, change));
     }
     Ok(Some((record, changes)))
 }

@@ -107,8 +107,11 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
 
     /// Plans the whole program: every stretch of every cutting move corrected (Sec. 3), its
     /// feed scheduled within the joint limits from its programmed feed (TOPP-RA), sampled at
-    /// the control period, and joined to the next by a joint-space rapid; `simulate` adds the
-    /// 1 ms machining-error simulation of each stretch. The C axis of each stretch is started
+    /// the control period, and joined to the next by a joint-space rapid. The planned tip is
+    /// followed between control samples by forward kinematics at the simulation period (the
+    /// full simulation when `simulate`) and measured against the programmed path; where it
+    /// leaves the chord tolerance the stretch is planned again slower
+    /// ([`crate::cam::PlannedMove::feed_scale`]). The C axis of each stretch is started
     /// on the `2 pi` branch nearest where the previous one ended (and so is each lone point a
     /// rapid goes to), so a rapid never turns it needlessly.
     ///

@@ -29,7 +29,7 @@ pub use placement::{
     AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
 };
 pub use plan::{LISTED_SAMPLES, NotPlanned, PlannedMove, ProgramPlan, SampleFinding, joint_rapid};
-pub use segments::{PathSegment, path_segments};
+pub use segments::{Between, FIT_SHARE, PathSegment, path_segments};
 pub use study::StretchStudy;
 
 use crate::motion::{Periods, ScheduleSettings};
@@ -63,6 +63,16 @@ pub struct CamSettings {
     /// take over the whole program: [`estimate_work`] checks its estimate against it before
     /// any sampling starts.
     pub max_samples: usize,
+    /// How far the planned tip may stray from the programmed path, mm, where the operation
+    /// states no `INTOL`/`OUTTOL`.
+    pub chord_tolerance_mm: f64,
+    /// How far the planned tool axis may stray from the programmed axis, rad.
+    pub axis_tolerance_rad: f64,
+    /// A move is split at a CL point where consecutive chords turn by more than this, rad.
+    pub corner_angle_rad: f64,
+    /// A move is split around two CL points between which the tool axis turns by more than
+    /// this, rad.
+    pub axis_turn_rad: f64,
 }
 
 /// The length of the paper's arc, mm: a path this long gets [`CamSettings::min_samples`].
@@ -74,7 +84,8 @@ pub const MIN_SAMPLES_FLOOR: usize = 16;
 impl Default for CamSettings {
     /// The paper's `[eps] = 10^-3` rad, the minimal rotation, 2 samples per span, 20 per mm
     /// and at least 10^4 per 174.5 mm, 20 mm/s where the file gives no feed, 200 mm/s²,
-    /// 10 ms and 1 ms, at most 10^7 samples.
+    /// 10 ms and 1 ms, at most 10^7 samples; a chord tolerance of 0.01 mm and 1 mrad, corners
+    /// above 20 degrees, axis turns above 10 degrees.
     fn default() -> Self {
         Self {
             correction: CorrectionSettings { keep_samples: false, ..CorrectionSettings::default() },
@@ -86,6 +97,10 @@ impl Default for CamSettings {
             periods: Periods::default(),
             schedule: ScheduleSettings::default(),
             max_samples: 10_000_000,
+            chord_tolerance_mm: crate::formats::DEFAULT_CHORD_TOLERANCE_MM,
+            axis_tolerance_rad: 1e-3,
+            corner_angle_rad: 20f64.to_radians(),
+            axis_turn_rad: 10f64.to_radians(),
         }
     }
 }

@@ -7,9 +7,11 @@ use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
 use crate::formats::ClProgram;
 use crate::math::Sig;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, ScheduleSettings, Trapezoid,
-    check_joint_limits, joint_trajectory, sample_times, schedule_feed_along, simulate_machining,
+    ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, Schedule, ScheduleSettings,
+    Trapezoid, check_joint_limits, joint_trajectory, programmed_deviation, sample_times,
+    schedule_feed_along, simulate_machining,
 };
+use crate::path::{FitDeviation, FitTolerance};
 use crate::robot::{JointLimits, Joints, KinematicsError, Robot};
 
 use super::check::{DomainFinding, domain_finding};
@@ -30,7 +32,7 @@ pub struct PlannedMove {
     pub start_t: f64,
     /// When it ends, s.
     pub end_t: f64,
-    /// Its length, mm.
+    /// Its programmed length (the CL data's lines and arcs), mm.
     pub length_mm: f64,
     /// The highest programmed feed of the stretch, mm/s.
     pub feed_mm_s: f64,
@@ -47,8 +49,53 @@ pub struct PlannedMove {
     pub domains_corrected: usize,
     /// Singular domains left in it: the correction could not clear them ([`crate::Correction::unresolved`]).
     pub domains_left: Vec<DomainFinding>,
-    /// The largest simulated tip deviation, mm, when the simulation was run.
-    pub max_deviation_mm: Option<f64>,
+    /// The tolerance the plan must hold about the programmed path.
+    pub tolerance: FitTolerance,
+    /// The deviation of the fitted splines from the programmed path, before the correction.
+    pub fit_deviation: FitDeviation,
+    /// Whether the fit holds its share ([`crate::cam::FIT_SHARE`]) of the tolerance.
+    pub fit_within_tolerance: bool,
+    /// The largest angle between the corrected path's axis and the programmed axis, rad: the
+    /// correction's change of the tool axis (with the fit's own deviation).
+    pub axis_change_rad: f64,
+    /// The share of the programmed feed (and of the joint limits) the plan slowed to, so that
+    /// the tip keeps within the tolerance between control samples; 1 when it did not.
+    pub feed_scale: f64,
+    /// The period at which the planned tip was followed between control samples (the
+    /// simulation period), s.
+    pub deviation_period_s: f64,
+    /// The largest distance of the planned tip (forward kinematics of the joints interpolated
+    /// between control samples) from the programmed path, mm: by the full simulation when
+    /// simulated, else by [`crate::motion::programmed_deviation`]'s upper bound.
+    pub max_deviation_mm: f64,
+    /// The largest angle of the planned tool axis from the programmed axis, rad (the
+    /// correction's change included).
+    pub max_axis_deviation_rad: f64,
+}
+
+/// The plan slows a stretch at most to this share of its feed to hold the tolerance.
+const MIN_FEED_SCALE: f64 = 0.01;
+
+impl PlannedMove {
+    /// Whether the plan keeps to the programmed path: the fit within its share of the
+    /// tolerance, and the planned tip within the chord tolerance.
+    ///
+    /// ```
+    /// use trimule::cam::{CamJob, CamSettings, auto_placement};
+    /// use trimule::formats::read_cl_csv;
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n50,0,0,0.1,0,1\n50,50,0,0.1,0,1\n")?;
+    /// let robot = trimule::TriMule::default();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(true).unwrap();
+    /// assert_eq!(plan.moves.len(), 2); // split at the corner
+    /// assert!(plan.moves.iter().all(|m| m.within_tolerance()));
+    /// assert!((plan.moves[0].length_mm - 50.0).abs() < 1e-9);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn within_tolerance(&self) -> bool {
+        self.fit_within_tolerance && self.max_deviation_mm <= self.tolerance.tip_mm
+    }
 }
 
 /// A whole program as joint motion.
@@ -126,6 +173,12 @@ impl ProgramPlan {
     pub fn is_complete(&self) -> bool {
         self.not_planned.is_empty() && self.moves.iter().all(|m| m.domains_left.is_empty())
     }
+
+    /// Whether every stretch keeps to the programmed path ([`PlannedMove::within_tolerance`]).
+    #[must_use]
+    pub fn within_tolerance(&self) -> bool {
+        self.moves.iter().all(PlannedMove::within_tolerance)
+    }
 }
 
 /// A rapid in joint space from rest to rest: every joint moves along the same normalised
@@ -169,7 +222,7 @@ pub(super) fn plan_program<R: Robot + Sync>(
 ) -> Result<ProgramPlan, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
     let period = settings.periods.control;
-    let segments = path_segments(program, frame)?;
+    let segments = path_segments(program, frame, settings)?;
     reject_unreachable(robot, program, &segments)?;
     estimate_work(program, &segments, settings, true)?;
     // The stretches are planned side by side, then joined in order; the control samples of
@@ -211,7 +264,7 @@ pub(super) fn plan_program<R: Robot + Sync>(
             end_t,
             first_line: segment.first_line,
             last_line: segment.last_line,
-            ..planned
+            ..*planned
         });
     }
     let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
@@ -300,7 +353,7 @@ fn nearest_branch(previous: &Joints, joints: &mut [Joints]) {
 /// stretch whose uncleared singular domain leaves it without a motion.
 enum Piece {
     Point(Joints),
-    Stretch { joints: Vec<Joints>, times: Vec<f64>, planned: PlannedMove },
+    Stretch { joints: Vec<Joints>, times: Vec<f64>, planned: Box<PlannedMove> },
     Left(NotPlanned),
 }
 
@@ -315,16 +368,20 @@ fn plan_segment<R: Robot>(
     let period = settings.periods.control;
     let programmed = segment.feeds(program, settings.default_feed);
     let feed = programmed.highest();
-    let Some(path) = segment.tool_path()? else {
+    let Some(fit) = segment.fit()? else {
         let solution = robot
             .inverse_within_stroke(&segment.poses[0])
             .map_err(|source| CamError::Point { line: segment.first_line, source })?;
         return Ok(Piece::Point(solution.joints));
     };
-    let correction = segment.correct(robot, &path, settings)?;
-    let domains_left: Vec<DomainFinding> =
-        correction.unresolved.iter().map(|d| domain_finding(program, segment, &path, d)).collect();
+    let correction = segment.correct(robot, &fit.path, settings)?;
+    let domains_left: Vec<DomainFinding> = correction
+        .unresolved
+        .iter()
+        .map(|d| domain_finding(program, segment, &fit.path, d))
+        .collect();
     let path = correction.path;
+    let axis_change = path.fit_deviation().map_err(|e| segment.path_error(e))?.axis_rad;
     // Where the motion cannot be planned through a domain left, the stretch is left out.
     let unplanned = |domains_left: Vec<DomainFinding>, e: MotionError| {
         if domains_left.is_empty() {
@@ -338,55 +395,83 @@ fn plan_segment<R: Robot>(
             }))
         }
     };
-    let schedule = || -> Result<_, MotionError> {
+    let tolerance = segment.tolerance.tip_mm;
+    // The tip between control samples, at the simulation period: the full simulation when
+    // asked, else the quicker bound of `programmed_deviation`.
+    let check_period = settings.periods.simulation;
+    let plan_schedule = |scale: f64| -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;
         let feeds = programmed.along(&path, &arc)?;
-        let schedule_settings =
-            ScheduleSettings { feed, path_accel: settings.path_accel, ..settings.schedule };
-        let (schedule, _) = schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds)?;
+        let schedule_settings = ScheduleSettings {
+            feed: feed * scale,
+            path_accel: settings.path_accel,
+            limit_fraction: settings.schedule.limit_fraction * scale,
+            ..settings.schedule
+        };
+        let (schedule, _) =
+            schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds.scaled(scale))?;
         Ok((arc, feeds, schedule))
     };
-    let (arc, feeds, schedule) = match schedule() {
-        Ok(s) => s,
-        Err(e) => return unplanned(domains_left, e),
-    };
-    count_samples(segment, settings, schedule.duration(), arc.length(), sampled)?;
-    let motion = || -> Result<_, MotionError> {
-        let trajectory = joint_trajectory(robot, &path, &arc, &schedule, period)?;
+    let motion = |arc: &ArcLength, schedule: &Schedule| -> Result<_, MotionError> {
+        let trajectory = joint_trajectory(robot, &path, arc, schedule, period)?;
         let deviation = if simulate {
-            let sim =
-                simulate_machining(robot, &path, &arc, &trajectory, settings.periods.simulation)?;
-            Some(sim.max_tip_deviation().tip_mm)
+            let sim = simulate_machining(robot, &path, arc, &trajectory, check_period)?;
+            (sim.max_tip_deviation().tip_mm, sim.max_programmed_axis_deviation())
         } else {
-            None
+            let d = programmed_deviation(robot, &path, &trajectory, check_period)?;
+            (d.tip_mm, d.axis_rad)
         };
         Ok((trajectory, deviation))
     };
-    let (trajectory, deviation) = match motion() {
-        Ok(m) => m,
-        Err(e) => return unplanned(domains_left, e),
+    // Slower, the joints' chords between samples come closer to the path (the chord error
+    // goes with the square of the step): scale the feed and the joint limits planned for
+    // until the tip keeps within the tolerance, at most a few times. Every attempt's control
+    // samples count against the cap before they are taken.
+    let mut scale = 1.0;
+    let (arc, feeds, schedule, trajectory, deviation) = loop {
+        let (arc, feeds, schedule) = match plan_schedule(scale) {
+            Ok(s) => s,
+            Err(e) => return unplanned(domains_left, e),
+        };
+        count_samples(segment, settings, schedule.duration(), arc.length(), sampled)?;
+        let (trajectory, deviation) = match motion(&arc, &schedule) {
+            Ok(m) => m,
+            Err(e) => return unplanned(domains_left, e),
+        };
+        let (fit_mm, chord_mm) = (fit.deviation.tip_mm, deviation.0 - fit.deviation.tip_mm);
+        if deviation.0 <= tolerance || scale <= MIN_FEED_SCALE || !(chord_mm > 0.0) {
+            break (arc, feeds, schedule, trajectory, deviation);
+        }
+        let factor = (0.9 * ((tolerance - fit_mm).max(0.0) / chord_mm).sqrt()).clamp(0.1, 0.9);
+        scale = (scale * factor).max(MIN_FEED_SCALE);
     };
-    let length = arc.length();
-    let min_feed = schedule.min_cruise_feed(feed, settings.path_accel, length);
+    let min_feed = schedule.min_cruise_feed(feed * scale, settings.path_accel, arc.length());
     Ok(Piece::Stretch {
         joints: trajectory.joints(),
         times: trajectory.samples.iter().map(|s| s.t).collect(),
-        planned: PlannedMove {
+        planned: Box::new(PlannedMove {
             operation: segment.operation,
             move_index: segment.move_index,
             first_line: segment.first_line,
             last_line: segment.last_line,
             start_t: 0.0,
             end_t: 0.0,
-            length_mm: length,
+            length_mm: path.programmed().length(),
             feed_mm_s: feed,
             feeds,
             default_feed_lines: programmed.defaulted_lines,
             min_feed_mm_s: min_feed,
             domains_corrected: correction.domains.len() - domains_left.len(),
             domains_left,
-            max_deviation_mm: deviation,
-        },
+            tolerance: segment.tolerance,
+            fit_deviation: fit.deviation,
+            fit_within_tolerance: fit.within_tolerance,
+            axis_change_rad: axis_change,
+            feed_scale: scale,
+            deviation_period_s: check_period,
+            max_deviation_mm: deviation.0,
+            max_axis_deviation_rad: deviation.1,
+        }),
     })
 }
 
@@ -475,7 +560,14 @@ mod tests {
             min_feed_mm_s: 20.0,
             domains_corrected: 0,
             domains_left: Vec::new(),
-            max_deviation_mm: None,
+            tolerance: FitTolerance { tip_mm: 0.01, axis_rad: 1e-3 },
+            fit_deviation: FitDeviation::default(),
+            fit_within_tolerance: true,
+            axis_change_rad: 0.0,
+            feed_scale: 1.0,
+            deviation_period_s: 1e-3,
+            max_deviation_mm: 0.0,
+            max_axis_deviation_rad: 0.0,
         };
         let moves = [planned(7, 20, 0.0, 0.12), planned(30, 40, 0.2, 0.29)];
         let (found, count) = check_reach(&robot, &samples, &moves);

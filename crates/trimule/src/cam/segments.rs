@@ -1,9 +1,13 @@
-//! The stretches of each cutting move that one spline can carry, in the robot frame.
+//! The stretches of each cutting move that one spline can carry, in the robot frame: a move
+//! is split at its corners, where the tool axis turns sharply and where it turns in place;
+//! each stretch knows the programmed path it models.
 
-use crate::cam::CamError;
-use crate::formats::ClProgram;
-use crate::path::{PATH_DEGREE, ToolPath};
-use crate::robot::{Pose, WorkpieceFrame};
+use nalgebra::Vector4;
+
+use crate::cam::{CamError, CamSettings};
+use crate::formats::{ClProgram, Move, Nurbs};
+use crate::path::{Fit, FitTolerance, PathError, Piece, ProgrammedPath, ToolPath, fit_programmed};
+use crate::robot::{Pose, WorkpieceFrame, cone_angle};
 
 /// A stretch of a cutting move that one spline can interpolate: consecutive CAM points with
 /// distinct tips (the centripetal parameters of Eq. 20 need them), in the robot frame.
@@ -17,42 +21,116 @@ pub struct PathSegment {
     pub points: Vec<usize>,
     /// Their poses in {R0}.
     pub poses: Vec<Pose>,
+    /// What the program does between each two consecutive points.
+    pub between: Vec<Between>,
+    /// How far the spline may stray from the programmed path: the operation's `INTOL` /
+    /// `OUTTOL`, else [`CamSettings::chord_tolerance_mm`], and [`CamSettings::axis_tolerance_rad`].
+    pub tolerance: FitTolerance,
     /// Line of its first point.
     pub first_line: u64,
     /// Line of its last point.
     pub last_line: u64,
     /// Why the segment ends where it does, if not at the end of its move.
-    pub break_reason: Option<&'static str>,
+    pub break_reason: Option<String>,
 }
 
+/// What the program does between two consecutive points of a stretch, in {R0}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Between {
+    /// A straight line (`GOTO` to `GOTO`, and the moves of an expanded cycle).
+    Line,
+    /// A `CIRCLE` arc: a point on its axis and the axis (oriented so that the tool turns
+    /// counter-clockwise about it), as a pose.
+    Arc(Pose),
+    /// A stretch of a `NURBS` curve: its rational Bezier control points in homogeneous form
+    /// ([`Nurbs::bezier`]), mm.
+    Curve([Vector4<f64>; 4]),
+}
+
+/// The share of the tolerance the fit may use: the rest is left to the joint motion between
+/// control samples, which the 1 ms simulation measures.
+pub const FIT_SHARE: f64 = 0.5;
+
 impl PathSegment {
-    /// The segment's tool path: cubic, or of lower degree for two or three points; `None`
-    /// for a single point.
+    /// The programmed path of the segment: the straight lines between its CL points, its
+    /// `CIRCLE` arcs and its `NURBS` curves; `None` for a single point.
     ///
     /// # Errors
-    /// [`CamError::Path`] when the splines cannot be built.
+    /// [`CamError::Path`] when the tool axis turns through 180 degrees between two points.
     ///
     /// ```
+    /// use trimule::CamSettings;
     /// use trimule::cam::path_segments;
-    /// use trimule::formats::{ClProgram, read_cl_csv};
+    /// use trimule::formats::parse_clsf;
+    /// use trimule::path::Piece;
     /// use trimule::robot::WorkpieceFrame;
-    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0,0,0,0,1\n")?;
+    /// let text = b"GOTO/0,0,0,0,0,1\nNURBS/\nKNOT/0.5,1\nCNTRL/1,1,0\nCNTRL/2,1,0\nCNTRL/3,0,0\nCNTRL/4,0,0\n";
+    /// let program = parse_clsf(text)?.program(&Default::default())?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::new(0.0, 0.0, -1400.0) };
-    /// let segments = path_segments(&program, &frame).unwrap();
-    /// assert_eq!(segments[0].tool_path().unwrap().unwrap().tip_spline().degree(), 2);
+    /// let segment = &path_segments(&program, &frame, &CamSettings::default()).unwrap()[0];
+    /// let programmed = segment.programmed().unwrap().unwrap();
+    /// assert!(programmed.pieces().iter().all(|p| matches!(p, Piece::Curve { .. })));
+    /// // The curve's length, not its chords': longer than the polyline through its points.
+    /// let chords: f64 = segment.poses.windows(2).map(|w| (w[1].tip() - w[0].tip()).norm()).sum();
+    /// assert!(programmed.length() > chords);
     /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
-    pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
+    pub fn programmed(&self) -> Result<Option<ProgrammedPath>, CamError> {
         if self.poses.len() < 2 {
             return Ok(None);
         }
-        let degree = PATH_DEGREE.min(self.poses.len() - 1);
-        ToolPath::interpolate_with_degree(&self.poses, degree)
-            .map(Some)
-            .map_err(|source| self.path_error(source))
+        let pieces = self
+            .poses
+            .windows(2)
+            .zip(&self.between)
+            .map(|(w, between)| match between {
+                Between::Arc(c) => Piece::arc(w[0], w[1], c.tip(), c.axis()),
+                Between::Curve(control) => Piece::curve(w[0], w[1], *control),
+                Between::Line => Piece::line(w[0], w[1]),
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .and_then(ProgrammedPath::new)
+            .map_err(|e| self.path_error(e))?;
+        Ok(Some(pieces))
     }
 
-    /// `m` for this segment's path (Eq. 28).
+    /// The segment's tool path fitted to its programmed path within [`FIT_SHARE`] of its
+    /// tolerance (points inserted on the programmed pieces where the spline through the CL
+    /// points strays: [`fit_programmed`]); `None` for a single point.
+    ///
+    /// # Errors
+    /// [`CamError::Path`] when the programmed path or the splines cannot be built.
+    ///
+    /// ```
+    /// use trimule::CamSettings;
+    /// use trimule::cam::path_segments;
+    /// use trimule::formats::read_cl_csv;
+    /// use trimule::robot::WorkpieceFrame;
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n2,0.1,0,0,0,1\n")?;
+    /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::new(0.0, 0.0, -1400.0) };
+    /// let segments = path_segments(&program, &frame, &CamSettings::default()).unwrap();
+    /// let fit = segments[0].fit().unwrap().unwrap();
+    /// assert!(fit.within_tolerance && fit.deviation.tip_mm <= 0.005);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn fit(&self) -> Result<Option<Fit>, CamError> {
+        let Some(programmed) = self.programmed()? else { return Ok(None) };
+        let target = FitTolerance {
+            tip_mm: self.tolerance.tip_mm * FIT_SHARE,
+            axis_rad: self.tolerance.axis_rad * FIT_SHARE,
+        };
+        fit_programmed(&programmed, &target).map(Some).map_err(|e| self.path_error(e))
+    }
+
+    /// The path of [`PathSegment::fit`].
+    ///
+    /// # Errors
+    /// As [`PathSegment::fit`].
+    pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
+        Ok(self.fit()?.map(|fit| fit.path))
+    }
+
+    /// `m` for a path of this segment (Eq. 28): by its knot spans and its programmed length.
     ///
     /// ```
     /// use trimule::CamSettings;
@@ -61,14 +139,15 @@ impl PathSegment {
     /// use trimule::robot::WorkpieceFrame;
     /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1000,0,0,0,0,1\n")?;
     /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
-    /// let segment = &path_segments(&program, &frame).unwrap()[0];
-    /// assert_eq!(segment.samples(&CamSettings::default()), 20_000);
+    /// let settings = CamSettings::default();
+    /// let segment = &path_segments(&program, &frame, &settings).unwrap()[0];
+    /// let path = segment.tool_path().unwrap().unwrap();
+    /// assert_eq!(segment.samples(&settings, &path), 20_000);
     /// # Ok::<(), trimule::formats::ParseError>(())
     /// ```
     #[must_use]
-    pub fn samples(&self, settings: &crate::cam::CamSettings) -> usize {
-        let length: f64 = self.poses.windows(2).map(|w| (w[1].tip() - w[0].tip()).norm()).sum();
-        settings.samples_for(self.poses.len().saturating_sub(1), length)
+    pub fn samples(&self, settings: &CamSettings, path: &ToolPath) -> usize {
+        settings.samples_for(path.params().len().saturating_sub(1), path.programmed().length())
     }
 
     /// The segment's path corrected (Sec. 3) at its sampling density, without kept samples.
@@ -79,10 +158,10 @@ impl PathSegment {
         &self,
         robot: &R,
         path: &ToolPath,
-        settings: &crate::cam::CamSettings,
+        settings: &CamSettings,
     ) -> Result<crate::path::Correction, CamError> {
         let correction = crate::path::CorrectionSettings {
-            samples: self.samples(settings),
+            samples: self.samples(settings, path),
             keep_samples: false,
             ..settings.correction
         };
@@ -107,76 +186,220 @@ const SAME_TIP_MM: f64 = 1e-9;
 const SAME_AXIS: f64 = 1e-12;
 
 /// The cutting moves of a program, as spline segments in the robot frame. A point that
-/// repeats the one before (tip and axis) is left out; a move is split where two consecutive
-/// points share a tip with different axes (a reorientation in place); its arcs and curves
-/// come as the points they were sampled into.
+/// repeats the one before (tip and axis) is left out; a move is split
+///
+/// - at a corner: a CL point where consecutive chords turn by more than
+///   [`CamSettings::corner_angle_rad`] (the corner point ends one stretch and starts the next);
+/// - where the tool axis turns by more than [`CamSettings::axis_turn_rad`] between two points
+///   (the two make a stretch of their own);
+/// - where two consecutive points share a tip with different axes (a reorientation in place).
+///
+/// Its arcs and curves come as the points they were sampled into.
 ///
 /// # Errors
 /// [`CamError::Point`] for a point whose pose cannot be formed.
 ///
 /// ```
+/// use trimule::CamSettings;
 /// use trimule::cam::path_segments;
 /// use trimule::formats::read_cl_csv;
 /// use trimule::robot::WorkpieceFrame;
-/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n0,0,0,0,0.1,1\n1,0,0,0,0,1\n")?;
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n0,0,0,0,0.1,1\n1,0,0,0,0,1\n1,1,0,0,0,1\n")?;
 /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
-/// let segments = path_segments(&program, &frame).unwrap();
-/// assert_eq!(segments.len(), 2);
-/// assert_eq!(segments[0].break_reason, Some("the tool turns in place"));
+/// let segments = path_segments(&program, &frame, &CamSettings::default()).unwrap();
+/// assert_eq!(segments.len(), 3);
+/// assert_eq!(segments[0].break_reason.as_deref(), Some("the tool turns in place"));
+/// assert_eq!(segments[1].break_reason.as_deref(), Some("a corner of 90.0 degrees"));
+/// assert_eq!(segments[2].points, vec![2, 3]); // the corner starts the next stretch
 /// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
 pub fn path_segments(
     program: &ClProgram,
     frame: &WorkpieceFrame,
+    settings: &CamSettings,
 ) -> Result<Vec<PathSegment>, CamError> {
     let mut segments = Vec::new();
     for (operation, op) in program.operations.iter().enumerate() {
+        let tolerance = FitTolerance {
+            tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
+            axis_rad: settings.axis_tolerance_rad,
+        };
         for (move_index, mv) in op.moves.iter().enumerate() {
-            let empty = || PathSegment {
-                operation,
-                move_index,
-                points: Vec::new(),
-                poses: Vec::new(),
-                first_line: 0,
-                last_line: 0,
-                break_reason: None,
+            let mut splitter = Splitter {
+                program,
+                frame,
+                settings,
+                mv,
+                segments: &mut segments,
+                current: PathSegment {
+                    operation,
+                    move_index,
+                    points: Vec::new(),
+                    poses: Vec::new(),
+                    between: Vec::new(),
+                    tolerance,
+                    first_line: 0,
+                    last_line: 0,
+                    break_reason: None,
+                },
+                isolate_next: false,
+                curve: None,
             };
-            let mut current = empty();
             for index in mv.points.clone() {
-                let point = &program.points[index];
-                let pose = frame
-                    .to_robot(point.position, point.axis)
-                    .map_err(|source| CamError::Point { line: point.line, source })?;
-                let same_tip = current
-                    .poses
-                    .last()
-                    .is_some_and(|last: &Pose| (last.tip() - pose.tip()).norm() < SAME_TIP_MM);
-                // A repeated point (same tip, same axis) adds nothing: the tool does not turn.
-                let repeated = same_tip
-                    && current.poses.last().is_some_and(|last: &Pose| {
-                        (last.axis().into_inner() - pose.axis().into_inner()).amax() < SAME_AXIS
-                    });
-                if repeated {
-                    current.last_line = point.line;
-                    continue;
-                }
-                if same_tip {
-                    current.break_reason = Some("the tool turns in place");
-                    segments.push(std::mem::replace(&mut current, empty()));
-                }
-                if current.points.is_empty() {
-                    current.first_line = point.line;
-                }
-                current.last_line = point.line;
-                current.points.push(index);
-                current.poses.push(pose);
+                splitter.point(index)?;
             }
-            if !current.points.is_empty() {
-                segments.push(current);
-            }
+            splitter.finish();
         }
     }
     Ok(segments)
+}
+
+/// Cuts one move into stretches, point by point.
+struct Splitter<'a> {
+    program: &'a ClProgram,
+    frame: &'a WorkpieceFrame,
+    settings: &'a CamSettings,
+    mv: &'a Move,
+    segments: &'a mut Vec<PathSegment>,
+    current: PathSegment,
+    /// The last two points turned the axis sharply: the next starts a new stretch.
+    isolate_next: bool,
+    /// The move's curve last evaluated, by its index in [`Move::curves`].
+    curve: Option<(usize, Nurbs)>,
+}
+
+impl Splitter<'_> {
+    fn point(&mut self, index: usize) -> Result<(), CamError> {
+        let point = &self.program.points[index];
+        let pose = self
+            .frame
+            .to_robot(point.position, point.axis)
+            .map_err(|source| CamError::Point { line: point.line, source })?;
+        let poses = &self.current.poses;
+        if let Some(last) = poses.last() {
+            let chord = pose.tip() - last.tip();
+            // A repeated point (same tip, same axis) adds nothing: the tool does not turn.
+            if chord.norm() < SAME_TIP_MM
+                && (last.axis().into_inner() - pose.axis().into_inner()).amax() < SAME_AXIS
+            {
+                self.current.last_line = point.line;
+                return Ok(());
+            }
+            let axis_turn = cone_angle(&last.axis(), &pose.axis());
+            if chord.norm() < SAME_TIP_MM {
+                self.split(false, "the tool turns in place".into());
+            } else if self.isolate_next {
+                self.split(true, "the tool axis turned sharply".into());
+            } else if let Some(before) = poses.len().checked_sub(2).map(|k| poses[k])
+                && let turn = (last.tip() - before.tip()).angle(&chord)
+                && turn > self.settings.corner_angle_rad
+            {
+                self.split(true, format!("a corner of {:.1} degrees", turn.to_degrees()));
+            }
+            self.isolate_next = false;
+            if axis_turn > self.settings.axis_turn_rad {
+                if self.current.poses.len() > 1 {
+                    let reason = format!(
+                        "the tool axis turns {:.1} degrees to the next point",
+                        axis_turn.to_degrees()
+                    );
+                    self.split(true, reason);
+                }
+                self.isolate_next = true;
+            }
+        }
+        if let Some(&previous) = self.current.points.last() {
+            let between = self.between(previous, index)?;
+            self.current.between.push(between);
+        } else {
+            self.current.first_line = point.line;
+        }
+        let current = &mut self.current;
+        current.last_line = point.line;
+        current.points.push(index);
+        current.poses.push(pose);
+        Ok(())
+    }
+
+    /// What the program does from point `previous` to the next point `index`: the arc of a
+    /// `CIRCLE`, the stretch of a `NURBS` curve between the parameters of the two points, else
+    /// a line.
+    fn between(&mut self, previous: usize, index: usize) -> Result<Between, CamError> {
+        let line = self.program.points[index].line;
+        if let Some(a) = self.mv.arcs.iter().find(|a| a.from <= previous && index <= a.to) {
+            return self
+                .frame
+                .to_robot(a.center, a.axis)
+                .map(Between::Arc)
+                .map_err(|source| CamError::Point { line, source });
+        }
+        let on_curve = self.mv.curves.iter().position(|c| {
+            c.after <= previous && index == previous + 1 && index < c.after + c.params.len()
+        });
+        let Some(k) = on_curve else { return Ok(Between::Line) };
+        let curve = &self.mv.curves[k];
+        let invalid =
+            |reason: String| self.current.path_error(PathError::InvalidSettings { reason });
+        if self.curve.as_ref().is_none_or(|(cached, _)| *cached != k) {
+            let nurbs = curve
+                .nurbs()
+                .map_err(|e| invalid(format!("NURBS/ at line {}: {e}", curve.line)))?;
+            self.curve = Some((k, nurbs));
+        }
+        let nurbs = &self.curve.as_ref().expect("evaluated above").1;
+        let (t0, t1) = (curve.params[previous - curve.after], curve.params[index - curve.after]);
+        let control = nurbs.bezier(t0, t1).ok_or_else(|| {
+            invalid(format!(
+                "NURBS/ at line {}: the points at parameters {t0} and {t1} are not in one knot span",
+                curve.line
+            ))
+        })?;
+        // The Bezier points move with the part as points do; their weights stay.
+        Ok(Between::Curve(
+            control.map(|h| (self.frame.point_to_robot(h.xyz() / h.w) * h.w).push(h.w)),
+        ))
+    }
+
+    /// Ends the current stretch; `share` starts the next at its last point.
+    fn split(&mut self, share: bool, reason: String) {
+        if self.current.points.is_empty() {
+            return;
+        }
+        let next = self.current.clone_header();
+        let mut done = std::mem::replace(&mut self.current, next);
+        if share {
+            let (&index, &pose) = (done.points.last().unwrap(), done.poses.last().unwrap());
+            self.current.points.push(index);
+            self.current.poses.push(pose);
+            self.current.first_line = done.last_line;
+            self.current.last_line = done.last_line;
+        }
+        done.break_reason = Some(reason);
+        self.segments.push(done);
+    }
+
+    fn finish(self) {
+        if !self.current.points.is_empty() {
+            self.segments.push(self.current);
+        }
+    }
+}
+
+impl PathSegment {
+    /// The segment's operation, move and tolerance, with no points.
+    fn clone_header(&self) -> Self {
+        Self {
+            operation: self.operation,
+            move_index: self.move_index,
+            points: Vec::new(),
+            poses: Vec::new(),
+            between: Vec::new(),
+            tolerance: self.tolerance,
+            first_line: 0,
+            last_line: 0,
+            break_reason: None,
+        }
+    }
 }
 
 /// `work` on every segment, on the threads of the rayon pool when the `parallel` feature is

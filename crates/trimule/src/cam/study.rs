@@ -4,7 +4,8 @@
 use crate::cam::{CamError, CamJob};
 use crate::motion::{MotionRun, ScheduleSettings, constant_feed_motion, scheduled_motion};
 use crate::path::{
-    Correction, CorrectionMethod, CorrectionSettings, ToolPath, correct_path, find_singular_domains,
+    Correction, CorrectionMethod, CorrectionSettings, FitDeviation, ToolPath, correct_path,
+    find_singular_domains,
 };
 use crate::robot::Robot;
 
@@ -15,8 +16,10 @@ pub struct StretchStudy<P> {
     pub first_line: u64,
     /// Line of its last CL point.
     pub last_line: u64,
-    /// Its tool path as programmed.
+    /// Its tool path as programmed: the spline fitted to the programmed path.
     pub path: ToolPath,
+    /// That spline's deviation from the programmed path.
+    pub fit_deviation: FitDeviation,
     /// Its programmed feed, mm/s.
     pub feed: f64,
     /// The radius of its operation's tool, mm, where the program gives one.
@@ -40,7 +43,7 @@ pub(super) fn study<R: Robot + Sync>(
     job: &CamJob<'_, R>,
 ) -> Result<Option<StretchStudy<R::Passive>>, CamError> {
     let (robot, settings) = (job.robot, job.settings);
-    let segments = super::path_segments(job.program, job.frame)?;
+    let segments = super::path_segments(job.program, job.frame, settings)?;
     let mut longest: Option<(usize, usize)> = None;
     let mut chosen = None;
     for (k, segment) in segments.iter().enumerate() {
@@ -48,7 +51,7 @@ pub(super) fn study<R: Robot + Sync>(
         if longest.is_none_or(|(_, n)| segment.points.len() > n) {
             longest = Some((k, segment.points.len()));
         }
-        let m = segment.samples(settings);
+        let m = segment.samples(settings, &path);
         if find_singular_domains(robot, &path, m, settings.correction.eps_threshold)
             .is_ok_and(|(domains, _)| !domains.is_empty())
         {
@@ -60,7 +63,7 @@ pub(super) fn study<R: Robot + Sync>(
     let segment = &segments[k];
     let path = segment.tool_path()?.expect("a stretch of two points or more");
     let correction = CorrectionSettings {
-        samples: segment.samples(settings),
+        samples: segment.samples(settings, &path),
         keep_samples: true,
         ..settings.correction
     };
@@ -80,6 +83,7 @@ pub(super) fn study<R: Robot + Sync>(
     Ok(Some(StretchStudy {
         first_line: segment.first_line,
         last_line: segment.last_line,
+        fit_deviation: path.fit_deviation().map_err(|e| segment.path_error(e))?,
         path,
         feed,
         tool_radius: job.program.operations[segment.operation].tool_radius(),

@@ -60,7 +60,7 @@ pub fn read_cl_csv(bytes: &[u8]) -> Result<ClProgram, ParseError> {
     let operation = Operation {
         line: first.line,
         points: 0..n,
-        moves: vec![Move { points: 0..n, curves: Vec::new() }],
+        moves: vec![Move { points: 0..n, ..Move::default() }],
         ..Operation::default()
     };
     Ok(ClProgram { points, operations: vec![operation] })

@@ -52,6 +52,9 @@ pub struct Operation {
     pub tool_diameter: Option<f64>,
     /// The tool's lower (corner) radius from a `TLDATA/MILL`, mm.
     pub corner_radius: Option<f64>,
+    /// The chord tolerance the program states, mm: the smaller of the `INTOL` and `OUTTOL`
+    /// in effect (the band the CAM system allowed on either side of the part).
+    pub tolerance: Option<f64>,
     /// Its points, a range of [`ClProgram::points`].
     pub points: Range<usize>,
     /// Its continuous moves, in order.
@@ -83,6 +86,24 @@ pub struct Move {
     pub points: Range<usize>,
     /// Its NURBS curves, in order, each also sampled into points of the move.
     pub curves: Vec<NurbsCurve>,
+    /// `CIRCLE` arcs of the move, in order: the programmed path between their points is the
+    /// arc, not the chords.
+    pub arcs: Vec<CircleArc>,
+}
+
+/// A `CIRCLE` arc of a move: the points from [`CircleArc::from`] to [`CircleArc::to`] lie on
+/// it (those between are generated), and the tool turns clockwise about `axis` (the NX
+/// convention), a change of radius or height between the ends spread linearly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CircleArc {
+    /// Index in [`ClProgram::points`] of the point the arc starts from.
+    pub from: usize,
+    /// Index of its end point, the `GOTO` after the `CIRCLE`.
+    pub to: usize,
+    /// A point on its axis, mm, program frame.
+    pub center: Vector3<f64>,
+    /// Its axis, a unit vector in the program frame.
+    pub axis: Vector3<f64>,
 }
 
 /// A `NURBS/` curve as written, and the points it was sampled into.
@@ -110,6 +131,10 @@ pub struct NurbsCurve {
     /// The points sampled on it (after its start, up to its end), a range of
     /// [`ClProgram::points`], each [`ClPoint::generated`].
     pub points: Range<usize>,
+    /// The curve's parameter at the point `after + k` of [`ClProgram::points`], for `k` in
+    /// `0..params.len()`: its start, then each sampled point. When the cutting `GOTO` after the
+    /// curve repeats its end, that `GOTO` takes the last sampled point's place (and parameter).
+    pub params: Vec<f64>,
 }
 
 impl NurbsCurve {

@@ -16,7 +16,9 @@ mod numeric_csv;
 mod nurbs;
 
 pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
-pub use cl_program::{AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation};
+pub use cl_program::{
+    AxisSource, CircleArc, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation,
+};
 pub use clsf::{
     AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
     Goto, Msys, ProgramOptions, Record, RecordKind, StoredPlacement, Tldata, ToolPathHeader, Units,

@@ -133,6 +133,47 @@ impl Nurbs {
     /// homogeneous control points, then the division by the weight.
     #[must_use]
     pub fn point_at(&self, t: f64) -> Vector3<f64> {
+        let h = self.homogeneous_at(t);
+        h.xyz() / h.w
+    }
+
+    /// The piece of the curve over `[t0, t1]` as a rational cubic Bezier curve, its four
+    /// control points in homogeneous form `(w x, w y, w z, w)`, over `s in [0, 1]` with
+    /// `t = t0 + (t1 - t0) s`; `None` when a knot lies strictly inside `(t0, t1)` (the curve
+    /// is one polynomial only within a knot span) or the interval is empty.
+    ///
+    /// Within a span the homogeneous curve is a cubic polynomial, so its values at
+    /// `s = 0, 1/3, 2/3, 1` fix the Bezier points exactly: `P0 = H(0)`, `P3 = H(1)`, and the
+    /// Bernstein weights `(8, 12, 6, 1)/27` and `(1, 6, 12, 8)/27` at the thirds give `P1`, `P2`.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::formats::Nurbs;
+    /// let cntrl = [Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 1.0, 0.0), Vector3::new(3.0, 0.0, 0.0), Vector3::new(4.0, 0.0, 0.0)];
+    /// let curve = Nurbs::from_records(Vector3::zeros(), &[0.5, 1.0], &cntrl, Some(&[1.0, 2.0, 1.0, 1.0]))?;
+    /// let b = curve.bezier(0.1, 0.4).unwrap();
+    /// let s: f64 = 0.3;
+    /// let h = b[0] * (1.0 - s).powi(3) + b[1] * 3.0 * s * (1.0 - s).powi(2) + b[2] * 3.0 * s * s * (1.0 - s) + b[3] * s.powi(3);
+    /// assert!((h.xyz() / h.w - curve.point_at(0.1 + 0.3 * s)).norm() < 1e-12);
+    /// assert!(curve.bezier(0.4, 0.6).is_none()); // across the knot 0.5
+    /// # Ok::<(), trimule::formats::NurbsError>(())
+    /// ```
+    #[must_use]
+    pub fn bezier(&self, t0: f64, t1: f64) -> Option<[Vector4<f64>; 4]> {
+        let crosses = self.knots.iter().any(|&k| k > t0 && k < t1);
+        if !(t1 > t0) || crosses {
+            return None;
+        }
+        let h = |s: f64| self.homogeneous_at(t0 + (t1 - t0) * s);
+        let (p0, p3) = (h(0.0), h(1.0));
+        let a = h(1.0 / 3.0) * 27.0 - p0 * 8.0 - p3;
+        let b = h(2.0 / 3.0) * 27.0 - p0 - p3 * 8.0;
+        Some([p0, (a * 2.0 - b) / 18.0, (b * 2.0 - a) / 18.0, p3])
+    }
+
+    /// The homogeneous point `(w x, w y, w z, w)` at `t` (clamped to the domain), by de Boor's
+    /// algorithm.
+    fn homogeneous_at(&self, t: f64) -> Vector4<f64> {
         let p = NURBS_DEGREE;
         let n = self.homogeneous.len() - 1;
         let (lo, hi) = self.domain();
@@ -148,7 +189,7 @@ impl Nurbs {
                 d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
             }
         }
-        d[p].xyz() / d[p].w
+        d[p]
     }
 
     /// Parameters from the start to the end of the curve such that no chord between

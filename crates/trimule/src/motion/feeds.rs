@@ -86,6 +86,19 @@ impl FeedSteps {
         &self.ends[..self.ends.len() - 1]
     }
 
+    /// Every feed times `factor` (a positive share), the steps where they were.
+    ///
+    /// ```
+    /// use trimule::motion::FeedSteps;
+    /// let steps = FeedSteps::from_ends(&[(5.0, 2.0), (40.0, 50.0)])?.scaled(0.5);
+    /// assert_eq!((steps.at(1.0), steps.at(6.0), steps.changes()), (1.0, 25.0, [5.0].as_slice()));
+    /// # Ok::<(), trimule::motion::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self { ends: self.ends.clone(), feeds: self.feeds.iter().map(|f| f * factor).collect() }
+    }
+
     /// The highest feed, mm/s.
     #[must_use]
     pub fn highest(&self) -> f64 {

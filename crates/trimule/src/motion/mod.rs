@@ -25,7 +25,9 @@ pub use run::{
     MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,
 };
 pub use schedule::{ScheduleSettings, programmed_feed_profile, schedule_feed, schedule_feed_along};
-pub use simulate::{Deviation, Simulation, simulate_machining};
+pub use simulate::{
+    Deviation, PathDeviation, Simulation, programmed_deviation, simulate_machining,
+};
 pub use topp::{
     GridPoint, Schedule, ScheduleLimits, time_optimal_schedule, time_optimal_schedule_with_feeds,
 };

@@ -1,23 +1,28 @@
 //! The machining-error simulation (Fig. 9): joints interpolated at 1 ms, forward kinematics,
-//! distance to the path.
+//! distance to the programmed path.
 
 use nalgebra::Vector3;
 
-use crate::motion::{ArcLength, MotionError, Trajectory};
+use crate::motion::{ArcLength, MotionError, Trajectory, TrajectorySample};
 use crate::path::ToolPath;
-use crate::robot::{Joints, Robot, cone_angle};
+use crate::robot::{Joints, Pose, Robot, cone_angle};
 use crate::spline::BSpline;
 
-/// The deviation of the simulated tool from the nominal path at one instant.
+/// The deviation of the simulated tool from the programmed path at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deviation {
     /// Time, s.
     pub t: f64,
-    /// Distance from the simulated tool tip to the nearest point of the tip spline, mm.
+    /// Distance from the simulated tool tip to the nearest point of the programmed path
+    /// ([`ToolPath::programmed`]), mm.
     pub tip_mm: f64,
-    /// Angle between the simulated tool axis and the path's axis at that nearest point, rad.
+    /// Angle between the simulated tool axis and the commanded one, the path's axis at the
+    /// tip spline's point nearest the tip (a corrected path's axis, where it was corrected), rad.
     pub axis_rad: f64,
-    /// The nearest point's path parameter.
+    /// Angle between the simulated tool axis and the programmed axis at the programmed path's
+    /// point nearest the tip: a correction's change of the axis included, rad.
+    pub programmed_axis_rad: f64,
+    /// The parameter of the tip spline's point nearest the tip.
     pub u: f64,
     /// The simulated tool tip, mm.
     pub tip: Vector3<f64>,
@@ -59,7 +64,7 @@ impl Simulation {
             .expect("a simulation has at least one instant")
     }
 
-    /// The largest tool-axis deviation, rad.
+    /// The largest tool-axis deviation from the commanded axis, rad.
     ///
     /// ```
     /// # use trimule::{PaperCase, TriMule};
@@ -76,6 +81,27 @@ impl Simulation {
     #[must_use]
     pub fn max_axis_deviation(&self) -> f64 {
         self.deviations.iter().map(|d| d.axis_rad).fold(0.0, f64::max)
+    }
+
+    /// The largest tool-axis deviation from the programmed axis, rad: the correction's change
+    /// of the axis and the motion's error together.
+    ///
+    /// ```
+    /// # use trimule::{PaperCase, TriMule};
+    /// # use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, simulate_machining};
+    /// # use trimule::path::{CorrectionSettings, correct_path};
+    /// # let robot = TriMule::default();
+    /// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+    /// # let arc = ArcLength::new(path.tip_spline())?;
+    /// # let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+    /// # let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+    /// let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?;
+    /// assert!(sim.max_programmed_axis_deviation() > 7e-4); // the correction turned the axis by 7.4e-4 rad
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn max_programmed_axis_deviation(&self) -> f64 {
+        self.deviations.iter().map(|d| d.programmed_axis_rad).fold(0.0, f64::max)
     }
 
     /// The instant of largest tip deviation in each window of `window` seconds, `[0, window)`
@@ -122,13 +148,15 @@ impl Simulation {
 
 /// Section 4's simulation: the joint samples are interpolated linearly at `sim_period` (1 ms
 /// in the paper), each instant's pose is found by forward kinematics seeded from the
-/// previous instant, and the tool tip is compared with the nominal tip spline by nearest-point
-/// projection, the tool axis with the path's axis there.
+/// previous instant, and the tool tip is compared with the programmed path the spline models
+/// ([`ToolPath::programmed`]: the CL data's lines and arcs) by nearest-point projection, the
+/// tool axis with the programmed axis there.
 ///
-/// The nearest point is searched for along the path within twice the distance to the point
-/// the profile was commanding, plus one sample's travel (the path is taken not to fold back
-/// on itself within that distance), by a scan every 50 um refined by Newton's method on
-/// `C'(u) . (C(u) - p) = 0`.
+/// The search is local: along the tip spline within twice the distance to the point the
+/// profile was commanding, plus one sample's travel (the path is taken not to fold back on
+/// itself within that distance), by a scan every 50 um refined by Newton's method on
+/// `C'(u) . (C(u) - p) = 0`; then over the programmed pieces that this stretch of the spline
+/// models, each projected exactly.
 ///
 /// # Errors
 /// [`MotionError::InvalidSettings`] for a simulation period that is not positive or longer
@@ -155,58 +183,146 @@ pub fn simulate_machining<R: Robot>(
     trajectory: &Trajectory<R::Passive>,
     sim_period: f64,
 ) -> Result<Simulation, MotionError> {
-    let period = trajectory.period;
-    if !(sim_period.is_finite() && sim_period > 0.0 && sim_period <= period) {
+    let projector = Projector::new(path.tip_spline())?;
+    let mut deviations = Vec::new();
+    let max_fk_iterations = follow(robot, trajectory, sim_period, |at| {
+        let tip = at.pose.tip();
+        let s_hint = at.a.state.s + at.alpha * (at.b.state.s - at.a.state.s);
+        let reach = (at.b.state.s - at.a.state.s).abs();
+        let (u, (u_lo, u_hi)) = projector.nearest(arc_length, &tip, s_hint, reach);
+        let (near, programmed_axis) = path.programmed_nearest(&tip, u_lo, u_hi);
+        let axis = path.pose_at(u).map_err(|source| MotionError::Path { t: at.t, source })?.axis();
+        deviations.push(Deviation {
+            t: at.t,
+            tip_mm: near.distance,
+            axis_rad: cone_angle(&at.pose.axis(), &axis),
+            programmed_axis_rad: cone_angle(&at.pose.axis(), &programmed_axis),
+            u,
+            tip,
+        });
+        Ok(())
+    })?;
+    Ok(Simulation { period: sim_period, deviations, max_fk_iterations })
+}
+
+/// The largest deviation of a planned tool from the programmed path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathDeviation {
+    /// Of the tip, mm.
+    pub tip_mm: f64,
+    /// Of the tool axis from the programmed axis, rad.
+    pub axis_rad: f64,
+    /// When the tip's was largest, s.
+    pub t: f64,
+}
+
+/// The tool's largest deviation from the programmed path ([`ToolPath::programmed`]), the
+/// joints interpolated linearly at `period` as in [`simulate_machining`], for planning: each
+/// instant is compared with the programmed pieces between the two control samples around it
+/// and one more on either side only, an upper bound of its distance to the whole path (equal
+/// to it unless the path comes back within that distance). No spline projection, no
+/// per-instant record: about a tenth of the simulation's work.
+///
+/// # Errors
+/// As [`simulate_machining`].
+///
+/// ```
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, Trapezoid, joint_trajectory, programmed_deviation, simulate_machining};
+/// use trimule::path::{CorrectionSettings, correct_path};
+/// let robot = TriMule::default();
+/// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+/// let arc = ArcLength::new(path.tip_spline())?;
+/// let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
+/// let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
+/// let quick = programmed_deviation(&robot, &path, &trajectory, 0.001)?;
+/// let full = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?.max_tip_deviation();
+/// assert!((quick.tip_mm - full.tip_mm).abs() < 1e-9); // one programmed arc: the same nearest points
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn programmed_deviation<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    trajectory: &Trajectory<R::Passive>,
+    period: f64,
+) -> Result<PathDeviation, MotionError> {
+    let programmed = path.programmed();
+    let last = programmed.pieces().len() - 1;
+    let mut worst = PathDeviation { tip_mm: 0.0, axis_rad: 0.0, t: 0.0 };
+    follow(robot, trajectory, period, |at| {
+        let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
+        let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
+        let near = programmed.nearest(&at.pose.tip(), range);
+        let axis = programmed.pieces()[near.piece].axis_at(near.t);
+        if near.distance > worst.tip_mm {
+            worst.tip_mm = near.distance;
+            worst.t = at.t;
+        }
+        worst.axis_rad = worst.axis_rad.max(cone_angle(&at.pose.axis(), &axis));
+        Ok(())
+    })?;
+    Ok(worst)
+}
+
+/// One instant of a trajectory's joints interpolated between samples `a` and `b`.
+struct Instant<'a, P> {
+    t: f64,
+    /// The tool's pose by forward kinematics.
+    pose: Pose,
+    a: &'a TrajectorySample<P>,
+    b: &'a TrajectorySample<P>,
+    /// Where between them, 0 to 1.
+    alpha: f64,
+}
+
+/// The joints interpolated linearly at `period` from the first sample to the last, forward
+/// kinematics at each instant seeded from the previous one; `at` hears of each. Returns the
+/// most Newton iterations forward kinematics took.
+fn follow<R: Robot>(
+    robot: &R,
+    trajectory: &Trajectory<R::Passive>,
+    period: f64,
+    mut at: impl FnMut(Instant<'_, R::Passive>) -> Result<(), MotionError>,
+) -> Result<usize, MotionError> {
+    let control = trajectory.period;
+    if !(period.is_finite() && period > 0.0 && period <= control) {
         return Err(MotionError::InvalidSettings {
             reason: format!(
-                "simulation period {sim_period} s must be positive and at most {period} s"
+                "simulation period {period} s must be positive and at most {control} s"
             ),
         });
     }
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let steps = ((period / sim_period).round() as usize).max(1);
-    let projector = Projector::new(path.tip_spline())?;
+    let steps = ((control / period).round() as usize).max(1);
     let samples = &trajectory.samples;
     let Some(first) = samples.first() else {
         return Err(MotionError::InvalidSettings { reason: "an empty trajectory".into() });
     };
     let mut seed = first.solution.passive;
-    let mut deviations = Vec::with_capacity(samples.len() * steps);
     let mut max_fk_iterations = 0;
-    let mut instant =
-        |t: f64, joints: &Joints, s_hint: f64, reach: f64| -> Result<(), MotionError> {
-            let fk = robot
-                .forward(joints, &seed)
-                .map_err(|source| MotionError::Kinematics { t, source })?;
-            seed = fk.passive;
-            max_fk_iterations = max_fk_iterations.max(fk.iterations);
-            let tip = fk.pose.tip();
-            let u = projector.nearest(arc_length, &tip, s_hint, reach);
-            let axis = path.pose_at(u).map_err(|source| MotionError::Path { t, source })?.axis();
-            deviations.push(Deviation {
-                t,
-                tip_mm: (path.tip_at(u) - tip).norm(),
-                axis_rad: cone_angle(&fk.pose.axis(), &axis),
-                u,
-                tip,
-            });
-            Ok(())
-        };
-    instant(first.t, &first.solution.joints, first.state.s, 0.0)?;
+    let mut instant = |t: f64, joints: &Joints| -> Result<Pose, MotionError> {
+        let fk =
+            robot.forward(joints, &seed).map_err(|source| MotionError::Kinematics { t, source })?;
+        seed = fk.passive;
+        max_fk_iterations = max_fk_iterations.max(fk.iterations);
+        Ok(fk.pose)
+    };
+    let pose = instant(first.t, &first.solution.joints)?;
+    at(Instant { t: first.t, pose, a: first, b: first, alpha: 0.0 })?;
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
         let (qa, qb) = (a.solution.joints.to_array(), b.solution.joints.to_array());
-        let travel = (b.state.s - a.state.s).abs();
         for step in 1..=steps {
             #[allow(clippy::cast_precision_loss)]
             let alpha = step as f64 / steps as f64;
             let joints =
                 Joints::from_array(std::array::from_fn(|j| qa[j] + alpha * (qb[j] - qa[j])));
-            let s_hint = a.state.s + alpha * (b.state.s - a.state.s);
-            instant(a.t + alpha * period, &joints, s_hint, travel)?;
+            let t = a.t + alpha * control;
+            let pose = instant(t, &joints)?;
+            at(Instant { t, pose, a, b, alpha })?;
         }
     }
-    Ok(Simulation { period: sim_period, deviations, max_fk_iterations })
+    Ok(max_fk_iterations)
 }
 
 /// Nearest-point projection onto a curve.
@@ -225,8 +341,14 @@ impl<'a> Projector<'a> {
     }
 
     /// The parameter of the point of the curve nearest `p`, searching the arc lengths within
-    /// `2 |p - C(s_hint)| + reach` of `s_hint`.
-    fn nearest(&self, arc: &ArcLength, p: &Vector3<f64>, s_hint: f64, reach: f64) -> f64 {
+    /// `2 |p - C(s_hint)| + reach` of `s_hint`, and the parameters of that window's ends.
+    fn nearest(
+        &self,
+        arc: &ArcLength,
+        p: &Vector3<f64>,
+        s_hint: f64,
+        reach: f64,
+    ) -> (f64, (f64, f64)) {
         let u_hint = arc.u_at(s_hint);
         let window = 2.0 * (self.curve.evaluate(u_hint) - p).norm() + reach;
         let (s_lo, s_hi) = ((s_hint - window).max(0.0), (s_hint + window).min(arc.length()));
@@ -262,7 +384,8 @@ impl<'a> Projector<'a> {
             }
         }
         // Newton may only improve on the scan.
-        if (self.curve.evaluate(u) - p).norm_squared() <= best.1 { u } else { best.0 }
+        let u = if (self.curve.evaluate(u) - p).norm_squared() <= best.1 { u } else { best.0 };
+        (u, (u_lo.min(u), u_hi.max(u)))
     }
 }
 
@@ -281,6 +404,7 @@ mod tests {
                     t,
                     tip_mm: phase * (10.0 - phase) * (1.0 + f64::from(k / 10)),
                     axis_rad: 0.0,
+                    programmed_axis_rad: 0.0,
                     u: t,
                     tip: Vector3::zeros(),
                 }

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use crate::path::{PathError, ToolPath};
+use crate::path::{PathError, Piece, ProgrammedPath, ToolPath};
 use crate::robot::{Pose, WorkpieceFrame};
 
 /// The simulation case of the paper's Section 4: a circular arc of radius `R_c` and central
@@ -75,18 +75,46 @@ impl PaperCase {
             .collect()
     }
 
-    /// The interpolated tool path of the CAM points.
+    /// The interpolated tool path of the CAM points, modelling the programmed arc
+    /// ([`PaperCase::programmed_arc`]) rather than the chords between the points.
     ///
     /// # Errors
     /// Those of [`ToolPath::interpolate`] (none for sensible settings).
     ///
     /// ```
-    /// let path = trimule::PaperCase::default().tool_path()?;
+    /// let case = trimule::PaperCase::default();
+    /// let path = case.tool_path()?;
     /// assert_eq!(path.params().len(), 101);
+    /// assert!((path.programmed().length() - 1000.0 * case.central_angle).abs() < 1e-9);
     /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn tool_path(&self) -> Result<ToolPath, PathError> {
-        ToolPath::interpolate(&self.cam_points())
+        ToolPath::interpolate(&self.cam_points())?
+            .with_programmed(ProgrammedPath::new(vec![self.programmed_arc()?])?, vec![0.0, 1.0])
+    }
+
+    /// The arc the paper programs: radius `R_c` about `^w(0, 0, -R_c)`, the tool axis turning
+    /// with the radius (Eq. 34), in {R0}.
+    ///
+    /// # Errors
+    /// [`PathError::InvalidSettings`] for a degenerate arc (zero radius or angle).
+    ///
+    /// ```
+    /// let case = trimule::PaperCase::default();
+    /// let arc = case.programmed_arc()?;
+    /// let mid = arc.pose_at(0.5);
+    /// assert!((mid.tip() - case.cam_points()[50].tip()).norm() < 1e-9);
+    /// # Ok::<(), trimule::path::PathError>(())
+    /// ```
+    pub fn programmed_arc(&self) -> Result<Piece, PathError> {
+        let points = self.cam_points();
+        let (start, end) = (points[0], points[self.segments]);
+        let center = self.frame.rotation.inverse()
+            * (Vector3::new(0.0, 0.0, -self.arc_radius) - self.frame.offset);
+        let normal =
+            nalgebra::Unit::try_new((start.tip() - center).cross(&(end.tip() - center)), 0.0)
+                .ok_or_else(|| PathError::InvalidSettings { reason: "a degenerate arc".into() })?;
+        Piece::arc(start, end, center, normal)
     }
 
     /// The arc angle `theta` of a tool tip in {R0}, recovered through Eq. 34.

@@ -9,7 +9,9 @@ use crate::motion::{
     scheduled_motion,
 };
 use crate::paper::{PAPER_FIGURES, PaperCase};
-use crate::path::{Correction, CorrectionMethod, CorrectionSettings, PathError, correct_path};
+use crate::path::{
+    Correction, CorrectionMethod, CorrectionSettings, FitDeviation, PathError, correct_path,
+};
 use crate::progress::Progress;
 use crate::robot::trimule::{PassiveLimb, TaskWorkspace, TriMule};
 
@@ -79,6 +81,9 @@ pub struct Reproduction {
     pub case: PaperCase,
     /// The settings it was computed with.
     pub settings: ReproductionSettings,
+    /// The spline's deviation from the programmed arc (the fit deviation); every simulated
+    /// deviation below is measured against the arc too.
+    pub fit_deviation: FitDeviation,
     /// The correction by the settings' rule (the minimal rotation by default), samples kept.
     pub with_mu: Correction,
     /// The paper's correction, `eps_w = [eps]/(1 + mu)` (Eq. 26) and the check's refinement.
@@ -131,6 +136,7 @@ impl Reproduction {
     ) -> Result<Self, ReproductionError> {
         let case = PaperCase::default();
         let path = case.tool_path()?;
+        let fit_deviation = path.fit_deviation()?;
         let correction = CorrectionSettings { keep_samples: true, ..settings.correction };
         let mut done = 0;
         let mut step = |name: &'static str| {
@@ -175,6 +181,7 @@ impl Reproduction {
         Ok(Self {
             case,
             settings: *settings,
+            fit_deviation,
             mu_max_paper_point: at(PAPER_FIGURES.mu_max_at),
             mu_min_paper_point: at(PAPER_FIGURES.mu_min_at),
             mu_nearest: (near, robot.mu_at_wrist_centre(&near)),

@@ -1,12 +1,16 @@
 //! The tool path of Sec. 3: tips and axes interpolated by B-splines, its samples with `eps`
-//! and `mu` (Eqs. 28-29), its singular domains (Eq. 30, found between samples too), and the non-singular correction by
-//! the rotation of axis control points (Eqs. 26, 31-33).
+//! and `mu` (Eqs. 28-29), its singular domains (Eq. 30, found between samples too), and the
+//! non-singular correction by the rotation of axis control points (Eqs. 26, 31-33); the
+//! programmed path the splines model (the CL data's lines, arcs and curves) and the fit that
+//! keeps them within a tolerance of it.
 //!
 //! Uses [`crate::spline`], [`crate::robot`] and [`crate::math`].
 
 mod correction;
 mod domain;
 mod error;
+mod fit;
+mod programmed;
 mod scan;
 mod toolpath;
 
@@ -16,4 +20,6 @@ pub use correction::{
 };
 pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
 pub use error::PathError;
+pub use fit::{Fit, FitDeviation, FitTolerance, fit_programmed};
+pub use programmed::{Nearest, Piece, ProgrammedPath};
 pub use toolpath::{PATH_DEGREE, PathSample, ToolPath};

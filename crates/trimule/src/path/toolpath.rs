@@ -3,7 +3,9 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::path::PathError;
+use std::sync::Arc;
+
+use crate::path::{Nearest, PathError, ProgrammedPath};
 use crate::robot::{KinematicsError, Pose, Robot, cone_angle};
 use crate::spline::{BSpline, Interpolation};
 
@@ -14,11 +16,23 @@ use crate::spline::{BSpline, Interpolation};
 /// `w(u)` is a spline of vectors, not of unit vectors; the path's axis at `u` is `w(u)`
 /// normalised, which is what the singular axis (Eq. 22), `eps` (Eq. 29) and inverse kinematics
 /// use.
+///
+/// A path also knows the programmed path it models ([`ProgrammedPath`]) and where on `u` each
+/// programmed piece starts and ends: the straight lines through its poses unless it was built
+/// with [`ToolPath::with_programmed`] or fitted by [`crate::path::fit_programmed`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ToolPath {
     params: Vec<f64>,
     tip: BSpline,
     axis: BSpline,
+    programmed: Arc<Programmed>,
+}
+
+/// The programmed path and the parameters `u` of its pieces' ends.
+#[derive(Debug, PartialEq)]
+struct Programmed {
+    path: ProgrammedPath,
+    point_params: Vec<f64>,
 }
 
 /// The path's degree, as in the paper (G2 continuity).
@@ -80,7 +94,94 @@ impl ToolPath {
         let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
         let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
         let fit = Interpolation::centripetal(&tips, degree)?;
-        Ok(Self { tip: fit.fit(&tips)?, axis: fit.fit(&axes)?, params: fit.params().to_vec() })
+        let params = fit.params().to_vec();
+        let programmed = Arc::new(Programmed {
+            path: ProgrammedPath::polyline(poses)?,
+            point_params: params.clone(),
+        });
+        Ok(Self { tip: fit.fit(&tips)?, axis: fit.fit(&axes)?, params, programmed })
+    }
+
+    /// The same splines as a model of another programmed path, whose piece `k` runs from
+    /// `u = point_params[k]` to `point_params[k + 1]`.
+    ///
+    /// # Errors
+    /// [`PathError::InvalidSettings`] unless `point_params` has one more value than the path
+    /// has pieces, increasing from 0 to 1.
+    ///
+    /// ```
+    /// use nalgebra::{Unit, Vector3};
+    /// use trimule::Pose;
+    /// use trimule::path::{Piece, ProgrammedPath, ToolPath};
+    /// let poses: Vec<Pose> = (0..=8).map(|k| {
+    ///     let a = f64::from(k) * std::f64::consts::FRAC_PI_8;
+    ///     Pose::new(Vector3::new(10.0 * a.cos(), 10.0 * a.sin(), 1400.0), Vector3::z())
+    /// }).collect();
+    /// let circle = Piece::arc(poses[0], poses[8], Vector3::new(0.0, 0.0, 1400.0), Unit::new_normalize(Vector3::z()))?;
+    /// let path = ToolPath::interpolate(&poses)?.with_programmed(ProgrammedPath::new(vec![circle])?, vec![0.0, 1.0])?;
+    /// assert!((path.programmed().length() - 10.0 * std::f64::consts::PI).abs() < 1e-9);
+    /// # Ok::<(), trimule::path::PathError>(())
+    /// ```
+    pub fn with_programmed(
+        self,
+        programmed: ProgrammedPath,
+        point_params: Vec<f64>,
+    ) -> Result<Self, PathError> {
+        let increasing = point_params.windows(2).all(|w| w[0] < w[1]);
+        let ends = point_params.first() == Some(&self.tip.domain().0)
+            && point_params.last() == Some(&self.tip.domain().1);
+        if point_params.len() != programmed.pieces().len() + 1 || !increasing || !ends {
+            return Err(PathError::InvalidSettings {
+                reason: format!(
+                    "{} piece parameters for {} programmed pieces: one more, increasing over the \
+                     path's domain, expected",
+                    point_params.len(),
+                    programmed.pieces().len()
+                ),
+            });
+        }
+        Ok(Self { programmed: Arc::new(Programmed { path: programmed, point_params }), ..self })
+    }
+
+    /// The programmed path this path models.
+    #[must_use]
+    pub fn programmed(&self) -> &ProgrammedPath {
+        &self.programmed.path
+    }
+
+    /// The parameters `u` of the programmed path's points (where its pieces start and end),
+    /// the CL points among [`ToolPath::params`].
+    ///
+    /// ```
+    /// # use nalgebra::Vector3; use trimule::{Pose, path::ToolPath};
+    /// # let poses: Vec<Pose> = (0..4).map(|k| Pose::new(Vector3::new(k as f64, 0.0, 1400.0), Vector3::z())).collect();
+    /// let path = ToolPath::interpolate(&poses)?;
+    /// assert_eq!(path.point_params(), path.params());
+    /// # Ok::<(), trimule::path::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn point_params(&self) -> &[f64] {
+        &self.programmed.point_params
+    }
+
+    /// The programmed piece whose stretch of `u` holds `u`.
+    #[must_use]
+    pub fn piece_at(&self, u: f64) -> usize {
+        let p = &self.programmed.point_params;
+        p.partition_point(|&b| b <= u).saturating_sub(1).min(p.len() - 2)
+    }
+
+    /// The point of the programmed path nearest `tip` among the pieces that the parameters
+    /// `u_lo..=u_hi` of this path model, with the programmed tool axis there.
+    #[must_use]
+    pub fn programmed_nearest(
+        &self,
+        tip: &Vector3<f64>,
+        u_lo: f64,
+        u_hi: f64,
+    ) -> (Nearest, Unit<Vector3<f64>>) {
+        let near = self.programmed.path.nearest(tip, self.piece_at(u_lo)..self.piece_at(u_hi) + 1);
+        (near, self.programmed.path.pieces()[near.piece].axis_at(near.t))
     }
 
     /// The parameters `u_bar_k` of the CAM poses.
@@ -144,7 +245,12 @@ impl ToolPath {
                 reason: "the axis spline must share the tip spline's knots".into(),
             }));
         }
-        Ok(Self { params: self.params.clone(), tip: self.tip.clone(), axis })
+        Ok(Self {
+            params: self.params.clone(),
+            tip: self.tip.clone(),
+            axis,
+            programmed: Arc::clone(&self.programmed),
+        })
     }
 
     /// The tool tip `r_C(u)`.

@@ -42,7 +42,23 @@ impl WorkpieceFrame {
         w_cam: Vector3<f64>,
     ) -> Result<Pose, KinematicsError> {
         let r_t = self.rotation.inverse();
-        Pose::try_new(r_t * (r_w - self.offset), -(r_t * w_cam))
+        Pose::try_new(self.point_to_robot(r_w), -(r_t * w_cam))
+    }
+
+    /// A point given in {R_w} in {R0}: `R^T (r_w - d)`, the tip part of
+    /// [`WorkpieceFrame::to_robot`].
+    ///
+    /// ```
+    /// use nalgebra::{Rotation3, Vector3};
+    /// use trimule::robot::WorkpieceFrame;
+    /// let frame = WorkpieceFrame { rotation: Rotation3::from_axis_angle(&Vector3::z_axis(), 0.5), offset: Vector3::new(1.0, 2.0, 3.0) };
+    /// let p = Vector3::new(4.0, -5.0, 6.0);
+    /// assert_eq!(frame.point_to_robot(p), frame.to_robot(p, Vector3::z())?.tip());
+    /// # Ok::<(), trimule::robot::KinematicsError>(())
+    /// ```
+    #[must_use]
+    pub fn point_to_robot(&self, r_w: Vector3<f64>) -> Vector3<f64> {
+        self.rotation.inverse() * (r_w - self.offset)
     }
 
     /// The CAM axis in {R_w} (tip toward spindle) of a robot tool axis: the inverse of the

@@ -96,7 +96,9 @@ fn plan_keeps_every_joint_within_its_limits() {
     let arc = &plan.moves[0];
     assert_eq!(arc.domains_corrected, 1);
     assert!(arc.min_feed_mm_s < 1.0, "the schedule slows down at the singular pass");
-    assert!(arc.max_deviation_mm.unwrap() <= 0.05);
+    // Measured against the programmed chords between the GOTOs, within the chord tolerance.
+    assert!(arc.max_deviation_mm <= arc.tolerance.tip_mm, "{}", arc.max_deviation_mm);
+    assert!(plan.within_tolerance());
     // Samples run at the control period without gaps.
     for w in plan.samples.windows(2) {
         assert!((w[1].0 - w[0].0 - 0.01).abs() < 1e-9, "{} -> {}", w[0].0, w[1].0);

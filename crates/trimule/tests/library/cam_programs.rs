@@ -97,22 +97,34 @@ fn nx_feed_changes_inside_a_move_apply_from_the_next_goto() {
     );
     let robot = TriMule::default();
     let frame = auto_placement(&robot, &p);
-    let segments = path_segments(&p, &frame).unwrap();
+    let segments = path_segments(&p, &frame, &CamSettings::default()).unwrap();
     // The cutting move starts at the RAPID's end point (line 8): its first span is the
     // plunge at the FEDRAT that stands before its second point, not the default.
+    // The move is split at its corners (lines 10, 14 and 16); the feeds per point survive the
+    // split: the stretches' spans, in order, are the move's.
     let cut = segments.iter().find(|s| s.first_line == 8).unwrap();
-    let feeds = cut.feeds(&p, 20.0);
-    assert_eq!(feeds.spans, [125.0 / 60.0, 100.0, 100.0, 100.0, 50.0, 50.0]);
-    assert!(feeds.defaulted_lines.is_empty());
+    let stretches: Vec<_> = segments
+        .iter()
+        .filter(|s| (s.operation, s.move_index) == (cut.operation, cut.move_index))
+        .collect();
+    assert_eq!(stretches.len(), 4);
+    let spans: Vec<f64> = stretches.iter().flat_map(|s| s.feeds(&p, 20.0).spans).collect();
+    assert_eq!(spans, [125.0 / 60.0, 100.0, 100.0, 100.0, 50.0, 50.0]);
+    assert!(stretches.iter().all(|s| s.feeds(&p, 20.0).defaulted_lines.is_empty()));
 
     let settings = CamSettings::default();
     let plan = CamJob::new(&robot, &p, &frame, &settings).plan(false).unwrap();
-    let planned = plan.moves.iter().find(|m| m.first_line == 8).unwrap();
-    assert_eq!((planned.feeds.lowest(), planned.feeds.highest()), (125.0 / 60.0, 100.0));
-    assert_eq!(planned.feeds.changes().len(), 2);
-    assert!(planned.default_feed_lines.is_empty());
+    let planned: Vec<_> = plan
+        .moves
+        .iter()
+        .filter(|m| (m.operation, m.move_index) == (cut.operation, cut.move_index))
+        .collect();
+    let highest: Vec<f64> = planned.iter().map(|m| m.feeds.highest()).collect();
+    assert_eq!(highest, [125.0 / 60.0, 100.0, 50.0, 50.0]);
+    assert!(planned.iter().all(|m| m.feeds.lowest() == m.feeds.highest()));
+    assert!(planned.iter().all(|m| m.default_feed_lines.is_empty()));
     // The plunge (3 mm at 125 mm/min) alone takes 1.44 s.
-    assert!(planned.end_t - planned.start_t > 3.0 / (125.0 / 60.0));
+    assert!(planned[0].end_t - planned[0].start_t > 3.0 / (125.0 / 60.0));
     assert!(assert_within_programmed_feed(&robot, &plan, settings.periods.control) > 100);
 }
 
@@ -125,8 +137,14 @@ fn creo_spacing_and_value_first_fedrat_are_read() {
     );
     let robot = TriMule::default();
     let frame = auto_placement(&robot, &p);
-    let segments = path_segments(&p, &frame).unwrap();
-    assert_eq!(segments[0].feeds(&p, 20.0).spans, [400.0 / 60.0, 15.0, 15.0]);
+    let segments = path_segments(&p, &frame, &CamSettings::default()).unwrap();
+    // The plunge and the cut, split at the corner of line 9, keep their feeds.
+    let move0: Vec<f64> = segments
+        .iter()
+        .filter(|s| (s.operation, s.move_index) == (0, 0))
+        .flat_map(|s| s.feeds(&p, 20.0).spans)
+        .collect();
+    assert_eq!(move0, [400.0 / 60.0, 15.0, 15.0]);
     let settings = CamSettings::default();
     let plan = CamJob::new(&robot, &p, &frame, &settings).plan(false).unwrap();
     assert_eq!(plan.moves[0].feeds.lowest(), 400.0 / 60.0);
@@ -148,7 +166,7 @@ fn solidworks_circle_with_six_numbers_takes_its_radius_from_the_start() {
     }
     let robot = TriMule::default();
     let frame = auto_placement(&robot, &p);
-    let feeds = path_segments(&p, &frame).unwrap()[0].feeds(&p, 20.0);
+    let feeds = path_segments(&p, &frame, &CamSettings::default()).unwrap()[0].feeds(&p, 20.0);
     assert_eq!(feeds.spans[0], 5.0, "the plunge at 300 mm/min");
     assert!(feeds.spans[1..].iter().all(|&f| f == 15.0));
 }

@@ -16,6 +16,7 @@ mod kinematics;
 mod linuxcnc;
 mod motion;
 mod path;
+mod programmed;
 mod safety;
 mod schedule;
 mod spline;

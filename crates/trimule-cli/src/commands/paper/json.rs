@@ -61,10 +61,12 @@ pub(super) fn to_json(r: &Reproduction, tool_radius: f64) -> serde_json::Value {
         "accel_limit": joint_map(r.motion_after.limits.peaks.map(|p| p.accel_limit)),
         "limit_violations_before": r.motion_before.limits.samples_in_violation,
         "limit_violations_after": r.motion_after.limits.samples_in_violation,
+        "fit_deviation": { "tip_mm": r.fit_deviation.tip_mm, "axis_rad": r.fit_deviation.axis_rad },
         "max_deviation_before_mm": r.motion_before.simulation.max_tip_deviation().tip_mm,
         "max_deviation_after_mm": r.motion_after.simulation.max_tip_deviation().tip_mm,
         "max_axis_deviation_before_rad": r.motion_before.simulation.max_axis_deviation(),
         "max_axis_deviation_after_rad": r.motion_after.simulation.max_axis_deviation(),
+        "max_programmed_axis_deviation_after_rad": r.motion_after.simulation.max_programmed_axis_deviation(),
         "cycle_time_s": r.motion_after.cycle_time(),
         "scheduled": {
             "cycle_time_s": r.scheduled.motion.cycle_time(),

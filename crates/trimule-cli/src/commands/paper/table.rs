@@ -199,6 +199,12 @@ pub(super) fn comparison(r: &Reproduction, tool_radius: f64) -> Comparison {
         "",
     );
     row(
+        "fit deviation from the programmed arc, mm / rad",
+        format!("{:.1e} / {:.1e}", r.fit_deviation.tip_mm, r.fit_deviation.axis_rad),
+        "-".into(),
+        "",
+    );
+    row(
         "max tip deviation before, mm (Fig. 9)",
         format!("{:.2}", mb.simulation.max_tip_deviation().tip_mm),
         format!("{}", p.max_deviation_before_mm),

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 
 use crate::formats::ParseError;
 use crate::formats::cl_program::{
-    AxisSource, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation,
+    AxisSource, CircleArc, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation,
 };
 
 use super::arc::{Arc, ArcError, interior_points};
@@ -86,6 +86,8 @@ struct Builder<'r> {
     feed: Option<Feed>,
     tool_diameter: Option<f64>,
     corner_radius: Option<f64>,
+    /// `INTOL` and `OUTTOL` in effect, mm.
+    tolerances: [Option<f64>; 2],
     rapid: bool,
     /// The canned cycle between `CYCLE/...` and `CYCLE/OFF`.
     cycle: Option<Cycle>,
@@ -118,6 +120,7 @@ pub(crate) fn build(
         feed: None,
         tool_diameter: None,
         corner_radius: None,
+        tolerances: [None, None],
         rapid: false,
         cycle: None,
         circle: None,
@@ -144,6 +147,23 @@ impl Builder<'_> {
                     self.close_move();
                     self.rapid = false;
                     self.position = None;
+                } else if word.eq_ignore_ascii_case("INTOL") || word.eq_ignore_ascii_case("OUTTOL")
+                {
+                    let value = record.raw.split_once('/').and_then(|(_, p)| {
+                        p.split(',').next().and_then(|f| f.trim().parse::<f64>().ok())
+                    });
+                    let Some(value) = value.filter(|v| v.is_finite() && *v >= 0.0) else {
+                        return Err(ParseError::at_line(
+                            line,
+                            format!("{word}: expected one tolerance, a number not below zero"),
+                        ));
+                    };
+                    let slot = if word.eq_ignore_ascii_case("INTOL") { 0 } else { 1 };
+                    self.tolerances[slot] = Some(value * self.units.to_mm());
+                    let stated = self.stated_tolerance();
+                    if let Some(open) = &mut self.open {
+                        open.op.tolerance = stated;
+                    }
                 } else if word.eq_ignore_ascii_case("CYCLE") {
                     self.no_pending_circle(line)?;
                     self.close_curve()?;
@@ -392,6 +412,20 @@ impl Builder<'_> {
             })?;
         self.generated += points.len();
         let template = self.points.last().copied();
+        // The arc is programmed geometry when it starts from the move's last point.
+        let from = self.points.len().checked_sub(1);
+        if let (Some(from), Some(m)) = (from, self.open.as_mut().and_then(|o| o.current.as_mut()))
+            && m.points.contains(&from)
+            && self.points[from].position == start
+            && !end.rapid
+        {
+            m.arcs.push(CircleArc {
+                from,
+                to: from + points.len() + 1,
+                center: arc.center,
+                axis: arc.axis.normalize(),
+            });
+        }
         for position in points {
             let axis = template.map_or(end.axis, |p| p.axis);
             self.push(
@@ -436,6 +470,11 @@ impl Builder<'_> {
         Ok(())
     }
 
+    /// The smaller of `INTOL` and `OUTTOL` (a zero one, a one-sided band, does not count).
+    fn stated_tolerance(&self) -> Option<f64> {
+        self.tolerances.iter().flatten().copied().filter(|t| *t > 0.0).reduce(f64::min)
+    }
+
     fn push(&mut self, point: ClPoint, line: u64) {
         if self.open.is_none() {
             self.open_operation(None, None, line, false);
@@ -447,7 +486,7 @@ impl Builder<'_> {
             {
                 open.op.moves.push(done);
             }
-            open.current.get_or_insert_with(|| Move { points: index..index, curves: Vec::new() });
+            open.current.get_or_insert_with(|| Move { points: index..index, ..Move::default() });
         }
         self.position = Some(point.position);
         self.points.push(point);
@@ -471,6 +510,7 @@ impl Builder<'_> {
                 line,
                 tool_diameter: self.tool_diameter,
                 corner_radius: self.corner_radius,
+                tolerance: self.stated_tolerance(),
                 points: start..start,
                 moves: Vec::new(),
             },
@@ -557,6 +597,7 @@ impl Builder<'_> {
             self.push(point, curve.line);
         }
         curve.points = start..self.points.len();
+        curve.params = params;
         if let Some(m) = self.open.as_mut().and_then(|o| o.current.as_mut()) {
             m.curves.push(curve);
         }
