@@ -423,8 +423,10 @@ fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
     let dir = tempfile::tempdir().unwrap();
     let nc = dir.path().join("circle.nc");
     let tight = ["--chord-tolerance", "1e-6"];
-    trimule().arg("check").arg(&circle).args(tight).assert().code(3).stdout(
-        predicate::str::contains("1 moves whose fit leaves the programmed path's tolerance"),
+    // The fit still holds its half (points inserted on the chords), so `check` is clean; the
+    // joint motion between control samples cannot, even at 1 % of the feed.
+    trimule().arg("check").arg(&circle).args(tight).assert().success().stdout(
+        predicate::str::contains("0 moves whose fit leaves the programmed path's tolerance"),
     );
     trimule()
         .arg("plan")

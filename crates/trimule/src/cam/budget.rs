@@ -34,10 +34,10 @@ pub struct WorkEstimate {
 /// let frame = WorkpieceFrame { rotation: nalgebra::Rotation3::identity(), offset: nalgebra::Vector3::zeros() };
 /// let settings = trimule::CamSettings::default();
 /// let slow = read_cl_csv(b"x,y,z,i,j,k,feed\n0,0,0,0,0,1,0.06\n1000,0,0,0,0,1,0.06\n")?;
-/// let err = estimate_work(&slow, &path_segments(&slow, &frame).unwrap(), &settings, true).unwrap_err();
+/// let err = estimate_work(&slow, &path_segments(&slow, &frame, &settings).unwrap(), &settings, true).unwrap_err();
 /// assert!(err.to_string().contains("a feed of 0.001 mm/s (0.06 mm/min)"), "{err}");
 /// let far = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0,0,1\n1e300,0,0,0,0,1\n")?;
-/// let err = estimate_work(&far, &path_segments(&far, &frame).unwrap(), &settings, false).unwrap_err();
+/// let err = estimate_work(&far, &path_segments(&far, &frame, &settings).unwrap(), &settings, false).unwrap_err();
 /// assert!(err.to_string().contains("line 3 lies 1e300 mm from the point before"), "{err}");
 /// # Ok::<(), trimule::formats::ParseError>(())
 /// ```
