@@ -77,7 +77,9 @@ fn paper_figures(v: &serde_json::Value) -> Planned {
     }
 }
 
-/// A file's figures from `plan --simulate --format json`.
+/// A file's figures from `plan --simulate --format json`. The plan's simulated deviation is
+/// measured against the programmed path, which its spline models within the fit deviation: the
+/// two together bound the plan's own tip's distance from the path it planned.
 fn plan_figures(v: &serde_json::Value) -> Planned {
     let moves = v["moves"].as_array().unwrap();
     Planned {
@@ -88,7 +90,10 @@ fn plan_figures(v: &serde_json::Value) -> Planned {
             .collect(),
         deviation_mm: moves
             .iter()
-            .map(|m| m["max_deviation_mm"].as_f64().unwrap())
+            .map(|m| {
+                m["max_deviation_mm"].as_f64().unwrap()
+                    + m["fit_deviation"]["tip_mm"].as_f64().unwrap()
+            })
             .fold(0.0, f64::max),
     }
 }
