@@ -7,7 +7,7 @@ use nalgebra::Matrix3;
 use trimule::cam::{
     AutoPlacement, CamError, PLACEMENT_MARGIN_RAD, ProgramCheck, auto_placement_detail,
 };
-use trimule::formats::{ClProgram, ClsfFile, ProgramOptions, parse_clsf, read_cl_csv};
+use trimule::formats::{ClProgram, ClsfText, ProgramOptions, read_cl_csv, read_clsf};
 use trimule::math::Exact;
 use trimule::motion::{Periods, ScheduleSettings};
 use trimule::path::{CorrectionMethod, CorrectionSettings};
@@ -368,9 +368,10 @@ pub(crate) fn cam_error(name: &str, e: &CamError) -> miette::Report {
     }
 }
 
-/// The parsed file: CLSF records (kept for writing back) or a CSV path.
+/// The parsed file: CLSF text with the index of its records (kept for writing back) or a
+/// CSV path.
 pub(crate) enum Parsed<'a> {
-    Clsf(ClsfFile<'a>),
+    Clsf(ClsfText<'a>),
     Csv,
 }
 
@@ -396,10 +397,9 @@ impl Job {
             let program = read_cl_csv(&self.input.bytes).map_err(at)?;
             return Ok((Parsed::Csv, program));
         }
-        let file = parse_clsf(&self.input.bytes).map_err(at)?;
         let options = ProgramOptions::with_chord_tolerance(chord_tolerance)
             .ok_or_else(|| miette!("--chord-tolerance must be a positive number"))?;
-        let program = file.program(&options).map_err(at)?;
+        let (file, program) = read_clsf(&self.input.bytes, &options).map_err(at)?;
         Ok((Parsed::Clsf(file), program))
     }
 }

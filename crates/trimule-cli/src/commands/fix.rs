@@ -6,12 +6,12 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
+use trimule::CamJob;
 use trimule::cam::{DomainFinding, ProgramFix};
-use trimule::formats::{placement_comment, read_cl_csv, rewrite_cl_csv};
+use trimule::formats::{placement_comment, rewrite_cl_csv, written_cl_csv_axes};
 use trimule::path::OutsideReason;
-use trimule::{CamJob, CamSettings};
 
-use super::cam::{CamArgs, Job, OutputFormat, Parsed, Placement, cam_error};
+use super::cam::{CamArgs, OutputFormat, Parsed, Placement, cam_error};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{robot_config, write_file, write_stdout};
@@ -21,12 +21,13 @@ use crate::progress::Stretches;
 ///
 /// Only tool axes change, and only at the CAM points inside the support of the rotated
 /// control points of the axis spline; positions never change, and every record that does
-/// not change is written byte for byte (CLSF) or line for line (CSV). The output is read back
-/// and checked: if rounding the new axes to the file's decimals left a point in the cone, the
-/// correction is made again with a margin eight times wider (up to three times), and the
-/// summary says whether any singular domain remains. A domain the correction cannot clear
-/// (it would need more than --max-rotation) is left as it is and named; every other domain
-/// is still corrected and the file written.
+/// not change is written byte for byte (CLSF) or line for line (CSV). The records given new
+/// text are read back and every stretch they touch, or that had a domain, is checked again
+/// (the rest of the file is the input's, already checked): if rounding the new axes to the
+/// file's decimals left a point in the cone, the correction is made again with a margin
+/// eight times wider (up to three times), and the summary says whether any singular domain
+/// remains. A domain the correction cannot clear (it would need more than --max-rotation) is
+/// left as it is and named; every other domain is still corrected and the file written.
 ///
 /// A CLSF output starts with a `$$ trimule placement ...` comment that records the placement
 /// it was corrected for, in full precision: `check` and `plan` of it use that placement when
@@ -59,46 +60,75 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     // cone: the written file is read back and, if need be, corrected again with a wider margin.
     let mut settings = job.settings;
     let mut attempts = 0;
-    let (fix, bytes, restored, remaining) = loop {
+    let (fix, csv, remaining) = loop {
         let bar = Stretches::new(global.quiet, "correcting");
         let fix = CamJob::new(&job.robot, &program, &placement.frame, &settings)
             .with_progress(&bar)
             .fix()
             .map_err(|e| cam_error(&job.input.name, &e))?;
-        let (bytes, restored) = match &parsed {
+        // The written file differs from the input only in the records given new text, so
+        // only the stretches whose axes read back differently, or that had a domain, are
+        // checked again, with the detection `check` uses on the whole file.
+        let (csv, axes) = match &parsed {
             Parsed::Clsf(file) => {
-                let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
-                // The placement goes first, so that `check` and `plan` of the output place the
-                // part as it was corrected for (the first such comment counts).
-                if placement.source != "from the file" {
-                    let end = if file.text().contains("\r\n") { "\r\n" } else { "\n" };
-                    out.extend_from_slice(placement_comment(&placement.frame).as_bytes());
-                    out.extend_from_slice(end.as_bytes());
-                }
-                let summary = file
-                    .write(&fix.changes, &mut out)
+                let axes = file
+                    .written_axes(&program, &fix.changes)
                     .map_err(|e| miette!("{}: {e}", job.input.name))?;
-                (out, summary.restored.len())
+                (None, axes)
             }
             Parsed::Csv => {
                 let text = std::str::from_utf8(&job.input.bytes).into_diagnostic()?;
                 let out = rewrite_cl_csv(text, &program, &fix.changes)
                     .map_err(|e| miette!("{}: {e}", job.input.name))?;
-                (out.into_bytes(), 0)
+                let axes = written_cl_csv_axes(&out, &program, &fix.changes)
+                    .map_err(|e| miette!("the corrected file does not read back: {e}"))?;
+                (Some(out), axes)
             }
         };
         let remaining = if fix.moves.is_empty() {
             Vec::new()
         } else {
-            remaining_domains(&job, &args.cam, &bytes, &placement, &settings)?
+            CamJob::new(&job.robot, &program, &placement.frame, &settings)
+                .singular_domains_written(&fix, &axes)
+                .map_err(|e| miette!("the corrected file: {e}"))?
         };
         // Domains the correction left are not a rounding problem: a wider margin cannot help.
         let left: usize = fix.moves.iter().map(|m| m.left.len()).sum();
         if remaining.len() <= left || attempts == MAX_ATTEMPTS {
-            break (fix, bytes, restored, remaining);
+            break (fix, csv, remaining);
         }
         attempts += 1;
         settings.correction.refine_margin *= 8.0;
+    };
+    // The program is not needed to write the file: it goes before the output is formed.
+    drop(program);
+    let (bytes, restored, remaining) = match (&parsed, csv) {
+        (Parsed::Clsf(file), _) => {
+            let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
+            // The placement goes first, so that `check` and `plan` of the output place the
+            // part as it was corrected for (the first such comment counts).
+            let comment = placement.source != "from the file";
+            if comment {
+                let end = if file.text().contains("\r\n") { "\r\n" } else { "\n" };
+                out.extend_from_slice(placement_comment(&placement.frame).as_bytes());
+                out.extend_from_slice(end.as_bytes());
+            }
+            let summary = file
+                .write(&fix.changes, &mut out)
+                .map_err(|e| miette!("{}: {e}", job.input.name))?;
+            // Lines of the written file: one more after the placement comment.
+            let shift = u64::from(comment);
+            let remaining = remaining
+                .into_iter()
+                .map(|d| DomainFinding {
+                    first_line: d.first_line + shift,
+                    last_line: d.last_line + shift,
+                    ..d
+                })
+                .collect();
+            (out, summary.restored.len(), remaining)
+        }
+        (Parsed::Csv, csv) => (csv.unwrap_or_default().into_bytes(), 0, remaining),
     };
     let margin = settings.correction.refine_margin;
     let to_stdout = args.output.as_os_str() == "-";
@@ -149,28 +179,6 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
 
 /// Corrections with a margin eight times wider after a written file failed its check.
 const MAX_ATTEMPTS: usize = 3;
-
-/// Singular domains left in the written file, read back as a user would read it.
-fn remaining_domains(
-    job: &Job,
-    cam: &CamArgs,
-    bytes: &[u8],
-    placement: &Placement,
-    settings: &CamSettings,
-) -> Result<Vec<DomainFinding>> {
-    let program = if job.is_csv {
-        read_cl_csv(bytes).map_err(|e| miette!("the corrected file does not read back: {e}"))?
-    } else {
-        let file = trimule::formats::parse_clsf(bytes)
-            .map_err(|e| miette!("the corrected file does not read back: {e}"))?;
-        let options = trimule::formats::ProgramOptions::with_chord_tolerance(cam.chord_tolerance)
-            .ok_or_else(|| miette!("--chord-tolerance must be a positive number"))?;
-        file.program(&options).map_err(|e| miette!("the corrected file does not read back: {e}"))?
-    };
-    CamJob::new(&job.robot, &program, &placement.frame, settings)
-        .singular_domains()
-        .map_err(|e| miette!("the corrected file: {e}"))
-}
 
 fn text_summary(
     name: &str,

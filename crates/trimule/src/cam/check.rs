@@ -1,7 +1,11 @@
 //! `check`: what a program asks of the robot, move by move.
 
+use std::ops::Range;
+
+use nalgebra::Vector3;
+
 use crate::cam::StretchFeeds;
-use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
+use crate::cam::{CamError, CamJob, CamSettings, ProgramFix, estimate_work};
 use crate::formats::ClProgram;
 use crate::motion::{
     ArcLength, JointPeak, check_joint_limits, joint_trajectory, programmed_feed_profile,
@@ -9,7 +13,7 @@ use crate::motion::{
 use crate::path::{FitDeviation, FitTolerance, SingularDomain, ToolPath, find_singular_domains};
 use crate::robot::{Joint, KinematicsError, Robot};
 
-use super::segments::{PathSegment, map_segments, path_segments};
+use super::segments::{PathSegment, map_segments, path_segments, path_segments_of};
 
 /// A singular domain (Eq. 29) found in a move, by the CAM lines it spans.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -243,10 +247,41 @@ pub(super) fn check_program<R: Robot + Sync>(
 pub(super) fn singular_domains<R: Robot + Sync>(
     job: &CamJob<'_, R>,
 ) -> Result<Vec<DomainFinding>, CamError> {
-    let CamJob { robot, program, frame, settings, .. } = *job;
-    let segments = path_segments(program, frame, settings)?;
-    estimate_work(program, &segments, settings, false)?;
-    let parts = map_segments(&segments, &(), |segment| {
+    let segments = path_segments(job.program, job.frame, job.settings)?;
+    estimate_work(job.program, &segments, job.settings, false)?;
+    domains_in(job, &segments)
+}
+
+pub(super) fn singular_domains_written<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+    fix: &ProgramFix,
+    axes: &[(usize, Vector3<f64>)],
+) -> Result<Vec<DomainFinding>, CamError> {
+    let mut axes = axes.to_vec();
+    axes.sort_by_key(|a| a.0);
+    let mut corrected: Vec<&Range<usize>> = fix.moves.iter().map(|m| &m.points).collect();
+    corrected.sort_by_key(|r| r.start);
+    // A move that neither had a domain (the same detection, on the same poses) nor reads back
+    // with a new axis is clear in the written file as it was in this one. A move that does
+    // is split again with the new axes (its corners and repeated points may move).
+    let touched = |points: &Range<usize>| {
+        let first_new = axes.partition_point(|a| a.0 < points.start);
+        axes.get(first_new).is_some_and(|a| a.0 < points.end)
+            || corrected
+                .get(corrected.partition_point(|r| r.end <= points.start))
+                .is_some_and(|r| r.start < points.end)
+    };
+    let segments = path_segments_of(job.program, job.frame, job.settings, &axes, touched)?;
+    domains_in(job, &segments)
+}
+
+/// The singular domains of `segments`.
+fn domains_in<R: Robot + Sync>(
+    job: &CamJob<'_, R>,
+    segments: &[PathSegment],
+) -> Result<Vec<DomainFinding>, CamError> {
+    let CamJob { robot, program, settings, .. } = *job;
+    let parts = map_segments(segments, &(), |segment| {
         let Some(path) = segment.tool_path()? else { return Ok(Vec::new()) };
         let (domains, _) = find_singular_domains(
             robot,

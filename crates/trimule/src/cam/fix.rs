@@ -16,6 +16,8 @@ pub struct MoveFix {
     pub operation: usize,
     /// Index of the move in its operation.
     pub move_index: usize,
+    /// The stretch's CL points, a range of [`ClProgram::points`].
+    pub points: std::ops::Range<usize>,
     /// First line of the stretch.
     pub first_line: u64,
     /// Last line of the stretch.
@@ -98,6 +100,8 @@ fn fix_segment<R: Robot>(
     let mut record = MoveFix {
         operation: segment.operation,
         move_index: segment.move_index,
+        points: segment.points.first().map_or(0, |&k| k)
+            ..segment.points.last().map_or(0, |&k| k + 1),
         first_line: segment.first_line,
         last_line: segment.last_line,
         domains: correction.domains.len(),

@@ -92,6 +92,37 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
         super::check::singular_domains(self)
     }
 
+    /// The singular domains of the program as written back with `fix`'s changes, `axes` being
+    /// the tool axes the written file reads back with where they differ from this program's
+    /// ([`crate::formats::ClsfFile::written_axes`], [`crate::formats::written_cl_csv_axes`]).
+    /// Only the stretches that can differ are scanned: those `fix` corrected and those with a
+    /// point in `axes`. Every other stretch has the same poses as here, and `fix` found no
+    /// domain in it with the same detection ([`CamJob::singular_domains`]'s), so the result
+    /// is what [`CamJob::singular_domains`] of the written file gives, lines and all (the
+    /// lines of this program).
+    ///
+    /// # Errors
+    /// [`CamError`] for a stretch that cannot be interpolated or sampled.
+    ///
+    /// ```
+    /// use trimule::cam::{CamJob, CamSettings, auto_placement};
+    /// use trimule::formats::read_cl_csv;
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n5,0,0,0.1,0,1\n")?;
+    /// let robot = trimule::TriMule::default();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let job = CamJob::new(&robot, &program, &frame, &settings);
+    /// let fix = job.fix().unwrap();
+    /// assert!(job.singular_domains_written(&fix, &[]).unwrap().is_empty());
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn singular_domains_written(
+        &self,
+        fix: &ProgramFix,
+        axes: &[(usize, nalgebra::Vector3<f64>)],
+    ) -> Result<Vec<DomainFinding>, CamError> {
+        super::check::singular_domains_written(self, fix, axes)
+    }
+
     /// Corrects every singular domain of the program (Sec. 3) and gives the new CAM tool
     /// axes: at every CAM point within the support of a rotated axis control point the
     /// corrected `w(u_bar_k)`, mapped back to the program frame as a CAM axis (tip to

@@ -2,7 +2,7 @@
 //! is split at its corners, where the tool axis turns sharply and where it turns in place;
 //! each stretch knows the programmed path it models.
 
-use nalgebra::Vector4;
+use nalgebra::{Vector3, Vector4};
 
 use crate::cam::{CamError, CamSettings};
 use crate::formats::{ClProgram, Move, Nurbs};
@@ -218,17 +218,31 @@ pub fn path_segments(
     frame: &WorkpieceFrame,
     settings: &CamSettings,
 ) -> Result<Vec<PathSegment>, CamError> {
+    path_segments_of(program, frame, settings, &[], |_| true)
+}
+
+/// The segments of [`path_segments`] in the moves whose points `wanted` says, with the tool
+/// axes of `axes` (point index and CAM axis, in point order) in place of the program's at
+/// those points: as a file written with them reads back.
+pub(crate) fn path_segments_of(
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    axes: &[(usize, Vector3<f64>)],
+    wanted: impl Fn(&std::ops::Range<usize>) -> bool,
+) -> Result<Vec<PathSegment>, CamError> {
     let mut segments = Vec::new();
     for (operation, op) in program.operations.iter().enumerate() {
         let tolerance = FitTolerance {
             tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
             axis_rad: settings.axis_tolerance_rad,
         };
-        for (move_index, mv) in op.moves.iter().enumerate() {
+        for (move_index, mv) in op.moves.iter().enumerate().filter(|(_, m)| wanted(&m.points)) {
             let mut splitter = Splitter {
                 program,
                 frame,
                 settings,
+                axes,
                 mv,
                 segments: &mut segments,
                 current: PathSegment {
@@ -259,6 +273,8 @@ struct Splitter<'a> {
     program: &'a ClProgram,
     frame: &'a WorkpieceFrame,
     settings: &'a CamSettings,
+    /// Tool axes in place of the program's, by point index.
+    axes: &'a [(usize, Vector3<f64>)],
     mv: &'a Move,
     segments: &'a mut Vec<PathSegment>,
     current: PathSegment,
@@ -271,9 +287,11 @@ struct Splitter<'a> {
 impl Splitter<'_> {
     fn point(&mut self, index: usize) -> Result<(), CamError> {
         let point = &self.program.points[index];
+        let axis =
+            self.axes.binary_search_by_key(&index, |a| a.0).map_or(point.axis, |k| self.axes[k].1);
         let pose = self
             .frame
-            .to_robot(point.position, point.axis)
+            .to_robot(point.position, axis)
             .map_err(|source| CamError::Point { line: point.line, source })?;
         let poses = &self.current.poses;
         if let Some(last) = poses.last() {

@@ -162,6 +162,57 @@ pub fn rewrite_cl_csv(
     Ok(lines.concat())
 }
 
+/// The CL points whose tool axis the CSV tool path `written` (a [`rewrite_cl_csv`] of
+/// `program` with `changes`) gives differently from `program`, with that axis as reading
+/// `written` back gives it, in point order. Rows are independent, so only the changed rows
+/// are read again, each under the header.
+///
+/// # Errors
+/// [`ParseError`] naming the line of a changed row that does not read back.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use trimule::formats::{AxisChange, read_cl_csv, rewrite_cl_csv, written_cl_csv_axes};
+/// let text = "x,y,z,i,j,k\n0,0,0,0,0,1\n1,0,0,0,0,1\n";
+/// let program = read_cl_csv(text.as_bytes())?;
+/// let changes = [AxisChange { record: 1, axis: Vector3::new(0.0, 0.6, 0.8) }];
+/// let written = rewrite_cl_csv(text, &program, &changes)?;
+/// assert_eq!(written_cl_csv_axes(&written, &program, &changes)?, vec![(1, Vector3::new(0.0, 0.6, 0.8))]);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+pub fn written_cl_csv_axes(
+    written: &str,
+    program: &ClProgram,
+    changes: &[crate::formats::AxisChange],
+) -> Result<Vec<(usize, nalgebra::Vector3<f64>)>, ParseError> {
+    let header = written.split_inclusive('\n').find(|l| !l.trim().is_empty()).unwrap_or_default();
+    let mut wanted: Vec<usize> = changes.iter().map(|c| c.record).collect();
+    wanted.sort_unstable();
+    let mut axes = Vec::with_capacity(wanted.len());
+    let mut lines = written.split_inclusive('\n').zip(1u64..);
+    for record in wanted {
+        let Some(point) = program.points.get(record) else { continue };
+        let Some((row, _)) = lines.find(|&(_, n)| n == point.line) else {
+            return Err(ParseError::at_line(point.line, "the written file has no such line"));
+        };
+        let mut text = header.to_owned();
+        if !text.ends_with('\n') {
+            text.push('\n');
+        }
+        text.push_str(row);
+        let again = read_cl_csv(text.as_bytes()).map_err(|e| {
+            ParseError::at_line(point.line, format!("the written row does not read back: {e}"))
+        })?;
+        let Some(read) = again.points.first() else {
+            return Err(ParseError::at_line(point.line, "the written row does not read back"));
+        };
+        if read.axis != point.axis {
+            axes.push((record, read.axis));
+        }
+    }
+    Ok(axes)
+}
+
 /// `value` in place of the number in `field`, keeping its surrounding spaces and its decimals.
 fn replace_number(field: &str, value: f64) -> String {
     let trimmed = field.trim();

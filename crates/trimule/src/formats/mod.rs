@@ -15,14 +15,14 @@ mod npy;
 mod numeric_csv;
 mod nurbs;
 
-pub use cl_csv::{read_cl_csv, rewrite_cl_csv};
+pub use cl_csv::{read_cl_csv, rewrite_cl_csv, written_cl_csv_axes};
 pub use cl_program::{
     AxisSource, CircleArc, ClPoint, ClProgram, Feed, Move, NurbsCurve, Operation,
 };
 pub use clsf::{
-    AxisChange, Circle, ClsfFile, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit, Frame,
-    Goto, Msys, ProgramOptions, Record, RecordKind, StoredPlacement, Tldata, ToolPathHeader, Units,
-    WriteError, WriteSummary, parse_clsf, placement_comment,
+    AxisChange, Circle, ClsfFile, ClsfText, Cntrl, DEFAULT_CHORD_TOLERANCE_MM, FeedRate, FeedUnit,
+    Frame, Goto, Msys, ProgramOptions, Record, RecordKind, StoredPlacement, Tldata, ToolPathHeader,
+    Units, WriteError, WriteSummary, parse_clsf, placement_comment, read_clsf,
 };
 pub use error::ParseError;
 pub use joint_program::{

@@ -12,6 +12,7 @@ mod clsf_proptest;
 mod clsf_records;
 mod clsf_writer;
 mod crossings;
+mod fix_read_back;
 mod kinematics;
 mod linuxcnc;
 mod motion;

@@ -129,9 +129,9 @@ impl<'a> Lexer<'a> {
                 0
             };
             let body = &body[skip..];
-            let code_len = body.find("$$").unwrap_or(body.len());
+            let code_len = comment_start(body).unwrap_or(body.len());
             let code = &body[..code_len];
-            if first.is_none() && code.trim().is_empty() && code_len < body.len() {
+            if code_len < body.len() && first.is_none() && code.trim().is_empty() {
                 comment = Some(&body[code_len + 2..]);
             }
             let trimmed = code.trim_end();
@@ -203,6 +203,20 @@ impl<'a> Iterator for Lexer<'a> {
         self.failed = r.is_err();
         Some(r)
     }
+}
+
+/// Where the first `$$` of a line starts: `body.find("$$")`, by `memchr` of the rare `$`.
+fn comment_start(body: &str) -> Option<usize> {
+    let bytes = body.as_bytes();
+    let mut from = 0;
+    while let Some(k) = memchr::memchr(b'$', &bytes[from..]) {
+        let at = from + k;
+        if bytes.get(at + 1) == Some(&b'$') {
+            return Some(at);
+        }
+        from = at + 1;
+    }
+    None
 }
 
 /// Rejects control characters: a CLSF file is text, and a NUL or a lone carriage return

@@ -14,6 +14,10 @@
 //!   Measured on a generated 1,000,000-GOTO file (61 MB; test `clsf_memory`, release):
 //!   80 B of records and 88 B of points per `GOTO`, 229 B per `GOTO` with the text, a
 //!   peak of 227 MB for the whole process; parsing took 0.7 s, the program view 0.07 s.
+//!   [`read_clsf`] builds the program view as the chunks are parsed, a few at a time, and
+//!   keeps of each record only where it ends and whether it is a 3- or 6-number `GOTO`, an
+//!   `MSYS` or anything else (8 bytes, [`ClsfText`]): enough to write the file back, so
+//!   the text, the points and 8 bytes a record are what stays.
 //! - **Empty input is an error.** A file with no records, or only blank lines, gives
 //!   "no records": there is nothing to machine, and an empty file is more likely a failed
 //!   export than an intended one.
@@ -79,6 +83,8 @@ pub use writer::{AxisChange, WriteError, WriteSummary};
 
 pub(crate) use records::axis_problem;
 
+use writer::{Entry, Indexed};
+
 use crate::formats::ParseError;
 use crate::formats::cl_program::ClProgram;
 
@@ -118,18 +124,20 @@ pub fn parse_clsf(bytes: &[u8]) -> Result<ClsfFile<'_>, ParseError> {
         records.extend(part?);
     }
     if records.iter().all(|r| matches!(r.kind, RecordKind::Blank)) {
-        return Err(ParseError::at_line(
-            1,
-            "empty input: no records (expected CLSF/APT text such as GOTO/x,y,z)",
-        ));
+        return Err(no_records());
     }
     Ok(ClsfFile { text, records })
 }
 
-/// The records of `text` in order, one vector per chunk. A large text is cut into chunks at
-/// line ends that no `$` continues, and the chunks are parsed side by side (with the
-/// `parallel` feature); each knows the line it starts on.
+/// The records of `text` in order, one vector per chunk, the chunks parsed side by side
+/// (with the `parallel` feature).
 fn parse_chunks<'a>(text: &'a str) -> Vec<Result<Vec<Record<'a>>, ParseError>> {
+    parse_each(&chunks(text))
+}
+
+/// A large text cut into chunks of about a megabyte at line ends that no `$` continues, each
+/// with the line it starts on.
+fn chunks(text: &str) -> Vec<(&str, u64)> {
     const CHUNK: usize = 1 << 20;
     let mut starts = vec![(0, 1u64)];
     let mut line = 1;
@@ -147,21 +155,25 @@ fn parse_chunks<'a>(text: &'a str) -> Vec<Result<Vec<Record<'a>>, ParseError>> {
         if cut >= text.len() {
             break;
         }
-        line += text.as_bytes()[from..cut].iter().filter(|&&b| b == b'\n').count() as u64;
+        line += lines_in(&text.as_bytes()[from..cut]) as u64;
         starts.push((cut, line));
         from = cut;
     }
-    let chunks: Vec<(&'a str, u64)> = starts
+    starts
         .iter()
         .enumerate()
         .map(|(k, &(start, line))| {
             let end = starts.get(k + 1).map_or(text.len(), |&(e, _)| e);
             (&text[start..end], line)
         })
-        .collect();
+        .collect()
+}
+
+/// The records of each chunk.
+fn parse_each<'a>(chunks: &[(&'a str, u64)]) -> Vec<Result<Vec<Record<'a>>, ParseError>> {
     let parse = |&(chunk, first_line): &(&'a str, u64)| -> Result<Vec<Record<'a>>, ParseError> {
         // One record per line at most: reserving that avoids doubling the vector.
-        let lines = chunk.bytes().filter(|&b| b == b'\n').count() + 1;
+        let lines = lines_in(chunk.as_bytes()) + 1;
         let mut records = Vec::with_capacity(lines);
         for lexed in lexer::Lexer::new(chunk, first_line) {
             let lexed = lexed?;
@@ -179,6 +191,142 @@ fn parse_chunks<'a>(text: &'a str) -> Vec<Result<Vec<Record<'a>>, ParseError>> {
     #[cfg(not(feature = "parallel"))]
     {
         chunks.iter().map(parse).collect()
+    }
+}
+
+/// How many line feeds `bytes` holds.
+fn lines_in(bytes: &[u8]) -> usize {
+    memchr::memchr_iter(b'\n', bytes).count()
+}
+
+fn no_records() -> ParseError {
+    ParseError::at_line(1, "empty input: no records (expected CLSF/APT text such as GOTO/x,y,z)")
+}
+
+/// A CLSF file read for writing back: its text, and where each record ends and what kind
+/// it is in 8 bytes, instead of the parsed records of [`ClsfFile`] (80 bytes each). What
+/// `fix` holds of a file besides its program: [`read_clsf`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClsfText<'a> {
+    text: &'a str,
+    entries: Vec<Entry>,
+    /// The first `$$ trimule placement` comment: its text after the mark, and its line.
+    placement: Option<(&'a str, u64)>,
+}
+
+/// Parses CLSF / APT text straight into its program view ([`ClsfFile::program`]), keeping
+/// of the records only what writing the file back needs ([`ClsfText`]): the chunks of the
+/// text are parsed side by side a few at a time and their records go into the program as
+/// they come, so the records of the whole file are never held at once.
+///
+/// # Errors
+/// [`ParseError`] as [`parse_clsf`] and then [`ClsfFile::program`] give it, the same for
+/// the same text.
+///
+/// ```
+/// use trimule::formats::{ProgramOptions, parse_clsf, read_clsf};
+/// let text = b"$$ trimule placement rotation=1,0,0,0,1,0,0,0,1 offset=0,0,1400\nGOTO/1,2,3,0,0,1\nGOTO/1,2,4\n";
+/// let (file, program) = read_clsf(text, &ProgramOptions::default())?;
+/// assert_eq!(program, parse_clsf(text)?.program(&ProgramOptions::default())?);
+/// assert_eq!(file.placement().unwrap()?.offset, [0.0, 0.0, 1400.0]);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+pub fn read_clsf<'a>(
+    bytes: &'a [u8],
+    options: &ProgramOptions,
+) -> Result<(ClsfText<'a>, ClProgram), ParseError> {
+    /// Chunks parsed at a time: two per thread of a 2-core machine keeps them busy, and the
+    /// records held to about 5 MB.
+    const BATCH: usize = 4;
+    let text = lexer::check_utf8(bytes)?;
+    // The vectors grow as the records come: a large one is moved by remapping its pages,
+    // not copied, and the points are trimmed at the end.
+    let mut entries = Vec::new();
+    let mut builder = program::Builder::new(options, 0);
+    let mut placement = None;
+    let mut any = false;
+    let mut build_error = None;
+    let mut end = 0;
+    for batch in chunks(text).chunks(BATCH) {
+        for part in parse_each(batch) {
+            for record in part? {
+                end += record.raw.len();
+                let index = entries.len();
+                entries.push(Entry::new(end, &record.kind));
+                match record.kind {
+                    RecordKind::Blank => {}
+                    RecordKind::Comment(c) => {
+                        any = true;
+                        if placement.is_none() {
+                            placement = placement::after_mark(c).map(|rest| (rest, record.line));
+                        }
+                    }
+                    _ => any = true,
+                }
+                // A parse error later in the file is reported before a program error, as
+                // when the whole file is parsed first.
+                if build_error.is_none()
+                    && let Err(e) = builder.record(index, &record)
+                {
+                    build_error = Some(e);
+                }
+            }
+        }
+    }
+    if !any {
+        return Err(no_records());
+    }
+    if let Some(e) = build_error {
+        return Err(e);
+    }
+    entries.shrink_to_fit();
+    Ok((ClsfText { text, entries, placement }, builder.finish()?))
+}
+
+impl<'a> ClsfText<'a> {
+    /// The whole text, as read.
+    #[must_use]
+    pub fn text(&self) -> &'a str {
+        self.text
+    }
+
+    /// The placement recorded by the first `$$ trimule placement` comment, if any
+    /// ([`ClsfFile::placement`]).
+    ///
+    /// # Errors
+    /// [`ParseError`] naming the comment's line when it does not hold 9 and 3 finite numbers.
+    pub fn placement(&self) -> Option<Result<StoredPlacement, ParseError>> {
+        self.placement.map(|(rest, line)| placement::read(rest, line))
+    }
+
+    /// Writes the file back with the tool axes of some `GOTO`s changed, as
+    /// [`ClsfFile::write`] does.
+    ///
+    /// # Errors
+    /// [`WriteError`] as [`ClsfFile::write`] gives it.
+    pub fn write(
+        &self,
+        changes: &[AxisChange],
+        out: impl Write,
+    ) -> Result<WriteSummary, WriteError> {
+        let file = Indexed { text: self.text, entries: &self.entries };
+        let edits = writer::edits(file, changes)?;
+        writer::write(file, &edits, out)
+    }
+
+    /// The CL points whose tool axis the written file gives differently from `program`, as
+    /// [`ClsfFile::written_axes`] gives them.
+    ///
+    /// # Errors
+    /// [`WriteError`] as [`ClsfFile::write`] gives it.
+    pub fn written_axes(
+        &self,
+        program: &ClProgram,
+        changes: &[AxisChange],
+    ) -> Result<Vec<(usize, nalgebra::Vector3<f64>)>, WriteError> {
+        let file = Indexed { text: self.text, entries: &self.entries };
+        let edits = writer::edits(file, changes)?;
+        Ok(writer::read_back_axes(file, program, &edits))
     }
 }
 
@@ -264,6 +412,51 @@ impl<'a> ClsfFile<'a> {
         changes: &[AxisChange],
         out: impl Write,
     ) -> Result<WriteSummary, WriteError> {
-        writer::write(self.text, &self.records, changes, out)
+        self.index().write(changes, out)
+    }
+
+    /// The CL points whose tool axis the file written with `changes` ([`ClsfFile::write`])
+    /// gives differently from `program` (this file's [`ClsfFile::program`]), with that axis
+    /// as reading the written file back gives it, in point order. Every other point of the
+    /// written file reads back as in `program`: only the records the writer gives new text
+    /// differ, and of them a restored 3-number `GOTO` keeps the numbers it inherited.
+    ///
+    /// Each changed `GOTO` is read back from its new text, its axis mapped through the `MSYS`
+    /// in effect; the points generated after it on arcs and curves, which copy the axis of
+    /// the point before them, follow it up to the next `GOTO`.
+    ///
+    /// # Errors
+    /// [`WriteError`] as for [`ClsfFile::write`].
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::formats::{AxisChange, parse_clsf};
+    /// let file = parse_clsf(b"GOTO/0,0,0,0.000,0.000,1.000\nGOTO/1,0,0\nGOTO/2,0,0\n")?;
+    /// let program = file.program(&Default::default())?;
+    /// let axis = Vector3::new(0.0, 0.6, 0.8);
+    /// let axes = file.written_axes(&program, &[AxisChange { record: 1, axis }]).unwrap();
+    /// assert_eq!(axes, vec![(1, Vector3::new(0.0, 0.6, 0.8))]);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn written_axes(
+        &self,
+        program: &ClProgram,
+        changes: &[AxisChange],
+    ) -> Result<Vec<(usize, nalgebra::Vector3<f64>)>, WriteError> {
+        self.index().written_axes(program, changes)
+    }
+
+    /// The file as [`ClsfText`]: what writing it back needs.
+    fn index(&self) -> ClsfText<'a> {
+        let mut end = 0;
+        let entries = self
+            .records
+            .iter()
+            .map(|r| {
+                end += r.raw.len();
+                Entry::new(end, &r.kind)
+            })
+            .collect();
+        ClsfText { text: self.text, entries, placement: None }
     }
 }

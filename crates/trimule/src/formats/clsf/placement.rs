@@ -61,16 +61,19 @@ impl ClsfFile<'_> {
     /// [`ParseError`] naming the comment's line when it does not hold 9 and 3 finite numbers.
     pub fn placement(&self) -> Option<Result<StoredPlacement, ParseError>> {
         self.records().iter().find_map(|r| match r.kind {
-            RecordKind::Comment(text) => {
-                let rest = text.trim_start().strip_prefix(MARK)?;
-                Some(read(rest, r.line))
-            }
+            RecordKind::Comment(text) => Some(read(after_mark(text)?, r.line)),
             _ => None,
         })
     }
 }
 
-fn read(text: &str, line: u64) -> Result<StoredPlacement, ParseError> {
+/// The text of a comment after the placement mark, if it is a placement comment.
+pub(super) fn after_mark(comment: &str) -> Option<&str> {
+    comment.trim_start().strip_prefix(MARK)
+}
+
+/// The placement in the text after the mark of a comment on `line`.
+pub(super) fn read(text: &str, line: u64) -> Result<StoredPlacement, ParseError> {
     let bad = || {
         ParseError::at_line(
             line,

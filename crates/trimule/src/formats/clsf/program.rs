@@ -73,8 +73,7 @@ struct OpenOperation {
     current: Option<Move>,
 }
 
-struct Builder<'r> {
-    records: &'r [Record<'r>],
+pub(super) struct Builder {
     tolerance: f64,
     points: Vec<ClPoint>,
     operations: Vec<Operation>,
@@ -91,11 +90,14 @@ struct Builder<'r> {
     rapid: bool,
     /// The canned cycle between `CYCLE/...` and `CYCLE/OFF`.
     cycle: Option<Cycle>,
-    circle: Option<(usize, Circle)>,
+    /// The pending `CIRCLE`: its record, its line, and what it says.
+    circle: Option<(usize, u64, Circle)>,
     curve: Option<OpenCurve>,
     /// The tool position, mm, program frame: the last point or the end of the last curve.
     position: Option<Vector3<f64>>,
     generated: usize,
+    /// The line of the last record read.
+    last_line: u64,
 }
 
 /// Builds the program view of `records`.
@@ -108,35 +110,42 @@ pub(crate) fn build(
     // An arc at the default tolerance gives some tens of points; reserving for that keeps
     // the points vector from doubling past what it needs, and it is trimmed at the end.
     let circles = count(|k| matches!(k, RecordKind::Circle(_)));
-    let mut b = Builder {
-        records,
-        tolerance: options.chord_tolerance,
-        points: Vec::with_capacity(gotos + 16 * circles),
-        operations: Vec::new(),
-        open: None,
-        frame: Frame::identity(),
-        units: Units::Millimetres,
-        axis: None,
-        feed: None,
-        tool_diameter: None,
-        corner_radius: None,
-        tolerances: [None, None],
-        rapid: false,
-        cycle: None,
-        circle: None,
-        curve: None,
-        position: None,
-        generated: 0,
-    };
+    let mut b = Builder::new(options, gotos + 16 * circles);
     for (index, record) in records.iter().enumerate() {
         b.record(index, record)?;
     }
     b.finish()
 }
 
-impl Builder<'_> {
-    fn record(&mut self, index: usize, record: &Record<'_>) -> Result<(), ParseError> {
+impl Builder {
+    /// A builder whose points vector is reserved for `points`.
+    pub(super) fn new(options: &ProgramOptions, points: usize) -> Self {
+        Self {
+            tolerance: options.chord_tolerance,
+            points: Vec::with_capacity(points),
+            operations: Vec::new(),
+            open: None,
+            frame: Frame::identity(),
+            units: Units::Millimetres,
+            axis: None,
+            feed: None,
+            tool_diameter: None,
+            corner_radius: None,
+            tolerances: [None, None],
+            rapid: false,
+            cycle: None,
+            circle: None,
+            curve: None,
+            position: None,
+            generated: 0,
+            last_line: 1,
+        }
+    }
+
+    /// Takes in the record `index`, in file order.
+    pub(super) fn record(&mut self, index: usize, record: &Record<'_>) -> Result<(), ParseError> {
         let line = record.line;
+        self.last_line = line;
         match &record.kind {
             RecordKind::Comment(_) | RecordKind::Blank | RecordKind::Multax(_) => {}
             RecordKind::Other(word) => {
@@ -220,8 +229,8 @@ impl Builder<'_> {
                     }
                     return self.hole(&cycle, &point);
                 }
-                if let Some((circle_index, circle)) = self.circle.take() {
-                    self.arc(circle_index, &circle, &point)?;
+                if let Some((circle_index, circle_line, circle)) = self.circle.take() {
+                    self.arc(circle_index, circle_line, &circle, &point)?;
                 }
                 if !point.rapid {
                     self.drop_curve_end_at(&point.position);
@@ -278,7 +287,7 @@ impl Builder<'_> {
                         "CIRCLE has no start point: expected a GOTO before it in the operation",
                     ));
                 }
-                self.circle = Some((index, **c));
+                self.circle = Some((index, line, **c));
             }
             RecordKind::Nurbs => {
                 if self.rapid {
@@ -359,19 +368,23 @@ impl Builder<'_> {
 
     fn no_pending_circle(&self, line: u64) -> Result<(), ParseError> {
         match self.circle {
-            Some((index, _)) => Err(ParseError::at_line(
+            Some((_, circle_line, _)) => Err(ParseError::at_line(
                 line,
                 format!(
-                    "CIRCLE at line {} is not followed by the GOTO of its end point",
-                    self.records[index].line
+                    "CIRCLE at line {circle_line} is not followed by the GOTO of its end point"
                 ),
             )),
             None => Ok(()),
         }
     }
 
-    fn arc(&mut self, index: usize, circle: &Circle, end: &ClPoint) -> Result<(), ParseError> {
-        let line = self.records[index].line;
+    fn arc(
+        &mut self,
+        index: usize,
+        line: u64,
+        circle: &Circle,
+        end: &ClPoint,
+    ) -> Result<(), ParseError> {
         // `position` was checked when the CIRCLE was read.
         let Some(start) = self.position else { return Ok(()) };
         let center = self.frame.point_to_parent(&(circle.center * self.units.to_mm()));
@@ -622,11 +635,12 @@ impl Builder<'_> {
         }
     }
 
-    fn finish(mut self) -> Result<ClProgram, ParseError> {
-        let last_line = self.records.last().map_or(1, |r| r.line);
-        if let Some((index, _)) = self.circle {
+    /// The program, once every record is in.
+    pub(super) fn finish(mut self) -> Result<ClProgram, ParseError> {
+        let last_line = self.last_line;
+        if let Some((_, circle_line, _)) = self.circle {
             return Err(ParseError::at_line(
-                self.records[index].line,
+                circle_line,
                 "CIRCLE is not followed by the GOTO of its end point: the file ends",
             ));
         }

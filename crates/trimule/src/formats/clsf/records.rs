@@ -23,11 +23,12 @@ pub(crate) const MAX_AXIS_LENGTH: f64 = 1e3;
 pub(crate) fn axis_problem(noun: &str, axis: &Vector3<f64>) -> Option<String> {
     let largest = axis.amax();
     let length = if largest > 0.0 { largest * (axis / largest).norm() } else { 0.0 };
-    let shown = format!("({},{},{})", Sig(axis.x), Sig(axis.y), Sig(axis.z));
+    // Formatted only for a message: this runs on every axis of a file.
+    let shown = || format!("({},{},{})", Sig(axis.x), Sig(axis.y), Sig(axis.z));
     if !(length >= MIN_AXIS_LENGTH) {
-        Some(format!("the {noun} {shown} has zero length: expected a direction"))
+        Some(format!("the {noun} {} has zero length: expected a direction", shown()))
     } else if length > MAX_AXIS_LENGTH {
-        Some(format!("the {noun} {shown} is {} long: expected a unit direction", Sig(length)))
+        Some(format!("the {noun} {} is {} long: expected a unit direction", shown(), Sig(length)))
     } else {
         None
     }

@@ -10,7 +10,8 @@ use thiserror::Error;
 use super::frame::Frame;
 use super::lexer::{Lexed, Lexer, Statement};
 use super::number::{decimals, parse_number, write_fixed};
-use super::records::{MIN_AXIS_LENGTH, Record, RecordKind};
+use super::records::{Goto, MIN_AXIS_LENGTH, RecordKind, parse_record};
+use crate::formats::cl_program::ClProgram;
 
 /// Axis fields written with fewer decimals than this are widened to it: a tilted axis
 /// rounded to `0`, `1` or `0.5` would not be the axis asked for.
@@ -100,8 +101,9 @@ struct GotoText<'a> {
 }
 
 impl GotoText<'_> {
-    fn parse<'r>(record: &Record<'r>) -> Option<GotoText<'r>> {
-        let lexed = Lexer::new(record.raw, record.line).next()?.ok()?;
+    fn parse(raw: &str) -> Option<GotoText<'_>> {
+        // The line only names errors, and a record that does not lex is no GOTO here.
+        let lexed = Lexer::new(raw, 1).next()?.ok()?;
         let fields =
             Statement::new(&lexed.content).fields().map(|f| f.start..f.end()).collect::<Vec<_>>();
         (fields.len() == 3 || fields.len() == 6).then_some(GotoText { lexed, fields })
@@ -172,14 +174,88 @@ fn values(texts: &[String; 3]) -> [f64; 3] {
     texts.clone().map(|t| parse_number(&t).unwrap_or(f64::NAN))
 }
 
+/// What writing needs of one record: where its text ends in the file and what it is, in
+/// 8 bytes (the end offset shifted past a 2-bit kind), so that a file can be written back
+/// without its parsed records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Entry(u64);
+
+impl Entry {
+    const OTHER: u64 = 0;
+    const GOTO3: u64 = 1;
+    const GOTO6: u64 = 2;
+    const MSYS: u64 = 3;
+
+    /// The entry of a record whose text ends at byte `end` of the file.
+    pub(crate) fn new(end: usize, kind: &RecordKind<'_>) -> Self {
+        let tag = match kind {
+            RecordKind::Goto(g) if g.axis.is_some() => Self::GOTO6,
+            RecordKind::Goto(_) => Self::GOTO3,
+            RecordKind::Msys(_) => Self::MSYS,
+            _ => Self::OTHER,
+        };
+        Self(((end as u64) << 2) | tag)
+    }
+
+    fn end(self) -> usize {
+        usize::try_from(self.0 >> 2).unwrap_or(usize::MAX)
+    }
+
+    fn tag(self) -> u64 {
+        self.0 & 3
+    }
+
+    fn is_goto(self) -> bool {
+        matches!(self.tag(), Self::GOTO3 | Self::GOTO6)
+    }
+}
+
+/// A file's text and the entries of its records, laid end to end over all of it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Indexed<'f, 'a> {
+    pub(crate) text: &'a str,
+    pub(crate) entries: &'f [Entry],
+}
+
+impl<'a> Indexed<'_, 'a> {
+    fn start(&self, index: usize) -> usize {
+        index.checked_sub(1).map_or(0, |k| self.entries[k].end())
+    }
+
+    fn raw(&self, index: usize) -> &'a str {
+        self.text.get(self.start(index)..self.entries[index].end()).unwrap_or_default()
+    }
+
+    /// The 1-based line a record starts on (counted: it only names errors).
+    fn line(&self, index: usize) -> u64 {
+        1 + self.text.as_bytes()[..self.start(index)].iter().filter(|&&b| b == b'\n').count() as u64
+    }
+
+    fn goto(&self, index: usize) -> Option<GotoText<'a>> {
+        self.entries
+            .get(index)
+            .filter(|e| e.is_goto())
+            .and_then(|_| GotoText::parse(self.raw(index)))
+    }
+
+    /// The frame an `MSYS` record sets, read again from its text.
+    fn frame(&self, index: usize) -> Option<Frame> {
+        let lexed = Lexer::new(self.raw(index), 1).next()?.ok()?;
+        match parse_record(&lexed).ok()? {
+            RecordKind::Msys(m) => Some(m.frame()),
+            _ => None,
+        }
+    }
+}
+
 struct Writer<'f, 'a> {
-    records: &'f [Record<'a>],
+    file: Indexed<'f, 'a>,
     first_decimals: Option<[usize; 3]>,
 }
 
 impl<'a> Writer<'_, 'a> {
     fn goto(&self, index: usize) -> Option<GotoText<'a>> {
-        self.records.get(index).and_then(GotoText::parse)
+        self.file.goto(index)
     }
 
     /// The decimals for an axis added to a 3-number GOTO: those of the original axis in
@@ -190,11 +266,11 @@ impl<'a> Writer<'_, 'a> {
         {
             return d;
         }
+        let file = self.file;
         *self.first_decimals.get_or_insert_with(|| {
-            self.records
-                .iter()
-                .filter(|r| matches!(r.kind, RecordKind::Goto(g) if g.axis.is_some()))
-                .find_map(|r| GotoText::parse(r).and_then(|g| g.axis_decimals()))
+            (0..file.entries.len())
+                .filter(|&k| file.entries[k].tag() == Entry::GOTO6)
+                .find_map(|k| file.goto(k).and_then(|g| g.axis_decimals()))
                 .unwrap_or([DEFAULT_AXIS_DECIMALS; 3])
         })
     }
@@ -211,35 +287,48 @@ impl<'a> Writer<'_, 'a> {
     }
 }
 
-/// Writes `records`, whose texts are consecutive stretches of `text` covering all of it, with
-/// `changes` applied.
-pub(crate) fn write(
-    text: &str,
-    records: &[Record<'_>],
+/// A record the writer gives new text: a changed `GOTO`, or an unchanged 3-number one given
+/// its original axis explicitly.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Edit {
+    /// Index of the record.
+    pub(crate) record: usize,
+    /// Its new text, in place of its `raw`.
+    pub(crate) text: String,
+    /// Whether it is a restored 3-number `GOTO` rather than a change asked for.
+    pub(crate) restored: bool,
+}
+
+/// The records of `file` that `changes` give new text, in record order; every other record
+/// is written as it was.
+pub(crate) fn edits(
+    file: Indexed<'_, '_>,
     changes: &[AxisChange],
-    mut out: impl Write,
-) -> Result<WriteSummary, WriteError> {
-    check(records, changes)?;
-    let mut w = Writer { records, first_decimals: None };
-    let mut summary = WriteSummary::default();
+) -> Result<Vec<Edit>, WriteError> {
+    check(file, changes)?;
+    let Some(first) = changes.first().map(|c| c.record) else { return Ok(Vec::new()) };
+    let mut w = Writer { file, first_decimals: None };
+    let mut edits = Vec::new();
     let mut frame = Frame::identity();
     let mut modal = ModalAxis::Default;
     // Whether the written file's axis in effect now differs from the original's.
     let mut differs = false;
     let mut pending = changes.iter().peekable();
-    // Unchanged records are written straight from the text, a run at a time.
-    let mut offset = 0;
-    let mut run_start = 0;
-    for (index, record) in records.iter().enumerate() {
-        let mut replacement = None;
-        match &record.kind {
-            RecordKind::Msys(m) => frame = m.frame(),
-            RecordKind::Goto(g) => {
+    for (index, entry) in file.entries.iter().enumerate() {
+        // Only records from the first change on can be edited, and none after the last one
+        // once the axis in effect is the original's again.
+        if index >= first && pending.peek().is_none() && !differs {
+            break;
+        }
+        match entry.tag() {
+            Entry::MSYS => frame = file.frame(index).unwrap_or(frame),
+            Entry::GOTO3 | Entry::GOTO6 => {
+                let six = entry.tag() == Entry::GOTO6;
                 if let Some(change) = pending.next_if(|c| c.record == index)
                     && let Some(text) = w.goto(index)
                 {
                     let axis = unit_enough(frame.axis_from_parent(&change.axis));
-                    let (new, spliced) = if g.axis.is_some() {
+                    let (new, spliced) = if six {
                         let d = text.axis_decimals().unwrap_or([DEFAULT_AXIS_DECIMALS; 3]);
                         let new = format_axis(&axis, d);
                         let edits: Vec<_> =
@@ -253,13 +342,12 @@ pub(crate) fn write(
                         let s = text.spliced(&[(end..end, insert.as_str())]);
                         (new, s)
                     };
-                    if g.axis.is_some() {
+                    if six {
                         modal = ModalAxis::Record(index);
                     }
                     differs = values(&new) != values(&w.modal_text(modal));
-                    summary.changed += 1;
-                    replacement = Some(spliced);
-                } else if g.axis.is_some() {
+                    edits.push(Edit { record: index, text: spliced, restored: false });
+                } else if six {
                     modal = ModalAxis::Record(index);
                     differs = false;
                 } else if differs {
@@ -267,41 +355,106 @@ pub(crate) fn write(
                         let restore = w.modal_text(modal);
                         let insert = format!(",{},{},{}", restore[0], restore[1], restore[2]);
                         let end = text.fields[2].end;
-                        replacement = Some(text.spliced(&[(end..end, insert.as_str())]));
-                        summary.restored.push(index);
+                        let spliced = text.spliced(&[(end..end, insert.as_str())]);
+                        edits.push(Edit { record: index, text: spliced, restored: true });
                     }
                     differs = false;
                 }
             }
             _ => {}
         }
-        if let Some(new) = replacement {
-            out.write_all(text.as_bytes().get(run_start..offset).unwrap_or_default())?;
-            out.write_all(new.as_bytes())?;
-            run_start = offset + record.raw.len();
-        }
-        offset += record.raw.len();
     }
-    out.write_all(text.as_bytes().get(run_start..).unwrap_or_default())?;
+    Ok(edits)
+}
+
+/// Writes `file` with `edits` in place of the records they name: everything between them is
+/// copied from the text.
+pub(crate) fn write(
+    file: Indexed<'_, '_>,
+    edits: &[Edit],
+    mut out: impl Write,
+) -> Result<WriteSummary, WriteError> {
+    let mut summary = WriteSummary::default();
+    let mut run_start = 0;
+    for edit in edits {
+        let start = file.start(edit.record);
+        out.write_all(file.text.as_bytes().get(run_start..start).unwrap_or_default())?;
+        out.write_all(edit.text.as_bytes())?;
+        run_start = file.entries[edit.record].end();
+        if edit.restored {
+            summary.restored.push(edit.record);
+        } else {
+            summary.changed += 1;
+        }
+    }
+    out.write_all(file.text.as_bytes().get(run_start..).unwrap_or_default())?;
     out.flush()?;
     Ok(summary)
 }
 
-fn check(records: &[Record<'_>], changes: &[AxisChange]) -> Result<(), WriteError> {
+/// The axes of [`super::ClsfFile::written_axes`]: each changed `GOTO`'s new text read back,
+/// and carried to the generated points after it.
+pub(crate) fn read_back_axes(
+    file: Indexed<'_, '_>,
+    program: &ClProgram,
+    edits: &[Edit],
+) -> Vec<(usize, Vector3<f64>)> {
+    let mut axes = Vec::new();
+    let mut frame = Frame::identity();
+    let mut walked = 0;
+    for edit in edits.iter().filter(|e| !e.restored) {
+        for k in walked..edit.record {
+            if file.entries[k].tag() == Entry::MSYS {
+                frame = file.frame(k).unwrap_or(frame);
+            }
+        }
+        walked = edit.record;
+        let read = Lexer::new(&edit.text, 1)
+            .next()
+            .and_then(Result::ok)
+            .and_then(|lexed| parse_record(&lexed).ok());
+        let Some(RecordKind::Goto(Goto { axis: Some(written), .. })) = read else { continue };
+        let axis = frame.axis_to_parent(&written);
+        let first = program.points.partition_point(|p| p.record < edit.record);
+        let Some(own) = (first..program.points.len())
+            .take_while(|&k| program.points[k].record == edit.record)
+            .find(|&k| !program.points[k].generated)
+        else {
+            continue;
+        };
+        // The points after it up to the next GOTO are generated on arcs and curves, each
+        // with the axis of the point before it.
+        let is_goto =
+            |k: usize| file.entries.get(program.points[k].record).is_some_and(|e| e.is_goto());
+        let following = (own + 1..program.points.len()).take_while(|&k| !is_goto(k));
+        for k in std::iter::once(own).chain(following) {
+            if program.points[k].axis != axis {
+                axes.push((k, axis));
+            }
+        }
+    }
+    axes
+}
+
+fn check(file: Indexed<'_, '_>, changes: &[AxisChange]) -> Result<(), WriteError> {
     let mut previous: Option<usize> = None;
     for (n, c) in changes.iter().enumerate() {
-        let Some(record) = records.get(c.record) else {
+        if c.record >= file.entries.len() {
             return Err(WriteError::NoSuchRecord {
                 change: n,
                 record: c.record,
-                records: records.len(),
+                records: file.entries.len(),
             });
-        };
+        }
         if let Some(p) = previous.filter(|&p| p >= c.record) {
             return Err(WriteError::NotIncreasing { change: n, record: c.record, previous: p });
         }
-        if !matches!(record.kind, RecordKind::Goto(_)) || GotoText::parse(record).is_none() {
-            return Err(WriteError::NotAGoto { change: n, record: c.record, line: record.line });
+        if file.goto(c.record).is_none() {
+            return Err(WriteError::NotAGoto {
+                change: n,
+                record: c.record,
+                line: file.line(c.record),
+            });
         }
         if !c.axis.iter().all(|v| v.is_finite()) || c.axis.norm() < MIN_AXIS_LENGTH {
             return Err(WriteError::InvalidAxis { change: n, record: c.record, axis: c.axis });
