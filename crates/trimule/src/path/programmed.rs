@@ -260,6 +260,20 @@ impl Piece {
         };
         (t, (self.tip_at(t) - p).norm())
     }
+
+    /// A lower bound of the distance from `p` to the piece, mm: for a curve, the distance to
+    /// the box of its control points (its weights are positive, so it lies in their convex
+    /// hull); 0 for lines and arcs, where [`Piece::nearest`] is cheap.
+    fn distance_bound(&self, p: &Vector3<f64>) -> f64 {
+        let Self::Curve { control, .. } = self else { return 0.0 };
+        let points = control.map(|c| c.xyz() / c.w);
+        let (mut low, mut high) = (points[0], points[0]);
+        for q in &points[1..] {
+            low = low.inf(q);
+            high = high.sup(q);
+        }
+        (low - p).sup(&(p - high)).sup(&Vector3::zeros()).norm()
+    }
 }
 
 /// An orthonormal frame in an arc's plane, `e_u` toward `p`, and `p`'s distance from the axis.
@@ -375,16 +389,26 @@ fn simpson(f: impl Fn(f64) -> f64) -> f64 {
     sum * h / 3.0
 }
 
-/// The minimum of `dist` on `[lo, hi]` by a golden-section search (60 steps), or `fallback`
-/// when that is lower.
+/// The minimum of `dist` on `[lo, hi]` by a golden-section search, or `fallback` when that is
+/// lower. Each step keeps one of the last step's two values, so it costs one evaluation; the
+/// search stops when the bracket is under 10^-10 of the piece's `t` (a few picometres on a
+/// millimetre piece), at most 60 steps.
 fn golden_section(dist: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, fallback: f64) -> f64 {
     let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut fa, mut fb) = (dist(a), dist(b));
     for _ in 0..60 {
-        let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if dist(a) < dist(b) {
-            hi = b;
+        if hi - lo <= 1e-10 {
+            break;
+        }
+        if fa < fb {
+            (hi, b, fb) = (b, a, fa);
+            a = hi - g * (hi - lo);
+            fa = dist(a);
         } else {
-            lo = a;
+            (lo, a, fa) = (a, b, fb);
+            b = lo + g * (hi - lo);
+            fb = dist(b);
         }
     }
     let t = 0.5 * (lo + hi);
@@ -515,10 +539,20 @@ impl ProgrammedPath {
         let last = self.pieces.len() - 1;
         let (lo, hi) =
             (range.start.min(last), range.end.clamp(range.start.min(last) + 1, last + 1));
-        let mut best = Nearest { piece: lo, t: 0.0, distance: f64::INFINITY };
-        for (k, piece) in self.pieces[lo..hi].iter().enumerate() {
+        let pieces = &self.pieces[lo..hi];
+        // The piece most likely nearest first, so that the bound can pass over the others;
+        // among equally near pieces the first in the range is kept, as a plain scan would.
+        let likely = (0..pieces.len())
+            .min_by(|&a, &b| pieces[a].distance_bound(p).total_cmp(&pieces[b].distance_bound(p)))
+            .unwrap_or(0);
+        let (t, distance) = pieces[likely].nearest(p);
+        let mut best = Nearest { piece: lo + likely, t, distance };
+        for (k, piece) in pieces.iter().enumerate() {
+            if k == likely || piece.distance_bound(p) > best.distance {
+                continue;
+            }
             let (t, distance) = piece.nearest(p);
-            if distance < best.distance {
+            if distance < best.distance || (distance == best.distance && lo + k < best.piece) {
                 best = Nearest { piece: lo + k, t, distance };
             }
         }

@@ -4,7 +4,7 @@
 //! sample and of the joints halfway between samples, mapped to the part frame, against the
 //! program's own geometry (its GOTO points, or the circle), with a brute-force distance.
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Unit, Vector3, Vector4};
 use trimule::cam::{ProgramPlan, auto_placement};
 use trimule::formats::{ClProgram, ProgramOptions, parse_clsf};
 use trimule::path::{FitTolerance, Piece, ProgrammedPath, ToolPath, fit_programmed};
@@ -319,4 +319,47 @@ fn nurbs_curves_are_followed_on_the_curves() {
     assert!(chords < programmed - 1e-4, "{chords} against {programmed}");
     assert_eq!(plan.limits.samples_in_violation, 0);
     assert!(plan.within_tolerance());
+}
+
+/// The nearest point of a path of curve pieces, found with the control-box bound passing over
+/// pieces, is the one a dense scan of every piece finds: a wavy space curve cut into 24
+/// rational cubic pieces (weights between 0.5 and 2), queried from points near and far.
+#[test]
+fn the_nearest_point_of_curve_pieces_is_the_scanned_one() {
+    let tip = |s: f64| Vector3::new(40.0 * s, 8.0 * (3.0 * s).sin(), 5.0 * (5.0 * s).cos());
+    let pieces: Vec<Piece> = (0..24)
+        .map(|k| {
+            let (s0, s1) = (f64::from(k) / 24.0 * 6.0, f64::from(k + 1) / 24.0 * 6.0);
+            let weights = [1.0, 0.5 + (f64::from(k) * 0.37).fract() * 1.5, 2.0, 1.0];
+            let control: [Vector4<f64>; 4] = std::array::from_fn(|i| {
+                let p = tip(s0 + (s1 - s0) * i as f64 / 3.0);
+                (p * weights[i]).push(weights[i])
+            });
+            let pose = |p: Vector3<f64>| Pose::new(p, Vector3::z());
+            Piece::curve(pose(tip(s0)), pose(tip(s1)), control).unwrap()
+        })
+        .collect();
+    let path = ProgrammedPath::new(pieces.clone()).unwrap();
+    let mut worst: f64 = 0.0;
+    for q in 0..200u32 {
+        let s = f64::from(q) * 0.031;
+        let p = tip(s)
+            + Vector3::new((s * 7.0).sin(), (s * 11.0).cos(), 0.5) * (f64::from(q % 5) * 3.0);
+        let lo = (q % 20) as usize;
+        let hi = (lo + 5).min(24);
+        let near = path.nearest(&p, lo..hi);
+        // Every piece of the range, each sampled at 2000 points.
+        let scanned = pieces[lo..hi]
+            .iter()
+            .flat_map(|piece| {
+                (0..=2000).map(move |i| (piece.tip_at(f64::from(i) / 2000.0) - p).norm())
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(near.distance <= scanned + 1e-12, "query {q}: {near:?} against {scanned}");
+        assert!((lo..hi).contains(&near.piece));
+        assert!(((pieces[near.piece].tip_at(near.t) - p).norm() - near.distance).abs() < 1e-12);
+        worst = worst.max(scanned - near.distance);
+    }
+    // The dense scan is at most a sample's spacing worse, never better.
+    assert!(worst < 1e-3, "{worst}");
 }
