@@ -18,12 +18,8 @@ const RESOLUTION: f64 = 1e-6;
 const SEARCH_BUDGET: usize = 4096;
 
 /// Local minima of one domain closer in `eps` than this fraction of the threshold to the
-/// highest `eps` between them are one minimum (a plateau, or noise on a flat stretch). It is
-/// well under the correction's margins: two passes of one out-and-back track merged into one
-/// minimum let the first rotation clear only the deeper pass, and the refinement then added
-/// the other's shortfall in another direction (1.067 Eq. 26's `eps_w` with 5 %, 1.010 with
-/// 0.5 %, on the generated family's worst pair).
-const PROMINENCE: f64 = 0.005;
+/// highest `eps` between them are one minimum (a plateau, or noise on a flat stretch).
+const PROMINENCE: f64 = 0.05;
 
 /// At most this many minima are kept per domain; shallower ones are merged into neighbours.
 const MAX_MINIMA: usize = 32;
