@@ -402,10 +402,12 @@ fn plan_segment<R: Robot>(
     let plan_schedule = |scale: f64| -> Result<_, MotionError> {
         let arc = ArcLength::new(path.tip_spline())?;
         let feeds = programmed.along(&path, &arc)?;
+        // Checked at the control period the program is written at.
         let schedule_settings = ScheduleSettings {
             feed: feed * scale,
             path_accel: settings.path_accel,
             limit_fraction: settings.schedule.limit_fraction * scale,
+            check_period: Some(period),
             ..settings.schedule
         };
         let (schedule, _) =

@@ -1,8 +1,10 @@
 //! The feed scheduled within every joint's limits along a path: the TOPP-RA grid built by
 //! inverse kinematics, checked at the control period.
 
+use crate::motion::topp::time_optimal_schedule_scaled;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, GridPoint, MotionError, Schedule, ScheduleLimits, Trapezoid,
+    ArcLength, FeedProfile, FeedSteps, GridPoint, LimitViolation, MotionError, Schedule,
+    ScheduleLimits, Trapezoid, check_joint_limits, joint_trajectory,
     time_optimal_schedule_with_feeds,
 };
 use crate::path::ToolPath;
@@ -27,12 +29,14 @@ pub struct ScheduleSettings {
     /// discretisation and for the controller.
     pub limit_fraction: f64,
     /// The control period the schedule is checked at: sampled there, the joints must keep
-    /// within their (full) limits, or the grid is refined around each violation and the
-    /// schedule computed again. `None` skips the check, and so does a `limit_fraction` of 1,
-    /// which leaves no room to meet the limits between grid points.
+    /// within their (full) limits. Around each sample still over a limit the grid is first
+    /// refined (`max_refinements` times), then the time is scaled locally: the limits planned
+    /// for at the grid points there are lowered by the excess, and the schedule computed
+    /// again, until no sample is over (at most 12 rounds, down to 2 % of the limits; what is
+    /// left is the plan's to report). `None` skips the check.
     pub check_period: Option<f64>,
-    /// At most this many refinements of the grid; they also stop when the grid has grown
-    /// twentyfold.
+    /// At most this many halvings of the grid segments around the samples over a limit; each
+    /// at most doubles the grid.
     pub max_refinements: usize,
 }
 
@@ -41,7 +45,8 @@ impl Default for ScheduleSettings {
     /// of leg and 0.5 mrad of wrist; derivatives over 1 um; 99 % of each limit, because on
     /// this grid the sampled motion exceeds the planned limits by up to about 0.6 % (the
     /// constraints hold at the grid points, not between them; the excess shrinks in proportion
-    /// to the grid step); checked at the 10 ms control period, refined up to 6 times.
+    /// to the grid step); checked at the 10 ms control period, refined up to 3 times, then
+    /// scaled locally.
     fn default() -> Self {
         Self {
             feed: 20.0,
@@ -52,7 +57,7 @@ impl Default for ScheduleSettings {
             derivative_step_mm: 1e-3,
             limit_fraction: 0.99,
             check_period: Some(0.01),
-            max_refinements: 6,
+            max_refinements: 3,
         }
     }
 }
@@ -145,41 +150,126 @@ pub fn schedule_feed_along<R: Robot>(
         feed: settings.feed,
         path_accel: settings.path_accel,
     };
-    // Stretches of the path where the grid is made finer, and by how much.
-    let mut zones: Vec<(f64, f64, f64)> = Vec::new();
+    let mut grid = build_grid(robot, path, arc_length, settings, &resolution, feeds.changes())?;
+    let Some(period) = settings.check_period else {
+        return Ok((time_optimal_schedule_with_feeds(&grid, &planned, feeds)?, grid));
+    };
+    // The share of the planned limits each grid point keeps: 1 until the local time scaling
+    // lowers it around a sample still over a limit.
+    let mut scale = vec![1.0; grid.len()];
     let mut round = 0;
-    let mut first_size = None;
     loop {
-        let grid =
-            build_grid(robot, path, arc_length, settings, &resolution, &zones, feeds.changes())?;
-        let schedule = time_optimal_schedule_with_feeds(&grid, &planned, feeds)?;
-        let size = *first_size.get_or_insert(grid.len());
-        let period = match settings.check_period {
-            Some(p) if settings.limit_fraction < 1.0 => p,
-            _ => return Ok((schedule, grid)),
-        };
-        if round == settings.max_refinements || grid.len() > 20 * size {
+        let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
+        let trajectory = joint_trajectory(robot, path, arc_length, &schedule, period)?;
+        let report = check_joint_limits(&trajectory.joints(), period, limits);
+        if report.violations.is_empty() || round == settings.max_refinements + MAX_SCALINGS {
             return Ok((schedule, grid));
         }
-        let trajectory =
-            crate::motion::joint_trajectory(robot, path, arc_length, &schedule, period)?;
-        let report = crate::motion::check_joint_limits(&trajectory.joints(), period, limits);
-        if report.violations.is_empty() {
-            return Ok((schedule, grid));
-        }
-        let samples = &trajectory.samples;
-        for v in &report.violations {
-            // A stretch a few control periods wide around the violation, four times finer.
-            let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
-            let (lo, hi) = (at(v.index.saturating_sub(3)), at(v.index + 3));
-            zones.push((lo - 1e-3, hi + 1e-3, 0.25));
+        let zones = violation_zones(&report.violations, &trajectory.samples);
+        if round < settings.max_refinements {
+            (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
+        } else {
+            scale_zones(&grid, &mut scale, &zones);
         }
         round += 1;
     }
 }
 
+/// Rounds of local time scaling after the refinements, at most.
+const MAX_SCALINGS: usize = 12;
+/// The local time scaling keeps at least this share of the planned limits: a sample still
+/// over a limit below it is not the discretisation's doing, and is reported.
+const MIN_SCALE: f64 = 0.02;
+/// A grid segment shorter than this is not halved again, mm.
+const MIN_REFINED_STEP: f64 = 1e-5;
+
+/// The stretches of arc length `(from, to, factor)` whose motion makes the samples over a
+/// limit: from the sample before each to the sample after it (the finite differences reach
+/// that far), merged where they overlap, with the factor that would bring the worst of them
+/// back to its limit.
+fn violation_zones<P>(
+    violations: &[LimitViolation],
+    samples: &[crate::motion::TrajectorySample<P>],
+) -> Vec<(f64, f64, f64)> {
+    let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
+    let mut zones: Vec<(f64, f64, f64)> = violations
+        .iter()
+        .map(|v| (at(v.index.saturating_sub(1)), at(v.index + 1), v.limit / v.value.abs()))
+        .collect();
+    zones.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut merged: Vec<(f64, f64, f64)> = Vec::with_capacity(zones.len());
+    for z in zones {
+        match merged.last_mut() {
+            Some(last) if z.0 <= last.1 => {
+                last.1 = last.1.max(z.1);
+                last.2 = last.2.min(z.2);
+            }
+            _ => merged.push(z),
+        }
+    }
+    merged
+}
+
+/// The grid points `first..=last` around a zone: the last at or before its start to the first
+/// at or after its end, whose constraints shape the motion inside it.
+fn zone_points(grid: &[GridPoint], zone: &(f64, f64, f64)) -> (usize, usize) {
+    let first = grid.partition_point(|p| p.s <= zone.0).saturating_sub(1);
+    let last = grid.partition_point(|p| p.s < zone.1).min(grid.len() - 1);
+    (first, last)
+}
+
+/// Local time scaling: every grid point around a zone keeps its share of the limits times the
+/// zone's factor (and a hair less), down to [`MIN_SCALE`]. Slower there, the motion takes
+/// longer over the zone alone; the backward pass brakes for it beforehand.
+fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)]) {
+    for zone in zones {
+        let (first, last) = zone_points(grid, zone);
+        for s in &mut scale[first..=last] {
+            *s = (*s * zone.2 * 0.999).max(MIN_SCALE);
+        }
+    }
+}
+
+/// The grid with every segment around a zone halved (down to [`MIN_REFINED_STEP`]), the new
+/// points keeping the lower scale of their neighbours.
+fn refine_grid<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    grid: &[GridPoint],
+    scale: &[f64],
+    zones: &[(f64, f64, f64)],
+) -> Result<(Vec<GridPoint>, Vec<f64>), MotionError> {
+    let mut split = vec![false; grid.len()];
+    for zone in zones {
+        let (first, last) = zone_points(grid, zone);
+        for i in first..last {
+            split[i] = grid[i + 1].s - grid[i].s > MIN_REFINED_STEP;
+        }
+    }
+    let mut new_grid = Vec::with_capacity(grid.len() + split.iter().filter(|&&b| b).count());
+    let mut new_scale = Vec::with_capacity(new_grid.capacity());
+    for i in 0..grid.len() {
+        new_grid.push(grid[i]);
+        new_scale.push(scale[i]);
+        if split[i] {
+            let mid = 0.5 * (grid[i].s + grid[i + 1].s);
+            new_grid.push(joint_derivatives(
+                robot,
+                path,
+                arc_length,
+                mid,
+                settings.derivative_step_mm,
+            )?);
+            new_scale.push(scale[i].min(scale[i + 1]));
+        }
+    }
+    Ok((new_grid, new_scale))
+}
+
 /// The adaptive grid: from each point the next is as far as the joint derivatives there
-/// allow, times the refinement factors of the zones it lies in, halved again when the new
+/// allow, halved again when the new
 /// point's derivatives would have asked for less than half; a step never passes one of
 /// `stops` (the changes of the programmed feed), it ends there.
 fn build_grid<R: Robot>(
@@ -188,21 +278,17 @@ fn build_grid<R: Robot>(
     arc_length: &ArcLength,
     settings: &ScheduleSettings,
     resolution: &[f64; 5],
-    zones: &[(f64, f64, f64)],
     stops: &[f64],
 ) -> Result<Vec<GridPoint>, MotionError> {
     let length = arc_length.length();
     let derivatives =
         |s: f64| joint_derivatives(robot, path, arc_length, s, settings.derivative_step_mm);
     let step_for = |p: &GridPoint| {
-        let refined =
-            zones.iter().filter(|z| (z.0..=z.1).contains(&p.s)).map(|z| z.2).product::<f64>();
-        refined
-            * (0..5).fold(settings.max_step_mm, |step, j| {
-                let by_speed = resolution[j] / p.dq[j].abs();
-                let by_curvature = (2.0 * resolution[j] / p.ddq[j].abs()).sqrt();
-                step.min(by_speed).min(by_curvature)
-            })
+        (0..5).fold(settings.max_step_mm, |step, j| {
+            let by_speed = resolution[j] / p.dq[j].abs();
+            let by_curvature = (2.0 * resolution[j] / p.ddq[j].abs()).sqrt();
+            step.min(by_speed).min(by_curvature)
+        })
     };
     // Below this a step makes no progress in double precision along the path.
     let min_step = (length * 1e-12).max(1e-9);

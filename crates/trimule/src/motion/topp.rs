@@ -58,8 +58,9 @@ struct Stage {
 }
 
 impl Stage {
-    /// The bounds at `point`, whose feed may not exceed `feed` (nor `limits.feed`).
-    fn new(point: &GridPoint, limits: &ScheduleLimits, feed: f64) -> Self {
+    /// The bounds at `point`, whose feed may not exceed `feed` (nor `limits.feed`), with the
+    /// joint limits taken at `scale` times their value.
+    fn new(point: &GridPoint, limits: &ScheduleLimits, feed: f64, scale: f64) -> Self {
         let feed = feed.min(limits.feed);
         let mut stage = Self {
             lower: [(0.0, 0.0); 7],
@@ -71,9 +72,9 @@ impl Stage {
         stage.push_lower(0.0, -limits.path_accel);
         stage.push_upper(0.0, limits.path_accel);
         for j in 0..5 {
-            let (d1, d2, a) = (point.dq[j], point.ddq[j], limits.accel[j]);
+            let (d1, d2, a) = (point.dq[j], point.ddq[j], scale * limits.accel[j]);
             if d1 != 0.0 {
-                stage.x_max = stage.x_max.min((limits.speed[j] / d1).powi(2));
+                stage.x_max = stage.x_max.min((scale * limits.speed[j] / d1).powi(2));
                 // -a <= d1 u + d2 x <= a, divided by d1 (which flips the bounds when d1 < 0).
                 let (lo, hi, slope) = (-a / d1, a / d1, -d2 / d1);
                 if d1 > 0.0 {
@@ -192,6 +193,17 @@ pub fn time_optimal_schedule_with_feeds(
     limits: &ScheduleLimits,
     feeds: &FeedSteps,
 ) -> Result<Schedule, MotionError> {
+    time_optimal_schedule_scaled(grid, limits, feeds, &|_| 1.0)
+}
+
+/// [`time_optimal_schedule_with_feeds`] with the joint limits at grid point `i` taken at
+/// `scale(i)` times their value: the local time scaling of [`crate::motion::schedule_feed_along`].
+pub(crate) fn time_optimal_schedule_scaled(
+    grid: &[GridPoint],
+    limits: &ScheduleLimits,
+    feeds: &FeedSteps,
+    scale: &dyn Fn(usize) -> f64,
+) -> Result<Schedule, MotionError> {
     let invalid = |reason: String| Err(MotionError::InvalidSettings { reason });
     if grid.len() < 2 {
         return invalid("a schedule needs at least two grid points".into());
@@ -209,14 +221,16 @@ pub fn time_optimal_schedule_with_feeds(
     {
         return invalid("every limit must be finite and positive".into());
     }
-    let stages: Vec<Stage> = grid.iter().map(|p| Stage::new(p, limits, feeds.at(p.s))).collect();
+    // Each stage's bounds are built where they are needed, twice, rather than kept: they are
+    // five times the grid's size.
+    let stage = |i: usize| Stage::new(&grid[i], limits, feeds.at(grid[i].s), scale(i));
     let n = grid.len() - 1;
 
     // Backward pass: controllable sets, ending at rest.
     let mut sets = vec![(0.0, 0.0); n + 1];
     for i in (0..n).rev() {
         let delta = grid[i + 1].s - grid[i].s;
-        sets[i] = stages[i].controllable(delta, sets[i + 1].0, sets[i + 1].1);
+        sets[i] = stage(i).controllable(delta, sets[i + 1].0, sets[i + 1].1);
     }
 
     // Forward pass: from rest, the largest admissible step at each stage.
@@ -224,7 +238,7 @@ pub fn time_optimal_schedule_with_feeds(
     let mut t = vec![0.0; n + 1];
     for i in 0..n {
         let delta = grid[i + 1].s - grid[i].s;
-        let u = stages[i].greatest_u(x[i], delta, sets[i + 1].1);
+        let u = stage(i).greatest_u(x[i], delta, sets[i + 1].1);
         // Rounding may leave the step a hair outside K_{i+1}; it is clamped back in.
         x[i + 1] = (x[i] + 2.0 * delta * u).clamp(sets[i + 1].0, sets[i + 1].1);
         let speeds = x[i].sqrt() + x[i + 1].sqrt();
