@@ -1,4 +1,5 @@
-//! Arc length of a B-spline by adaptive Gauss-Legendre quadrature, and its inverse u(s).
+//! Arc length of a B-spline by adaptive Gauss-Legendre quadrature, and its inverse u(s),
+//! tabulated once so that each u(s) is a table look-up and one cubic.
 
 use crate::spline::{BSpline, SplineError};
 
@@ -21,19 +22,35 @@ const PIECE_ABSOLUTE_MM: f64 = 1e-12;
 /// Deepest halving of a knot span (a piece of 2^-24 of it); reached only at kinks of
 /// `|C'|`, where the tool stops and turns back.
 const MAX_DEPTH: u32 = 24;
+/// How far the cubic of `u(s)` on a piece may be from the curve's arc length, mm.
+const INVERSE_TOLERANCE_MM: f64 = 1e-12;
+/// Deepest halving of a quadrature piece for the cubic of `u(s)`; a piece that still misses
+/// [`INVERSE_TOLERANCE_MM`] (where `|C'|` vanishes) is solved by Newton's method instead.
+const MAX_INVERSE_DEPTH: u32 = 12;
 
 /// The arc length `s(u)` of a curve and its inverse `u(s)`, so that a feed profile along the
 /// path (mm) maps to the path parameter.
 ///
 /// Each knot span is integrated by adaptive 8-point Gauss-Legendre quadrature of `|C'(u)|`,
-/// halving pieces until two levels agree to `1e-14` relative or `1e-12` mm; the pieces' ends and cumulative lengths
-/// are kept, so `s(u)` is one quadrature on a well-resolved piece and `u(s)` a safeguarded
-/// Newton iteration inside one piece.
+/// halving pieces until two levels agree to `1e-14` relative or `1e-12` mm; the pieces' ends,
+/// cumulative lengths and `|C'|` there are kept. On each piece `u(s)` is the cubic Hermite
+/// interpolant of its ends (slopes `1 / |C'|`), the piece halved until the cubic is within
+/// `1e-12` mm of the arc length at its quarter points: `u(s)` is then a look-up in a table of
+/// evenly spaced buckets and one cubic. A piece where that fails (`|C'|` vanishes at a stop
+/// and turn) is solved by Newton's method safeguarded by bisection. `s(u)` is one quadrature
+/// on a well-resolved piece.
 #[derive(Debug, Clone)]
 pub struct ArcLength {
     derivative: BSpline,
     breaks: Vec<f64>,
     cumulative: Vec<f64>,
+    /// `1 / |C'(u)|` at each break: `du/ds`.
+    slopes: Vec<f64>,
+    /// Whether each piece's cubic holds the tolerance.
+    cubic: Vec<bool>,
+    /// For bucket `b` of `buckets.len()` even buckets of `[0, length]`, the piece its start
+    /// lies in.
+    buckets: Vec<usize>,
 }
 
 impl ArcLength {
@@ -62,7 +79,27 @@ impl ArcLength {
         for span in knots.windows(2) {
             refine(&speed, span[0], span[1], 0, &mut breaks, &mut cumulative);
         }
-        Ok(Self { derivative, breaks, cumulative })
+        // The cubic of u(s) on every piece, the piece halved until it holds.
+        let mut table = InverseTable {
+            breaks: vec![breaks[0]],
+            cumulative: vec![0.0],
+            slopes: vec![1.0 / speed(breaks[0])],
+            cubic: Vec::new(),
+        };
+        for j in 0..breaks.len() - 1 {
+            table.add_piece(&speed, breaks[j], breaks[j + 1], cumulative[j + 1] - cumulative[j], 0);
+        }
+        let InverseTable { breaks, cumulative, slopes, cubic } = table;
+        let length = cumulative[cumulative.len() - 1];
+        let pieces = breaks.len() - 1;
+        #[allow(clippy::cast_precision_loss)]
+        let buckets = (0..pieces)
+            .map(|b| {
+                let s = length * b as f64 / pieces as f64;
+                cumulative.partition_point(|&c| c <= s).clamp(1, pieces) - 1
+            })
+            .collect();
+        Ok(Self { derivative, breaks, cumulative, slopes, cubic, buckets })
     }
 
     /// The curve's whole length, mm.
@@ -109,14 +146,33 @@ impl ArcLength {
     /// ```
     #[must_use]
     pub fn u_at(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.length());
+        let length = self.length();
+        let s = s.clamp(0.0, length);
         let last = self.breaks.len() - 1;
-        let j = (self.cumulative.partition_point(|&c| c <= s)).clamp(1, last) - 1;
-        let (mut lo, mut hi) = (self.breaks[j], self.breaks[j + 1]);
+        #[allow(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            clippy::cast_precision_loss
+        )]
+        let bucket = if length > 0.0 {
+            ((s / length * self.buckets.len() as f64) as usize).min(self.buckets.len() - 1)
+        } else {
+            0
+        };
+        let mut j = self.buckets[bucket];
+        while j + 1 < last && self.cumulative[j + 1] <= s {
+            j += 1;
+        }
         let (c0, c1) = (self.cumulative[j], self.cumulative[j + 1]);
-        let mut u = if c1 > c0 { lo + (hi - lo) * (s - c0) / (c1 - c0) } else { lo };
+        let (u0, u1) = (self.breaks[j], self.breaks[j + 1]);
+        let guess = hermite(c0, c1, u0, u1, self.slopes[j], self.slopes[j + 1], s);
+        if self.cubic[j] {
+            return guess;
+        }
+        let (mut lo, mut hi) = (u0, u1);
+        let mut u = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
         for _ in 0..60 {
-            let residual = self.cumulative[j] + gauss(&|x| self.speed(x), self.breaks[j], u) - s;
+            let residual = c0 + gauss(&|x| self.speed(x), u0, u) - s;
             if residual.abs() <= 1e-12 {
                 break;
             }
@@ -137,6 +193,62 @@ impl ArcLength {
     fn speed(&self, u: f64) -> f64 {
         self.derivative.evaluate(u).norm()
     }
+}
+
+/// The pieces of the inverse `u(s)` as they are built.
+struct InverseTable {
+    breaks: Vec<f64>,
+    cumulative: Vec<f64>,
+    slopes: Vec<f64>,
+    cubic: Vec<bool>,
+}
+
+impl InverseTable {
+    /// Adds the piece `[a, b]` of arc length `length`, halved while its cubic misses the
+    /// tolerance at a quarter point.
+    fn add_piece(&mut self, speed: &impl Fn(f64) -> f64, a: f64, b: f64, length: f64, depth: u32) {
+        let s0 = self.cumulative[self.cumulative.len() - 1];
+        let slope_a = self.slopes[self.slopes.len() - 1];
+        let slope_b = 1.0 / speed(b);
+        let holds = slope_a.is_finite()
+            && slope_b.is_finite()
+            && [0.25, 0.5, 0.75].iter().all(|&f| {
+                let s = s0 + f * length;
+                let u = hermite(s0, s0 + length, a, b, slope_a, slope_b, s);
+                (a..=b).contains(&u) && (s0 + gauss(speed, a, u) - s).abs() <= INVERSE_TOLERANCE_MM
+            });
+        if holds || depth >= MAX_INVERSE_DEPTH {
+            self.breaks.push(b);
+            self.cumulative.push(s0 + length);
+            self.slopes.push(slope_b);
+            self.cubic.push(holds);
+        } else {
+            let mid = 0.5 * (a + b);
+            let first = gauss(speed, a, mid);
+            let second = gauss(speed, mid, b);
+            // The halves keep the piece's length: the quadrature's own error is below the
+            // tolerance, and the table's lengths stay those of the pieces refined above.
+            let scale = if first + second > 0.0 { length / (first + second) } else { 0.5 };
+            self.add_piece(speed, a, mid, first * scale, depth + 1);
+            self.add_piece(speed, mid, b, second * scale, depth + 1);
+        }
+    }
+}
+
+/// The cubic Hermite interpolant of `u(s)` on `[s0, s1]`, from its ends and slopes.
+fn hermite(s0: f64, s1: f64, u0: f64, u1: f64, slope0: f64, slope1: f64, s: f64) -> f64 {
+    let h = s1 - s0;
+    if !(h > 0.0) {
+        return u0;
+    }
+    let t = ((s - s0) / h).clamp(0.0, 1.0);
+    let (t2, t3) = (t * t, t * t * t);
+    let m0 = if slope0.is_finite() { slope0 * h } else { u1 - u0 };
+    let m1 = if slope1.is_finite() { slope1 * h } else { u1 - u0 };
+    (2.0 * t3 - 3.0 * t2 + 1.0) * u0
+        + (t3 - 2.0 * t2 + t) * m0
+        + (-2.0 * t3 + 3.0 * t2) * u1
+        + (t3 - t2) * m1
 }
 
 fn gauss(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {

@@ -1,0 +1,147 @@
+//! Every joint within its speed and acceleration limits at the control period, recomputed here
+//! from the planned samples by finite differences as docs/conventions.md defines them (speed
+//! `(q_k - q_{k-1})/T`, acceleration `(q_{k+1} - 2 q_k + q_{k-1})/T^2`, at rest before the
+//! first sample and after the last): on the paper's corrected arc, on every shared reference
+//! file, and on generated hard programs (tool-axis corners, RAPIDs, singular crossings).
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use trimule::cam::auto_placement;
+use trimule::formats::{ClProgram, ProgramOptions, parse_clsf};
+use trimule::motion::{ArcLength, ScheduleSettings, joint_trajectory, schedule_feed};
+use trimule::path::{CorrectionSettings, correct_path};
+use trimule::robot::{JointLimits, Joints, Robot, WorkpieceFrame};
+use trimule::{CamJob, CamSettings, PaperCase, TriMule};
+
+use crate::hard_programs::{HardProgram, PLACEMENT_OFFSET, PLACEMENT_ROTATION, hard_program};
+use crate::shared_data_dir;
+
+/// The samples over a limit, `(sample, joint, "speed" or "acceleration", value / limit)`,
+/// after checking that the samples are `period` apart.
+fn over_limits(
+    samples: &[(f64, Joints)],
+    period: f64,
+    limits: &JointLimits,
+) -> Vec<(usize, usize, &'static str, f64)> {
+    for pair in samples.windows(2) {
+        assert!((pair[1].0 - pair[0].0 - period).abs() < 1e-6, "{pair:?}");
+    }
+    let q: Vec<[f64; 5]> = samples.iter().map(|(_, j)| j.to_array()).collect();
+    let n = q.len();
+    let mut over = Vec::new();
+    for k in 0..n {
+        let (prev, here, next) = (q[k.saturating_sub(1)], q[k], q[(k + 1).min(n - 1)]);
+        for j in 0..5 {
+            let speed = (here[j] - prev[j]) / period;
+            let accel = (next[j] - 2.0 * here[j] + prev[j]) / (period * period);
+            for (what, value, limit) in
+                [("speed", speed, limits.speed[j]), ("acceleration", accel, limits.accel[j])]
+            {
+                // Within 1e-9 of the limit is rounding (the planner's own check allows it).
+                if value.abs() > limit * (1.0 + 1e-9) {
+                    over.push((k, j, what, value.abs() / limit));
+                }
+            }
+        }
+    }
+    over
+}
+
+/// Plans a whole program and asserts that no recomputed sample is over a limit, and that the
+/// plan's own count agrees.
+fn plan_within_limits(name: &str, program: &ClProgram, frame: &WorkpieceFrame) {
+    let robot = TriMule::default();
+    let settings = CamSettings::default();
+    let plan = CamJob::new(&robot, program, frame, &settings).plan(false).unwrap();
+    let over = over_limits(&plan.samples, settings.periods.control, robot.limits());
+    assert!(over.is_empty(), "{name}: {} over, first {:?}", over.len(), &over[..over.len().min(5)]);
+    assert_eq!(plan.limits.samples_in_violation, 0, "{name}");
+    assert!(plan.samples.len() > 10, "{name}");
+}
+
+#[test]
+fn the_papers_corrected_arc_within_every_limit_at_10_ms() {
+    let robot = TriMule::default();
+    let case = PaperCase::default();
+    let path = correct_path(&robot, &case.tool_path().unwrap(), &CorrectionSettings::default())
+        .unwrap()
+        .path;
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let (schedule, _) = schedule_feed(&robot, &path, &arc, &ScheduleSettings::default()).unwrap();
+    let trajectory = joint_trajectory(&robot, &path, &arc, &schedule, 0.01).unwrap();
+    let samples: Vec<(f64, Joints)> =
+        trajectory.samples.iter().map(|s| (s.t, s.solution.joints)).collect();
+    let over = over_limits(&samples, 0.01, robot.limits());
+    assert!(over.is_empty(), "{:?}", &over[..over.len().min(5)]);
+    // The C axis binds at the singular pass: the motion uses its limit, not much less.
+    let c_speed = samples
+        .windows(2)
+        .map(|w| (w[1].1.theta4 - w[0].1.theta4).abs() / 0.01)
+        .fold(0.0, f64::max);
+    assert!(c_speed > 0.97 * robot.limits().speed[3], "{c_speed}");
+}
+
+#[test]
+fn every_shared_reference_file_is_planned_within_every_limit() {
+    let Ok(entries) = std::fs::read_dir(shared_data_dir()) else {
+        eprintln!("skipped: no reference data");
+        return;
+    };
+    let mut names: Vec<_> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e != "md"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 7);
+    let robot = TriMule::default();
+    for path in names {
+        let bytes = std::fs::read(&path).unwrap();
+        let program = parse_clsf(&bytes).unwrap().program(&ProgramOptions::default()).unwrap();
+        let frame = auto_placement(&robot, &program);
+        plan_within_limits(&path.display().to_string(), &program, &frame);
+    }
+}
+
+fn generated_frame() -> WorkpieceFrame {
+    WorkpieceFrame {
+        rotation: Rotation3::from_matrix_unchecked(Matrix3::from_fn(|r, c| {
+            PLACEMENT_ROTATION[r][c]
+        })),
+        offset: Vector3::from(PLACEMENT_OFFSET),
+    }
+}
+
+#[test]
+fn generated_hard_programs_are_planned_within_every_limit() {
+    for shape in [
+        HardProgram { gotos: 600, moves: 6, crossings: 1, corners_per_move: 3 },
+        HardProgram { gotos: 400, moves: 4, crossings: 0, corners_per_move: 8 },
+    ] {
+        let text = hard_program(&shape);
+        let program =
+            parse_clsf(text.as_bytes()).unwrap().program(&ProgramOptions::default()).unwrap();
+        plan_within_limits(&format!("{shape:?}"), &program, &generated_frame());
+    }
+}
+
+/// The generator is deterministic and makes what it says: as many passes and cutting GOTOs,
+/// a RAPID before and after each, axis corners of at least 5 degrees within 0.05 mm.
+#[test]
+fn the_generator_makes_the_programs_it_describes() {
+    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 2, corners_per_move: 4 };
+    let text = hard_program(&shape);
+    assert_eq!(text, hard_program(&shape));
+    assert_eq!(text.matches("RAPID").count(), 40);
+    let program = parse_clsf(text.as_bytes()).unwrap().program(&ProgramOptions::default()).unwrap();
+    // Cutting points plus an approach and a retract per pass.
+    assert_eq!(program.points.len(), 2000 + 40);
+    let mut corners = 0;
+    for pair in program.points.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let gap = (b.position - a.position).norm();
+        let turn = a.axis.angle(&b.axis).to_degrees();
+        if gap < 0.06 && turn > 5.0 {
+            corners += 1;
+        }
+    }
+    assert_eq!(corners, 20 * 4);
+}
