@@ -189,17 +189,28 @@ fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
             "{name}: {} planned samples are over a joint limit{}",
             plan.limits.samples_in_violation,
             first.map_or_else(String::new, |v| format!(
-                " (first at t = {} s: {} {:?} {} against {})",
+                " (first at t = {} s, {}: {} {:?} {} against {}, {} % over)",
                 Sig(v.t),
+                where_in_program(plan, v.t),
                 joint_label(v.joint),
                 v.kind,
                 Sig(v.value),
-                Sig(v.limit)
+                Sig(v.limit),
+                Sig(100.0 * (v.value.abs() / v.limit - 1.0))
             ))
         );
     }
     let _ = writeln!(out, "{name}: not safe to run; nothing written");
     out
+}
+
+/// The lines of the stretch under way at `t`, or of the one the joint rapid under way leads to.
+fn where_in_program(plan: &ProgramPlan, t: f64) -> String {
+    match plan.moves.iter().find(|m| t <= m.end_t) {
+        Some(m) if t >= m.start_t => format!("lines {}-{}", m.first_line, m.last_line),
+        Some(m) => format!("the joint rapid to lines {}-{}", m.first_line, m.last_line),
+        None => "the last joint rapid".to_owned(),
+    }
 }
 
 fn cycle_time(plan: &ProgramPlan) -> f64 {

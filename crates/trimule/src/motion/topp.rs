@@ -308,7 +308,9 @@ impl Schedule {
 
     /// The lowest feed outside the start and stop ramps that a trapezoid at `feed` and
     /// `path_accel` would have on a path of `length`, mm/s: how far the joint limits, and not
-    /// the ramps, slow the tool.
+    /// the ramps, slow the tool. A path too short to leave the ramps has no such stretch: its
+    /// highest feed, where it turns from speeding up to braking, is returned instead (never
+    /// infinity).
     ///
     /// ```
     /// # use trimule::motion::{GridPoint, ScheduleLimits, time_optimal_schedule};
@@ -316,12 +318,17 @@ impl Schedule {
     /// # let limits = ScheduleLimits { speed: [1.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
     /// let schedule = time_optimal_schedule(&grid, &limits)?;
     /// assert!((schedule.min_cruise_feed(20.0, 200.0, 100.0) - 20.0).abs() < 1e-9);
+    /// // 1.5 mm at 20 mm/s and 200 mm/s^2: ramps of 1 mm each way overlap.
+    /// let short: Vec<GridPoint> = (0..=150).map(|k| GridPoint { s: k as f64 * 0.01, dq: [0.0; 5], ddq: [0.0; 5] }).collect();
+    /// let peak = time_optimal_schedule(&short, &limits)?.min_cruise_feed(20.0, 200.0, 1.5);
+    /// assert!((peak - (200.0f64 * 1.5).sqrt()).abs() < 0.1);
     /// # Ok::<(), trimule::motion::MotionError>(())
     /// ```
     #[must_use]
     pub fn min_cruise_feed(&self, feed: f64, path_accel: f64, length: f64) -> f64 {
         let ramp = feed * feed / (2.0 * path_accel);
-        self.min_feed_between(ramp, length - ramp)
+        let lowest = self.min_feed_between(ramp, length - ramp);
+        if lowest.is_finite() { lowest } else { self.x.iter().copied().fold(0.0, f64::max).sqrt() }
     }
 }
 
