@@ -3,8 +3,9 @@
 use thiserror::Error;
 
 use crate::math::Sig;
+use crate::motion::LimitKind;
 use crate::path::PathError;
-use crate::robot::KinematicsError;
+use crate::robot::{Joint, KinematicsError};
 use crate::spline::SplineError;
 
 /// Errors of motion planning and simulation.
@@ -50,7 +51,36 @@ pub enum MotionError {
         /// What went wrong.
         source: PathError,
     },
+    /// A joint stays over a limit at the control period even where the schedule has slowed
+    /// the motion as far as it goes (a joint that would have to jump, or turn in place).
+    #[error(
+        "at s = {} mm along the path the {} {} is {} against its limit {} ({} % over), even with the motion there slowed to {} % of the joint limits",
+        Sig(*s_mm), joint.name(), kind_word(*kind), Sig(value.abs()), Sig(*limit),
+        Sig(100.0 * (value.abs() / limit - 1.0)), Sig(100.0 * min_scale)
+    )]
+    LimitNotMet {
+        /// Arc length from the start of the path, mm.
+        s_mm: f64,
+        /// The joint.
+        joint: Joint,
+        /// Speed or acceleration.
+        kind: LimitKind,
+        /// The value at the control period (signed).
+        value: f64,
+        /// The limit.
+        limit: f64,
+        /// The share of the limits the schedule slowed to there.
+        min_scale: f64,
+    },
     /// A spline needed for the motion could not be built.
     #[error(transparent)]
     Spline(#[from] SplineError),
+}
+
+/// "speed" or "acceleration".
+fn kind_word(kind: LimitKind) -> &'static str {
+    match kind {
+        LimitKind::Speed => "speed",
+        LimitKind::Accel => "acceleration",
+    }
 }

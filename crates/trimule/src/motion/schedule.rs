@@ -32,8 +32,8 @@ pub struct ScheduleSettings {
     /// within their (full) limits. Around each sample still over a limit the grid is first
     /// refined (`max_refinements` times), then the time is scaled locally: the limits planned
     /// for at the grid points there are lowered by the excess, and the schedule computed
-    /// again, until no sample is over (at most 12 rounds, down to 2 % of the limits; what is
-    /// left is the plan's to report). `None` skips the check.
+    /// again, until no sample is over (at most 12 rounds, down to 2 % of the limits; a sample
+    /// still over is [`MotionError::LimitNotMet`]). `None` skips the check.
     pub check_period: Option<f64>,
     /// At most this many halvings of the grid segments around the samples over a limit; each
     /// at most doubles the grid.
@@ -74,7 +74,10 @@ impl Default for ScheduleSettings {
 ///
 /// # Errors
 /// [`MotionError::KinematicsAlongPath`] where a pose along the path has no inverse kinematics (a
-/// singular path must be corrected first); [`MotionError::InvalidSettings`].
+/// singular path must be corrected first); [`MotionError::LimitNotMet`] where a joint stays
+/// over a limit at `check_period` with the motion there slowed as far as the local time
+/// scaling goes (a jump of the C axis at an uncorrected singular pass, say);
+/// [`MotionError::InvalidSettings`].
 ///
 /// ```
 /// use trimule::{PaperCase, TriMule};
@@ -162,14 +165,34 @@ pub fn schedule_feed_along<R: Robot>(
         let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
         let trajectory = joint_trajectory(robot, path, arc_length, &schedule, period)?;
         let report = check_joint_limits(&trajectory.joints(), period, limits);
-        if report.violations.is_empty() || round == settings.max_refinements + MAX_SCALINGS {
+        if report.violations.is_empty() {
             return Ok((schedule, grid));
         }
         let zones = violation_zones(&report.violations, &trajectory.samples);
-        if round < settings.max_refinements {
+        let progress = if round < settings.max_refinements {
             (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
+            true
         } else {
-            scale_zones(&grid, &mut scale, &zones);
+            round < settings.max_refinements + MAX_SCALINGS
+                && scale_zones(&grid, &mut scale, &zones)
+        };
+        if !progress {
+            // The worst sample left, and where it is.
+            let worst = report
+                .violations
+                .iter()
+                .max_by(|a, b| (a.value.abs() / a.limit).total_cmp(&(b.value.abs() / b.limit)))
+                .expect("a violation");
+            let s_mm = trajectory.samples[worst.index].state.s;
+            let at = grid.partition_point(|p| p.s < s_mm).min(grid.len() - 1);
+            return Err(MotionError::LimitNotMet {
+                s_mm,
+                joint: worst.joint,
+                kind: worst.kind,
+                value: worst.value,
+                limit: worst.limit,
+                min_scale: scale[at] * settings.limit_fraction,
+            });
         }
         round += 1;
     }
@@ -178,7 +201,7 @@ pub fn schedule_feed_along<R: Robot>(
 /// Rounds of local time scaling after the refinements, at most.
 const MAX_SCALINGS: usize = 12;
 /// The local time scaling keeps at least this share of the planned limits: a sample still
-/// over a limit below it is not the discretisation's doing, and is reported.
+/// over a limit below it is not the discretisation's doing, and is an error.
 const MIN_SCALE: f64 = 0.02;
 /// A grid segment shorter than this is not halved again, mm.
 const MIN_REFINED_STEP: f64 = 1e-5;
@@ -221,13 +244,18 @@ fn zone_points(grid: &[GridPoint], zone: &(f64, f64, f64)) -> (usize, usize) {
 /// Local time scaling: every grid point around a zone keeps its share of the limits times the
 /// zone's factor (and a hair less), down to [`MIN_SCALE`]. Slower there, the motion takes
 /// longer over the zone alone; the backward pass brakes for it beforehand.
-fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)]) {
+/// Whether any share was lowered (none is, once every zone is at the floor).
+fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)]) -> bool {
+    let mut lowered = false;
     for zone in zones {
         let (first, last) = zone_points(grid, zone);
         for s in &mut scale[first..=last] {
-            *s = (*s * zone.2 * 0.999).max(MIN_SCALE);
+            let new = (*s * zone.2 * 0.999).max(MIN_SCALE);
+            lowered |= new < *s;
+            *s = new;
         }
     }
+    lowered
 }
 
 /// The grid with every segment around a zone halved (down to [`MIN_REFINED_STEP`]), the new
