@@ -32,7 +32,7 @@ pub struct ScheduleSettings {
     /// within their (full) limits. Around each sample still over a limit the grid is first
     /// refined (`max_refinements` times), then the time is scaled locally: the limits planned
     /// for at the grid points there are lowered by the excess, and the schedule computed
-    /// again, until no sample is over (at most 12 rounds, down to 2 % of the limits; a sample
+    /// again, until no sample is over (at most 16 rounds, down to 2 % of the limits; a sample
     /// still over is [`MotionError::LimitNotMet`]). `None` skips the check.
     pub check_period: Option<f64>,
     /// At most this many halvings of the grid segments around the samples over a limit; each
@@ -41,19 +41,17 @@ pub struct ScheduleSettings {
 }
 
 impl Default for ScheduleSettings {
-    /// The paper's `F = 20 mm/s` and `A = 200 mm/s^2`; grid steps of at most 0.1 mm, 0.02 mm
-    /// of leg and 0.5 mrad of wrist; derivatives over 1 um; 99 % of each limit, because on
-    /// this grid the sampled motion exceeds the planned limits by up to about 0.6 % (the
-    /// constraints hold at the grid points, not between them; the excess shrinks in proportion
-    /// to the grid step); checked at the 10 ms control period, refined up to 3 times, then
-    /// scaled locally.
+    /// The paper's `F = 20 mm/s` and `A = 200 mm/s^2`; grid steps of at most 0.1 mm, 0.08 mm
+    /// of leg and 2 mrad of wrist; derivatives over 1 um; 99 % of each limit, leaving room
+    /// for the discretisation (the constraints hold at the grid points, not between them);
+    /// checked at the 10 ms control period, refined up to 3 times, then scaled locally.
     fn default() -> Self {
         Self {
             feed: 20.0,
             path_accel: 200.0,
             max_step_mm: 0.1,
-            leg_resolution_mm: 0.02,
-            angle_resolution_rad: 5e-4,
+            leg_resolution_mm: 0.08,
+            angle_resolution_rad: 2e-3,
             derivative_step_mm: 1e-3,
             limit_fraction: 0.99,
             check_period: Some(0.01),
@@ -160,7 +158,7 @@ pub fn schedule_feed_along<R: Robot>(
     // The share of the planned limits each grid point keeps: 1 until the local time scaling
     // lowers it around a sample still over a limit.
     let mut scale = vec![1.0; grid.len()];
-    let mut round = 0;
+    let mut round: usize = 0;
     loop {
         let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
         let trajectory = joint_trajectory(robot, path, arc_length, &schedule, period)?;
@@ -168,7 +166,10 @@ pub fn schedule_feed_along<R: Robot>(
         if report.violations.is_empty() {
             return Ok((schedule, grid));
         }
-        let zones = violation_zones(&report.violations, &trajectory.samples);
+        // The zones widen by a sample each way with every round of scaling: a violation that
+        // moves to the edge of the slowed stretch is taken in with it.
+        let widen = round.saturating_sub(settings.max_refinements).min(MAX_WIDENING);
+        let zones = violation_zones(&report.violations, &trajectory.samples, widen);
         let progress = if round < settings.max_refinements {
             (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
             true
@@ -199,7 +200,9 @@ pub fn schedule_feed_along<R: Robot>(
 }
 
 /// Rounds of local time scaling after the refinements, at most.
-const MAX_SCALINGS: usize = 12;
+const MAX_SCALINGS: usize = 16;
+/// The zones of the scaling widen by at most this many samples each way.
+const MAX_WIDENING: usize = 8;
 /// The local time scaling keeps at least this share of the planned limits: a sample still
 /// over a limit below it is not the discretisation's doing, and is an error.
 const MIN_SCALE: f64 = 0.02;
@@ -208,16 +211,20 @@ const MIN_REFINED_STEP: f64 = 1e-5;
 
 /// The stretches of arc length `(from, to, factor)` whose motion makes the samples over a
 /// limit: from the sample before each to the sample after it (the finite differences reach
-/// that far), merged where they overlap, with the factor that would bring the worst of them
+/// that far), `widen` more samples each way, merged where they overlap, with the factor that would bring the worst of them
 /// back to its limit.
 fn violation_zones<P>(
     violations: &[LimitViolation],
     samples: &[crate::motion::TrajectorySample<P>],
+    widen: usize,
 ) -> Vec<(f64, f64, f64)> {
     let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
     let mut zones: Vec<(f64, f64, f64)> = violations
         .iter()
-        .map(|v| (at(v.index.saturating_sub(1)), at(v.index + 1), v.limit / v.value.abs()))
+        .map(|v| {
+            let (from, to) = (v.index.saturating_sub(1 + widen), v.index + 1 + widen);
+            (at(from), at(to), v.limit / v.value.abs())
+        })
         .collect();
     zones.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut merged: Vec<(f64, f64, f64)> = Vec::with_capacity(zones.len());
@@ -242,7 +249,7 @@ fn zone_points(grid: &[GridPoint], zone: &(f64, f64, f64)) -> (usize, usize) {
 }
 
 /// Local time scaling: every grid point around a zone keeps its share of the limits times the
-/// zone's factor (and a hair less), down to [`MIN_SCALE`]. Slower there, the motion takes
+/// zone's factor (and 1 % less), down to [`MIN_SCALE`]. Slower there, the motion takes
 /// longer over the zone alone; the backward pass brakes for it beforehand.
 /// Whether any share was lowered (none is, once every zone is at the floor).
 fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)]) -> bool {
