@@ -32,7 +32,7 @@ pub struct ScheduleSettings {
     /// within their (full) limits. Around each sample still over a limit the grid is first
     /// refined (`max_refinements` times), then the time is scaled locally: the limits planned
     /// for at the grid points there are lowered by the excess, and the schedule computed
-    /// again, until no sample is over (at most 16 rounds, down to 2 % of the limits; a sample
+    /// again, until no sample is over (at most 16 rounds, down to 0.1 % of the limits; a sample
     /// still over is [`MotionError::LimitNotMet`]). `None` skips the check.
     pub check_period: Option<f64>,
     /// At most this many halvings of the grid segments around the samples over a limit; each
@@ -205,7 +205,7 @@ const MAX_SCALINGS: usize = 16;
 const MAX_WIDENING: usize = 8;
 /// The local time scaling keeps at least this share of the planned limits: a sample still
 /// over a limit below it is not the discretisation's doing, and is an error.
-const MIN_SCALE: f64 = 0.02;
+const MIN_SCALE: f64 = 1e-3;
 /// A grid segment shorter than this is not halved again, mm.
 const MIN_REFINED_STEP: f64 = 1e-5;
 
@@ -249,7 +249,8 @@ fn zone_points(grid: &[GridPoint], zone: &(f64, f64, f64)) -> (usize, usize) {
 }
 
 /// Local time scaling: every grid point around a zone keeps its share of the limits times the
-/// zone's factor (and 1 % less), down to [`MIN_SCALE`]. Slower there, the motion takes
+/// zone's factor (its square for a point lowered before and still over; and 1 % less), down
+/// to [`MIN_SCALE`]. Slower there, the motion takes
 /// longer over the zone alone; the backward pass brakes for it beforehand.
 /// Whether any share was lowered (none is, once every zone is at the floor).
 fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)]) -> bool {
@@ -257,7 +258,11 @@ fn scale_zones(grid: &[GridPoint], scale: &mut [f64], zones: &[(f64, f64, f64)])
     for zone in zones {
         let (first, last) = zone_points(grid, zone);
         for s in &mut scale[first..=last] {
-            let new = (*s * zone.2 * 0.999).max(MIN_SCALE);
+            // A point lowered before and still over: the excess falls only as the square
+            // root of the share where the joint's path has a kink (a velocity step between
+            // grid points grows with the feed, not its square), so lower it by the square.
+            let factor = if *s < 1.0 { zone.2 * zone.2 } else { zone.2 };
+            let new = (*s * factor * 0.99).max(MIN_SCALE);
             lowered |= new < *s;
             *s = new;
         }
