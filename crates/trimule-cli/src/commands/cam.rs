@@ -313,9 +313,17 @@ impl CamArgs {
         Ok(Job { input, is_csv, robot: TriMule::from_config(&config), config, settings })
     }
 
+    /// The job's input parsed, with its program and placement: what every CAM command
+    /// starts from.
+    pub(crate) fn read<'j>(&self, job: &'j Job) -> Result<(Parsed<'j>, ClProgram, Placement)> {
+        let (parsed, program) = job.parse()?;
+        let placement = self.placement(job, &parsed, &program)?;
+        Ok((parsed, program, placement))
+    }
+
     /// The placement: the options, else the `$$ trimule placement` comment `fix` wrote into
     /// the file, else the configuration's `[workpiece]`, else automatic.
-    pub(crate) fn placement(
+    fn placement(
         &self,
         job: &Job,
         parsed: &Parsed<'_>,
@@ -390,8 +398,10 @@ impl Job {
             .map_err(|e| cam_error(&self.input.name, &e))
     }
 
-    /// Parses the input into its program, naming the file in any error.
-    pub(crate) fn parse(&self, chord_tolerance: f64) -> Result<(Parsed<'_>, ClProgram)> {
+    /// Parses the input into its program (arcs and curves sampled within the job's chord
+    /// tolerance), naming the file in any error.
+    fn parse(&self) -> Result<(Parsed<'_>, ClProgram)> {
+        let chord_tolerance = self.settings.chord_tolerance_mm;
         let at = |e: trimule::formats::ParseError| miette!("{}: {e}", self.input.name);
         if self.is_csv {
             let program = read_cl_csv(&self.input.bytes).map_err(at)?;

@@ -54,8 +54,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(global, robot_config(global)?)?;
-    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &parsed, &program)?;
+    let (parsed, program, placement) = args.cam.read(&job)?;
     // Rounding the new axes to the file's decimals can bring a corrected point back into the
     // cone: the written file is read back and, if need be, corrected again with a wider margin.
     let mut settings = job.settings;

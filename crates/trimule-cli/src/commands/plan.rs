@@ -67,8 +67,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let job = args.cam.job(global, robot_config(global)?)?;
-    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &parsed, &program)?;
+    let (_, program, placement) = args.cam.read(&job)?;
     let bar = Stretches::new(global.quiet, "planning");
     let planned = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)

@@ -37,8 +37,7 @@ pub(crate) struct Args {
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let config = robot_config(global)?;
     let job = args.cam.job(global, config.clone())?;
-    let (parsed, program) = job.parse(args.cam.chord_tolerance)?;
-    let placement = args.cam.placement(&job, &parsed, &program)?;
+    let (_, program, placement) = args.cam.read(&job)?;
     let check = job.check(global.quiet, &program, &placement)?;
     let steps = Steps::new(global.quiet, 3);
     let study = steps
