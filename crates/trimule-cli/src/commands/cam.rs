@@ -323,12 +323,7 @@ impl CamArgs {
 
     /// The placement: the options, else the `$$ trimule placement` comment `fix` wrote into
     /// the file, else the configuration's `[workpiece]`, else automatic.
-    fn placement(
-        &self,
-        job: &Job,
-        parsed: &Parsed<'_>,
-        program: &ClProgram,
-    ) -> Result<Placement> {
+    fn placement(&self, job: &Job, parsed: &Parsed<'_>, program: &ClProgram) -> Result<Placement> {
         match (&self.workpiece_rotation, &self.workpiece_offset) {
             (Some(r), Some(d)) => {
                 if r.len() != 9 || d.len() != 3 {

@@ -74,9 +74,7 @@ pub fn estimate_work(
     let cap = settings.max_samples as f64;
     if let Some((k, m)) = largest_path.filter(|_| !(estimate.path_samples <= cap)) {
         let segment = &segments[k];
-        let (far, chord) = chords(segment)
-            .enumerate()
-            .fold((0, 0.0), |best, (i, c)| if c > best.1 || c.is_nan() { (i, c) } else { best });
+        let (far, chord) = largest(chords(segment));
         let line = program.points[segment.points[far + 1]].line;
         return Err(too_much(
             segment,
@@ -95,11 +93,7 @@ pub fn estimate_work(
         let segment = &segments[k];
         let feeds = segment.feeds(program, settings.default_feed);
         // The span that takes longest names the feed to blame.
-        let (slow, _) = chords(segment)
-            .zip(&feeds.spans)
-            .map(|(c, f)| c / f)
-            .enumerate()
-            .fold((0, 0.0), |best, (i, t)| if t > best.1 || t.is_nan() { (i, t) } else { best });
+        let (slow, _) = largest(chords(segment).zip(&feeds.spans).map(|(c, f)| c / f));
         let feed = feeds.spans[slow];
         let line = program.points[segment.points[slow + 1]].line;
         return Err(too_much(
@@ -119,6 +113,14 @@ pub fn estimate_work(
         ));
     }
     Ok(estimate)
+}
+
+/// The index and value of the largest item, a NaN counting as the largest (it names the
+/// corrupted number to blame).
+fn largest(items: impl Iterator<Item = f64>) -> (usize, f64) {
+    items
+        .enumerate()
+        .fold((0, 0.0), |best, (i, x)| if x > best.1 || x.is_nan() { (i, x) } else { best })
 }
 
 fn too_much(
