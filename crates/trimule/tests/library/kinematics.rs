@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use approx::assert_relative_eq;
 use nalgebra::{SMatrix, Unit, Vector3};
 use proptest::prelude::*;
-use trimule::robot::trimule::ForwardSettings;
+use trimule::robot::trimule::{ForwardSettings, PoseSlices};
 use trimule::robot::{Joints, KinematicsError, cone_angle, precession_nutation};
 use trimule::{Pose, Robot, RobotConfig, TriMule};
 
@@ -334,16 +334,7 @@ fn batch_inverse_matches_the_scalar_inverse() {
         column(&|p| 3.0 * p.axis().y),
         column(&|p| 3.0 * p.axis().z),
     );
-    let batch = robot
-        .inverse_batch(trimule::robot::trimule::PoseSlices {
-            x: &x,
-            y: &y,
-            z: &z,
-            wx: &wx,
-            wy: &wy,
-            wz: &wz,
-        })
-        .unwrap();
+    let batch = robot.inverse_batch(PoseSlices::from_columns([&x, &y, &z, &wx, &wy, &wz])).unwrap();
     for (k, pose) in poses.iter().enumerate() {
         let s = robot.inverse(pose).unwrap();
         let expected = [
@@ -379,26 +370,12 @@ fn batch_inverse_matches_the_scalar_inverse() {
     // The first failing pose is named with the scalar inverse's reason.
     let mut wz_bad = wz.clone();
     wz_bad[7] = f64::NAN;
-    let err = robot
-        .inverse_batch(trimule::robot::trimule::PoseSlices {
-            x: &x,
-            y: &y,
-            z: &z,
-            wx: &wx,
-            wy: &wy,
-            wz: &wz_bad,
-        })
-        .unwrap_err();
+    let err =
+        robot.inverse_batch(PoseSlices::from_columns([&x, &y, &z, &wx, &wy, &wz_bad])).unwrap_err();
     assert_eq!(err.index, 7);
     assert_eq!(err.source, KinematicsError::NonFinite { what: "tool axis" });
-    let singular = trimule::robot::trimule::PoseSlices {
-        x: &[0.0],
-        y: &[0.0],
-        z: &[1350.0],
-        wx: &[0.0],
-        wy: &[0.0],
-        wz: &[1.0],
-    };
+    let singular =
+        PoseSlices { x: &[0.0], y: &[0.0], z: &[1350.0], wx: &[0.0], wy: &[0.0], wz: &[1.0] };
     assert!(matches!(
         robot.inverse_batch(singular).unwrap_err().source,
         KinematicsError::Singular { .. }
