@@ -211,13 +211,11 @@ impl InverseTable {
         let s0 = self.cumulative[self.cumulative.len() - 1];
         let slope_a = self.slopes[self.slopes.len() - 1];
         let slope_b = 1.0 / speed(b);
-        let holds = slope_a.is_finite()
-            && slope_b.is_finite()
-            && [0.5].iter().all(|&f| {
-                let s = s0 + f * length;
-                let u = hermite(s0, s0 + length, a, b, slope_a, slope_b, s);
-                (a..=b).contains(&u) && (s0 + gauss(speed, a, u) - s).abs() <= INVERSE_TOLERANCE_MM
-            });
+        let holds = slope_a.is_finite() && slope_b.is_finite() && {
+            let s = s0 + 0.5 * length;
+            let u = hermite(s0, s0 + length, a, b, slope_a, slope_b, s);
+            (a..=b).contains(&u) && (s0 + gauss(speed, a, u) - s).abs() <= INVERSE_TOLERANCE_MM
+        };
         if holds || depth >= MAX_INVERSE_DEPTH {
             self.breaks.push(b);
             self.cumulative.push(s0 + length);

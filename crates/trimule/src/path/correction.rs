@@ -465,6 +465,11 @@ impl<'a, R: Robot> Job<'a, R> {
         self.settings.eps_threshold * (1.0 + self.settings.refine_margin)
     }
 
+    /// The chord `|w - n|` of the cone's edge, `eps = [eps]`.
+    fn chord_threshold(&self) -> f64 {
+        2.0 * (0.5 * self.settings.eps_threshold).sin()
+    }
+
     /// The chord `|w - n|` the rotations aim at.
     fn aim_chord(&self) -> f64 {
         2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 2.0 * self.settings.refine_margin)).sin()
@@ -681,7 +686,7 @@ impl<'a, R: Robot> Job<'a, R> {
         // The clearance of a minimum is |w - n|, not its part along one direction: linearise
         // again where the first solution moves each minimum to (an end of the path, pushed
         // sideways, clears without being pushed along its own direction too).
-        let chord_threshold = 2.0 * (0.5 * self.settings.eps_threshold).sin();
+        let chord_threshold = self.chord_threshold();
         for _ in 0..4 {
             let rows: Vec<Row> = locals
                 .iter()
@@ -732,7 +737,7 @@ impl<'a, R: Robot> Job<'a, R> {
             scale: (1.0 + at.mu) / axis_norm,
             active,
         };
-        let chord_threshold = 2.0 * (0.5 * self.settings.eps_threshold).sin();
+        let chord_threshold = self.chord_threshold();
         (local.e, local.rule) = local.direction(d, v.try_normalize(1e-300), chord_threshold);
         Ok(local)
     }
@@ -796,7 +801,8 @@ impl Local {
         }
     }
 
-    /// How `e . (w - n)` grows per unit of each member's rotation vector (first order):
+    /// How `e . (w - n)` grows per unit of each member's rotation vector (first order, the
+    /// rotated control points of Eqs. 23 and 27):
     /// `(1 + mu) / |w| sum_i N_i(u) (Q_i x e_w)`, with `e_w` the part of `e` normal to `w`.
     fn row(&self, e: &Vector3<f64>, members: &[Member]) -> Vec<Vector3<f64>> {
         let e_w = e - e.dot(&self.w) * self.w;
@@ -812,7 +818,8 @@ impl Local {
             .collect()
     }
 
-    /// `w - n` after the members turn by `sigmas` (first order), in the plane normal to `n`.
+    /// `w - n` after the members turn by `sigmas` (first order, Eqs. 23 and 27), in the plane
+    /// normal to `n`.
     fn predict(&self, members: &[Member], sigmas: &[Vector3<f64>]) -> Vector3<f64> {
         let mut moved = Vector3::zeros();
         for (member, sigma) in members.iter().zip(sigmas) {

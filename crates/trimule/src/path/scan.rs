@@ -152,7 +152,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
     }
 
     fn eps(&self, u: f64) -> Result<f64, PathError> {
-        Ok(self.path.sample_at(self.robot, u)?.eps)
+        self.path.eps_at(self.robot, u)
     }
 
     /// Every stretch with `eps <= threshold` among samples `range` and between them, with

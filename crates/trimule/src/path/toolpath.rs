@@ -281,11 +281,18 @@ impl ToolPath {
     /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn pose_at(&self, u: f64) -> Result<Pose, PathError> {
+        self.pose_and_axis(u).map(|(pose, _)| pose)
+    }
+
+    /// The pose at `u` and the axis spline's value `W(u)` before normalisation.
+    fn pose_and_axis(&self, u: f64) -> Result<(Pose, Vector3<f64>), PathError> {
         // The two splines share their knots, so one span search and one basis serve both.
         let span = self.tip.find_span(u);
         let basis = self.tip.basis_functions(span, u);
-        Pose::try_new(self.tip.combine(span, &basis), self.axis.combine(span, &basis))
-            .map_err(|source| PathError::Kinematics { u, source })
+        let axis = self.axis.combine(span, &basis);
+        let pose = Pose::try_new(self.tip.combine(span, &basis), axis)
+            .map_err(|source| PathError::Kinematics { u, source })?;
+        Ok((pose, axis))
     }
 
     /// The path sampled at `m + 1` evenly spaced parameters `u_k = k/m` (Eq. 28), with the
@@ -345,16 +352,26 @@ impl ToolPath {
         robot: &R,
         u: f64,
     ) -> Result<(PathSample, f64), PathError> {
-        let span = self.tip.find_span(u);
-        let basis = self.tip.basis_functions(span, u);
-        let axis = self.axis.combine(span, &basis);
-        let pose = Pose::try_new(self.tip.combine(span, &basis), axis)
-            .map_err(|source| PathError::Kinematics { u, source })?;
-        let n = robot
-            .singular_axis(&pose)
-            .map_err(|source: KinematicsError| PathError::Kinematics { u, source })?;
+        let (pose, axis) = self.pose_and_axis(u)?;
+        let n = singular_axis(robot, &pose, u)?;
         let sample =
             PathSample { u, pose, n, eps: cone_angle(&pose.axis(), &n), mu: robot.mu(&pose) };
         Ok((sample, axis.norm()))
     }
+
+    /// `eps(u)` alone (Eq. 29), as [`ToolPath::sample_at`] gives it, without `mu`: what the
+    /// detection's searches between samples evaluate.
+    pub(crate) fn eps_at<R: Robot>(&self, robot: &R, u: f64) -> Result<f64, PathError> {
+        let pose = self.pose_at(u)?;
+        Ok(cone_angle(&pose.axis(), &singular_axis(robot, &pose, u)?))
+    }
+}
+
+/// The singular axis `n` of `pose` (Eq. 22), its error placed at `u`.
+fn singular_axis<R: Robot>(
+    robot: &R,
+    pose: &Pose,
+    u: f64,
+) -> Result<Unit<Vector3<f64>>, PathError> {
+    robot.singular_axis(pose).map_err(|source: KinematicsError| PathError::Kinematics { u, source })
 }
