@@ -2,7 +2,7 @@
 //! sampling, and checked against [`CamSettings::max_samples`]: an absurd feed or point is an
 //! error naming it, not hours of work or an exhausted memory.
 
-use crate::cam::{CamError, CamSettings};
+use crate::cam::{CamError, CamSettings, StretchFeeds};
 use crate::formats::ClProgram;
 use crate::math::Sig;
 
@@ -63,7 +63,8 @@ pub fn estimate_work(
         }
         if timed {
             let feeds = segment.feeds(program, settings.default_feed);
-            let n = duration(segment, &feeds.spans, settings.path_accel) / settings.periods.control;
+            let n =
+                duration(segment, length, &feeds, settings.path_accel) / settings.periods.control;
             estimate.control_samples += n;
             if largest_time.is_none_or(|(_, most)| n > most) {
                 largest_time = Some((k, n));
@@ -123,7 +124,8 @@ fn largest(items: impl Iterator<Item = f64>) -> (usize, f64) {
         .fold((0, 0.0), |best, (i, x)| if x > best.1 || x.is_nan() { (i, x) } else { best })
 }
 
-fn too_much(
+/// The error for a stretch whose `what` would exceed the cap, with its cause.
+pub(super) fn too_much(
     segment: &PathSegment,
     what: &'static str,
     estimate: f64,
@@ -153,10 +155,9 @@ fn chords(segment: &PathSegment) -> impl Iterator<Item = f64> + '_ {
 /// The least time a stretch can take, s: no span faster than its feed, and the whole no
 /// faster than a trapezoid at its highest feed. A lower bound, so that no program the cap
 /// allows is refused; the schedule's own samples are counted again before they are taken.
-fn duration(segment: &PathSegment, spans: &[f64], accel: f64) -> f64 {
-    let at_feeds: f64 = chords(segment).zip(spans).map(|(c, f)| c / f).sum();
-    let highest = spans.iter().copied().fold(0.0, f64::max);
-    at_feeds.max(trapezoid_duration(chords(segment).sum(), highest, accel))
+fn duration(segment: &PathSegment, length: f64, feeds: &StretchFeeds, accel: f64) -> f64 {
+    let at_feeds: f64 = chords(segment).zip(&feeds.spans).map(|(c, f)| c / f).sum();
+    at_feeds.max(trapezoid_duration(length, feeds.highest(), accel))
 }
 
 /// How long a trapezoid at `feed` and `accel` takes over `length`, s: a triangle when the

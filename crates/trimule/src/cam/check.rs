@@ -318,10 +318,7 @@ impl MoveCheck {
             };
         }
         self.default_feed_lines.extend(part.default_feed_lines);
-        self.fit_deviation = FitDeviation {
-            tip_mm: self.fit_deviation.tip_mm.max(part.fit_deviation.tip_mm),
-            axis_rad: self.fit_deviation.axis_rad.max(part.fit_deviation.axis_rad),
-        };
+        self.fit_deviation = self.fit_deviation.max(part.fit_deviation);
         self.fit_within_tolerance &= part.fit_within_tolerance;
         self.domains.extend(part.domains);
         self.unreachable.extend(part.unreachable);

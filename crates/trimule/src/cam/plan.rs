@@ -14,6 +14,7 @@ use crate::motion::{
 use crate::path::{FitDeviation, FitTolerance};
 use crate::robot::{JointLimits, Joints, KinematicsError, Robot};
 
+use super::budget::too_much;
 use super::check::{DomainFinding, domain_finding};
 use super::segments::{PathSegment, map_segments, path_segments};
 
@@ -494,20 +495,19 @@ fn count_samples(
         return Ok(());
     }
     #[allow(clippy::cast_precision_loss)]
-    Err(CamError::TooMuchWork {
-        first_line: segment.first_line,
-        last_line: segment.last_line,
-        what: "control samples",
-        estimate: total as f64,
-        cap: settings.max_samples,
-        cause: format!(
+    Err(too_much(
+        segment,
+        "control samples",
+        total as f64,
+        settings.max_samples,
+        format!(
             "the feed schedule within the joint limits takes {} s over {} mm ({} samples at {} s)",
             Sig(duration),
             Sig(length),
             samples,
             Sig(period)
         ),
-    })
+    ))
 }
 
 /// Appends a joint rapid from the last sample to `to` (or starts the motion at `to`).

@@ -109,8 +109,7 @@ impl PaperCase {
     pub fn programmed_arc(&self) -> Result<Piece, PathError> {
         let points = self.cam_points();
         let (start, end) = (points[0], points[self.segments]);
-        let center = self.frame.rotation.inverse()
-            * (Vector3::new(0.0, 0.0, -self.arc_radius) - self.frame.offset);
+        let center = self.frame.point_to_robot(Vector3::new(0.0, 0.0, -self.arc_radius));
         let normal =
             nalgebra::Unit::try_new((start.tip() - center).cross(&(end.tip() - center)), 0.0)
                 .ok_or_else(|| PathError::InvalidSettings { reason: "a degenerate arc".into() })?;

@@ -29,7 +29,9 @@ impl FitDeviation {
         self.tip_mm <= tolerance.tip_mm && self.axis_rad <= tolerance.axis_rad
     }
 
-    fn max(self, other: Self) -> Self {
+    /// The larger of the two, tip and axis each.
+    #[must_use]
+    pub fn max(self, other: Self) -> Self {
         Self { tip_mm: self.tip_mm.max(other.tip_mm), axis_rad: self.axis_rad.max(other.axis_rad) }
     }
 }

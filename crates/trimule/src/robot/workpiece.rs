@@ -41,8 +41,7 @@ impl WorkpieceFrame {
         r_w: Vector3<f64>,
         w_cam: Vector3<f64>,
     ) -> Result<Pose, KinematicsError> {
-        let r_t = self.rotation.inverse();
-        Pose::try_new(self.point_to_robot(r_w), -(r_t * w_cam))
+        Pose::from_cam(self.point_to_robot(r_w), self.rotation.inverse() * w_cam)
     }
 
     /// A point given in {R_w} in {R0}: `R^T (r_w - d)`, the tip part of

@@ -168,7 +168,7 @@ impl Robot for TriMule {
     }
 
     /// The wrist centre at the centre of the task workspace, `r_P = (0, -d, H + h/2)`, with the
-    /// platform square to the passive limb (`theta2 = 0`).
+    /// platform square to the passive limb (`theta2 = 0`): Eqs. 8-9 at that point.
     fn home(&self) -> PassiveLimb {
         let c = self.workspace.centre();
         PassiveLimb { theta1: (-c.y).atan2(c.z), theta2: 0.0, q4: c.norm() - self.geometry.e }
