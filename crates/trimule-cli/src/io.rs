@@ -93,6 +93,13 @@ pub(crate) fn robot(global: &Global) -> Result<TriMule> {
     Ok(TriMule::from_config(&robot_config(global)?))
 }
 
+/// A JSON summary as printed: pretty, with a final newline.
+pub(crate) fn json_text(value: &impl serde::Serialize) -> Result<String> {
+    let mut text = serde_json::to_string_pretty(value).into_diagnostic()?;
+    text.push('\n');
+    Ok(text)
+}
+
 /// Writes a command's whole output to standard output at once, so that a failure part way
 /// leaves nothing behind that looks like a result. A closed pipe (`trimule ik | head`) comes
 /// back as [`ClosedPipe`], which `main` ends on quietly.

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
-use miette::{IntoDiagnostic, Result};
+use miette::Result;
 use serde_json::json;
 use trimule::cam::{MoveCheck, ProgramCheck};
 use trimule::formats::{ClProgram, NurbsCurve};
@@ -12,7 +12,7 @@ use super::cam::{CamArgs, OutputFormat, Placement, mm};
 use super::words::{feed_range, joint_amount, joint_label, line_list, over_limits};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{robot_config, thousands, write_stdout};
+use crate::io::{json_text, robot_config, thousands, write_stdout};
 
 /// Check a cutter-location file against the robot, per operation and per continuous cutting
 /// move (between RAPIDs): singular domains (lines where the tool axis comes within the cone of
@@ -51,15 +51,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             text_report(&job.input.name, &program, &placement, &check, view)
         }
         OutputFormat::Json => {
-            let mut t = serde_json::to_string_pretty(&json_report(
-                &job.input.name,
-                &program,
-                &placement,
-                &check,
-            ))
-            .into_diagnostic()?;
-            t.push('\n');
-            t
+            json_text(&json_report(&job.input.name, &program, &placement, &check))?
         }
     };
     write_stdout(&text)?;
@@ -98,9 +90,7 @@ fn totals(check: &ProgramCheck) -> Totals {
         unreachable: moves().map(|m| m.unreachable.len()).sum(),
         outside: moves().map(|m| m.outside_workspace.len()).sum(),
         jumps: moves().map(|m| m.jumps.len()).sum(),
-        over_limits: moves()
-            .filter(|m| m.limits.as_ref().is_some_and(|l| l.samples_in_violation > 0))
-            .count(),
+        over_limits: moves().filter(|m| m.over_limits_at_programmed_feed()).count(),
         off_path: moves().filter(|m| !m.fit_within_tolerance).count(),
         unsampled: moves().filter(|m| m.limits.is_none()).count(),
     }

@@ -14,7 +14,7 @@ use trimule::path::OutsideReason;
 use super::cam::{CamArgs, OutputFormat, Parsed, Placement, cam_error};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{robot_config, write_file, write_stdout};
+use crate::io::{json_text, robot_config, write_file, write_stdout};
 use crate::progress::Stretches;
 
 /// Correct the singular domains of a cutter-location file (Sec. 3) and write it back.
@@ -146,19 +146,14 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             &remaining,
             margin,
         ),
-        OutputFormat::Json => {
-            let mut t = serde_json::to_string_pretty(&json_summary(
-                &job.input.name,
-                &placement,
-                &fix,
-                restored,
-                &remaining,
-                margin,
-            ))
-            .into_diagnostic()?;
-            t.push('\n');
-            t
-        }
+        OutputFormat::Json => json_text(&json_summary(
+            &job.input.name,
+            &placement,
+            &fix,
+            restored,
+            &remaining,
+            margin,
+        ))?,
     };
     let summary = if matches!(parsed, Parsed::Csv) && placement.source == "automatic" {
         format!(

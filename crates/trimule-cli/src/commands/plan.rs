@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
-use miette::{IntoDiagnostic, Result, miette};
+use miette::{Result, miette};
 use serde_json::json;
 use trimule::CamJob;
 use trimule::cam::{CamError, ProgramPlan};
@@ -15,7 +15,9 @@ use super::fix::domain_json;
 use super::words::{feed_range, joint_label, line_list, mm_min};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{MotionArgs, Outputs, robot_config, stage_motion, thousands, write_stdout};
+use crate::io::{
+    MotionArgs, Outputs, json_text, robot_config, stage_motion, thousands, write_stdout,
+};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -85,13 +87,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     };
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
-        OutputFormat::Json => {
-            let mut t =
-                serde_json::to_string_pretty(&json_summary(&job.input.name, &placement, &plan))
-                    .into_diagnostic()?;
-            t.push('\n');
-            t
-        }
+        OutputFormat::Json => json_text(&json_summary(&job.input.name, &placement, &plan))?,
     };
     if !plan.is_safe() {
         write_stdout(&text)?;

@@ -146,11 +146,7 @@ fn page(
     row("joint jumps at the programmed feed", count(&|m| m.jumps.len()).to_string(), "");
     row(
         "moves over joint limits at the programmed feed",
-        moves
-            .iter()
-            .filter(|m| m.limits.as_ref().is_some_and(|l| l.samples_in_violation > 0))
-            .count()
-            .to_string(),
+        moves.iter().filter(|m| m.over_limits_at_programmed_feed()).count().to_string(),
         "",
     );
     let fit_tip = moves.iter().map(|m| m.fit_deviation.tip_mm).fold(0.0, f64::max);

@@ -7,8 +7,8 @@ use nalgebra::{Unit, Vector3};
 use proptest::prelude::*;
 use trimule::formats::{ProgramSettings, parse_joint_program, write_joint_program};
 use trimule::motion::{
-    ArcLength, FeedProfile, LimitKind, Trapezoid, check_joint_limits, joint_trajectory,
-    sample_times, simulate_machining,
+    ArcLength, FeedProfile, LimitKind, Periods, Trapezoid, check_joint_limits,
+    constant_feed_motion, joint_trajectory, sample_times, simulate_machining,
 };
 use trimule::path::{CorrectionSettings, ToolPath, correct_path};
 use trimule::robot::{Joint, Joints, precession_nutation};
@@ -107,12 +107,8 @@ fn papers_figures_8_and_9() {
     let path = PaperCase::default().tool_path().unwrap();
     let corrected = correct_path(&robot, &path, &CorrectionSettings::default()).unwrap().path;
     let run = |p: &ToolPath| {
-        let arc = ArcLength::new(p.tip_spline()).unwrap();
-        let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0).unwrap();
-        let trajectory = joint_trajectory(&robot, p, &arc, &profile, 0.01).unwrap();
-        let limits = check_joint_limits(&trajectory.joints(), 0.01, robot.limits());
-        let sim = simulate_machining(&robot, p, &arc, &trajectory, 0.001).unwrap();
-        (trajectory, limits, sim)
+        let run = constant_feed_motion(&robot, p, 20.0, 200.0, Periods::default()).unwrap();
+        (run.trajectory, run.limits, run.simulation)
     };
     let (before, limits_before, sim_before) = run(&path);
     let (after, limits_after, sim_after) = run(&corrected);

@@ -17,7 +17,7 @@ use trimule::path::CorrectionSettings;
 
 use super::cam::Rotation;
 use crate::global::Global;
-use crate::io::{MotionArgs, Outputs, robot_config, stage_motion, write_stdout};
+use crate::io::{MotionArgs, Outputs, json_text, robot_config, stage_motion, write_stdout};
 use crate::options;
 use crate::progress::Steps;
 
@@ -162,12 +162,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         drop(steps);
         let text = match args.format {
             PaperFormat::Table => sweep::table(&rows, args),
-            PaperFormat::Json => {
-                let mut t =
-                    serde_json::to_string_pretty(&sweep::to_json(&rows, args)).into_diagnostic()?;
-                t.push('\n');
-                t
-            }
+            PaperFormat::Json => json_text(&sweep::to_json(&rows, args))?,
         };
         write_stdout(&text)?;
         return Ok(ExitCode::SUCCESS);
@@ -208,12 +203,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     outputs.commit()?;
     let text = match args.format {
         PaperFormat::Table => table::table(&results, args.tool_radius),
-        PaperFormat::Json => {
-            let mut t = serde_json::to_string_pretty(&json::to_json(&results, args.tool_radius))
-                .into_diagnostic()?;
-            t.push('\n');
-            t
-        }
+        PaperFormat::Json => json_text(&json::to_json(&results, args.tool_radius))?,
     };
     write_stdout(&text)?;
     Ok(ExitCode::SUCCESS)
