@@ -12,7 +12,7 @@ use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement, cam_error, mm};
 use super::fix::domain_json;
-use super::words::{feed_range, joint_label, line_list, mm_min};
+use super::words::{feed_range, joint_label, line_list, mm_min, violation};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{
@@ -184,14 +184,10 @@ fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
             "{name}: {} planned samples are over a joint limit{}",
             plan.limits.samples_in_violation,
             first.map_or_else(String::new, |v| format!(
-                " (first at t = {} s, {}: {} {:?} {} against {}, {} % over)",
+                " (first at t = {} s, {}: {})",
                 Sig(v.t),
                 where_in_program(plan, v.t),
-                joint_label(v.joint),
-                v.kind,
-                Sig(v.value),
-                Sig(v.limit),
-                Sig(100.0 * (v.value.abs() / v.limit - 1.0))
+                violation(v)
             ))
         );
     }

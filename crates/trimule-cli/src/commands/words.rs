@@ -2,7 +2,7 @@
 //! program, amounts in millimetres and degrees, speed and acceleration said in words.
 
 use trimule::math::Sig;
-use trimule::motion::JointPeak;
+use trimule::motion::{JointPeak, LimitViolation};
 use trimule::robot::Joint;
 
 /// The joint as the joint program names it: legs U V W (q1 q2 q3), C (theta4), A (theta5).
@@ -17,6 +17,18 @@ pub(crate) fn joint_label(joint: Joint) -> &'static str {
 }
 
 /// A joint's change in its own unit: mm for a leg, degrees for the wrist.
+/// One sample over a limit, for people: "q3 Speed 263 against 250, 5.2 % over".
+pub(crate) fn violation(v: &LimitViolation) -> String {
+    format!(
+        "{} {:?} {} against {}, {} % over",
+        joint_label(v.joint),
+        v.kind,
+        Sig(v.value),
+        Sig(v.limit),
+        Sig(100.0 * (v.value.abs() / v.limit - 1.0))
+    )
+}
+
 pub(crate) fn joint_amount(joint: Joint, value: f64) -> String {
     match joint {
         Joint::Q1 | Joint::Q2 | Joint::Q3 => format!("{value:.3} mm"),

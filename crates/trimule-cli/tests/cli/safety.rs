@@ -212,6 +212,49 @@ fn plan_refuses_legs_beyond_the_stroke_and_writes_nothing() {
 }
 
 #[test]
+fn paper_writes_no_motion_the_robot_cannot_follow() {
+    let dir = tempfile::tempdir().unwrap();
+    let (trajectory, program) = (dir.path().join("t.csv"), dir.path().join("p.nc"));
+    let paper = |extra: &[&str]| {
+        let mut cmd = trimule();
+        cmd.args(["paper", "--samples", "1000", "--trajectory"])
+            .arg(&trajectory)
+            .arg("--program")
+            .arg(&program)
+            .args(extra)
+            .timeout(QUICK);
+        cmd
+    };
+    // The paper's constant 20 mm/s takes the C axis past its acceleration limit at the
+    // singular pass (Figs. 8-9): the table is printed, no motion is written.
+    paper(&["--feed-mode", "constant"])
+        .assert()
+        .code(3)
+        .stdout(predicate::str::contains("singular"))
+        .stderr(
+            predicate::str::contains("over a joint limit")
+                .and(predicate::str::contains("C axis"))
+                .and(predicate::str::contains("no joint program or trajectory written")),
+        );
+    assert!(!trajectory.exists() && !program.exists());
+    // The arc's first leg runs 736-845 mm: a stroke that ends at 800 mm cannot take it.
+    let robot = dir.path().join("robot.toml");
+    let toml = trimule::robot::trimule::DEFAULT_ROBOT_TOML
+        .replace("leg_max_mm = 1310.0", "leg_max_mm = 800.0");
+    std::fs::write(&robot, toml).unwrap();
+    paper(&["--robot", robot.to_str().unwrap()])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("out of the robot's reach").and(
+            predicate::str::contains("outside its stroke [580, 800] mm"),
+        ));
+    assert!(!trajectory.exists() && !program.exists());
+    // The default, scheduled within the limits, is written and exits 0.
+    paper(&[]).assert().success();
+    assert!(trajectory.exists() && program.exists());
+}
+
+#[test]
 fn options_are_checked_against_their_ranges_before_any_work() {
     let arc = arc();
     let arc = arc.to_str().unwrap();

@@ -8,7 +8,7 @@ use crate::formats::ClProgram;
 use crate::math::Sig;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, Schedule, ScheduleSettings,
-    Trapezoid, check_joint_limits, joint_trajectory, programmed_deviation, sample_times,
+    Trapezoid, check_joint_limits, joint_trajectory, outside_reach, programmed_deviation, sample_times,
     schedule_feed_along, simulate_machining,
 };
 use crate::path::{FitDeviation, FitTolerance};
@@ -321,13 +321,7 @@ fn check_reach<R: Robot>(
 ) -> (Vec<SampleFinding>, usize) {
     let mut found = Vec::new();
     let mut count = 0;
-    for &(t, joints) in samples {
-        let problem = if joints.to_array().iter().all(|v| v.is_finite()) {
-            robot.check_stroke(&joints).err()
-        } else {
-            Some(KinematicsError::NonFinite { what: "planned joint" })
-        };
-        let Some(problem) = problem else { continue };
+    for (t, problem) in outside_reach(robot, samples.iter().copied()) {
         count += 1;
         if found.len() < LISTED_SAMPLES {
             // The stretch under way at t, or the one the rapid under way leads to.

@@ -1,6 +1,6 @@
 //! Joint speeds and accelerations of a trajectory by finite differences, against the limits.
 
-use crate::robot::{Joint, JointLimits, Joints};
+use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 
 /// Which limit a joint broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -144,4 +144,32 @@ pub fn check_joint_limits(joints: &[Joints], period: f64, limits: &JointLimits) 
         samples_in_violation += usize::from(any);
     }
     LimitReport { violations, peaks, samples_in_violation }
+}
+
+/// The samples a robot cannot take, in order: legs outside their stroke, or joints that are
+/// not finite, with what is wrong at each.
+///
+/// ```
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::outside_reach;
+/// use trimule::robot::{Joints, Robot};
+/// let robot = TriMule::default();
+/// let start = robot.inverse(&PaperCase::default().tool_path()?.pose_at(0.0)?)?.joints;
+/// let samples = [(0.0, start), (0.01, Joints { q1: 1e4, ..start }), (0.02, Joints { q2: f64::NAN, ..start })];
+/// let found: Vec<f64> = outside_reach(&robot, samples).map(|(t, _)| t).collect();
+/// assert_eq!(found, [0.01, 0.02]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn outside_reach<R: Robot>(
+    robot: &R,
+    samples: impl IntoIterator<Item = (f64, Joints)>,
+) -> impl Iterator<Item = (f64, KinematicsError)> {
+    samples.into_iter().filter_map(move |(t, joints)| {
+        let problem = if joints.to_array().iter().all(|v| v.is_finite()) {
+            robot.check_stroke(&joints).err()
+        } else {
+            Some(KinematicsError::NonFinite { what: "planned joint" })
+        };
+        problem.map(|p| (t, p))
+    })
 }

@@ -11,11 +11,15 @@ use std::process::ExitCode;
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use trimule::TriMule;
-use trimule::motion::Periods;
+use trimule::math::Sig;
+use trimule::motion::{MotionRun, Periods, outside_reach};
+use trimule::robot::trimule::PassiveLimb;
 use trimule::paper::{Reproduction, ReproductionSettings, sweep_threshold};
 use trimule::path::CorrectionSettings;
 
 use super::cam::Rotation;
+use super::words::violation;
+use crate::exit;
 use crate::global::Global;
 use crate::io::{MotionArgs, Outputs, json_text, robot_config, stage_motion, write_stdout};
 use crate::options;
@@ -104,7 +108,9 @@ pub(crate) struct Args {
 enum FeedMode {
     /// The fastest feed within every joint limit (TOPP-RA).
     Scheduled,
-    /// The paper's trapezoid at --feed and --accel.
+    /// The paper's trapezoid at --feed and --accel. It takes the C axis past its acceleration
+    /// limit at the singular pass (Figs. 8-9), so nothing is written and the exit status is 3
+    /// unless the limits in --robot allow it.
     Constant,
 }
 
@@ -199,14 +205,55 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         "joint program of the paper's Section 4 arc, corrected".to_owned(),
         format!("one block every {} s; {feed}, acceleration {} mm/s^2", args.period, args.accel),
     ];
-    stage_motion(&mut outputs, &args.motion, &samples, about, &config, args.period)?;
+    // A motion the robot cannot follow is not written: exit 0 means what was written is safe.
+    let unsafe_motion = args.motion.written().next().and_then(|_| unsafe_report(&robot, written));
+    if unsafe_motion.is_none() {
+        stage_motion(&mut outputs, &args.motion, &samples, about, &config, args.period)?;
+    }
     outputs.commit()?;
     let text = match args.format {
         PaperFormat::Table => table::table(&results, args.tool_radius),
         PaperFormat::Json => json_text(&json::to_json(&results, args.tool_radius))?,
     };
     write_stdout(&text)?;
-    Ok(ExitCode::SUCCESS)
+    match unsafe_motion {
+        None => Ok(ExitCode::SUCCESS),
+        Some(report) => {
+            eprint!("{report}");
+            Ok(ExitCode::from(exit::PROBLEMS))
+        }
+    }
+}
+
+/// Why the motion asked for is not safe to run (samples over a joint limit, legs outside their
+/// stroke), or `None` when it is.
+fn unsafe_report(robot: &TriMule, motion: &MotionRun<PassiveLimb>) -> Option<String> {
+    let samples = motion.trajectory.samples.iter().map(|s| (s.t, s.solution.joints));
+    let outside: Vec<_> = outside_reach(robot, samples).collect();
+    let limits = &motion.limits;
+    if outside.is_empty() && limits.samples_in_violation == 0 {
+        return None;
+    }
+    let mut out = String::new();
+    if let Some((t, problem)) = outside.first() {
+        let _ = writeln!(
+            out,
+            "paper: {} samples of the motion are out of the robot's reach, the first at t = {} s: {problem}",
+            outside.len(),
+            Sig(*t)
+        );
+    }
+    if let Some(v) = limits.violations.first() {
+        let _ = writeln!(
+            out,
+            "paper: {} samples of the motion are over a joint limit, the first at t = {} s: {}",
+            limits.samples_in_violation,
+            Sig(v.t),
+            violation(v)
+        );
+    }
+    let _ = writeln!(out, "paper: no joint program or trajectory written");
+    Some(out)
 }
 
 /// Theta (deg) of the arc at sample `k` of the original path.
