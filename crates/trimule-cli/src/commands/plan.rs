@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use miette::{Result, miette};
 use serde_json::json;
 use trimule::CamJob;
-use trimule::cam::{CamError, ProgramPlan};
+use trimule::cam::{CamError, FIT_SHARE, PlannedMove, ProgramPlan};
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
 
@@ -138,15 +138,38 @@ fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
     }
     for m in plan.moves.iter().filter(|m| !m.within_tolerance()) {
         lines.push(format!(
-            "OUTSIDE THE TOLERANCE: lines {}-{} leave the programmed path by {} mm (fit {} mm), beyond {} mm",
+            "OUTSIDE THE TOLERANCE: lines {}-{}: {}",
             m.first_line,
             m.last_line,
-            mm(m.max_deviation_mm),
-            mm(m.fit_deviation.tip_mm),
-            m.tolerance.tip_mm
+            tolerance_breaches(m).join("; ")
         ));
     }
     lines
+}
+
+/// How a stretch leaves its tolerance: the tip, the tool axis, or both.
+fn tolerance_breaches(m: &PlannedMove) -> Vec<String> {
+    let mut found = Vec::new();
+    let (tip, fit) = (m.tolerance, m.fit_deviation);
+    if m.max_deviation_mm > tip.tip_mm || fit.tip_mm > tip.tip_mm * FIT_SHARE {
+        found.push(format!(
+            "the tip leaves the programmed path by {} mm (fit {} mm), beyond {} mm",
+            mm(m.max_deviation_mm),
+            mm(fit.tip_mm),
+            tip.tip_mm
+        ));
+    }
+    let axis = fit.axis_rad + m.max_axis_following_rad;
+    if axis > tip.axis_rad || fit.axis_rad > tip.axis_rad * FIT_SHARE {
+        found.push(format!(
+            "the tool axis strays {} rad from the programmed axis (fit {} rad, motion {} rad), beyond {} rad",
+            Sig(axis),
+            Sig(fit.axis_rad),
+            Sig(m.max_axis_following_rad),
+            tip.axis_rad
+        ));
+    }
+    found
 }
 
 /// Why a plan is not safe to run, by time and lines: samples beyond the stroke, and the
@@ -225,7 +248,7 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         let off = if m.within_tolerance() {
             String::new()
         } else {
-            format!(", OUTSIDE the tolerance of {} mm", m.tolerance.tip_mm)
+            format!(", OUTSIDE the tolerance: {}", tolerance_breaches(m).join("; "))
         };
         let corrected = if m.domains_corrected > 0 {
             format!(", {} singular domain(s) corrected", m.domains_corrected)
@@ -333,6 +356,7 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "axis_change_rad": m.axis_change_rad,
             "max_deviation_mm": m.max_deviation_mm,
             "max_axis_deviation_rad": m.max_axis_deviation_rad,
+            "max_axis_following_rad": m.max_axis_following_rad,
             "deviation_period_s": m.deviation_period_s,
             "feed_scale": m.feed_scale,
             "within_tolerance": m.within_tolerance(),

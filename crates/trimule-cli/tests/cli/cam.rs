@@ -436,7 +436,9 @@ fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
         .arg(&nc)
         .assert()
         .code(3)
-        .stdout(predicate::str::contains("OUTSIDE the tolerance of 0.000001 mm"))
+        .stdout(predicate::str::contains(
+            "OUTSIDE the tolerance: the tip leaves the programmed path by",
+        ))
         .stderr(predicate::str::contains("OUTSIDE THE TOLERANCE: lines"));
     // The motion is within the joint limits, so it is written, and its header says so.
     let header = std::fs::read_to_string(&nc).unwrap();
@@ -451,5 +453,36 @@ fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
             .assert()
             .code(1)
             .stderr(predicate::str::contains(format!("{option} must lie in")));
+    }
+}
+
+#[test]
+fn the_tool_axis_is_held_within_the_axis_tolerance_by_slowing_where_it_must() {
+    // The paper's arc: its axis spline fits to 1e-10 rad, and at the full feed the joints'
+    // chords between control samples leave the planned axis by a few microradians.
+    let plan = |tolerance: &str, simulate: bool| {
+        let mut cmd = trimule();
+        cmd.arg("plan").arg(arc()).args(PAPER).args(["--axis-tolerance", tolerance]);
+        cmd.args(["--format", "json"]);
+        if simulate {
+            cmd.arg("--simulate");
+        }
+        let (code, v) = json(&mut cmd);
+        assert_eq!(code, 0, "{v}");
+        let m = v["moves"][0].clone();
+        let number = |k: &str| m[k].as_f64().unwrap();
+        (number("feed_scale"), number("max_axis_following_rad"), m)
+    };
+    let (scale, following, _) = plan("1e-3", false);
+    assert_eq!(scale, 1.0);
+    assert!(following > 2e-6 && following < 1e-4, "{following}");
+    // Tighter than that, the plan slows until the axis keeps within it, by the quick bound
+    // and by the full simulation (the axis at the nearest point rather than the parameter).
+    for simulate in [false, true] {
+        let (slower, held, m) = plan("2e-6", simulate);
+        assert!(slower < 0.95, "{m}");
+        let fit = m["fit_deviation"]["axis_rad"].as_f64().unwrap();
+        assert!(fit + held <= 2e-6, "{m}");
+        assert_eq!(m["within_tolerance"], true);
     }
 }

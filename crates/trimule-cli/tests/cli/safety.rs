@@ -242,12 +242,10 @@ fn paper_writes_no_motion_the_robot_cannot_follow() {
     let toml = trimule::robot::trimule::DEFAULT_ROBOT_TOML
         .replace("leg_max_mm = 1310.0", "leg_max_mm = 800.0");
     std::fs::write(&robot, toml).unwrap();
-    paper(&["--robot", robot.to_str().unwrap()])
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("out of the robot's reach").and(
-            predicate::str::contains("outside its stroke [580, 800] mm"),
-        ));
+    paper(&["--robot", robot.to_str().unwrap()]).assert().code(3).stderr(
+        predicate::str::contains("out of the robot's reach")
+            .and(predicate::str::contains("outside its stroke [580, 800] mm")),
+    );
     assert!(!trajectory.exists() && !program.exists());
     // The default, scheduled within the limits, is written and exits 0.
     paper(&[]).assert().success();

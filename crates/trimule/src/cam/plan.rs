@@ -8,8 +8,8 @@ use crate::formats::ClProgram;
 use crate::math::Sig;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, Schedule, ScheduleSettings,
-    Trapezoid, check_joint_limits, joint_trajectory, outside_reach, programmed_deviation, sample_times,
-    schedule_feed_along, simulate_machining,
+    Trapezoid, check_joint_limits, joint_trajectory, outside_reach, programmed_deviation,
+    sample_times, schedule_feed_along, simulate_machining,
 };
 use crate::path::{FitDeviation, FitTolerance};
 use crate::robot::{JointLimits, Joints, KinematicsError, Robot};
@@ -72,6 +72,10 @@ pub struct PlannedMove {
     /// The largest angle of the planned tool axis from the programmed axis, rad (the
     /// correction's change included).
     pub max_axis_deviation_rad: f64,
+    /// The largest angle of the planned tool axis from the corrected path's axis at the same
+    /// instant, rad: the motion's own axis error, which with the fit's must keep within the
+    /// axis tolerance (the correction's turn is reported, not a tolerance breach).
+    pub max_axis_following_rad: f64,
 }
 
 /// The plan slows a stretch at most to this share of its feed to hold the tolerance.
@@ -79,7 +83,9 @@ const MIN_FEED_SCALE: f64 = 0.01;
 
 impl PlannedMove {
     /// Whether the plan keeps to the programmed path: the fit within its share of the
-    /// tolerance, and the planned tip within the chord tolerance.
+    /// tolerance, the planned tip within the chord tolerance, and the planned axis within the
+    /// axis tolerance of the programmed axis wherever the correction leaves it (the fit's axis
+    /// deviation and the motion's own, added: a bound by the triangle inequality).
     ///
     /// ```
     /// use trimule::cam::{CamJob, CamSettings, auto_placement};
@@ -95,7 +101,9 @@ impl PlannedMove {
     /// ```
     #[must_use]
     pub fn within_tolerance(&self) -> bool {
-        self.fit_within_tolerance && self.max_deviation_mm <= self.tolerance.tip_mm
+        self.fit_within_tolerance
+            && self.max_deviation_mm <= self.tolerance.tip_mm
+            && self.fit_deviation.axis_rad + self.max_axis_following_rad <= self.tolerance.axis_rad
     }
 }
 
@@ -413,10 +421,11 @@ fn plan_segment<R: Robot>(
         let trajectory = joint_trajectory(robot, &path, arc, schedule, period)?;
         let deviation = if simulate {
             let sim = simulate_machining(robot, &path, arc, &trajectory, check_period)?;
-            (sim.max_tip_deviation().tip_mm, sim.max_programmed_axis_deviation())
+            let tip = sim.max_tip_deviation().tip_mm;
+            (tip, sim.max_programmed_axis_deviation(), sim.max_axis_deviation())
         } else {
             let d = programmed_deviation(robot, &path, &trajectory, check_period)?;
-            (d.tip_mm, d.axis_rad)
+            (d.tip_mm, d.axis_rad, d.path_axis_rad)
         };
         Ok((trajectory, deviation))
     };
@@ -435,11 +444,22 @@ fn plan_segment<R: Robot>(
             Ok(m) => m,
             Err(e) => return unplanned(domains_left, e),
         };
-        let (fit_mm, chord_mm) = (fit.deviation.tip_mm, deviation.0 - fit.deviation.tip_mm);
-        if deviation.0 <= tolerance || scale <= MIN_FEED_SCALE || !(chord_mm > 0.0) {
+        // The tip's chord error and the axis's own, each against what the fit leaves of its
+        // tolerance.
+        let over = [
+            (tolerance - fit.deviation.tip_mm, deviation.0 - fit.deviation.tip_mm),
+            (segment.tolerance.axis_rad - fit.deviation.axis_rad, deviation.2),
+        ];
+        let within = deviation.0 <= tolerance
+            && fit.deviation.axis_rad + deviation.2 <= segment.tolerance.axis_rad;
+        let factor = over
+            .iter()
+            .filter(|(left, chord)| chord > left && *chord > 0.0)
+            .map(|(left, chord)| (0.9 * (left.max(0.0) / chord).sqrt()).clamp(0.1, 0.9))
+            .fold(1.0, f64::min);
+        if within || scale <= MIN_FEED_SCALE || factor >= 1.0 {
             break (arc, feeds, schedule, trajectory, deviation);
         }
-        let factor = (0.9 * ((tolerance - fit_mm).max(0.0) / chord_mm).sqrt()).clamp(0.1, 0.9);
         scale = (scale * factor).max(MIN_FEED_SCALE);
     };
     let min_feed = schedule.min_cruise_feed(feed * scale, settings.path_accel, arc.length());
@@ -468,6 +488,7 @@ fn plan_segment<R: Robot>(
             deviation_period_s: check_period,
             max_deviation_mm: deviation.0,
             max_axis_deviation_rad: deviation.1,
+            max_axis_following_rad: deviation.2,
         }),
     })
 }
@@ -564,6 +585,7 @@ mod tests {
             deviation_period_s: 1e-3,
             max_deviation_mm: 0.0,
             max_axis_deviation_rad: 0.0,
+            max_axis_following_rad: 0.0,
         };
         let moves = [planned(7, 20, 0.0, 0.12), planned(30, 40, 0.2, 0.29)];
         let (found, count) = check_reach(&robot, &samples, &moves);

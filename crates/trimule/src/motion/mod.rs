@@ -19,7 +19,9 @@ mod trajectory;
 pub use arclength::ArcLength;
 pub use error::MotionError;
 pub use feeds::FeedSteps;
-pub use limits::{JointPeak, LimitKind, LimitReport, LimitViolation, check_joint_limits, outside_reach};
+pub use limits::{
+    JointPeak, LimitKind, LimitReport, LimitViolation, check_joint_limits, outside_reach,
+};
 pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
 pub use run::{
     MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,

@@ -212,6 +212,9 @@ pub struct PathDeviation {
     pub tip_mm: f64,
     /// Of the tool axis from the programmed axis, rad.
     pub axis_rad: f64,
+    /// Of the tool axis from the planned path's axis at the same instant, rad: the motion's
+    /// own error, without the turn the singular correction gives the path on purpose.
+    pub path_axis_rad: f64,
     /// When the tip's was largest, s.
     pub t: f64,
 }
@@ -236,8 +239,13 @@ pub struct PathDeviation {
 /// let profile = Trapezoid::try_new(arc.length(), 20.0, 200.0)?;
 /// let trajectory = joint_trajectory(&robot, &path, &arc, &profile, 0.01)?;
 /// let quick = programmed_deviation(&robot, &path, &trajectory, 0.001)?;
-/// let full = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?.max_tip_deviation();
+/// let sim = simulate_machining(&robot, &path, &arc, &trajectory, 0.001)?;
+/// let full = sim.max_tip_deviation();
 /// assert!((quick.tip_mm - full.tip_mm).abs() < 1e-9); // one programmed arc: the same nearest points
+/// // The axis against the path at the interpolated parameter, and at the nearest point: this
+/// // constant feed swings the C axis through the singular pass in steps the chords cannot follow.
+/// assert!((quick.path_axis_rad / sim.max_axis_deviation() - 1.0).abs() < 0.05);
+/// assert!(quick.path_axis_rad > 1e-3);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn programmed_deviation<R: Robot>(
@@ -248,8 +256,13 @@ pub fn programmed_deviation<R: Robot>(
 ) -> Result<PathDeviation, MotionError> {
     let programmed = path.programmed();
     let last = programmed.pieces().len() - 1;
-    let mut worst = PathDeviation { tip_mm: 0.0, axis_rad: 0.0, t: 0.0 };
+    let mut worst = PathDeviation { tip_mm: 0.0, axis_rad: 0.0, path_axis_rad: 0.0, t: 0.0 };
     follow(robot, trajectory, period, |at| {
+        // The path parameter interpolated as the joints are: exact at the samples, and off by
+        // the square of the step between them, far below an axis tolerance.
+        let u = at.a.u + at.alpha * (at.b.u - at.a.u);
+        let planned = path.pose_at(u).map_err(|source| MotionError::Path { t: at.t, source })?;
+        worst.path_axis_rad = worst.path_axis_rad.max(cone_angle(&at.pose.axis(), &planned.axis()));
         let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
         let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
         let near = programmed.nearest(&at.pose.tip(), range);

@@ -13,9 +13,9 @@ use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use trimule::TriMule;
 use trimule::math::Sig;
 use trimule::motion::{MotionRun, Periods, outside_reach};
-use trimule::robot::trimule::PassiveLimb;
 use trimule::paper::{Reproduction, ReproductionSettings, sweep_threshold};
 use trimule::path::CorrectionSettings;
+use trimule::robot::trimule::PassiveLimb;
 
 use super::cam::Rotation;
 use super::words::violation;
