@@ -12,7 +12,7 @@ use trimule::motion::JointPeak;
 
 use super::cam::{CamArgs, OutputFormat, Placement, cam_error, mm};
 use super::fix::domain_json;
-use super::words::{feed_range, joint_label, line_list, mm_min, violation};
+use super::words::{feed_range, joint_label, limit_label, line_list, mm_min, violation};
 use crate::exit;
 use crate::global::Global;
 use crate::io::{
@@ -147,6 +147,25 @@ fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
     lines
 }
 
+/// The lowest planned feed away from the ramps, and where and why the joint limits hold the
+/// tool below the programmed feed: "lowest planned 38 mm/min at line 212 (C axis
+/// acceleration)", or "comes to rest at line 212 (C axis acceleration)".
+fn lowest_feed(m: &PlannedMove) -> String {
+    let slowed = m.min_feed_mm_s < m.feeds.lowest() * m.feed_scale * (1.0 - 1e-9);
+    match m.slowest.filter(|_| slowed) {
+        None => format!("lowest planned {} mm/min", mm_min(m.min_feed_mm_s)),
+        Some(at) if m.min_feed_mm_s == 0.0 => {
+            format!("comes to rest at line {} ({})", at.line, limit_label(at.joint, at.kind))
+        }
+        Some(at) => format!(
+            "lowest planned {} mm/min at line {} ({})",
+            mm_min(m.min_feed_mm_s),
+            at.line,
+            limit_label(at.joint, at.kind)
+        ),
+    }
+}
+
 /// How a stretch leaves its tolerance: the tip, the tool axis, or both.
 fn tolerance_breaches(m: &PlannedMove) -> Vec<String> {
     let mut found = Vec::new();
@@ -257,13 +276,13 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         };
         let _ = writeln!(
             out,
-            "  lines {}-{}: {:.1} mm programmed in {:.2} s, programmed feed {}, lowest planned {} mm/min{corrected}, fit deviation {} mm{deviation}{slowed}{off}",
+            "  lines {}-{}: {:.1} mm programmed in {:.2} s, programmed feed {}, {}{corrected}, fit deviation {} mm{deviation}{slowed}{off}",
             m.first_line,
             m.last_line,
             m.length_mm,
             m.end_t - m.start_t,
             feed_range(m.feeds.lowest(), m.feeds.highest()),
-            mm_min(m.min_feed_mm_s),
+            lowest_feed(m),
             mm(m.fit_deviation.tip_mm)
         );
         if !m.default_feed_lines.is_empty() {
@@ -349,6 +368,12 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "lowest_programmed_feed_mm_s": m.feeds.lowest(),
             "default_feed_lines": m.default_feed_lines,
             "min_feed_mm_s": m.min_feed_mm_s,
+            "slowest": m.slowest.map(|at| json!({
+                "line": at.line,
+                "s_mm": at.s_mm,
+                "joint": at.joint.name(),
+                "limit": limit_label(at.joint, at.kind),
+            })),
             "singular_domains_corrected": m.domains_corrected,
             "singular_domains_left": m.domains_left.iter().map(domain_json).collect::<Vec<_>>(),
             "tolerance": { "tip_mm": m.tolerance.tip_mm, "axis_rad": m.tolerance.axis_rad },

@@ -2,7 +2,7 @@
 //! program, amounts in millimetres and degrees, speed and acceleration said in words.
 
 use trimule::math::Sig;
-use trimule::motion::{JointPeak, LimitViolation};
+use trimule::motion::{JointPeak, LimitKind, LimitViolation};
 use trimule::robot::Joint;
 
 /// The joint as the joint program names it: legs U V W (q1 q2 q3), C (theta4), A (theta5).
@@ -52,6 +52,15 @@ pub(crate) fn over_limits(peaks: &[JointPeak]) -> String {
         }
     }
     parts.join(", ")
+}
+
+/// A joint's limit in words: "C axis acceleration", "leg U speed".
+pub(crate) fn limit_label(joint: Joint, kind: LimitKind) -> String {
+    let kind = match kind {
+        LimitKind::Speed => "speed",
+        LimitKind::Accel => "acceleration",
+    };
+    format!("{} {kind}", joint_label(joint))
 }
 
 /// A feed range in mm/min, as CAM systems write it: "250 mm/min" or "125-8565 mm/min".

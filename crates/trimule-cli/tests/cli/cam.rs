@@ -486,3 +486,28 @@ fn the_tool_axis_is_held_within_the_axis_tolerance_by_slowing_where_it_must() {
         assert_eq!(m["within_tolerance"], true);
     }
 }
+
+#[test]
+fn plan_says_where_and_why_the_joint_limits_slow_the_tool() {
+    // The paper's arc crosses the singular axis at theta = 0, its middle point (line 57, half
+    // way along): the C axis turns there as fast as it may, and holds the tool back.
+    let (code, v) =
+        json(trimule().arg("plan").arg(arc()).args(PAPER).args(["--format", "json"]));
+    assert_eq!(code, 0, "{v}");
+    let m = &v["moves"][0];
+    let slowest = &m["slowest"];
+    assert_eq!(slowest["line"], 57, "{m}");
+    assert_eq!(slowest["joint"], "theta4");
+    assert_eq!(slowest["limit"], "C axis speed");
+    let half = m["length_mm"].as_f64().unwrap() / 2.0;
+    assert!((slowest["s_mm"].as_f64().unwrap() - half).abs() < 0.5, "{m}");
+    let lowest = m["min_feed_mm_s"].as_f64().unwrap();
+    assert!(lowest > 0.0 && lowest < 0.1 * m["feed_mm_s"].as_f64().unwrap(), "{m}");
+    trimule()
+        .arg("plan")
+        .arg(arc())
+        .args(PAPER)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("mm/min at line 57 (C axis speed)"));
+}

@@ -485,7 +485,7 @@ fn lines_around(path: &ToolPath, u_f: f64, u_g: f64) -> (usize, usize) {
 }
 
 /// The CAM point whose parameter is nearest `u`.
-fn nearest_point(path: &ToolPath, u: f64) -> usize {
+pub(super) fn nearest_point(path: &ToolPath, u: f64) -> usize {
     let params = path.point_params();
     let k = params.partition_point(|&p| p < u).min(params.len() - 1);
     if k > 0 && (u - params[k - 1]).abs() < (params[k] - u).abs() { k - 1 } else { k }

@@ -7,16 +7,29 @@ use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
 use crate::formats::ClProgram;
 use crate::math::Sig;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, LimitReport, MotionError, Schedule, ScheduleSettings,
-    Trapezoid, check_joint_limits, joint_trajectory, outside_reach, programmed_deviation,
-    sample_times, schedule_feed_along, simulate_machining,
+    ArcLength, FeedProfile, FeedSteps, LimitKind, LimitReport, MotionError, Schedule,
+    ScheduleSettings, Trapezoid, check_joint_limits, joint_trajectory, outside_reach,
+    programmed_deviation, sample_times, schedule_feed_along, simulate_machining,
 };
 use crate::path::{FitDeviation, FitTolerance};
-use crate::robot::{JointLimits, Joints, KinematicsError, Robot};
+use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 
 use super::budget::too_much;
-use super::check::{DomainFinding, domain_finding};
+use super::check::{DomainFinding, domain_finding, nearest_point};
 use super::segments::{PathSegment, map_segments, path_segments};
+
+/// Where a stretch is slowest ([`crate::motion::Schedule::slowest`]), in the program.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlowPoint {
+    /// The CL point nearest it: its line.
+    pub line: u64,
+    /// Arc length from the start of the stretch, mm.
+    pub s_mm: f64,
+    /// The joint nearest a limit there.
+    pub joint: Joint,
+    /// Which of its limits.
+    pub kind: LimitKind,
+}
 
 /// One planned stretch of a cutting move.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +59,9 @@ pub struct PlannedMove {
     /// programmed feed), mm/s: below the lowest programmed feed only where the joint limits
     /// slow the tool.
     pub min_feed_mm_s: f64,
+    /// Where the schedule is slowest away from the ramps, and the joint limit that holds it
+    /// there; `None` for a stretch too short to leave its ramps.
+    pub slowest: Option<SlowPoint>,
     /// Singular domains corrected in it.
     pub domains_corrected: usize,
     /// Singular domains left in it: the correction could not clear them ([`crate::Correction::unresolved`]).
@@ -413,9 +429,16 @@ fn plan_segment<R: Robot>(
             check_period: Some(period),
             ..settings.schedule
         };
-        let (schedule, _) =
+        let (schedule, grid) =
             schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds.scaled(scale))?;
-        Ok((arc, feeds, schedule))
+        let slowest = schedule.slowest_cruising(
+            &grid,
+            robot.limits(),
+            feed * scale,
+            settings.path_accel,
+            arc.length(),
+        );
+        Ok((arc, feeds, schedule, slowest))
     };
     let motion = |arc: &ArcLength, schedule: &Schedule| -> Result<_, MotionError> {
         let trajectory = joint_trajectory(robot, &path, arc, schedule, period)?;
@@ -434,8 +457,8 @@ fn plan_segment<R: Robot>(
     // until the tip keeps within the tolerance, at most a few times. Every attempt's control
     // samples count against the cap before they are taken.
     let mut scale = 1.0;
-    let (arc, feeds, schedule, trajectory, deviation) = loop {
-        let (arc, feeds, schedule) = match plan_schedule(scale) {
+    let (arc, feeds, schedule, slowest, trajectory, deviation) = loop {
+        let (arc, feeds, schedule, slowest) = match plan_schedule(scale) {
             Ok(s) => s,
             Err(e) => return unplanned(domains_left, e),
         };
@@ -458,7 +481,7 @@ fn plan_segment<R: Robot>(
             .map(|(left, chord)| (0.9 * (left.max(0.0) / chord).sqrt()).clamp(0.1, 0.9))
             .fold(1.0, f64::min);
         if within || scale <= MIN_FEED_SCALE || factor >= 1.0 {
-            break (arc, feeds, schedule, trajectory, deviation);
+            break (arc, feeds, schedule, slowest, trajectory, deviation);
         }
         scale = (scale * factor).max(MIN_FEED_SCALE);
     };
@@ -478,6 +501,12 @@ fn plan_segment<R: Robot>(
             feeds,
             default_feed_lines: programmed.defaulted_lines,
             min_feed_mm_s: min_feed,
+            slowest: slowest.map(|at| SlowPoint {
+                line: program.points[segment.points[nearest_point(&path, arc.u_at(at.s_mm))]].line,
+                s_mm: at.s_mm,
+                joint: at.joint,
+                kind: at.kind,
+            }),
             domains_corrected: correction.domains.len() - domains_left.len(),
             domains_left,
             tolerance: segment.tolerance,
@@ -575,6 +604,7 @@ mod tests {
             feeds: FeedSteps::constant(20.0),
             default_feed_lines: Vec::new(),
             min_feed_mm_s: 20.0,
+            slowest: None,
             domains_corrected: 0,
             domains_left: Vec::new(),
             tolerance: FitTolerance { tip_mm: 0.01, axis_rad: 1e-3 },

@@ -31,6 +31,7 @@ pub use simulate::{
     Deviation, PathDeviation, Simulation, programmed_deviation, simulate_machining,
 };
 pub use topp::{
-    GridPoint, Schedule, ScheduleLimits, time_optimal_schedule, time_optimal_schedule_with_feeds,
+    GridPoint, Schedule, ScheduleLimits, Slowest, time_optimal_schedule,
+    time_optimal_schedule_with_feeds,
 };
 pub use trajectory::{JointJump, Trajectory, TrajectorySample, joint_trajectory};

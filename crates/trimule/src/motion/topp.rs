@@ -20,7 +20,8 @@
 //! `q''_j != 0`) need no special treatment here: they are where `K_i`'s upper end changes
 //! form, and the backward pass carries them back to the stages that must start braking.
 
-use crate::motion::{FeedProfile, FeedSteps, MotionError, PathState};
+use crate::motion::{FeedProfile, FeedSteps, LimitKind, MotionError, PathState};
+use crate::robot::{Joint, JointLimits};
 
 /// One grid point of a path for scheduling: arc length and the joints' first and second
 /// derivatives with respect to it.
@@ -129,6 +130,19 @@ impl Stage {
         let reach = (next_hi - x) / (2.0 * delta);
         self.upper[..self.count_upper].iter().fold(reach, |u, &(a, b)| u.min(a * x + b))
     }
+}
+
+/// Where a schedule is slowest ([`Schedule::slowest`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slowest {
+    /// Arc length from the start of the path, mm.
+    pub s_mm: f64,
+    /// The feed there, mm/s (0 where the schedule comes to rest).
+    pub feed_mm_s: f64,
+    /// The joint nearest a limit there.
+    pub joint: Joint,
+    /// Which of its limits.
+    pub kind: LimitKind,
 }
 
 /// A time-optimal feed profile along a grid: `s-dot^2` at each grid point, constant path
@@ -306,6 +320,69 @@ impl Schedule {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// Where on `[s_a, s_b]` the schedule is slowest, and the joint limit that holds it there:
+    /// of the grid points around the lowest feed and the segments between them, the joint
+    /// nearest its speed (`|q'| s-dot`) or acceleration (`|q' s-ddot + q'' s-dot^2|`) limit.
+    /// `grid` is the one the schedule was computed on; `None` when no grid point lies in the
+    /// range.
+    ///
+    /// ```
+    /// use trimule::motion::{GridPoint, LimitKind, ScheduleLimits, time_optimal_schedule};
+    /// use trimule::robot::{Joint, JointLimits};
+    /// // 100 mm along which joint 4 turns at 0.01 rad/mm: its 1 rad/s holds the tool to 100 mm/s,
+    /// // and from 40 to 60 mm the C axis turns at 0.5 rad/mm: 2 mm/s there.
+    /// let grid: Vec<GridPoint> = (0..=1000)
+    ///     .map(|k| k as f64 * 0.1)
+    ///     .map(|s| GridPoint { s, dq: [0.0, 0.0, 0.0, if (40.0..=60.0).contains(&s) { 0.5 } else { 0.01 }, 0.0], ddq: [0.0; 5] })
+    ///     .collect();
+    /// let limits = JointLimits { speed: [1.0; 5], accel: [1000.0; 5] };
+    /// let planned = ScheduleLimits { speed: limits.speed, accel: limits.accel, feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &planned)?;
+    /// let slowest = schedule.slowest(&grid, &limits, 10.0, 90.0).unwrap();
+    /// assert!((slowest.feed_mm_s - 2.0).abs() < 1e-9 && (40.0..=60.0).contains(&slowest.s_mm));
+    /// assert_eq!((slowest.joint, slowest.kind), (Joint::Theta4, LimitKind::Speed));
+    /// # Ok::<(), trimule::motion::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn slowest(
+        &self,
+        grid: &[GridPoint],
+        limits: &JointLimits,
+        s_a: f64,
+        s_b: f64,
+    ) -> Option<Slowest> {
+        let n = self.x.len() - 1;
+        let i = (0..=n)
+            .filter(|&i| (s_a..=s_b).contains(&self.s[i]))
+            .min_by(|&a, &b| self.x[a].total_cmp(&self.x[b]))?;
+        // The path acceleration of the segment from k (the last point takes its segment's).
+        let u = |k: usize| {
+            let k = k.min(n - 1);
+            (self.x[k + 1] - self.x[k]) / (2.0 * (self.s[k + 1] - self.s[k]))
+        };
+        let mut worst = (f64::NEG_INFINITY, Joint::Q1, LimitKind::Speed);
+        let around = i.saturating_sub(1)..=(i + 1).min(n);
+        for (k, p) in around.clone().zip(&grid[around]) {
+            let x = self.x[k];
+            for joint in Joint::ALL {
+                let j = joint.index();
+                let speed = p.dq[j].abs() * x.sqrt() / limits.speed[j];
+                let accel = (p.dq[j] * u(k) + p.ddq[j] * x).abs() / limits.accel[j];
+                for (ratio, kind) in [(speed, LimitKind::Speed), (accel, LimitKind::Accel)] {
+                    if ratio > worst.0 {
+                        worst = (ratio, joint, kind);
+                    }
+                }
+            }
+        }
+        Some(Slowest {
+            s_mm: self.s[i],
+            feed_mm_s: self.x[i].sqrt(),
+            joint: worst.1,
+            kind: worst.2,
+        })
+    }
+
     /// The lowest feed outside the start and stop ramps that a trapezoid at `feed` and
     /// `path_accel` would have on a path of `length`, mm/s: how far the joint limits, and not
     /// the ramps, slow the tool. A path too short to leave the ramps has no such stretch: its
@@ -326,10 +403,45 @@ impl Schedule {
     /// ```
     #[must_use]
     pub fn min_cruise_feed(&self, feed: f64, path_accel: f64, length: f64) -> f64 {
-        let ramp = feed * feed / (2.0 * path_accel);
-        let lowest = self.min_feed_between(ramp, length - ramp);
+        let (from, to) = cruise(feed, path_accel, length);
+        let lowest = self.min_feed_between(from, to);
         if lowest.is_finite() { lowest } else { self.x.iter().copied().fold(0.0, f64::max).sqrt() }
     }
+
+    /// [`Schedule::slowest`] outside the ramps of [`Schedule::min_cruise_feed`]: where the
+    /// joint limits slow the tool most, and which; `None` on a path too short to leave them.
+    ///
+    /// ```
+    /// use trimule::motion::{GridPoint, ScheduleLimits, time_optimal_schedule};
+    /// use trimule::robot::JointLimits;
+    /// let grid: Vec<GridPoint> = (0..=100).map(|k| GridPoint { s: k as f64, dq: [0.01; 5], ddq: [0.0; 5] }).collect();
+    /// let limits = JointLimits { speed: [1.0; 5], accel: [10.0; 5] };
+    /// let planned = ScheduleLimits { speed: limits.speed, accel: limits.accel, feed: 20.0, path_accel: 200.0 };
+    /// let schedule = time_optimal_schedule(&grid, &planned)?;
+    /// let cruising = schedule.slowest_cruising(&grid, &limits, 20.0, 200.0, 100.0).unwrap();
+    /// assert!((cruising.feed_mm_s - 20.0).abs() < 1e-9 && cruising.s_mm >= 1.0);
+    /// assert!(schedule.slowest_cruising(&grid, &limits, 20.0, 200.0, 1.5).is_none());
+    /// # Ok::<(), trimule::motion::MotionError>(())
+    /// ```
+    #[must_use]
+    pub fn slowest_cruising(
+        &self,
+        grid: &[GridPoint],
+        limits: &JointLimits,
+        feed: f64,
+        path_accel: f64,
+        length: f64,
+    ) -> Option<Slowest> {
+        let (from, to) = cruise(feed, path_accel, length);
+        self.slowest(grid, limits, from, to)
+    }
+}
+
+/// The arc lengths between which a trapezoid at `feed` and `path_accel` on a path of `length`
+/// cruises (empty when its ramps meet).
+fn cruise(feed: f64, path_accel: f64, length: f64) -> (f64, f64) {
+    let ramp = feed * feed / (2.0 * path_accel);
+    (ramp, length - ramp)
 }
 
 impl FeedProfile for Schedule {
