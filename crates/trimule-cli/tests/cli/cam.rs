@@ -491,8 +491,7 @@ fn the_tool_axis_is_held_within_the_axis_tolerance_by_slowing_where_it_must() {
 fn plan_says_where_and_why_the_joint_limits_slow_the_tool() {
     // The paper's arc crosses the singular axis at theta = 0, its middle point (line 57, half
     // way along): the C axis turns there as fast as it may, and holds the tool back.
-    let (code, v) =
-        json(trimule().arg("plan").arg(arc()).args(PAPER).args(["--format", "json"]));
+    let (code, v) = json(trimule().arg("plan").arg(arc()).args(PAPER).args(["--format", "json"]));
     assert_eq!(code, 0, "{v}");
     let m = &v["moves"][0];
     let slowest = &m["slowest"];

@@ -418,9 +418,15 @@ fn plan_segment<R: Robot>(
     // The tip between control samples, at the simulation period: the full simulation when
     // asked, else the quicker bound of `programmed_deviation`.
     let check_period = settings.periods.simulation;
+    // The path is the same at every feed scale tried: its arc length and feeds are too.
+    let (arc, feeds) = match ArcLength::new(path.tip_spline())
+        .map_err(MotionError::from)
+        .and_then(|arc| Ok((programmed.along(&path, &arc)?, arc)))
+    {
+        Ok((feeds, arc)) => (arc, feeds),
+        Err(e) => return unplanned(domains_left, e),
+    };
     let plan_schedule = |scale: f64| -> Result<_, MotionError> {
-        let arc = ArcLength::new(path.tip_spline())?;
-        let feeds = programmed.along(&path, &arc)?;
         // Checked at the control period the program is written at.
         let schedule_settings = ScheduleSettings {
             feed: feed * scale,
@@ -438,7 +444,7 @@ fn plan_segment<R: Robot>(
             settings.path_accel,
             arc.length(),
         );
-        Ok((arc, feeds, schedule, slowest))
+        Ok((schedule, slowest))
     };
     let motion = |arc: &ArcLength, schedule: &Schedule| -> Result<_, MotionError> {
         let trajectory = joint_trajectory(robot, &path, arc, schedule, period)?;
@@ -457,8 +463,8 @@ fn plan_segment<R: Robot>(
     // until the tip keeps within the tolerance, at most a few times. Every attempt's control
     // samples count against the cap before they are taken.
     let mut scale = 1.0;
-    let (arc, feeds, schedule, slowest, trajectory, deviation) = loop {
-        let (arc, feeds, schedule, slowest) = match plan_schedule(scale) {
+    let (schedule, slowest, trajectory, deviation) = loop {
+        let (schedule, slowest) = match plan_schedule(scale) {
             Ok(s) => s,
             Err(e) => return unplanned(domains_left, e),
         };
@@ -481,7 +487,7 @@ fn plan_segment<R: Robot>(
             .map(|(left, chord)| (0.9 * (left.max(0.0) / chord).sqrt()).clamp(0.1, 0.9))
             .fold(1.0, f64::min);
         if within || scale <= MIN_FEED_SCALE || factor >= 1.0 {
-            break (arc, feeds, schedule, slowest, trajectory, deviation);
+            break (schedule, slowest, trajectory, deviation);
         }
         scale = (scale * factor).max(MIN_FEED_SCALE);
     };
