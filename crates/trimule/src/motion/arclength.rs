@@ -1,7 +1,7 @@
 //! Arc length of a B-spline by adaptive Gauss-Legendre quadrature, and its inverse u(s),
 //! tabulated once so that each u(s) is a table look-up and one cubic.
 
-use crate::spline::{BSpline, SplineError};
+use crate::spline::{BSpline, PowerSpan, SplineError};
 
 /// 8-point Gauss-Legendre nodes and weights on `[-1, 1]` (exact for polynomials of degree 15).
 const GAUSS_8: [(f64, f64); 8] = [
@@ -71,23 +71,36 @@ impl ArcLength {
     /// ```
     pub fn new(curve: &BSpline) -> Result<Self, SplineError> {
         let derivative = curve.derivative()?;
-        let speed = |u: f64| derivative.evaluate(u).norm();
         let mut knots: Vec<f64> = curve.knots().to_vec();
         knots.dedup();
         let mut breaks = vec![knots[0]];
         let mut cumulative = vec![0.0];
-        for span in knots.windows(2) {
-            refine(&speed, span[0], span[1], 0, &mut breaks, &mut cumulative);
-        }
-        // The cubic of u(s) on every piece, the piece halved until it holds.
         let mut table = InverseTable {
-            breaks: vec![breaks[0]],
+            breaks: vec![knots[0]],
             cumulative: vec![0.0],
-            slopes: vec![1.0 / speed(breaks[0])],
+            slopes: vec![1.0 / derivative.evaluate(knots[0]).norm()],
             cubic: Vec::new(),
         };
-        for j in 0..breaks.len() - 1 {
-            table.add_piece(&speed, breaks[j], breaks[j + 1], cumulative[j + 1] - cumulative[j], 0);
+        for span in knots.windows(2) {
+            // Every evaluation of this span's quadrature and inverse lies in it: one
+            // polynomial serves them all.
+            let poly = PowerSpan::new(&derivative, derivative.find_span(0.5 * (span[0] + span[1])));
+            let speed = |u: f64| poly.evaluate(u).norm();
+            let first = breaks.len() - 1;
+            refine(
+                &speed,
+                span[0],
+                span[1],
+                gauss(&speed, span[0], span[1]),
+                0,
+                &mut breaks,
+                &mut cumulative,
+            );
+            // The cubic of u(s) on every piece, the piece halved until it holds.
+            for j in first..breaks.len() - 1 {
+                let length = cumulative[j + 1] - cumulative[j];
+                table.add_piece(&speed, breaks[j], breaks[j + 1], length, 0);
+            }
         }
         let InverseTable { breaks, cumulative, slopes, cubic } = table;
         let length = cumulative[cumulative.len() - 1];
@@ -255,25 +268,28 @@ fn gauss(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     half * GAUSS_8.iter().map(|&(x, w)| w * f(mid + half * x)).sum::<f64>()
 }
 
+/// Adaptive quadrature of `f` on `[a, b]`, whose one-piece rule gave `whole`: the halves are
+/// compared with it and, where they disagree, refined with their own rules handed down.
 fn refine(
     f: &impl Fn(f64) -> f64,
     a: f64,
     b: f64,
+    whole: f64,
     depth: u32,
     breaks: &mut Vec<f64>,
     cumulative: &mut Vec<f64>,
 ) {
-    let whole = gauss(f, a, b);
     let mid = 0.5 * (a + b);
-    let halves = gauss(f, a, mid) + gauss(f, mid, b);
+    let (first, second) = (gauss(f, a, mid), gauss(f, mid, b));
+    let halves = first + second;
     let error = (whole - halves).abs();
     if depth >= MAX_DEPTH || error <= PIECE_TOLERANCE * halves.abs() + PIECE_ABSOLUTE_MM {
         breaks.push(b);
         let total = cumulative.last().copied().unwrap_or(0.0) + halves;
         cumulative.push(total);
     } else {
-        refine(f, a, mid, depth + 1, breaks, cumulative);
-        refine(f, mid, b, depth + 1, breaks, cumulative);
+        refine(f, a, mid, first, depth + 1, breaks, cumulative);
+        refine(f, mid, b, second, depth + 1, breaks, cumulative);
     }
 }
 
