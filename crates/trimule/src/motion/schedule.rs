@@ -151,9 +151,9 @@ pub fn schedule_feed_along<R: Robot>(
         feed: settings.feed,
         path_accel: settings.path_accel,
     };
-    // Every knot span is a stretch of its own: a short one is where the spline turns sharply
-    // (a tool-axis corner within 0.05 mm, say), and a step over it would not see the joints'
-    // motion inside.
+    // Every knot is a grid point: a short knot span is where the spline turns sharply (a
+    // tool-axis corner within 0.05 mm, say); a step over it would not see the joints' motion
+    // inside, a step from its end sees it and shortens by itself.
     let mut stops: Vec<f64> =
         path.tip_spline().knots().iter().map(|&u| arc_length.s_at(u)).collect();
     stops.extend_from_slice(feeds.changes());
@@ -207,8 +207,6 @@ pub fn schedule_feed_along<R: Robot>(
     }
 }
 
-/// The grid has at least this many steps between consecutive knots (or feed changes).
-const MIN_STEPS_BETWEEN_STOPS: usize = 4;
 /// Rounds of local time scaling after the refinements, at most.
 const MAX_SCALINGS: usize = 16;
 /// The zones of the scaling widen by at most this many samples each way.
@@ -321,8 +319,7 @@ fn refine_grid<R: Robot>(
 /// The adaptive grid: from each point the next is as far as the joint derivatives there
 /// allow, halved again when the new point's derivatives would have asked for less than half;
 /// a step never passes one of `stops` (the knots and the changes of the programmed feed), it
-/// ends there, and between two of them it is at most a [`MIN_STEPS_BETWEEN_STOPS`]th of
-/// their distance.
+/// ends there.
 fn build_grid<R: Robot>(
     robot: &R,
     path: &ToolPath,
@@ -346,12 +343,9 @@ fn build_grid<R: Robot>(
     let mut grid = vec![derivatives(0.0)?];
     while grid[grid.len() - 1].s < length {
         let here = grid[grid.len() - 1];
-        let next_stop = stops.partition_point(|&c| c <= here.s);
-        let stop = stops.get(next_stop).map_or(length, |&c| c.min(length));
-        let previous = next_stop.checked_sub(1).map_or(0.0, |k| stops[k]);
-        #[allow(clippy::cast_precision_loss)]
-        let between = (stop - previous) / MIN_STEPS_BETWEEN_STOPS as f64;
-        let mut step = step_for(&here).min(between).max(min_step);
+        let stop =
+            stops.get(stops.partition_point(|&c| c <= here.s)).map_or(length, |&c| c.min(length));
+        let mut step = step_for(&here).max(min_step);
         let next = loop {
             let candidate = derivatives((here.s + step).min(stop))?;
             if step <= min_step || step_for(&candidate) >= 0.5 * step {

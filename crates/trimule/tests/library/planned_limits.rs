@@ -117,7 +117,7 @@ fn generated_hard_programs_are_planned_within_every_limit() {
         HardProgram { gotos: 400, moves: 4, crossings: 0, corners_per_move: 8 },
         // Its pass at lines 1268-1367 turns the axis 5.6 degrees within 0.05 mm between two
         // CL points: a grid step over that knot span left the C axis over its acceleration
-        // limit at any time scaling (LimitNotMet) until every span got grid points.
+        // limit at any time scaling (LimitNotMet) until every knot became a grid point.
         HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 },
     ] {
         let text = hard_program(&shape);
