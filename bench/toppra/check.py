@@ -1,7 +1,7 @@
 """Independent check of trimule's feed schedule with the toppra package (Pham and Pham).
 
-Reads the paper's corrected arc on trimule's grid (s, q1..q5, from the `schedule_grid`
-example), gives toppra the same path as a cubic spline of the joints over s, with the arc
+Reads a corrected path on trimule's grid (s, q1..q5, from the `schedule_grid` example: the
+paper's arc by default, or `hard:K`, stretch K of the generated 2000-GOTO program), gives toppra the same path as a cubic spline of the joints over s, with the arc
 length s itself as a sixth coordinate so that the feed F and path acceleration A become its
 velocity and acceleration limits, and the same joint limits. Prints both traversal times and
 both compute times.
@@ -23,10 +23,11 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def main() -> int:
-    grid_csv = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("/tmp/trimule-schedule-grid.csv")
+    which = sys.argv[1] if len(sys.argv) > 1 else "paper"
+    grid_csv = Path(f"/tmp/trimule-schedule-grid-{which.replace(':', '-')}.csv")
     ours = json.loads(
         subprocess.run(
-            ["cargo", "run", "--quiet", "--release", "-p", "trimule", "--example", "schedule_grid", "--", str(grid_csv)],
+            ["cargo", "run", "--quiet", "--release", "-p", "trimule", "--example", "schedule_grid", "--", str(grid_csv), which],
             cwd=ROOT, check=True, capture_output=True, text=True,
         ).stdout
     )
@@ -54,6 +55,7 @@ def main() -> int:
         best = min(best, time.perf_counter() - start)
     theirs = trajectory.duration
     print(json.dumps({
+        "path": which,
         "grid_points": len(s),
         "trimule_duration_s": ours["duration_s"],
         "toppra_duration_s": theirs,

@@ -230,7 +230,7 @@ pub(crate) fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 /// Where `plan` and `paper` write the joint motion.
-#[derive(Debug, clap::Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub(crate) struct MotionArgs {
     /// Write the joint NC program here: RS274/NGC as LinuxCNC runs it, G93 inverse-time
     /// blocks of U V W (legs, mm) and C A (wrist, degrees, C unwrapped), F = 60 / block seconds.

@@ -1,21 +1,50 @@
-//! Writes the paper's corrected arc on trimule's schedule grid, `s,q1,q2,q3,theta4,theta5`,
-//! and trimule's time-optimal traversal time, for the independent check against the `toppra`
-//! Python package in `bench/toppra/`.
+//! Writes a corrected path on trimule's schedule grid, `s,q1,q2,q3,theta4,theta5`, and
+//! trimule's time-optimal traversal time, for the independent check against the `toppra`
+//! Python package in `bench/toppra/`: the paper's arc, or stretch `K` of the tests' generated
+//! 2000-GOTO program (`tests/library/hard_programs.rs`, placed by Eq. 34).
 //!
-//! `cargo run --release -p trimule --example schedule_grid -- GRID.csv`
+//! `cargo run --release -p trimule --example schedule_grid -- GRID.csv [paper | hard:K]`
+
+#[path = "../tests/library/hard_programs.rs"]
+mod hard_programs;
 
 use std::time::Instant;
 
+use hard_programs::{HardProgram, PLACEMENT_OFFSET, PLACEMENT_ROTATION, hard_program};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use trimule::cam::path_segments;
+use trimule::formats::{ProgramOptions, parse_clsf};
 use trimule::motion::{ArcLength, FeedProfile, ScheduleSettings, schedule_feed};
-use trimule::path::{CorrectionSettings, correct_path};
-use trimule::{PaperCase, Robot, TriMule};
+use trimule::path::{CorrectionSettings, ToolPath, correct_path};
+use trimule::robot::WorkpieceFrame;
+use trimule::{CamSettings, PaperCase, Robot, TriMule};
+
+/// The path `which` names, before the correction.
+fn tool_path(which: &str) -> Result<ToolPath, Box<dyn std::error::Error>> {
+    let Some(k) = which.strip_prefix("hard:") else {
+        return Ok(PaperCase::default().tool_path()?);
+    };
+    let k: usize = k.parse()?;
+    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 };
+    let program =
+        parse_clsf(hard_program(&shape).as_bytes())?.program(&ProgramOptions::default())?;
+    let frame = WorkpieceFrame {
+        rotation: Rotation3::from_matrix_unchecked(Matrix3::from_fn(|r, c| {
+            PLACEMENT_ROTATION[r][c]
+        })),
+        offset: Vector3::from(PLACEMENT_OFFSET),
+    };
+    let segments = path_segments(&program, &frame, &CamSettings::default())?;
+    let segment = segments.get(k).ok_or("no such stretch")?;
+    Ok(segment.tool_path()?.ok_or("a stretch of one point")?)
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args().nth(1).ok_or("usage: schedule_grid GRID.csv")?;
+    let mut args = std::env::args().skip(1);
+    let out = args.next().ok_or("usage: schedule_grid GRID.csv [paper | hard:K]")?;
+    let which = args.next().unwrap_or_else(|| "paper".into());
     let robot = TriMule::default();
-    let path =
-        correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?
-            .path;
+    let path = correct_path(&robot, &tool_path(&which)?, &CorrectionSettings::default())?.path;
     let arc = ArcLength::new(path.tip_spline())?;
     let settings = ScheduleSettings::default();
 

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use miette::{Result, miette};
 use serde_json::json;
 use trimule::CamJob;
-use trimule::cam::{CamError, FIT_SHARE, PlannedMove, ProgramPlan};
+use trimule::cam::{CamError, FIT_SHARE, MergedBlocks, PlannedMove, ProgramPlan};
+use trimule::formats::ProgramSettings;
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
 
@@ -85,6 +86,17 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             return Ok(ExitCode::from(exit::PROBLEMS));
         }
     };
+    // The joint program's blocks leave the samples by up to --program-tolerance per joint:
+    // what that makes at the tip counts against each move's tolerance.
+    let merged = match &args.motion.program {
+        Some(_) if plan.is_safe() => Some(merged_blocks(&job, &plan, &args.motion)?),
+        _ => None,
+    };
+    let mut motion = args.motion.clone();
+    if let Some(m) = &merged {
+        motion.program_tolerance = m.merge_tolerance;
+    }
+    let plan = Planned { plan, blocks: merged.map(|m| m.deviation) };
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
         OutputFormat::Json => json_text(&json_summary(&job.input.name, &placement, &plan))?,
@@ -101,7 +113,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     about.extend(incomplete_lines(&plan));
     let mut outputs = Outputs::default();
-    stage_motion(&mut outputs, &args.motion, &plan.samples, about, &job.config, args.cam.period)?;
+    stage_motion(&mut outputs, &motion, &plan.samples, about, &job.config, args.cam.period)?;
     outputs.commit()?;
     for path in args.motion.written() {
         eprintln!("wrote {}", path.display());
@@ -117,10 +129,64 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     }
 }
 
+/// A plan, with what its joint program's blocks add to each move's tip deviation when one is
+/// written ([`ProgramPlan::block_deviation`]).
+struct Planned {
+    plan: ProgramPlan,
+    blocks: Option<Vec<f64>>,
+}
+
+impl std::ops::Deref for Planned {
+    type Target = ProgramPlan;
+    fn deref(&self) -> &ProgramPlan {
+        &self.plan
+    }
+}
+
+impl Planned {
+    /// The tip's deviation from the programmed path of move `k` as written: the plan's, and
+    /// the program's blocks' on top.
+    fn written_deviation(&self, k: usize) -> f64 {
+        self.plan.moves[k].max_deviation_mm + self.blocks.as_ref().map_or(0.0, |b| b[k])
+    }
+
+    /// Whether every move keeps its tolerance as written.
+    fn within_tolerance(&self) -> bool {
+        (0..self.moves.len()).all(|k| self.move_within_tolerance(k))
+    }
+
+    fn move_within_tolerance(&self, k: usize) -> bool {
+        let m = &self.plan.moves[k];
+        m.within_tolerance() && self.written_deviation(k) <= m.tolerance.tip_mm
+    }
+}
+
+/// [`ProgramPlan::merged_blocks`] of the blocks --program writes; says so when the merge
+/// tolerance had to be lowered to hold the tip tolerance.
+fn merged_blocks(
+    job: &super::cam::Job,
+    plan: &ProgramPlan,
+    motion: &MotionArgs,
+) -> Result<MergedBlocks> {
+    let settings =
+        ProgramSettings { merge_tolerance: motion.program_tolerance, ..ProgramSettings::default() };
+    let merged =
+        plan.merged_blocks(&job.robot, &settings).map_err(|e| cam_error(&job.input.name, &e))?;
+    if merged.merge_tolerance < motion.program_tolerance {
+        eprintln!(
+            "{}: joint program blocks merged within {} mm or degrees, not --program-tolerance {}: its blocks would take the tip beyond the tolerance",
+            job.input.name,
+            Sig(merged.merge_tolerance),
+            motion.program_tolerance
+        );
+    }
+    Ok(merged)
+}
+
 /// What an incomplete plan leaves undone, for the joint program's header and standard error:
 /// every sample of it is safe to run, but it does not cut the whole part as programmed, or not
 /// within the tolerance.
-fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
+fn incomplete_lines(plan: &Planned) -> Vec<String> {
     let mut lines = Vec::new();
     for m in &plan.moves {
         for d in &m.domains_left {
@@ -136,12 +202,12 @@ fn incomplete_lines(plan: &ProgramPlan) -> Vec<String> {
             n.first_line, n.last_line
         ));
     }
-    for m in plan.moves.iter().filter(|m| !m.within_tolerance()) {
+    for (k, m) in plan.moves.iter().enumerate().filter(|(k, _)| !plan.move_within_tolerance(*k)) {
         lines.push(format!(
             "OUTSIDE THE TOLERANCE: lines {}-{}: {}",
             m.first_line,
             m.last_line,
-            tolerance_breaches(m).join("; ")
+            tolerance_breaches(plan, k).join("; ")
         ));
     }
     lines
@@ -166,8 +232,9 @@ fn lowest_feed(m: &PlannedMove) -> String {
     }
 }
 
-/// How a stretch leaves its tolerance: the tip, the tool axis, or both.
-fn tolerance_breaches(m: &PlannedMove) -> Vec<String> {
+/// How move `k` leaves its tolerance: the tip, the joint program's blocks, the tool axis.
+fn tolerance_breaches(plan: &Planned, k: usize) -> Vec<String> {
+    let m = &plan.moves[k];
     let mut found = Vec::new();
     let (tip, fit) = (m.tolerance, m.fit_deviation);
     if m.max_deviation_mm > tip.tip_mm || fit.tip_mm > tip.tip_mm * FIT_SHARE {
@@ -175,6 +242,14 @@ fn tolerance_breaches(m: &PlannedMove) -> Vec<String> {
             "the tip leaves the programmed path by {} mm (fit {} mm), beyond {} mm",
             mm(m.max_deviation_mm),
             mm(fit.tip_mm),
+            tip.tip_mm
+        ));
+    } else if plan.written_deviation(k) > tip.tip_mm {
+        found.push(format!(
+            "the joint program's blocks (merged within --program-tolerance) take the tip {} mm from the planned samples, {} mm from the programmed path with the plan's {} mm, beyond {} mm",
+            mm(plan.written_deviation(k) - m.max_deviation_mm),
+            mm(plan.written_deviation(k)),
+            mm(m.max_deviation_mm),
             tip.tip_mm
         ));
     }
@@ -250,12 +325,15 @@ fn cycle_time(plan: &ProgramPlan) -> f64 {
     plan.samples.last().map_or(0.0, |(t, _)| *t)
 }
 
-fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String {
+fn text_summary(name: &str, placement: &Placement, plan: &Planned) -> String {
     let mut out = String::new();
     let _ = write!(out, "{name}: {}", placement.lines(""));
-    for m in &plan.moves {
+    for (k, m) in plan.moves.iter().enumerate() {
+        let blocks = plan.blocks.as_ref().map_or_else(String::new, |b| {
+            format!(", {} mm more by the joint program's blocks", mm(b[k]))
+        });
         let deviation = format!(
-            ", deviation from the programmed path {} mm (every {} ms)",
+            ", deviation from the programmed path {} mm (every {} ms){blocks}",
             mm(m.max_deviation_mm),
             1e3 * m.deviation_period_s
         );
@@ -264,10 +342,10 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
         } else {
             String::new()
         };
-        let off = if m.within_tolerance() {
+        let off = if plan.move_within_tolerance(k) {
             String::new()
         } else {
-            format!(", OUTSIDE the tolerance: {}", tolerance_breaches(m).join("; "))
+            format!(", OUTSIDE the tolerance: {}", tolerance_breaches(plan, k).join("; "))
         };
         let corrected = if m.domains_corrected > 0 {
             format!(", {} singular domain(s) corrected", m.domains_corrected)
@@ -339,7 +417,7 @@ fn text_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> String
     out
 }
 
-fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_json::Value {
+fn json_summary(name: &str, placement: &Placement, plan: &Planned) -> serde_json::Value {
     json!({
         "file": name,
         "placement": placement.to_json(),
@@ -358,7 +436,7 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "reason": n.reason,
         })).collect::<Vec<_>>(),
         "peak_ratio": plan.limits.peaks.iter().map(|p| (p.joint.name().to_owned(), json!(JointPeak::ratio(p)))).collect::<serde_json::Map<_, _>>(),
-        "moves": plan.moves.iter().map(|m| json!({
+        "moves": plan.moves.iter().enumerate().map(|(k, m)| json!({
             "first_line": m.first_line,
             "last_line": m.last_line,
             "start_s": m.start_t,
@@ -384,7 +462,8 @@ fn json_summary(name: &str, placement: &Placement, plan: &ProgramPlan) -> serde_
             "max_axis_following_rad": m.max_axis_following_rad,
             "deviation_period_s": m.deviation_period_s,
             "feed_scale": m.feed_scale,
-            "within_tolerance": m.within_tolerance(),
+            "program_block_deviation_mm": plan.blocks.as_ref().map(|b| b[k]),
+            "within_tolerance": plan.move_within_tolerance(k),
         })).collect::<Vec<_>>(),
     })
 }

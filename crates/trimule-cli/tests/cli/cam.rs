@@ -510,3 +510,65 @@ fn plan_says_where_and_why_the_joint_limits_slow_the_tool() {
         .success()
         .stdout(predicate::str::contains("mm/min at line 57 (C axis speed)"));
 }
+
+#[test]
+fn the_joint_programs_blocks_are_merged_no_wider_than_the_tip_tolerance_allows() {
+    use trimule::Robot;
+    let dir = tempfile::tempdir().unwrap();
+    let (nc, csv) = (dir.path().join("p.nc"), dir.path().join("t.csv"));
+    // 0.05 mm or degrees per joint would take the tip far beyond 0.01 mm: plan merges less.
+    let out = trimule()
+        .arg("plan")
+        .arg(arc())
+        .args(PAPER)
+        .args(["--program-tolerance", "0.05", "--format", "json", "--program"])
+        .arg(&nc)
+        .arg("--trajectory")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("not --program-tolerance 0.05"), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let m = &v["moves"][0];
+    let (planned, blocks) = (
+        m["max_deviation_mm"].as_f64().unwrap(),
+        m["program_block_deviation_mm"].as_f64().unwrap(),
+    );
+    assert!(planned + blocks <= m["tolerance"]["tip_mm"].as_f64().unwrap(), "{m}");
+    // Recomputed from the files: the program's joints, linear in time between block ends, at
+    // every sample of the trajectory, against the sample, by forward kinematics.
+    let program = std::fs::read_to_string(&nc).unwrap();
+    let words = trimule::formats::ProgramSettings::default().words;
+    let ends = trimule::formats::parse_joint_program(&program, &words).unwrap();
+    let samples: Vec<Vec<f64>> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let joints = |s: &[f64]| trimule::robot::Joints::from_array([s[1], s[2], s[3], s[4], s[5]]);
+    let mut knots = vec![(0.0, joints(&samples[0]))];
+    knots.extend(ends.iter().copied());
+    let robot = trimule::TriMule::default();
+    let (mut seed_a, mut seed_b) = (robot.home(), robot.home());
+    let mut worst: f64 = 0.0;
+    for s in &samples {
+        let t = s[0];
+        let k = knots.partition_point(|(kt, _)| *kt < t - 1e-9).clamp(1, knots.len() - 1);
+        let ((t0, a), (t1, b)) = (knots[k - 1], knots[k]);
+        let alpha = if t1 > t0 { ((t - t0) / (t1 - t0)).clamp(0.0, 1.0) } else { 1.0 };
+        let (a, b) = (a.to_array(), b.to_array());
+        let line = trimule::robot::Joints::from_array(std::array::from_fn(|j| {
+            a[j] + alpha * (b[j] - a[j])
+        }));
+        let on_sample = robot.forward(&joints(s), &seed_a).unwrap();
+        let on_program = robot.forward(&line, &seed_b).unwrap();
+        (seed_a, seed_b) = (on_sample.passive, on_program.passive);
+        worst = worst.max((on_sample.pose.tip() - on_program.pose.tip()).norm());
+    }
+    // The program's rounding (1 nm, 2 nrad) is all that may differ.
+    assert!((worst - blocks).abs() < 1e-5, "recomputed {worst} mm, reported {blocks} mm");
+    assert!(worst > 1e-4, "the blocks are merged: {worst}");
+}

@@ -247,9 +247,12 @@ fn paper_writes_no_motion_the_robot_cannot_follow() {
             .and(predicate::str::contains("outside its stroke [580, 800] mm")),
     );
     assert!(!trajectory.exists() && !program.exists());
-    // The default, scheduled within the limits, is written and exits 0.
+    // The default, scheduled within the limits, is written and exits 0; so is the schedule
+    // sampled at 1 ms, checked at the period it is written at (at 10 ms it was 0.36 % over
+    // the C axis's acceleration limit when sampled every 1 ms).
     paper(&[]).assert().success();
     assert!(trajectory.exists() && program.exists());
+    paper(&["--period", "0.001"]).assert().success();
 }
 
 #[test]

@@ -29,7 +29,8 @@ pub use placement::{
     AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
 };
 pub use plan::{
-    LISTED_SAMPLES, NotPlanned, PlannedMove, ProgramPlan, SampleFinding, SlowPoint, joint_rapid,
+    LISTED_SAMPLES, MERGE_ROUNDS, MergedBlocks, NotPlanned, PlannedMove, ProgramPlan,
+    SampleFinding, SlowPoint, joint_rapid,
 };
 pub use segments::{Between, FIT_SHARE, PathSegment, path_segments};
 pub use study::StretchStudy;

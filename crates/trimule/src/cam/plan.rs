@@ -4,7 +4,7 @@ use std::f64::consts::TAU;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
-use crate::formats::ClProgram;
+use crate::formats::{ClProgram, ProgramSettings, program_blocks};
 use crate::math::Sig;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, LimitKind, LimitReport, MotionError, Schedule,
@@ -123,6 +123,20 @@ impl PlannedMove {
     }
 }
 
+/// The joint program's blocks as [`ProgramPlan::merged_blocks`] chose them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergedBlocks {
+    /// The merge tolerance they were merged within (mm for the legs, degrees for the wrist).
+    pub merge_tolerance: f64,
+    /// The blocks, as (first, last) sample indices.
+    pub blocks: Vec<(usize, usize)>,
+    /// How far they take the tip from the planned samples, per move, mm.
+    pub deviation: Vec<f64>,
+}
+
+/// [`ProgramPlan::merged_blocks`] lowers the merge tolerance at most this many times.
+pub const MERGE_ROUNDS: usize = 4;
+
 /// A whole program as joint motion.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProgramPlan {
@@ -203,6 +217,122 @@ impl ProgramPlan {
     #[must_use]
     pub fn within_tolerance(&self) -> bool {
         self.moves.iter().all(PlannedMove::within_tolerance)
+    }
+
+    /// The blocks of the joint program `settings` asks for, with the merge tolerance lowered
+    /// where needed (at most [`MERGE_ROUNDS`] times, in proportion to what each move has left
+    /// of its tolerance) so that every move keeps its tip tolerance as written: the plan's
+    /// deviation and the blocks' ([`ProgramPlan::block_deviation`]) add up to within it. A
+    /// move already outside its tolerance asks nothing of the merge.
+    ///
+    /// # Errors
+    /// As [`ProgramPlan::block_deviation`].
+    ///
+    /// ```
+    /// use trimule::cam::{CamJob, auto_placement};
+    /// use trimule::formats::{ProgramSettings, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
+    /// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
+    /// let frame = auto_placement(&robot, &program);
+    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
+    /// let loose = ProgramSettings { merge_tolerance: 0.05, ..ProgramSettings::default() };
+    /// let merged = plan.merged_blocks(&robot, &loose).unwrap();
+    /// assert!(merged.merge_tolerance < 0.05);
+    /// let m = &plan.moves[0];
+    /// assert!(m.max_deviation_mm + merged.deviation[0] <= m.tolerance.tip_mm);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn merged_blocks<R: Robot>(
+        &self,
+        robot: &R,
+        settings: &ProgramSettings,
+    ) -> Result<MergedBlocks, CamError> {
+        let mut merge_tolerance = settings.merge_tolerance;
+        let mut round = 0;
+        loop {
+            let settings = ProgramSettings { merge_tolerance, ..settings.clone() };
+            let blocks = program_blocks(&self.samples, &settings);
+            let deviation = self.block_deviation(robot, &blocks)?;
+            // The share of each move's remaining tolerance its blocks take.
+            let worst = self
+                .moves
+                .iter()
+                .zip(&deviation)
+                .filter(|(m, _)| m.within_tolerance())
+                .map(|(m, &d)| d / (m.tolerance.tip_mm - m.max_deviation_mm))
+                .fold(0.0, f64::max);
+            if worst <= 1.0 || round == MERGE_ROUNDS || merge_tolerance == 0.0 {
+                return Ok(MergedBlocks { merge_tolerance, blocks, deviation });
+            }
+            // The blocks' deviation grows with the merge tolerance about linearly.
+            merge_tolerance *= 0.9 / worst;
+            round += 1;
+        }
+    }
+
+    /// How far, per move, a joint program that runs the samples as `blocks` (index ranges
+    /// whose joints it moves linearly in time, [`crate::formats::program_blocks`]) takes the
+    /// tip from the planned samples, mm: forward kinematics of the block's joints against the
+    /// sample's at every sample a block passes over. The program's joints differ from the
+    /// samples' own linear interpolation piecewise linearly in time, so the largest joint
+    /// difference is at a sample; the program keeps a move's tolerance when this and the
+    /// move's `max_deviation_mm` add up to within it (the triangle inequality).
+    ///
+    /// # Errors
+    /// [`CamError::Motion`] where forward kinematics fails (a block's joints the robot cannot
+    /// take).
+    ///
+    /// ```
+    /// use trimule::cam::{CamJob, auto_placement};
+    /// use trimule::formats::{ProgramSettings, program_blocks, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
+    /// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
+    /// let frame = auto_placement(&robot, &program);
+    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
+    /// let each = |tolerance| {
+    ///     let blocks = program_blocks(&plan.samples, &ProgramSettings { merge_tolerance: tolerance, ..ProgramSettings::default() });
+    ///     plan.block_deviation(&robot, &blocks).unwrap()[0]
+    /// };
+    /// assert_eq!(each(0.0), 0.0); // one block per sample
+    /// assert!(each(0.03) > each(0.01) && each(0.01) > 0.0); // wider blocks, farther off
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn block_deviation<R: Robot>(
+        &self,
+        robot: &R,
+        blocks: &[(usize, usize)],
+    ) -> Result<Vec<f64>, CamError> {
+        let mut worst = vec![0.0f64; self.moves.len()];
+        let (mut on_samples, mut on_blocks) = (robot.home(), robot.home());
+        let mut m = 0;
+        for &(first, last) in blocks {
+            let ((t0, a), (t1, b)) = (self.samples[first], self.samples[last]);
+            let (a, b) = (a.to_array(), b.to_array());
+            for &(t, joints) in &self.samples[first + 1..last] {
+                while m < self.moves.len() && self.moves[m].end_t < t {
+                    m += 1;
+                }
+                // Rapids between the moves are not cut: no tolerance there.
+                let Some(cutting) = self.moves.get(m).filter(|mv| t >= mv.start_t) else {
+                    continue;
+                };
+                let alpha = (t - t0) / (t1 - t0);
+                let line =
+                    Joints::from_array(std::array::from_fn(|j| a[j] + alpha * (b[j] - a[j])));
+                let fk = |q: &Joints, seed: &R::Passive| {
+                    robot.forward(q, seed).map_err(|source| CamError::Motion {
+                        first_line: cutting.first_line,
+                        last_line: cutting.last_line,
+                        source: MotionError::Kinematics { t, source },
+                    })
+                };
+                let sample = fk(&joints, &on_samples)?;
+                let run = fk(&line, &on_blocks)?;
+                (on_samples, on_blocks) = (sample.passive, run.passive);
+                worst[m] = worst[m].max((sample.pose.tip() - run.pose.tip()).norm());
+            }
+        }
+        Ok(worst)
     }
 }
 

@@ -145,6 +145,29 @@ pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings
     out
 }
 
+/// The blocks [`write_joint_program`] writes for `samples`, as (first, last) sample indices:
+/// each block runs the joints linearly in time from its first sample to its last, so the
+/// samples between are where the program may leave the trajectory (by up to
+/// `settings.merge_tolerance` per joint).
+///
+/// ```
+/// use trimule::formats::{ProgramSettings, program_blocks};
+/// use trimule::robot::Joints;
+/// let j = |q1| Joints { q1, q2: 690.5, q3: 690.5, theta4: 0.0, theta5: -0.1 };
+/// let samples = [(0.0, j(700.0)), (0.01, j(700.5)), (0.02, j(701.0)), (0.03, j(701.0))];
+/// assert_eq!(program_blocks(&samples, &ProgramSettings::default()), [(0, 2), (2, 3)]);
+/// ```
+#[must_use]
+pub fn program_blocks(
+    samples: &[(f64, Joints)],
+    settings: &ProgramSettings,
+) -> Vec<(usize, usize)> {
+    let (ld, ad) = (settings.leg_decimals, settings.angle_decimals);
+    let values: Vec<[f64; 5]> = samples.iter().map(|(_, j)| rounded(j, ld, ad)).collect();
+    let times: Vec<f64> = samples.iter().map(|(t, _)| *t).collect();
+    blocks(&times, &values, settings.merge_tolerance)
+}
+
 /// A sample's values as the program writes them: legs (mm) and wrist (degrees) rounded to
 /// their decimals, so that merging and the standstill test see what the controller reads.
 fn rounded(j: &Joints, leg_decimals: usize, angle_decimals: usize) -> [f64; 5] {

@@ -47,9 +47,12 @@ impl Default for ReproductionSettings {
 impl ReproductionSettings {
     /// The feed schedule's settings: the trapezoid's feed and acceleration as its bounds.
     ///
+    /// The schedule is checked at the control period its motion is sampled at: a motion written
+    /// every 1 ms must keep the limits at 1 ms too.
+    ///
     /// ```
     /// let s = trimule::paper::ReproductionSettings::default().schedule();
-    /// assert_eq!((s.feed, s.path_accel), (20.0, 200.0));
+    /// assert_eq!((s.feed, s.path_accel, s.check_period), (20.0, 200.0, Some(0.01)));
     /// ```
     #[must_use]
     pub fn schedule(&self) -> ScheduleSettings {
@@ -57,6 +60,7 @@ impl ReproductionSettings {
             feed: self.feed,
             path_accel: self.accel,
             limit_fraction: self.limit_fraction,
+            check_period: Some(self.periods.control),
             ..ScheduleSettings::default()
         }
     }
