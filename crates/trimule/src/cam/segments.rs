@@ -6,7 +6,10 @@ use nalgebra::{Vector3, Vector4};
 
 use crate::cam::{CamError, CamSettings};
 use crate::formats::{ClProgram, Move, Nurbs};
-use crate::path::{Fit, FitTolerance, PathError, Piece, ProgrammedPath, ToolPath, fit_programmed};
+use crate::path::{
+    Fit, FitTolerance, PathError, Piece, ProgrammedPath, ToolPath, fit_programmed,
+    fit_programmed_path,
+};
 use crate::robot::{Pose, WorkpieceFrame, cone_angle};
 
 /// A stretch of a cutting move that one spline can interpolate: consecutive CAM points with
@@ -115,19 +118,26 @@ impl PathSegment {
     /// ```
     pub fn fit(&self) -> Result<Option<Fit>, CamError> {
         let Some(programmed) = self.programmed()? else { return Ok(None) };
-        let target = FitTolerance {
-            tip_mm: self.tolerance.tip_mm * FIT_SHARE,
-            axis_rad: self.tolerance.axis_rad * FIT_SHARE,
-        };
-        fit_programmed(&programmed, &target).map(Some).map_err(|e| self.path_error(e))
+        fit_programmed(&programmed, &self.fit_target()).map(Some).map_err(|e| self.path_error(e))
     }
 
-    /// The path of [`PathSegment::fit`].
+    /// The path of [`PathSegment::fit`], its deviation not measured.
     ///
     /// # Errors
     /// As [`PathSegment::fit`].
     pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
-        Ok(self.fit()?.map(|fit| fit.path))
+        let Some(programmed) = self.programmed()? else { return Ok(None) };
+        fit_programmed_path(programmed, &self.fit_target())
+            .map(Some)
+            .map_err(|e| self.path_error(e))
+    }
+
+    /// The fit's tolerance: [`FIT_SHARE`] of the segment's.
+    fn fit_target(&self) -> FitTolerance {
+        FitTolerance {
+            tip_mm: self.tolerance.tip_mm * FIT_SHARE,
+            axis_rad: self.tolerance.axis_rad * FIT_SHARE,
+        }
     }
 
     /// `m` for a path of this segment (Eq. 28): by its knot spans and its programmed length.

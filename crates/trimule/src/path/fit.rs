@@ -1,8 +1,13 @@
 //! The spline as a model of the programmed path: its deviation from it (the fit deviation),
 //! and a fit refined by points inserted on the programmed pieces until it holds a tolerance.
 
-use crate::path::{PATH_DEGREE, PathError, ProgrammedPath, ToolPath};
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+
+use crate::path::{PATH_DEGREE, PathError, Piece, ProgrammedPath, ToolPath};
 use crate::robot::{Pose, cone_angle};
+use crate::spline::BSpline;
 
 /// How far a spline may stray from the programmed path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,6 +92,44 @@ pub fn fit_programmed(
     programmed: &ProgrammedPath,
     tolerance: &FitTolerance,
 ) -> Result<Fit, PathError> {
+    let rounds = fit_rounds(&Arc::new(programmed.clone()), tolerance, true)?;
+    Ok(Fit {
+        path: rounds.path,
+        deviation: rounds.deviation.unwrap_or_default(),
+        within_tolerance: rounds.within,
+        points_added: rounds.points_added,
+    })
+}
+
+/// The path of [`fit_programmed`], without measuring its deviation: an interval whose
+/// splines' control polygons lie within the tolerance ([`HullBound`]) is within it at every
+/// sample too, so only the others are sampled. The same splines, points and rounds.
+///
+/// # Errors
+/// As [`fit_programmed`].
+pub(crate) fn fit_programmed_path(
+    programmed: ProgrammedPath,
+    tolerance: &FitTolerance,
+) -> Result<ToolPath, PathError> {
+    Ok(fit_rounds(&Arc::new(programmed), tolerance, false)?.path)
+}
+
+/// What the rounds of a fit ended with.
+struct Rounds {
+    path: ToolPath,
+    /// The deviation measured, when it was.
+    deviation: Option<FitDeviation>,
+    within: bool,
+    points_added: usize,
+}
+
+/// The rounds of [`fit_programmed`]; `measure` says whether to measure every interval's
+/// deviation or only to tell which intervals leave the tolerance.
+fn fit_rounds(
+    programmed: &Arc<ProgrammedPath>,
+    tolerance: &FitTolerance,
+    measure: bool,
+) -> Result<Rounds, PathError> {
     let pieces = programmed.pieces();
     // Interpolation points as (piece, t); every piece end is one.
     let mut points: Vec<(usize, f64)> = (0..pieces.len()).map(|k| (k, 0.0)).collect();
@@ -95,15 +138,22 @@ pub fn fit_programmed(
     let mut round = 0;
     loop {
         let path = fit_points(programmed, &points)?;
-        let intervals = interval_deviations(&path)?;
-        let deviation = intervals.iter().copied().fold(FitDeviation::default(), FitDeviation::max);
-        let within = deviation.within(tolerance);
+        let (bad, deviation) = if measure {
+            let intervals = interval_deviations(&path)?;
+            let deviation =
+                intervals.iter().copied().fold(FitDeviation::default(), FitDeviation::max);
+            (intervals.iter().map(|d| !d.within(tolerance)).collect(), Some(deviation))
+        } else {
+            (intervals_outside(&path, tolerance)?, None)
+        };
+        // Interval deviations are never NaN (`f64::max` passes over one), so the largest is
+        // within the tolerance exactly when every interval is.
+        let within = !bad.contains(&true);
         let points_added = points.len() - pieces.len() - 1;
         if within || round == MAX_ROUNDS {
-            return Ok(Fit { path, deviation, within_tolerance: within, points_added });
+            return Ok(Rounds { path, deviation, within, points_added });
         }
         round += 1;
-        let bad: Vec<bool> = intervals.iter().map(|d| !d.within(tolerance)).collect();
         let mut refined = Vec::with_capacity(points.len() * 2);
         for (j, pair) in points.windows(2).enumerate() {
             refined.push(pair[0]);
@@ -118,57 +168,189 @@ pub fn fit_programmed(
         }
         refined.push(*points.last().expect("two points at least"));
         if refined.len() > cap {
-            return Ok(Fit { path, deviation, within_tolerance: false, points_added });
+            return Ok(Rounds { path, deviation, within: false, points_added });
         }
         points = refined;
     }
 }
 
 /// The spline through `points` (piece, t) of `programmed`.
-fn fit_points(programmed: &ProgrammedPath, points: &[(usize, f64)]) -> Result<ToolPath, PathError> {
+fn fit_points(
+    programmed: &Arc<ProgrammedPath>,
+    points: &[(usize, f64)],
+) -> Result<ToolPath, PathError> {
     let pieces = programmed.pieces();
     let poses: Vec<Pose> = points.iter().map(|&(k, t)| pieces[k].pose_at(t)).collect();
     let degree = PATH_DEGREE.min(poses.len() - 1);
-    let path = ToolPath::interpolate_with_degree(&poses, degree)?;
-    let point_params: Vec<f64> = points
-        .iter()
-        .zip(path.params())
-        .filter(|((_, t), _)| *t == 0.0)
-        .map(|(_, &u)| u)
-        .chain(path.params().last().copied())
-        .collect();
-    path.with_programmed(programmed.clone(), point_params)
+    ToolPath::interpolate_modelling(&poses, degree, programmed, |params| {
+        points
+            .iter()
+            .zip(params)
+            .filter(|((_, t), _)| *t == 0.0)
+            .map(|(_, &u)| u)
+            .chain(params.last().copied())
+            .collect()
+    })
 }
 
 /// The deviation of `path` from its programmed path between each pair of its interpolation
 /// points: the tip's distance from the programmed pieces around, and the angle between its
 /// axis and the programmed axis at the nearest point.
 fn interval_deviations(path: &ToolPath) -> Result<Vec<FitDeviation>, PathError> {
-    let params = path.params();
+    path.params().windows(2).map(|w| interval_deviation(path, w[0], w[1])).collect()
+}
+
+/// [`interval_deviations`] of the interval from `a` to `b`.
+fn interval_deviation(path: &ToolPath, a: f64, b: f64) -> Result<FitDeviation, PathError> {
     let pieces = path.programmed().pieces();
-    params
+    let k = path.piece_at(0.5 * (a + b));
+    let chord = (path.tip_at(b) - path.tip_at(a)).norm();
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let n = ((chord / SAMPLE_SPACING_MM).ceil() as usize).clamp(MIN_SAMPLES, MAX_SAMPLES);
+    let mut worst = FitDeviation::default();
+    for i in 1..n {
+        #[allow(clippy::cast_precision_loss)]
+        let u = a + (b - a) * i as f64 / n as f64;
+        let pose = path.pose_at(u)?;
+        let near = path.programmed().nearest(&pose.tip(), k.saturating_sub(1)..k + 2);
+        let axis = pieces[near.piece].axis_at(near.t);
+        worst = worst
+            .max(FitDeviation { tip_mm: near.distance, axis_rad: cone_angle(&pose.axis(), &axis) });
+    }
+    Ok(worst)
+}
+
+/// Whether each interval of `path` (between two interpolation points) leaves `tolerance`, as
+/// [`interval_deviations`] would say: by [`HullBound`] where it holds, else by the samples.
+fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bool>, PathError> {
+    let bound = HullBound::new(path);
+    path.params()
         .windows(2)
         .map(|w| {
-            let (a, b) = (w[0], w[1]);
-            let k = path.piece_at(0.5 * (a + b));
-            let chord = (path.tip_at(b) - path.tip_at(a)).norm();
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let n = ((chord / SAMPLE_SPACING_MM).ceil() as usize).clamp(MIN_SAMPLES, MAX_SAMPLES);
-            let mut worst = FitDeviation::default();
-            for i in 1..n {
-                #[allow(clippy::cast_precision_loss)]
-                let u = a + (b - a) * i as f64 / n as f64;
-                let pose = path.pose_at(u)?;
-                let near = path.programmed().nearest(&pose.tip(), k.saturating_sub(1)..k + 2);
-                let axis = pieces[near.piece].axis_at(near.t);
-                worst = worst.max(FitDeviation {
-                    tip_mm: near.distance,
-                    axis_rad: cone_angle(&pose.axis(), &axis),
-                });
+            if let Some(bound) = &bound
+                && bound.within(w[0], w[1], tolerance)
+            {
+                return Ok(false);
             }
-            Ok(worst)
+            Ok(!interval_deviation(path, w[0], w[1])?.within(tolerance))
         })
         .collect()
+}
+
+/// A bound of a cubic path's deviation from straight programmed pieces over an interval, by
+/// the Bezier control points of its splines there (the curve lies in their convex hull):
+///
+/// - the tip: the sample's distance from the nearest piece is at most its distance from the
+///   interval's own piece `k`, a line, and the distance from a segment is convex, so at most
+///   the largest distance `d` of the tip's Bezier points from it;
+/// - the axis: `w(u)` lies within `asin r` of an axis when every Bezier point of the axis
+///   spline lies within `r < 1` of it. The programmed axis at the nearest point lies on the
+///   slerp arc of piece `k`, whose farthest point from `w` is an end (the arcs here are short),
+///   or on a neighbouring line meeting piece `k` at no sharp turn: then the nearest point lies
+///   within `2 d` of piece `k`'s end, so within `2 d / L` of that piece's start (`L` its
+///   length), and its axis within `2 d / L` of that piece's turn of the shared end axis.
+///
+/// With margins for rounding far above it (1e-9 mm, 1e-12 rad), an interval within the bound
+/// is within the tolerance at every sample of [`interval_deviations`]. Cubic paths only.
+struct HullBound<'a> {
+    path: &'a ToolPath,
+    /// The derivatives of the tip and axis splines.
+    tip_rate: BSpline,
+    axis_rate: BSpline,
+}
+
+/// The bound's margins for rounding: mm, rad.
+const HULL_MARGIN_MM: f64 = 1e-9;
+const HULL_MARGIN_RAD: f64 = 1e-12;
+
+/// Axes farther apart than this (Bezier points from an end axis, a piece's turn) are left to
+/// the samples: the bound's arcs must be short.
+const HULL_MAX_ANGLE: f64 = 0.5;
+
+impl<'a> HullBound<'a> {
+    fn new(path: &'a ToolPath) -> Option<Self> {
+        if path.tip_spline().degree() != PATH_DEGREE {
+            return None;
+        }
+        Some(Self {
+            path,
+            tip_rate: path.tip_spline().derivative().ok()?,
+            axis_rate: path.axis_spline().derivative().ok()?,
+        })
+    }
+
+    /// Whether the interval from `a` to `b` is within `tolerance` by the bound.
+    fn within(&self, a: f64, b: f64, tolerance: &FitTolerance) -> bool {
+        let pieces = self.path.programmed().pieces();
+        let k = self.path.piece_at(0.5 * (a + b));
+        let Piece::Line { start, end } = pieces[k] else { return false };
+        let (tip, axis) = (self.path.tip_spline(), self.path.axis_spline());
+        let (knots, last) = (tip.knots(), tip.control_points().len() - 1);
+        // The Bezier points of each polynomial piece of the splines between a and b.
+        let (mut d, mut r_start, mut r_end) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let mut s0 = a;
+        while s0 < b {
+            let span = tip.find_span(s0);
+            let s1 = if span < last { knots[span + 1].min(b) } else { b };
+            if !(s1 > s0) {
+                return false;
+            }
+            let h = (s1 - s0) / 3.0;
+            // Both ends on the polynomial of s0's span: the left limit at a knot s1.
+            let at = |s: f64| {
+                let basis = tip.basis_functions(span, s);
+                let rate = self.tip_rate.basis_functions(span - 1, s);
+                (
+                    tip.combine(span, &basis),
+                    axis.combine(span, &basis),
+                    self.tip_rate.combine(span - 1, &rate) * h,
+                    self.axis_rate.combine(span - 1, &rate) * h,
+                )
+            };
+            let ((c0, w0, dc0, dw0), (c1, w1, dc1, dw1)) = (at(s0), at(s1));
+            for (c, w) in [(c0, w0), (c0 + dc0, w0 + dw0), (c1 - dc1, w1 - dw1), (c1, w1)] {
+                d = d.max(segment_distance(&c, &start.tip(), &end.tip()));
+                r_start = r_start.max((w - start.axis().into_inner()).norm());
+                r_end = r_end.max((w - end.axis().into_inner()).norm());
+            }
+            s0 = s1;
+        }
+        let turn = turn_bound(&start, &end);
+        if !(r_start < HULL_MAX_ANGLE && r_end < HULL_MAX_ANGLE && turn < HULL_MAX_ANGLE) {
+            return false;
+        }
+        let d = d + HULL_MARGIN_MM;
+        // The neighbours' share: how far along them the nearest point can lie, as an angle.
+        let mut neighbours = 0.0_f64;
+        let direction = end.tip() - start.tip();
+        for (j, shared) in [(k.wrapping_sub(1), start), (k + 1, end)] {
+            let Some(&piece) = pieces.get(j) else { continue };
+            let Piece::Line { start: s, end: e } = piece else { return false };
+            let joint = if j < k { e } else { s };
+            let along = (e.tip() - s.tip()).dot(&direction);
+            let length = (e.tip() - s.tip()).norm();
+            if joint != shared || !(along >= 0.0) || !(length > 0.0) {
+                return false;
+            }
+            neighbours = neighbours.max(turn_bound(&s, &e) * 2.0 * d / length);
+        }
+        let axis_bound = r_start.max(r_end).asin() + neighbours + HULL_MARGIN_RAD;
+        d * (1.0 + 1e-9) <= tolerance.tip_mm && axis_bound <= tolerance.axis_rad
+    }
+}
+
+/// At least the angle between the axes of `a` and `b`, rad, when they are at most
+/// [`HULL_MAX_ANGLE`] apart: `2 asin(c / 2) <= c pi / 3` for a chord `c <= 1` between unit
+/// vectors.
+fn turn_bound(a: &Pose, b: &Pose) -> f64 {
+    (a.axis().into_inner() - b.axis().into_inner()).norm() * 1.05
+}
+
+/// The distance of `p` from the segment from `a` to `b`, mm.
+fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let d = b - a;
+    let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+    (a + d * t - p).norm()
 }
 
 impl ToolPath {

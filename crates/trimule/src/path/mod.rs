@@ -20,6 +20,7 @@ pub use correction::{
 };
 pub use domain::{KnotSpan, SingularDomain, covering_knot_span, singular_domains};
 pub use error::PathError;
+pub(crate) use fit::fit_programmed_path;
 pub use fit::{Fit, FitDeviation, FitTolerance, fit_programmed};
 pub use programmed::{Nearest, Piece, ProgrammedPath};
 pub use toolpath::{PATH_DEGREE, PathSample, ToolPath};

@@ -31,12 +31,46 @@ pub struct ToolPath {
 /// The programmed path and the parameters `u` of its pieces' ends.
 #[derive(Debug, PartialEq)]
 struct Programmed {
-    path: ProgrammedPath,
+    /// Shared by the rounds of a fit, which model one programmed path with new splines.
+    path: Arc<ProgrammedPath>,
     point_params: Vec<f64>,
 }
 
 /// The path's degree, as in the paper (G2 continuity).
 pub const PATH_DEGREE: usize = 3;
+
+impl Programmed {
+    /// `path` modelled by a spline on `tip`'s domain, piece `k` from `u = point_params[k]` to
+    /// the next.
+    fn new(
+        tip: &BSpline,
+        path: Arc<ProgrammedPath>,
+        point_params: Vec<f64>,
+    ) -> Result<Self, PathError> {
+        let increasing = point_params.windows(2).all(|w| w[0] < w[1]);
+        let ends = point_params.first() == Some(&tip.domain().0)
+            && point_params.last() == Some(&tip.domain().1);
+        if point_params.len() != path.pieces().len() + 1 || !increasing || !ends {
+            return Err(PathError::InvalidSettings {
+                reason: format!(
+                    "{} piece parameters for {} programmed pieces: one more, increasing over the \
+                     path's domain, expected",
+                    point_params.len(),
+                    path.pieces().len()
+                ),
+            });
+        }
+        Ok(Self { path, point_params })
+    }
+}
+
+/// The centripetal parameters of `poses` and the tip and axis splines through them.
+fn splines(poses: &[Pose], degree: usize) -> Result<(Vec<f64>, BSpline, BSpline), PathError> {
+    let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
+    let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
+    let fit = Interpolation::centripetal(&tips, degree)?;
+    Ok((fit.params().to_vec(), fit.fit(&tips)?, fit.fit(&axes)?))
+}
 
 /// One sample of a path: parameter, pose, singular axis `n` (Eq. 22), `eps` (Eq. 29), `mu`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,15 +125,29 @@ impl ToolPath {
     /// # Ok::<(), trimule::path::PathError>(())
     /// ```
     pub fn interpolate_with_degree(poses: &[Pose], degree: usize) -> Result<Self, PathError> {
-        let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
-        let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
-        let fit = Interpolation::centripetal(&tips, degree)?;
-        let params = fit.params().to_vec();
+        let (params, tip, axis) = splines(poses, degree)?;
         let programmed = Arc::new(Programmed {
-            path: ProgrammedPath::polyline(poses)?,
+            path: Arc::new(ProgrammedPath::polyline(poses)?),
             point_params: params.clone(),
         });
-        Ok(Self { tip: fit.fit(&tips)?, axis: fit.fit(&axes)?, params, programmed })
+        Ok(Self { tip, axis, params, programmed })
+    }
+
+    /// The splines of [`ToolPath::interpolate_with_degree`] as a model of `programmed`, whose
+    /// piece `k` runs from `u = point_params(params)[k]` to the next: a fit's round, without
+    /// the straight lines through `poses` that [`ToolPath::with_programmed`] would replace.
+    ///
+    /// # Errors
+    /// As [`ToolPath::interpolate_with_degree`] and [`ToolPath::with_programmed`].
+    pub(crate) fn interpolate_modelling(
+        poses: &[Pose],
+        degree: usize,
+        programmed: &Arc<ProgrammedPath>,
+        point_params: impl FnOnce(&[f64]) -> Vec<f64>,
+    ) -> Result<Self, PathError> {
+        let (params, tip, axis) = splines(poses, degree)?;
+        let model = Programmed::new(&tip, Arc::clone(programmed), point_params(&params))?;
+        Ok(Self { tip, axis, params, programmed: Arc::new(model) })
     }
 
     /// The same splines as a model of another programmed path, whose piece `k` runs from
@@ -127,20 +175,8 @@ impl ToolPath {
         programmed: ProgrammedPath,
         point_params: Vec<f64>,
     ) -> Result<Self, PathError> {
-        let increasing = point_params.windows(2).all(|w| w[0] < w[1]);
-        let ends = point_params.first() == Some(&self.tip.domain().0)
-            && point_params.last() == Some(&self.tip.domain().1);
-        if point_params.len() != programmed.pieces().len() + 1 || !increasing || !ends {
-            return Err(PathError::InvalidSettings {
-                reason: format!(
-                    "{} piece parameters for {} programmed pieces: one more, increasing over the \
-                     path's domain, expected",
-                    point_params.len(),
-                    programmed.pieces().len()
-                ),
-            });
-        }
-        Ok(Self { programmed: Arc::new(Programmed { path: programmed, point_params }), ..self })
+        let model = Programmed::new(&self.tip, Arc::new(programmed), point_params)?;
+        Ok(Self { programmed: Arc::new(model), ..self })
     }
 
     /// The programmed path this path models.

@@ -259,3 +259,52 @@ fn read_clsf_of_a_long_file_is_the_whole_parse() {
     let again = parse_clsf(&a).unwrap().program(&options).unwrap();
     assert_read_back("long", &with_axes(&program, &axes), &again);
 }
+
+/// `fix` and the check of what it wrote take each stretch's path from
+/// [`PathSegment::tool_path`], which decides by a bound of the splines' control polygons
+/// which intervals need no samples: the same path as the measured fit at every tolerance,
+/// from far below the deviations the fixtures' and a dense raster's splines have (where
+/// points are inserted) to far above them.
+#[test]
+fn the_path_fix_fits_is_the_measured_fit_at_every_tolerance() {
+    let robot = TriMule::default();
+    let mut programs: Vec<(String, ClProgram)> = fixtures(false)
+        .into_iter()
+        .filter_map(|(name, bytes)| {
+            let program = parse_clsf(&bytes).ok()?.program(&ProgramOptions::default()).ok()?;
+            Some((name, program))
+        })
+        .collect();
+    // A dense raster like the benchmark's: 0.05 mm apart on a wavy surface, the axis leaning
+    // with it and turning fast in the middle.
+    let mut text = String::from("x,y,z,i,j,k\n");
+    for k in 0..400 {
+        let x = 0.05 * f64::from(k);
+        let (z, lean) = (2.0 * (x / 3.0).sin(), 0.1 * (x / 2.0).cos() + 0.3 * (x / 0.4).sin());
+        text += &format!("{x:.4},0,{z:.4},{lean:.7},0.05,1\n");
+    }
+    programs.push(("raster".into(), read_cl_csv(text.as_bytes()).unwrap()));
+    let (mut compared, mut refined) = (0, 0);
+    for (name, program) in &programs {
+        let frame = auto_placement(&robot, program);
+        let Ok(segments) = trimule::cam::path_segments(program, &frame, &CamSettings::default())
+        else {
+            continue;
+        };
+        for mut segment in segments {
+            for tip_mm in [1e-6, 1e-4, 5e-3, 1.0] {
+                for axis_rad in [1e-5, 5e-4, 1e-2] {
+                    segment.tolerance = trimule::path::FitTolerance { tip_mm, axis_rad };
+                    let (fit, path) = (segment.fit(), segment.tool_path());
+                    let lines = segment.first_line;
+                    assert_eq!(fit.is_ok(), path.is_ok(), "{name}: lines {lines}");
+                    let (Ok(Some(fit)), Ok(path)) = (fit, path) else { continue };
+                    assert_eq!(Some(&fit.path), path.as_ref(), "{name}: lines {lines}");
+                    compared += 1;
+                    refined += usize::from(fit.points_added > 0);
+                }
+            }
+        }
+    }
+    assert!(compared > 500 && refined > 100, "{compared} fits, {refined} refined");
+}
