@@ -47,77 +47,125 @@ pub fn estimate_work(
     settings: &CamSettings,
     timed: bool,
 ) -> Result<WorkEstimate, CamError> {
-    let mut estimate = WorkEstimate { path_samples: 0.0, control_samples: 0.0 };
-    // The stretch asking the most of each kind, with its count.
-    let mut largest_path: Option<(usize, f64)> = None;
-    let mut largest_time: Option<(usize, f64)> = None;
-    for (k, segment) in segments.iter().enumerate() {
+    let mut tally = WorkTally::new(timed);
+    for segment in segments {
+        tally.add(program, segment, settings);
+    }
+    tally.finish(program, settings, |k| Ok(std::borrow::Cow::Borrowed(&segments[k])))
+}
+
+/// [`estimate_work`] fed one segment at a time, so that a job can form its segments where it
+/// works on them and drop them after.
+pub(crate) struct WorkTally {
+    timed: bool,
+    estimate: WorkEstimate,
+    /// Segments added.
+    count: usize,
+    /// The stretch asking the most of each kind, by its index, with its count.
+    largest_path: Option<(usize, f64)>,
+    largest_time: Option<(usize, f64)>,
+}
+
+impl WorkTally {
+    pub(crate) fn new(timed: bool) -> Self {
+        Self {
+            timed,
+            estimate: WorkEstimate { path_samples: 0.0, control_samples: 0.0 },
+            count: 0,
+            largest_path: None,
+            largest_time: None,
+        }
+    }
+
+    /// Segments added so far.
+    pub(crate) fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Adds the next segment.
+    pub(crate) fn add(
+        &mut self,
+        program: &ClProgram,
+        segment: &PathSegment,
+        settings: &CamSettings,
+    ) {
+        let k = self.count;
+        self.count += 1;
         if segment.poses.len() < 2 {
-            continue;
+            return;
         }
         let length = chords(segment).sum::<f64>();
         let m = settings.samples_estimate(segment.poses.len() - 1, length);
-        estimate.path_samples += m;
-        if largest_path.is_none_or(|(_, n)| m > n) {
-            largest_path = Some((k, m));
+        self.estimate.path_samples += m;
+        if self.largest_path.is_none_or(|(_, n)| m > n) {
+            self.largest_path = Some((k, m));
         }
-        if timed {
+        if self.timed {
             let feeds = segment.feeds(program, settings.default_feed);
             let n =
                 duration(segment, length, &feeds, settings.path_accel) / settings.periods.control;
-            estimate.control_samples += n;
-            if largest_time.is_none_or(|(_, most)| n > most) {
-                largest_time = Some((k, n));
+            self.estimate.control_samples += n;
+            if self.largest_time.is_none_or(|(_, most)| n > most) {
+                self.largest_time = Some((k, n));
             }
         }
     }
-    #[allow(clippy::cast_precision_loss)]
-    let cap = settings.max_samples as f64;
-    if let Some((k, m)) = largest_path.filter(|_| !(estimate.path_samples <= cap)) {
-        let segment = &segments[k];
-        let (far, chord) = largest(chords(segment));
-        let line = program.points[segment.points[far + 1]].line;
-        return Err(too_much(
-            segment,
-            "path samples",
-            estimate.path_samples,
-            settings.max_samples,
-            format!(
-                "{} mm of path (the point of line {line} lies {} mm from the point before) asks for {} path samples",
-                Sig(chords(segment).sum::<f64>()),
-                Sig(chord),
-                Sig(m)
-            ),
-        ));
+
+    /// The estimate of the segments added, checked against the cap; `segment(k)` gives the
+    /// `k`-th segment added again, to name it.
+    pub(crate) fn finish<'s>(
+        self,
+        program: &ClProgram,
+        settings: &CamSettings,
+        segment: impl Fn(usize) -> Result<std::borrow::Cow<'s, PathSegment>, CamError>,
+    ) -> Result<WorkEstimate, CamError> {
+        let estimate = self.estimate;
+        #[allow(clippy::cast_precision_loss)]
+        let cap = settings.max_samples as f64;
+        if let Some((k, m)) = self.largest_path.filter(|_| !(estimate.path_samples <= cap)) {
+            let segment = segment(k)?;
+            let (far, chord) = largest(chords(&segment));
+            let line = program.points[segment.points[far + 1]].line;
+            return Err(too_much(
+                &segment,
+                "path samples",
+                estimate.path_samples,
+                settings.max_samples,
+                format!(
+                    "{} mm of path (the point of line {line} lies {} mm from the point before) asks for {} path samples",
+                    Sig(chords(&segment).sum::<f64>()),
+                    Sig(chord),
+                    Sig(m)
+                ),
+            ));
+        }
+        if let Some((k, n)) = self.largest_time.filter(|_| !(estimate.control_samples <= cap)) {
+            let segment = segment(k)?;
+            let feeds = segment.feeds(program, settings.default_feed);
+            // The span that takes longest names the feed to blame.
+            let (slow, _) = largest(chords(&segment).zip(&feeds.spans).map(|(c, f)| c / f));
+            let feed = feeds.spans[slow];
+            let line = program.points[segment.points[slow + 1]].line;
+            return Err(too_much(
+                &segment,
+                "control samples",
+                estimate.control_samples,
+                settings.max_samples,
+                format!(
+                    "{} mm, the span to line {line} at a feed of {} mm/s ({} mm/min), take {} s, {} control samples at {} s",
+                    Sig(chords(&segment).sum::<f64>()),
+                    Sig(feed),
+                    Sig(feed * 60.0),
+                    Sig(n * settings.periods.control),
+                    Sig(n),
+                    Sig(settings.periods.control)
+                ),
+            ));
+        }
+        Ok(estimate)
     }
-    if let Some((k, n)) = largest_time.filter(|_| !(estimate.control_samples <= cap)) {
-        let segment = &segments[k];
-        let feeds = segment.feeds(program, settings.default_feed);
-        // The span that takes longest names the feed to blame.
-        let (slow, _) = largest(chords(segment).zip(&feeds.spans).map(|(c, f)| c / f));
-        let feed = feeds.spans[slow];
-        let line = program.points[segment.points[slow + 1]].line;
-        return Err(too_much(
-            segment,
-            "control samples",
-            estimate.control_samples,
-            settings.max_samples,
-            format!(
-                "{} mm, the span to line {line} at a feed of {} mm/s ({} mm/min), take {} s, {} control samples at {} s",
-                Sig(chords(segment).sum::<f64>()),
-                Sig(feed),
-                Sig(feed * 60.0),
-                Sig(n * settings.periods.control),
-                Sig(n),
-                Sig(settings.periods.control)
-            ),
-        ));
-    }
-    Ok(estimate)
 }
 
-/// The index and value of the largest item, a NaN counting as the largest (it names the
-/// corrupted number to blame).
 fn largest(items: impl Iterator<Item = f64>) -> (usize, f64) {
     items
         .enumerate()

@@ -1,13 +1,14 @@
 //! `fix`: every singular domain of a program corrected, as new CAM tool axes at the points
 //! whose axes changed.
 
-use crate::cam::{CamError, CamJob, CamSettings, DomainFinding, estimate_work};
+use crate::cam::{CamError, CamJob, CamSettings, DomainFinding};
 use crate::formats::{AxisChange, ClProgram};
 use crate::path::{OutsideChange, surface_error};
 use crate::robot::{Robot, WorkpieceFrame, cone_angle};
 
+use super::budget::WorkTally;
 use super::check::domain_finding;
-use super::segments::{PathSegment, map_segments, path_segments};
+use super::segments::{PathSegment, map_segments, move_segments};
 
 /// What `fix` changed in one stretch of a move.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,15 +57,51 @@ pub struct ProgramFix {
 
 pub(super) fn fix_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<ProgramFix, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
-    let segments = path_segments(program, frame, settings)?;
-    estimate_work(program, &segments, settings, false)?;
-    let fixes = map_segments(&segments, progress, |segment| {
-        fix_segment(robot, program, frame, settings, segment)
+    // Each move's stretches are formed where they are worked on and dropped after, so the
+    // poses and programmed pieces of the whole program are never held at once; the work is
+    // estimated from them first, a move at a time, before any is fitted.
+    let moves: Vec<(usize, usize)> = program
+        .operations
+        .iter()
+        .enumerate()
+        .flat_map(|(operation, op)| (0..op.moves.len()).map(move |m| (operation, m)))
+        .collect();
+    let stretches = |mv: (usize, usize)| move_segments(program, frame, settings, &[], mv);
+    let mut tally = WorkTally::new(false);
+    for &mv in &moves {
+        for segment in stretches(mv)? {
+            tally.add(program, &segment, settings);
+        }
+    }
+    let total = tally.count();
+    tally.finish(program, settings, |k| {
+        let segment = moves
+            .iter()
+            .map(|&mv| stretches(mv))
+            .flat_map(|r| match r {
+                Ok(segments) => segments.into_iter().map(Ok).collect::<Vec<_>>(),
+                Err(e) => vec![Err(e)],
+            })
+            .nth(k)
+            .expect("the k-th segment of the tally")?;
+        Ok(std::borrow::Cow::Owned(segment))
+    })?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let fixes = map_segments(&moves, &(), |&mv| {
+        stretches(mv)?
+            .iter()
+            .map(|segment| {
+                let fixed = fix_segment(robot, program, frame, settings, segment);
+                let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress.advance(finished, total);
+                fixed
+            })
+            .collect::<Result<Vec<_>, _>>()
     });
     let mut fix = ProgramFix::default();
     let mut changes = Vec::new();
     for result in fixes {
-        if let Some((record, found)) = result? {
+        for (record, found) in result?.into_iter().flatten() {
             fix.moves.push(record);
             changes.extend(found);
         }

@@ -243,38 +243,59 @@ pub(crate) fn path_segments_of(
 ) -> Result<Vec<PathSegment>, CamError> {
     let mut segments = Vec::new();
     for (operation, op) in program.operations.iter().enumerate() {
-        let tolerance = FitTolerance {
-            tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
-            axis_rad: settings.axis_tolerance_rad,
-        };
-        for (move_index, mv) in op.moves.iter().enumerate().filter(|(_, m)| wanted(&m.points)) {
-            let mut splitter = Splitter {
+        for (move_index, _) in op.moves.iter().enumerate().filter(|(_, m)| wanted(&m.points)) {
+            segments.extend(move_segments(
                 program,
                 frame,
                 settings,
                 axes,
-                mv,
-                segments: &mut segments,
-                current: PathSegment {
-                    operation,
-                    move_index,
-                    points: Vec::new(),
-                    poses: Vec::new(),
-                    between: Vec::new(),
-                    tolerance,
-                    first_line: 0,
-                    last_line: 0,
-                    break_reason: None,
-                },
-                isolate_next: false,
-                curve: None,
-            };
-            for index in mv.points.clone() {
-                splitter.point(index)?;
-            }
-            splitter.finish();
+                (operation, move_index),
+            )?);
         }
     }
+    Ok(segments)
+}
+
+/// The segments of [`path_segments_of`] in one move, by its operation and index.
+pub(crate) fn move_segments(
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    axes: &[(usize, Vector3<f64>)],
+    (operation, move_index): (usize, usize),
+) -> Result<Vec<PathSegment>, CamError> {
+    let op = &program.operations[operation];
+    let mv = &op.moves[move_index];
+    let tolerance = FitTolerance {
+        tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
+        axis_rad: settings.axis_tolerance_rad,
+    };
+    let mut segments = Vec::new();
+    let mut splitter = Splitter {
+        program,
+        frame,
+        settings,
+        axes,
+        mv,
+        segments: &mut segments,
+        current: PathSegment {
+            operation,
+            move_index,
+            points: Vec::new(),
+            poses: Vec::new(),
+            between: Vec::new(),
+            tolerance,
+            first_line: 0,
+            last_line: 0,
+            break_reason: None,
+        },
+        isolate_next: false,
+        curve: None,
+    };
+    for index in mv.points.clone() {
+        splitter.point(index)?;
+    }
+    splitter.finish();
     Ok(segments)
 }
 
@@ -432,14 +453,14 @@ impl PathSegment {
 
 /// `work` on every segment, on the threads of the rayon pool when the `parallel` feature is
 /// on, the results in segment order; `progress` hears of each finished segment.
-pub(crate) fn map_segments<T: Send>(
-    segments: &[PathSegment],
+pub(crate) fn map_segments<S: Sync, T: Send>(
+    segments: &[S],
     progress: &dyn crate::progress::Progress,
-    work: impl Fn(&PathSegment) -> T + Sync + Send,
+    work: impl Fn(&S) -> T + Sync + Send,
 ) -> Vec<T> {
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = segments.len();
-    let run = |segment: &PathSegment| {
+    let run = |segment: &S| {
         let result = work(segment);
         let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress.advance(finished, total);
