@@ -223,18 +223,13 @@ fn interval_deviation(path: &ToolPath, a: f64, b: f64) -> Result<FitDeviation, P
 /// Whether each interval of `path` (between two interpolation points) leaves `tolerance`, as
 /// [`interval_deviations`] would say: by [`HullBound`] where it holds, else by the samples.
 fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bool>, PathError> {
-    let bound = HullBound::new(path);
-    path.params()
-        .windows(2)
-        .map(|w| {
-            if let Some(bound) = &bound
-                && bound.within(w[0], w[1], tolerance)
-            {
-                return Ok(false);
-            }
-            Ok(!interval_deviation(path, w[0], w[1])?.within(tolerance))
-        })
-        .collect()
+    let mut bound = HullBound::new(path);
+    let mut outside = Vec::with_capacity(path.params().len());
+    for w in path.params().windows(2) {
+        let within = bound.as_mut().is_some_and(|b| b.within(w[0], w[1], tolerance));
+        outside.push(!within && !interval_deviation(path, w[0], w[1])?.within(tolerance));
+    }
+    Ok(outside)
 }
 
 /// A bound of a cubic path's deviation from straight programmed pieces over an interval, by
@@ -251,12 +246,26 @@ fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bo
 ///   length), and its axis within `2 d / L` of that piece's turn of the shared end axis.
 ///
 /// With margins for rounding far above it (1e-9 mm, 1e-12 rad), an interval within the bound
-/// is within the tolerance at every sample of [`interval_deviations`]. Cubic paths only.
+/// is within the tolerance at every sample of [`interval_deviations`]. Cubic paths with
+/// distinct knots only (so that the derivatives are continuous at the knots); the intervals
+/// are visited in increasing order.
 struct HullBound<'a> {
     path: &'a ToolPath,
     /// The derivatives of the tip and axis splines.
     tip_rate: BSpline,
     axis_rate: BSpline,
+    /// The knot span of the last breakpoint evaluated, and the breakpoint with its values.
+    span: usize,
+    last: Option<(f64, Local)>,
+}
+
+/// The tip, the axis spline and their derivatives at a parameter.
+#[derive(Clone, Copy)]
+struct Local {
+    tip: Vector3<f64>,
+    axis: Vector3<f64>,
+    tip_rate: Vector3<f64>,
+    axis_rate: Vector3<f64>,
 }
 
 /// The bound's margins for rounding: mm, rad.
@@ -269,51 +278,75 @@ const HULL_MAX_ANGLE: f64 = 0.5;
 
 impl<'a> HullBound<'a> {
     fn new(path: &'a ToolPath) -> Option<Self> {
-        if path.tip_spline().degree() != PATH_DEGREE {
+        let tip = path.tip_spline();
+        let last = tip.control_points().len() - 1;
+        let distinct = tip.knots()[PATH_DEGREE..=last + 1].windows(2).all(|w| w[0] < w[1]);
+        if tip.degree() != PATH_DEGREE || !distinct {
             return None;
         }
         Some(Self {
             path,
-            tip_rate: path.tip_spline().derivative().ok()?,
+            tip_rate: tip.derivative().ok()?,
             axis_rate: path.axis_spline().derivative().ok()?,
+            span: PATH_DEGREE,
+            last: None,
         })
     }
 
+    /// The splines at `u`, not before the last breakpoint evaluated.
+    fn at(&mut self, u: f64) -> Local {
+        if let Some((v, local)) = self.last
+            && v == u
+        {
+            return local;
+        }
+        let (tip, axis) = (self.path.tip_spline(), self.path.axis_spline());
+        let (knots, last) = (tip.knots(), tip.control_points().len() - 1);
+        while self.span < last && knots[self.span + 1] <= u {
+            self.span += 1;
+        }
+        let span = self.span;
+        let basis = tip.basis_functions(span, u);
+        let rate = self.tip_rate.basis_functions(span - 1, u);
+        let local = Local {
+            tip: tip.combine(span, &basis),
+            axis: axis.combine(span, &basis),
+            tip_rate: self.tip_rate.combine(span - 1, &rate),
+            axis_rate: self.axis_rate.combine(span - 1, &rate),
+        };
+        self.last = Some((u, local));
+        local
+    }
+
     /// Whether the interval from `a` to `b` is within `tolerance` by the bound.
-    fn within(&self, a: f64, b: f64, tolerance: &FitTolerance) -> bool {
+    fn within(&mut self, a: f64, b: f64, tolerance: &FitTolerance) -> bool {
         let pieces = self.path.programmed().pieces();
         let k = self.path.piece_at(0.5 * (a + b));
         let Piece::Line { start, end } = pieces[k] else { return false };
-        let (tip, axis) = (self.path.tip_spline(), self.path.axis_spline());
-        let (knots, last) = (tip.knots(), tip.control_points().len() - 1);
+        let (knots, last) =
+            (self.path.tip_spline().knots(), self.path.tip_spline().control_points().len() - 1);
         // The Bezier points of each polynomial piece of the splines between a and b.
         let (mut d, mut r_start, mut r_end) = (0.0_f64, 0.0_f64, 0.0_f64);
-        let mut s0 = a;
+        let (mut s0, mut e0) = (a, self.at(a));
         while s0 < b {
-            let span = tip.find_span(s0);
-            let s1 = if span < last { knots[span + 1].min(b) } else { b };
+            let s1 = if self.span < last { knots[self.span + 1].min(b) } else { b };
             if !(s1 > s0) {
                 return false;
             }
+            let e1 = self.at(s1);
             let h = (s1 - s0) / 3.0;
-            // Both ends on the polynomial of s0's span: the left limit at a knot s1.
-            let at = |s: f64| {
-                let basis = tip.basis_functions(span, s);
-                let rate = self.tip_rate.basis_functions(span - 1, s);
-                (
-                    tip.combine(span, &basis),
-                    axis.combine(span, &basis),
-                    self.tip_rate.combine(span - 1, &rate) * h,
-                    self.axis_rate.combine(span - 1, &rate) * h,
-                )
-            };
-            let ((c0, w0, dc0, dw0), (c1, w1, dc1, dw1)) = (at(s0), at(s1));
-            for (c, w) in [(c0, w0), (c0 + dc0, w0 + dw0), (c1 - dc1, w1 - dw1), (c1, w1)] {
+            let bezier = [
+                (e0.tip, e0.axis),
+                (e0.tip + e0.tip_rate * h, e0.axis + e0.axis_rate * h),
+                (e1.tip - e1.tip_rate * h, e1.axis - e1.axis_rate * h),
+                (e1.tip, e1.axis),
+            ];
+            for (c, w) in bezier {
                 d = d.max(segment_distance(&c, &start.tip(), &end.tip()));
                 r_start = r_start.max((w - start.axis().into_inner()).norm());
                 r_end = r_end.max((w - end.axis().into_inner()).norm());
             }
-            s0 = s1;
+            (s0, e0) = (s1, e1);
         }
         let turn = turn_bound(&start, &end);
         if !(r_start < HULL_MAX_ANGLE && r_end < HULL_MAX_ANGLE && turn < HULL_MAX_ANGLE) {

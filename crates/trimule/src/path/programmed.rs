@@ -165,6 +165,10 @@ impl Piece {
     }
 
     fn check_axes(start: &Pose, end: &Pose) -> Result<(), PathError> {
+        // Axes at most a right angle apart need no angle (`cone_angle` is at most pi / 2 there).
+        if start.axis().dot(&end.axis()) >= 0.0 {
+            return Ok(());
+        }
         if cone_angle(&start.axis(), &end.axis()) > std::f64::consts::PI - 1e-9 {
             return Err(PathError::InvalidSettings {
                 reason: format!(
