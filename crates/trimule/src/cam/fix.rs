@@ -145,7 +145,7 @@ fn fix_segment<R: Robot>(
         axis_change_on_path: correction.max_axis_change(),
         changed_lines: Vec::new(),
         max_axis_change: 0.0,
-        axis_deviation_rad: corrected.fit_deviation().map_err(|e| segment.path_error(e))?.axis_rad,
+        axis_deviation_rad: corrected.fit_axis_deviation().map_err(|e| segment.path_error(e))?,
         surface_error_mm: program.operations[segment.operation]
             .tool_radius()
             .map(|r| surface_error(r, correction.max_axis_change())),

@@ -82,19 +82,17 @@ impl PathSegment {
         if self.poses.len() < 2 {
             return Ok(None);
         }
-        let pieces = self
-            .poses
-            .windows(2)
-            .zip(&self.between)
-            .map(|(w, between)| match between {
+        // Pushed one by one: collected through `Result` each piece would be copied twice.
+        let mut pieces = Vec::with_capacity(self.between.len());
+        for (w, between) in self.poses.windows(2).zip(&self.between) {
+            let piece = match between {
                 Between::Arc(c) => Piece::arc(w[0], w[1], c.tip(), c.axis()),
                 Between::Curve(control) => Piece::curve(w[0], w[1], *control),
                 Between::Line => Piece::line(w[0], w[1]),
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .and_then(ProgrammedPath::new)
-            .map_err(|e| self.path_error(e))?;
-        Ok(Some(pieces))
+            };
+            pieces.push(piece.map_err(|e| self.path_error(e))?);
+        }
+        ProgrammedPath::new(pieces).map(Some).map_err(|e| self.path_error(e))
     }
 
     /// The segment's tool path fitted to its programmed path within [`FIT_SHARE`] of its

@@ -226,7 +226,10 @@ fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bo
     let mut bound = HullBound::new(path);
     let mut outside = Vec::with_capacity(path.params().len());
     for w in path.params().windows(2) {
-        let within = bound.as_mut().is_some_and(|b| b.within(w[0], w[1], tolerance));
+        let within = bound
+            .as_mut()
+            .and_then(|b| b.bound(w[0], w[1]))
+            .is_some_and(|d| d.tip_mm <= tolerance.tip_mm && d.axis_rad <= tolerance.axis_rad);
         outside.push(!within && !interval_deviation(path, w[0], w[1])?.within(tolerance));
     }
     Ok(outside)
@@ -245,8 +248,8 @@ fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bo
 ///   within `2 d` of piece `k`'s end, so within `2 d / L` of that piece's start (`L` its
 ///   length), and its axis within `2 d / L` of that piece's turn of the shared end axis.
 ///
-/// With margins for rounding far above it (1e-9 mm, 1e-12 rad), an interval within the bound
-/// is within the tolerance at every sample of [`interval_deviations`]. Cubic paths with
+/// With margins for rounding far above it (1e-9 mm, 1e-12 rad), the bound is at least the
+/// deviation [`interval_deviations`] measures. Cubic paths with
 /// distinct knots only (so that the derivatives are continuous at the knots); the intervals
 /// are visited in increasing order.
 struct HullBound<'a> {
@@ -318,11 +321,12 @@ impl<'a> HullBound<'a> {
         local
     }
 
-    /// Whether the interval from `a` to `b` is within `tolerance` by the bound.
-    fn within(&mut self, a: f64, b: f64, tolerance: &FitTolerance) -> bool {
+    /// The bound of the interval from `a` to `b`, if it has one: at least the deviation of
+    /// every sample of [`interval_deviations`] there.
+    fn bound(&mut self, a: f64, b: f64) -> Option<FitDeviation> {
         let pieces = self.path.programmed().pieces();
         let k = self.path.piece_at(0.5 * (a + b));
-        let Piece::Line { start, end } = pieces[k] else { return false };
+        let Piece::Line { start, end } = pieces[k] else { return None };
         let (knots, last) =
             (self.path.tip_spline().knots(), self.path.tip_spline().control_points().len() - 1);
         // The Bezier points of each polynomial piece of the splines between a and b.
@@ -331,7 +335,7 @@ impl<'a> HullBound<'a> {
         while s0 < b {
             let s1 = if self.span < last { knots[self.span + 1].min(b) } else { b };
             if !(s1 > s0) {
-                return false;
+                return None;
             }
             let e1 = self.at(s1);
             let h = (s1 - s0) / 3.0;
@@ -350,7 +354,7 @@ impl<'a> HullBound<'a> {
         }
         let turn = turn_bound(&start, &end);
         if !(r_start < HULL_MAX_ANGLE && r_end < HULL_MAX_ANGLE && turn < HULL_MAX_ANGLE) {
-            return false;
+            return None;
         }
         let d = d + HULL_MARGIN_MM;
         // The neighbours' share: how far along them the nearest point can lie, as an angle.
@@ -358,17 +362,19 @@ impl<'a> HullBound<'a> {
         let direction = end.tip() - start.tip();
         for (j, shared) in [(k.wrapping_sub(1), start), (k + 1, end)] {
             let Some(&piece) = pieces.get(j) else { continue };
-            let Piece::Line { start: s, end: e } = piece else { return false };
+            let Piece::Line { start: s, end: e } = piece else { return None };
             let joint = if j < k { e } else { s };
             let along = (e.tip() - s.tip()).dot(&direction);
             let length = (e.tip() - s.tip()).norm();
             if joint != shared || !(along >= 0.0) || !(length > 0.0) {
-                return false;
+                return None;
             }
             neighbours = neighbours.max(turn_bound(&s, &e) * 2.0 * d / length);
         }
-        let axis_bound = r_start.max(r_end).asin() + neighbours + HULL_MARGIN_RAD;
-        d * (1.0 + 1e-9) <= tolerance.tip_mm && axis_bound <= tolerance.axis_rad
+        Some(FitDeviation {
+            tip_mm: d * (1.0 + 1e-9),
+            axis_rad: r_start.max(r_end).asin() + neighbours + HULL_MARGIN_RAD,
+        })
     }
 }
 
@@ -404,5 +410,92 @@ impl ToolPath {
     /// ```
     pub fn fit_deviation(&self) -> Result<FitDeviation, PathError> {
         Ok(interval_deviations(self)?.into_iter().fold(FitDeviation::default(), FitDeviation::max))
+    }
+
+    /// The axis part of [`ToolPath::fit_deviation`], the same value: the intervals are
+    /// measured in decreasing order of their [`HullBound`], until the bound of the next is
+    /// no more than the largest deviation measured (it cannot raise it).
+    ///
+    /// # Errors
+    /// As [`ToolPath::fit_deviation`].
+    pub(crate) fn fit_axis_deviation(&self) -> Result<f64, PathError> {
+        let params = self.params();
+        let mut hull = HullBound::new(self);
+        let mut order: Vec<(f64, usize)> = params
+            .windows(2)
+            .enumerate()
+            .map(|(j, w)| {
+                let bound = hull.as_mut().and_then(|h| h.bound(w[0], w[1]));
+                (bound.map_or(f64::INFINITY, |d| d.axis_rad), j)
+            })
+            .collect();
+        order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0));
+        // Interval deviations are never NaN, so their largest does not depend on the order.
+        let mut worst = FitDeviation::default().axis_rad;
+        for (bound, j) in order {
+            if bound <= worst {
+                break;
+            }
+            match interval_deviation(self, params[j], params[j + 1]) {
+                Ok(d) => worst = worst.max(d.axis_rad),
+                // The error of the first interval in order that has one, as measuring all gives.
+                Err(_) => return self.fit_deviation().map(|d| d.axis_rad),
+            }
+        }
+        Ok(worst)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Rotation3, Vector3};
+
+    use crate::path::{CorrectionSettings, ToolPath, correct_path};
+    use crate::robot::Pose;
+    use crate::{PaperCase, TriMule};
+
+    use super::HullBound;
+
+    /// A dense pass, 0.05 mm apart, its axis leaning a little, with `turned` of its axis
+    /// control points turned by 2e-3 rad as a correction turns them.
+    fn dense_pass(turned: std::ops::Range<usize>) -> ToolPath {
+        let poses: Vec<Pose> = (0..300)
+            .map(|k| {
+                let x = 0.05 * f64::from(k);
+                let lean = 0.02 * (x / 2.0).sin();
+                Pose::new(
+                    Vector3::new(x, 0.3 * (x / 4.0).sin(), 1400.0),
+                    Vector3::new(lean, 0.01, 1.0),
+                )
+            })
+            .collect();
+        let path = ToolPath::interpolate(&poses).unwrap();
+        let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), 2e-3);
+        let mut control = path.axis_spline().control_points().to_vec();
+        for q in &mut control[turned] {
+            *q = turn * *q;
+        }
+        path.with_axis_spline(path.axis_spline().with_control_points(control)).unwrap()
+    }
+
+    #[test]
+    fn the_axis_deviation_by_bounds_is_the_measured_one() {
+        let case = ToolPath::interpolate(&PaperCase::default().cam_points()).unwrap();
+        let corrected =
+            correct_path(&TriMule::default(), &case, &CorrectionSettings::default()).unwrap().path;
+        let mut skipped = 0;
+        for path in [case, corrected, dense_pass(0..0), dense_pass(140..150), dense_pass(0..3)] {
+            let measured = path.fit_deviation().unwrap().axis_rad;
+            assert_eq!(path.fit_axis_deviation().unwrap(), measured);
+            // The bound holds where it is given, and passes over some intervals.
+            let mut hull = HullBound::new(&path).unwrap();
+            for w in path.params().windows(2) {
+                let Some(bound) = hull.bound(w[0], w[1]) else { continue };
+                let exact = super::interval_deviation(&path, w[0], w[1]).unwrap();
+                assert!(exact.tip_mm <= bound.tip_mm && exact.axis_rad <= bound.axis_rad);
+                skipped += usize::from(bound.axis_rad <= measured);
+            }
+        }
+        assert!(skipped > 500, "{skipped}");
     }
 }

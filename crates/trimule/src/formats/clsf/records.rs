@@ -22,6 +22,10 @@ pub(crate) const MAX_AXIS_LENGTH: f64 = 1e3;
 /// must lie in [`MIN_AXIS_LENGTH`, `MAX_AXIS_LENGTH`].
 pub(crate) fn axis_problem(noun: &str, axis: &Vector3<f64>) -> Option<String> {
     let largest = axis.amax();
+    // The length lies in [largest, largest sqrt 3]: most axes need no root.
+    if (MIN_AXIS_LENGTH..=MAX_AXIS_LENGTH / 2.0).contains(&largest) {
+        return None;
+    }
     let length = if largest > 0.0 { largest * (axis / largest).norm() } else { 0.0 };
     // Formatted only for a message: this runs on every axis of a file.
     let shown = || format!("({},{},{})", Sig(axis.x), Sig(axis.y), Sig(axis.z));
