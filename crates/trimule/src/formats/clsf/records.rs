@@ -377,14 +377,16 @@ impl<'a> Parser<'_, 'a> {
         }
     }
 
+    /// The axis whose first number is field `first`, checked.
     fn axis(
         &self,
         what: &str,
         axis: Vector3<f64>,
-        first: Option<Field<'_>>,
+        first: usize,
     ) -> Result<Vector3<f64>, ParseError> {
         if let Some(problem) = axis_problem("axis", &axis) {
-            let offset = first.map_or(self.st.end(), |f| f.start);
+            // The fields are split again only for the message.
+            let offset = self.st.fields().nth(first).map_or(self.st.end(), |f| f.start);
             return Err(self.error(offset, format!("{what}: {problem}")));
         }
         Ok(axis)
@@ -397,11 +399,7 @@ impl<'a> Parser<'_, 'a> {
             &[3, 6],
             "3 (x,y,z) or 6 (x,y,z,i,j,k)",
         )?;
-        let axis = if n == 6 {
-            Some(self.axis("GOTO", Vector3::new(i, j, k), self.st.fields().nth(3))?)
-        } else {
-            None
-        };
+        let axis = if n == 6 { Some(self.axis("GOTO", Vector3::new(i, j, k), 3)?) } else { None };
         Ok(Goto { position: Vector3::new(x, y, z), axis })
     }
 
@@ -540,7 +538,7 @@ impl<'a> Parser<'_, 'a> {
                 ),
             ));
         }
-        let axis = self.axis("CIRCLE", Vector3::new(v[3], v[4], v[5]), self.st.fields().nth(3))?;
+        let axis = self.axis("CIRCLE", Vector3::new(v[3], v[4], v[5]), 3)?;
         let radius = (count >= 7).then_some(v[6]);
         if radius.is_some_and(|r| r <= 0.0) {
             let at = self.st.fields().nth(6).map_or(0, |f| f.start);
