@@ -259,6 +259,8 @@ struct HullBound<'a> {
     axis_rate: BSpline,
     /// The knot span of the last breakpoint evaluated, and the breakpoint with its values.
     span: usize,
+    /// The programmed piece of the last interval.
+    piece: usize,
     last: Option<(f64, Local)>,
 }
 
@@ -292,6 +294,7 @@ impl<'a> HullBound<'a> {
             tip_rate: tip.derivative().ok()?,
             axis_rate: path.axis_spline().derivative().ok()?,
             span: PATH_DEGREE,
+            piece: 0,
             last: None,
         })
     }
@@ -325,12 +328,28 @@ impl<'a> HullBound<'a> {
     /// every sample of [`interval_deviations`] there.
     fn bound(&mut self, a: f64, b: f64) -> Option<FitDeviation> {
         let pieces = self.path.programmed().pieces();
-        let k = self.path.piece_at(0.5 * (a + b));
+        // `piece_at` of the middle, walked forward.
+        let (ends, middle) = (self.path.point_params(), 0.5 * (a + b));
+        while self.piece + 2 < ends.len() && ends[self.piece + 1] <= middle {
+            self.piece += 1;
+        }
+        let k = self.piece;
         let Piece::Line { start, end } = pieces[k] else { return None };
         let (knots, last) =
             (self.path.tip_spline().knots(), self.path.tip_spline().control_points().len() - 1);
-        // The Bezier points of each polynomial piece of the splines between a and b.
-        let (mut d, mut r_start, mut r_end) = (0.0_f64, 0.0_f64, 0.0_f64);
+        // The Bezier points of each polynomial piece of the splines between a and b (each
+        // piece's last is the next one's first), squared distances from the segment and the
+        // end axes.
+        let (from, direction) = (start.tip(), end.tip() - start.tip());
+        let per_length = 1.0 / direction.norm_squared();
+        let (axis_0, axis_1) = (start.axis().into_inner(), end.axis().into_inner());
+        let (mut d2, mut r_start2, mut r_end2) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let mut add = |c: Vector3<f64>, w: Vector3<f64>| {
+            let t = ((c - from).dot(&direction) * per_length).clamp(0.0, 1.0);
+            d2 = d2.max((from + direction * t - c).norm_squared());
+            r_start2 = r_start2.max((w - axis_0).norm_squared());
+            r_end2 = r_end2.max((w - axis_1).norm_squared());
+        };
         let (mut s0, mut e0) = (a, self.at(a));
         while s0 < b {
             let s1 = if self.span < last { knots[self.span + 1].min(b) } else { b };
@@ -339,19 +358,13 @@ impl<'a> HullBound<'a> {
             }
             let e1 = self.at(s1);
             let h = (s1 - s0) / 3.0;
-            let bezier = [
-                (e0.tip, e0.axis),
-                (e0.tip + e0.tip_rate * h, e0.axis + e0.axis_rate * h),
-                (e1.tip - e1.tip_rate * h, e1.axis - e1.axis_rate * h),
-                (e1.tip, e1.axis),
-            ];
-            for (c, w) in bezier {
-                d = d.max(segment_distance(&c, &start.tip(), &end.tip()));
-                r_start = r_start.max((w - start.axis().into_inner()).norm());
-                r_end = r_end.max((w - end.axis().into_inner()).norm());
-            }
+            add(e0.tip, e0.axis);
+            add(e0.tip + e0.tip_rate * h, e0.axis + e0.axis_rate * h);
+            add(e1.tip - e1.tip_rate * h, e1.axis - e1.axis_rate * h);
             (s0, e0) = (s1, e1);
         }
+        add(e0.tip, e0.axis);
+        let (d, r_start, r_end) = (d2.sqrt(), r_start2.sqrt(), r_end2.sqrt());
         let turn = turn_bound(&start, &end);
         if !(r_start < HULL_MAX_ANGLE && r_end < HULL_MAX_ANGLE && turn < HULL_MAX_ANGLE) {
             return None;
@@ -359,7 +372,6 @@ impl<'a> HullBound<'a> {
         let d = d + HULL_MARGIN_MM;
         // The neighbours' share: how far along them the nearest point can lie, as an angle.
         let mut neighbours = 0.0_f64;
-        let direction = end.tip() - start.tip();
         for (j, shared) in [(k.wrapping_sub(1), start), (k + 1, end)] {
             let Some(&piece) = pieces.get(j) else { continue };
             let Piece::Line { start: s, end: e } = piece else { return None };
@@ -383,13 +395,6 @@ impl<'a> HullBound<'a> {
 /// vectors.
 fn turn_bound(a: &Pose, b: &Pose) -> f64 {
     (a.axis().into_inner() - b.axis().into_inner()).norm() * 1.05
-}
-
-/// The distance of `p` from the segment from `a` to `b`, mm.
-fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    let d = b - a;
-    let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-    (a + d * t - p).norm()
 }
 
 impl ToolPath {
