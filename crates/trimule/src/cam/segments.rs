@@ -289,6 +289,10 @@ pub(crate) fn move_segments(
         },
         isolate_next: false,
         curve: None,
+        turn_cosines: (
+            settings.corner_angle_rad.cos() + COSINE_MARGIN,
+            settings.axis_turn_rad.cos() + COSINE_MARGIN,
+        ),
     };
     for index in mv.points.clone() {
         splitter.point(index)?;
@@ -311,7 +315,14 @@ struct Splitter<'a> {
     isolate_next: bool,
     /// The move's curve last evaluated, by its index in [`Move::curves`].
     curve: Option<(usize, Nurbs)>,
+    /// Cosines above which the chords' turn is no corner and the axis turn not sharp: those
+    /// of [`CamSettings::corner_angle_rad`] and [`CamSettings::axis_turn_rad`], raised by
+    /// [`COSINE_MARGIN`].
+    turn_cosines: (f64, f64),
 }
+
+/// Far above the rounding of a cosine and of the angles taken from it.
+const COSINE_MARGIN: f64 = 1e-9;
 
 impl Splitter<'_> {
     fn point(&mut self, index: usize) -> Result<(), CamError> {
@@ -325,20 +336,28 @@ impl Splitter<'_> {
         let poses = &self.current.poses;
         if let Some(last) = poses.last() {
             let chord = pose.tip() - last.tip();
+            let chord_length = chord.norm();
             // A repeated point (same tip, same axis) adds nothing: the tool does not turn.
-            if chord.norm() < SAME_TIP_MM
+            if chord_length < SAME_TIP_MM
                 && (last.axis().into_inner() - pose.axis().into_inner()).amax() < SAME_AXIS
             {
                 self.current.last_line = point.line;
                 return Ok(());
             }
-            let axis_turn = cone_angle(&last.axis(), &pose.axis());
-            if chord.norm() < SAME_TIP_MM {
+            // The angles are taken only where their cosines do not already rule a split out.
+            let axis_turn = if last.axis().dot(&pose.axis()) >= self.turn_cosines.1 {
+                0.0
+            } else {
+                cone_angle(&last.axis(), &pose.axis())
+            };
+            if chord_length < SAME_TIP_MM {
                 self.split(false, "the tool turns in place".into());
             } else if self.isolate_next {
                 self.split(true, "the tool axis turned sharply".into());
             } else if let Some(before) = poses.len().checked_sub(2).map(|k| poses[k])
-                && let turn = (last.tip() - before.tip()).angle(&chord)
+                && let incoming = last.tip() - before.tip()
+                && !(incoming.dot(&chord) / (incoming.norm() * chord_length) >= self.turn_cosines.0)
+                && let turn = incoming.angle(&chord)
                 && turn > self.settings.corner_angle_rad
             {
                 self.split(true, format!("a corner of {:.1} degrees", turn.to_degrees()));
