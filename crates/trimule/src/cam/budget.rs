@@ -166,6 +166,8 @@ impl WorkTally {
     }
 }
 
+/// The index and value of the largest item, a NaN counting as the largest (it names the
+/// corrupted number to blame).
 fn largest(items: impl Iterator<Item = f64>) -> (usize, f64) {
     items
         .enumerate()

@@ -74,17 +74,16 @@ pub(super) fn fix_program<R: Robot + Sync>(job: &CamJob<'_, R>) -> Result<Progra
         }
     }
     let total = tally.count();
-    tally.finish(program, settings, |k| {
-        let segment = moves
-            .iter()
-            .map(|&mv| stretches(mv))
-            .flat_map(|r| match r {
-                Ok(segments) => segments.into_iter().map(Ok).collect::<Vec<_>>(),
-                Err(e) => vec![Err(e)],
-            })
-            .nth(k)
-            .expect("the k-th segment of the tally")?;
-        Ok(std::borrow::Cow::Owned(segment))
+    // The segment an error names is formed again.
+    tally.finish(program, settings, |mut k| {
+        for &mv in &moves {
+            let mut segments = stretches(mv)?;
+            if k < segments.len() {
+                return Ok(std::borrow::Cow::Owned(segments.swap_remove(k)));
+            }
+            k -= segments.len();
+        }
+        unreachable!("the tally counted {total} segments of these moves")
     })?;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let fixes = map_segments(&moves, &(), |&mv| {

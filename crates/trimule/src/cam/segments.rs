@@ -468,8 +468,8 @@ impl PathSegment {
     }
 }
 
-/// `work` on every segment, on the threads of the rayon pool when the `parallel` feature is
-/// on, the results in segment order; `progress` hears of each finished segment.
+/// `work` on every segment (or move), on the threads of the rayon pool when the `parallel`
+/// feature is on, the results in order; `progress` hears of each finished one.
 pub(crate) fn map_segments<S: Sync, T: Send>(
     segments: &[S],
     progress: &dyn crate::progress::Progress,
