@@ -308,3 +308,33 @@ fn the_path_fix_fits_is_the_measured_fit_at_every_tolerance() {
     }
     assert!(compared > 500 && refined > 100, "{compared} fits, {refined} refined");
 }
+
+/// `fix` forms each move's stretches where it works on them, after estimating the work from
+/// them a move at a time: over a cap it fails as the estimate of all stretches at once does,
+/// naming the same stretch and point.
+#[test]
+fn fix_over_the_work_cap_names_what_the_whole_estimate_names() {
+    let robot = TriMule::default();
+    let mut compared = 0;
+    for (name, bytes) in fixtures(false) {
+        let Ok(program) = parse_clsf(&bytes).and_then(|f| f.program(&ProgramOptions::default()))
+        else {
+            continue;
+        };
+        let frame = auto_placement(&robot, &program);
+        for max_samples in [50, 2_000] {
+            let settings = CamSettings { max_samples, ..CamSettings::default() };
+            let whole = trimule::cam::path_segments(&program, &frame, &settings)
+                .and_then(|s| trimule::cam::estimate_work(&program, &s, &settings, false));
+            let fixed = CamJob::new(&robot, &program, &frame, &settings).fix();
+            match (whole, fixed) {
+                (Err(expected), Err(e)) => {
+                    assert_eq!(expected.to_string(), e.to_string(), "{name}");
+                    compared += 1;
+                }
+                (whole, fixed) => assert!(whole.is_ok() && fixed.is_ok(), "{name}: {fixed:?}"),
+            }
+        }
+    }
+    assert!(compared >= 10, "{compared}");
+}
