@@ -6,7 +6,10 @@ use nalgebra::{Vector3, Vector4};
 
 use crate::cam::{CamError, CamSettings};
 use crate::formats::{ClProgram, Move, Nurbs};
-use crate::path::{Fit, FitTolerance, PathError, Piece, ProgrammedPath, ToolPath, fit_programmed};
+use crate::path::{
+    Fit, FitTolerance, PathError, Piece, ProgrammedPath, ToolPath, fit_programmed,
+    fit_programmed_path,
+};
 use crate::robot::{Pose, WorkpieceFrame, cone_angle};
 
 /// A stretch of a cutting move that one spline can interpolate: consecutive CAM points with
@@ -79,19 +82,17 @@ impl PathSegment {
         if self.poses.len() < 2 {
             return Ok(None);
         }
-        let pieces = self
-            .poses
-            .windows(2)
-            .zip(&self.between)
-            .map(|(w, between)| match between {
+        // Pushed one by one: collected through `Result` each piece would be copied twice.
+        let mut pieces = Vec::with_capacity(self.between.len());
+        for (w, between) in self.poses.windows(2).zip(&self.between) {
+            let piece = match between {
                 Between::Arc(c) => Piece::arc(w[0], w[1], c.tip(), c.axis()),
                 Between::Curve(control) => Piece::curve(w[0], w[1], *control),
                 Between::Line => Piece::line(w[0], w[1]),
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .and_then(ProgrammedPath::new)
-            .map_err(|e| self.path_error(e))?;
-        Ok(Some(pieces))
+            };
+            pieces.push(piece.map_err(|e| self.path_error(e))?);
+        }
+        ProgrammedPath::new(pieces).map(Some).map_err(|e| self.path_error(e))
     }
 
     /// The segment's tool path fitted to its programmed path within [`FIT_SHARE`] of its
@@ -115,19 +116,26 @@ impl PathSegment {
     /// ```
     pub fn fit(&self) -> Result<Option<Fit>, CamError> {
         let Some(programmed) = self.programmed()? else { return Ok(None) };
-        let target = FitTolerance {
-            tip_mm: self.tolerance.tip_mm * FIT_SHARE,
-            axis_rad: self.tolerance.axis_rad * FIT_SHARE,
-        };
-        fit_programmed(&programmed, &target).map(Some).map_err(|e| self.path_error(e))
+        fit_programmed(&programmed, &self.fit_target()).map(Some).map_err(|e| self.path_error(e))
     }
 
-    /// The path of [`PathSegment::fit`].
+    /// The path of [`PathSegment::fit`], its deviation not measured.
     ///
     /// # Errors
     /// As [`PathSegment::fit`].
     pub fn tool_path(&self) -> Result<Option<ToolPath>, CamError> {
-        Ok(self.fit()?.map(|fit| fit.path))
+        let Some(programmed) = self.programmed()? else { return Ok(None) };
+        fit_programmed_path(programmed, &self.fit_target())
+            .map(Some)
+            .map_err(|e| self.path_error(e))
+    }
+
+    /// The fit's tolerance: [`FIT_SHARE`] of the segment's.
+    fn fit_target(&self) -> FitTolerance {
+        FitTolerance {
+            tip_mm: self.tolerance.tip_mm * FIT_SHARE,
+            axis_rad: self.tolerance.axis_rad * FIT_SHARE,
+        }
     }
 
     /// `m` for a path of this segment (Eq. 28): by its knot spans and its programmed length.
@@ -233,38 +241,63 @@ pub(crate) fn path_segments_of(
 ) -> Result<Vec<PathSegment>, CamError> {
     let mut segments = Vec::new();
     for (operation, op) in program.operations.iter().enumerate() {
-        let tolerance = FitTolerance {
-            tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
-            axis_rad: settings.axis_tolerance_rad,
-        };
-        for (move_index, mv) in op.moves.iter().enumerate().filter(|(_, m)| wanted(&m.points)) {
-            let mut splitter = Splitter {
+        for (move_index, _) in op.moves.iter().enumerate().filter(|(_, m)| wanted(&m.points)) {
+            segments.extend(move_segments(
                 program,
                 frame,
                 settings,
                 axes,
-                mv,
-                segments: &mut segments,
-                current: PathSegment {
-                    operation,
-                    move_index,
-                    points: Vec::new(),
-                    poses: Vec::new(),
-                    between: Vec::new(),
-                    tolerance,
-                    first_line: 0,
-                    last_line: 0,
-                    break_reason: None,
-                },
-                isolate_next: false,
-                curve: None,
-            };
-            for index in mv.points.clone() {
-                splitter.point(index)?;
-            }
-            splitter.finish();
+                (operation, move_index),
+            )?);
         }
     }
+    Ok(segments)
+}
+
+/// The segments of [`path_segments_of`] in one move, by its operation and index.
+pub(crate) fn move_segments(
+    program: &ClProgram,
+    frame: &WorkpieceFrame,
+    settings: &CamSettings,
+    axes: &[(usize, Vector3<f64>)],
+    (operation, move_index): (usize, usize),
+) -> Result<Vec<PathSegment>, CamError> {
+    let op = &program.operations[operation];
+    let mv = &op.moves[move_index];
+    let tolerance = FitTolerance {
+        tip_mm: op.tolerance.unwrap_or(settings.chord_tolerance_mm),
+        axis_rad: settings.axis_tolerance_rad,
+    };
+    let mut segments = Vec::new();
+    let mut splitter = Splitter {
+        program,
+        frame,
+        settings,
+        axes,
+        mv,
+        segments: &mut segments,
+        current: PathSegment {
+            operation,
+            move_index,
+            points: Vec::new(),
+            poses: Vec::new(),
+            between: Vec::new(),
+            tolerance,
+            first_line: 0,
+            last_line: 0,
+            break_reason: None,
+        },
+        isolate_next: false,
+        curve: None,
+        turn_cosines: (
+            settings.corner_angle_rad.cos() + COSINE_MARGIN,
+            settings.axis_turn_rad.cos() + COSINE_MARGIN,
+        ),
+    };
+    for index in mv.points.clone() {
+        splitter.point(index)?;
+    }
+    splitter.finish();
     Ok(segments)
 }
 
@@ -282,7 +315,14 @@ struct Splitter<'a> {
     isolate_next: bool,
     /// The move's curve last evaluated, by its index in [`Move::curves`].
     curve: Option<(usize, Nurbs)>,
+    /// Cosines above which the chords' turn is no corner and the axis turn not sharp: those
+    /// of [`CamSettings::corner_angle_rad`] and [`CamSettings::axis_turn_rad`], raised by
+    /// [`COSINE_MARGIN`].
+    turn_cosines: (f64, f64),
 }
+
+/// Far above the rounding of a cosine and of the angles taken from it.
+const COSINE_MARGIN: f64 = 1e-9;
 
 impl Splitter<'_> {
     fn point(&mut self, index: usize) -> Result<(), CamError> {
@@ -296,20 +336,28 @@ impl Splitter<'_> {
         let poses = &self.current.poses;
         if let Some(last) = poses.last() {
             let chord = pose.tip() - last.tip();
+            let chord_length = chord.norm();
             // A repeated point (same tip, same axis) adds nothing: the tool does not turn.
-            if chord.norm() < SAME_TIP_MM
+            if chord_length < SAME_TIP_MM
                 && (last.axis().into_inner() - pose.axis().into_inner()).amax() < SAME_AXIS
             {
                 self.current.last_line = point.line;
                 return Ok(());
             }
-            let axis_turn = cone_angle(&last.axis(), &pose.axis());
-            if chord.norm() < SAME_TIP_MM {
+            // The angles are taken only where their cosines do not already rule a split out.
+            let axis_turn = if last.axis().dot(&pose.axis()) >= self.turn_cosines.1 {
+                0.0
+            } else {
+                cone_angle(&last.axis(), &pose.axis())
+            };
+            if chord_length < SAME_TIP_MM {
                 self.split(false, "the tool turns in place".into());
             } else if self.isolate_next {
                 self.split(true, "the tool axis turned sharply".into());
             } else if let Some(before) = poses.len().checked_sub(2).map(|k| poses[k])
-                && let turn = (last.tip() - before.tip()).angle(&chord)
+                && let incoming = last.tip() - before.tip()
+                && !(incoming.dot(&chord) / (incoming.norm() * chord_length) >= self.turn_cosines.0)
+                && let turn = incoming.angle(&chord)
                 && turn > self.settings.corner_angle_rad
             {
                 self.split(true, format!("a corner of {:.1} degrees", turn.to_degrees()));
@@ -420,16 +468,16 @@ impl PathSegment {
     }
 }
 
-/// `work` on every segment, on the threads of the rayon pool when the `parallel` feature is
-/// on, the results in segment order; `progress` hears of each finished segment.
-pub(crate) fn map_segments<T: Send>(
-    segments: &[PathSegment],
+/// `work` on every segment (or move), on the threads of the rayon pool when the `parallel`
+/// feature is on, the results in order; `progress` hears of each finished one.
+pub(crate) fn map_segments<S: Sync, T: Send>(
+    segments: &[S],
     progress: &dyn crate::progress::Progress,
-    work: impl Fn(&PathSegment) -> T + Sync + Send,
+    work: impl Fn(&S) -> T + Sync + Send,
 ) -> Vec<T> {
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = segments.len();
-    let run = |segment: &PathSegment| {
+    let run = |segment: &S| {
         let result = work(segment);
         let finished = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress.advance(finished, total);

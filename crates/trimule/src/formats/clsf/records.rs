@@ -22,6 +22,10 @@ pub(crate) const MAX_AXIS_LENGTH: f64 = 1e3;
 /// must lie in [`MIN_AXIS_LENGTH`, `MAX_AXIS_LENGTH`].
 pub(crate) fn axis_problem(noun: &str, axis: &Vector3<f64>) -> Option<String> {
     let largest = axis.amax();
+    // The length lies in [largest, largest sqrt 3]: most axes need no root.
+    if (MIN_AXIS_LENGTH..=MAX_AXIS_LENGTH / 2.0).contains(&largest) {
+        return None;
+    }
     let length = if largest > 0.0 { largest * (axis / largest).norm() } else { 0.0 };
     // Formatted only for a message: this runs on every axis of a file.
     let shown = || format!("({},{},{})", Sig(axis.x), Sig(axis.y), Sig(axis.z));
@@ -373,14 +377,16 @@ impl<'a> Parser<'_, 'a> {
         }
     }
 
+    /// The axis whose first number is field `first`, checked.
     fn axis(
         &self,
         what: &str,
         axis: Vector3<f64>,
-        first: Option<Field<'_>>,
+        first: usize,
     ) -> Result<Vector3<f64>, ParseError> {
         if let Some(problem) = axis_problem("axis", &axis) {
-            let offset = first.map_or(self.st.end(), |f| f.start);
+            // The fields are split again only for the message.
+            let offset = self.st.fields().nth(first).map_or(self.st.end(), |f| f.start);
             return Err(self.error(offset, format!("{what}: {problem}")));
         }
         Ok(axis)
@@ -393,11 +399,7 @@ impl<'a> Parser<'_, 'a> {
             &[3, 6],
             "3 (x,y,z) or 6 (x,y,z,i,j,k)",
         )?;
-        let axis = if n == 6 {
-            Some(self.axis("GOTO", Vector3::new(i, j, k), self.st.fields().nth(3))?)
-        } else {
-            None
-        };
+        let axis = if n == 6 { Some(self.axis("GOTO", Vector3::new(i, j, k), 3)?) } else { None };
         Ok(Goto { position: Vector3::new(x, y, z), axis })
     }
 
@@ -536,7 +538,7 @@ impl<'a> Parser<'_, 'a> {
                 ),
             ));
         }
-        let axis = self.axis("CIRCLE", Vector3::new(v[3], v[4], v[5]), self.st.fields().nth(3))?;
+        let axis = self.axis("CIRCLE", Vector3::new(v[3], v[4], v[5]), 3)?;
         let radius = (count >= 7).then_some(v[6]);
         if radius.is_some_and(|r| r <= 0.0) {
             let at = self.st.fields().nth(6).map_or(0, |f| f.start);
