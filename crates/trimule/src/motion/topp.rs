@@ -92,6 +92,29 @@ impl Stage {
         stage
     }
 
+    /// `x <= a_j / max |q''_j|` for every joint whose `q'_j` changes sign between `point` and
+    /// its neighbour `other`.
+    fn hold_dynamic_singularities(
+        &mut self,
+        point: &GridPoint,
+        other: &GridPoint,
+        limits: &ScheduleLimits,
+        scale: f64,
+    ) {
+        let reach = (other.s - point.s).abs();
+        for j in 0..5 {
+            let curvature = point.ddq[j].abs().max(other.ddq[j].abs());
+            // A sign change, or a zero within two segments by the tangent at this point: from
+            // above a / |q''| closer than that, the brake the joint asks for stops the tool
+            // within the segment.
+            let zero = point.dq[j] * other.dq[j] < 0.0
+                || point.dq[j].abs() <= 2.0 * reach * point.ddq[j].abs();
+            if zero && curvature > 0.0 {
+                self.x_max = self.x_max.min(scale * limits.accel[j] / curvature);
+            }
+        }
+    }
+
     fn push_lower(&mut self, a: f64, b: f64) {
         self.lower[self.count_lower] = (a, b);
         self.count_lower += 1;
@@ -237,7 +260,18 @@ pub(crate) fn time_optimal_schedule_scaled(
     }
     // Each stage's bounds are built where they are needed, twice, rather than kept: they are
     // five times the grid's size.
-    let stage = |i: usize| Stage::new(&grid[i], limits, feeds.at(grid[i].s), scale(i));
+    let stage = |i: usize| {
+        let mut stage = Stage::new(&grid[i], limits, feeds.at(grid[i].s), scale(i));
+        // A joint whose q' changes sign next to this point passes a dynamic singularity
+        // there, where its acceleration is q'' x whatever u is: x stays under a / |q''|.
+        // Collocation alone lets the greedy pass arrive above it and brake to rest within
+        // one segment (measured: the rests of nx-ust_a.cls).
+        let neighbours = [i.checked_sub(1), Some(i + 1).filter(|&k| k < grid.len())];
+        for k in neighbours.into_iter().flatten() {
+            stage.hold_dynamic_singularities(&grid[i], &grid[k], limits, scale(i).min(scale(k)));
+        }
+        stage
+    };
     let n = grid.len() - 1;
 
     // Backward pass: controllable sets, ending at rest.

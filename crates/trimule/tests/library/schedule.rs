@@ -173,3 +173,33 @@ fn the_check_at_the_control_period_refines_a_coarse_grid() {
     assert_eq!(run.limits.samples_in_violation, 0);
     assert!(refined.len() > grid.len());
 }
+
+/// A joint that stops and turns back mid-path (a dynamic singularity: `q' = 0` with `q'' != 0`,
+/// where its acceleration is `q'' s-dot^2` whatever the path acceleration): the tool passes it
+/// at `s-dot^2 = a / |q''|`, and comes to rest nowhere inside the path. Collocation alone let
+/// the greedy pass arrive above that and brake to rest within one segment, wherever the zero
+/// fell between grid points.
+#[test]
+fn a_joint_turning_back_is_passed_at_its_acceleration_limit_without_a_stop() {
+    let limits =
+        ScheduleLimits { speed: [100.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    for offset in [0.0, 0.013, 0.031, 0.05, 0.077] {
+        // q4 = (s - s0)^2 / 2 about s0 = 10 + offset, on a grid of 0.1 mm.
+        let s0 = 10.0 + offset;
+        let g = grid(20.0, 0.1, |s| [0.0, 0.0, 0.0, s - s0, 0.0], |_| [0.0, 0.0, 0.0, 1.0, 0.0]);
+        let schedule = time_optimal_schedule(&g, &limits).unwrap();
+        let feeds = schedule.feeds();
+        // Around the turn, away from the start and stop (where the joint's own acceleration
+        // holds the ramps back).
+        let around: Vec<f64> = g
+            .iter()
+            .zip(&feeds)
+            .filter(|(p, _)| (p.s - s0).abs() <= 3.0)
+            .map(|(_, &f)| f)
+            .collect();
+        let lowest = around.iter().copied().fold(f64::INFINITY, f64::min);
+        // q4'' x <= 1 holds everywhere: x <= 1, feed <= 1; at the turn it binds.
+        assert!(lowest > 0.9 && lowest <= 1.0 + 1e-9, "offset {offset}: lowest {lowest}");
+        assert!(feeds.iter().all(|&f| f <= 1.0 + 1e-9), "offset {offset}");
+    }
+}
