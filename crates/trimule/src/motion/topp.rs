@@ -16,9 +16,12 @@
 //! linear bounds on `x`.
 //!
 //! Switch points of the velocity-limit curve (where a joint's speed or acceleration limit
-//! takes over from another, and the "dynamic singularities" where `q'_j = 0` with
-//! `q''_j != 0`) need no special treatment here: they are where `K_i`'s upper end changes
-//! form, and the backward pass carries them back to the stages that must start braking.
+//! takes over from another) need no special treatment: they are where `K_i`'s upper end
+//! changes form, and the backward pass carries them back to the stages that must start
+//! braking. The "dynamic singularities", where `q'_j = 0` with `q''_j != 0`, do: there the
+//! joint's acceleration is `q''_j x` whatever `u` is, but a grid point beside one sees a small
+//! `q'_j` that admits any `x` with a large enough brake, and the greedy pass then stops the
+//! tool within a segment. The grid points around one keep `x <= a_j / |q''_j|`.
 
 use crate::motion::{FeedProfile, FeedSteps, LimitKind, MotionError, PathState};
 use crate::robot::{Joint, JointLimits};
