@@ -46,14 +46,19 @@ def main() -> int:
         velocity = constraint.JointVelocityConstraint(np.column_stack([-vmax, vmax]))
         accel = constraint.JointAccelerationConstraint(np.column_stack([-amax, amax]))
         instance = algo.TOPPRA([velocity, accel], path, gridpoints=s, parametrizer="ParametrizeConstAccel")
-        return instance.compute_trajectory(0, 0)
+        return instance.compute_trajectory(0, 0), instance
 
     best, trajectory = float("inf"), None
     for _ in range(3):
         start = time.perf_counter()
-        trajectory = solve()
+        trajectory, instance = solve()
         best = min(best, time.perf_counter() - start)
     theirs = trajectory.duration
+    # Where toppra's schedule comes to rest inside the path (a grid point at under 1 um/s away
+    # from the ends): the stops at dynamic singularities that trimule's schedule does not make.
+    sd = instance.compute_parameterization(0, 0)[1]
+    inside = sd[len(sd) // 20 : -(len(sd) // 20) or None]
+    rests = int(np.sum(inside < 1e-3))
     print(json.dumps({
         "path": which,
         "grid_points": len(s),
@@ -63,6 +68,8 @@ def main() -> int:
         "trimule_compute_s": ours["compute_s"],
         "toppra_compute_s": best,
         "speedup": best / ours["compute_s"],
+        "toppra_rests_inside": rests,
+        "toppra_lowest_feed_inside_mm_s": float(inside.min()),
     }, indent=2))
     ok = abs(ours["duration_s"] / theirs - 1.0) <= 0.01 and best / ours["compute_s"] >= 10.0
     return 0 if ok else 1

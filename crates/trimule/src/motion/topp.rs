@@ -96,7 +96,9 @@ impl Stage {
     }
 
     /// `x <= a_j / max |q''_j|` for every joint whose `q'_j` changes sign between `point` and
-    /// its neighbour `other`.
+    /// its neighbour `other`, or that has just passed zero going to `other` downstream: with
+    /// `|q'_j|` growing (`q'_j q''_j > 0`) and within `2 ds |q''_j|`, an `x` above `a_j / |q''_j|`
+    /// asks for a brake that stops the tool within the segment.
     fn hold_dynamic_singularities(
         &mut self,
         point: &GridPoint,
@@ -104,15 +106,13 @@ impl Stage {
         limits: &ScheduleLimits,
         scale: f64,
     ) {
-        let reach = (other.s - point.s).abs();
+        let step = other.s - point.s;
         for j in 0..5 {
             let curvature = point.ddq[j].abs().max(other.ddq[j].abs());
-            // A sign change, or a zero within two segments by the tangent at this point: from
-            // above a / |q''| closer than that, the brake the joint asks for stops the tool
-            // within the segment.
-            let zero = point.dq[j] * other.dq[j] < 0.0
-                || point.dq[j].abs() <= 2.0 * reach * point.ddq[j].abs();
-            if zero && curvature > 0.0 {
+            let (d1, d2) = (point.dq[j], point.ddq[j]);
+            let crossed = d1 * other.dq[j] < 0.0;
+            let just_passed = step > 0.0 && d1 * d2 >= 0.0 && d1.abs() <= 2.0 * step * d2.abs();
+            if (crossed || just_passed) && curvature > 0.0 {
                 self.x_max = self.x_max.min(scale * limits.accel[j] / curvature);
             }
         }
