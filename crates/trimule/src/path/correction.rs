@@ -254,7 +254,9 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 /// under it starts a refinement pass: the smallest further rotation of its knot span that
 /// clears it. Domains whose rotated control points' supports overlap are corrected together:
 /// one least-squares rotation field (one rotation per run of control points, all solved at
-/// once against every minimum of the group), so that one pass cannot undo another.
+/// once against every minimum of the group, and against every point of the group's track
+/// that a solution at the minima alone would leave under the aim), so that one pass cannot
+/// undo another.
 ///
 /// A domain not cleared within `max_passes`, or needing more than `max_rotation [eps]`, is
 /// restored and listed in [`Correction::unresolved`]; every other domain is still corrected.
@@ -393,25 +395,32 @@ struct Row {
     b: f64,
 }
 
-/// The first-order model of `w - n` at a minimum of `eps`.
+/// The first-order model of `w - n` at one parameter: where the chord is and how the runs'
+/// rotations move it (Eqs. 23, 25 and 27).
 #[derive(Debug, Clone)]
-struct Local {
-    /// Unit direction, normal to `n`, that `w - n` should grow along.
-    e: Vector3<f64>,
-    rule: RotationAxisRule,
+struct Chord {
     w: Vector3<f64>,
     n: Vector3<f64>,
-    mu: f64,
-    /// `w - n` in the plane normal to `n` (chord).
+    /// `w - n` in the plane normal to `n`.
     d: Vector3<f64>,
-    /// The direction of the motion of `w` relative to `n`, where it moves, at an interior
-    /// minimum (at an end of the path the track leaves from `d`).
-    motion: Option<Vector3<f64>>,
     /// `(1 + mu) / |w(u)|`: Eq. 25 moves `n` by `-mu` times `w`'s move, so `w - n` moves by
     /// `(1 + mu)` times it.
     scale: f64,
     /// `(i, N_i(u), Q_i)` of the control points active at `u`.
     active: Vec<(usize, f64, Vector3<f64>)>,
+}
+
+/// The model at a minimum of `eps`, with the direction to push it in.
+#[derive(Debug, Clone)]
+struct Local {
+    /// Unit direction, normal to `n`, that `w - n` should grow along.
+    e: Vector3<f64>,
+    rule: RotationAxisRule,
+    mu: f64,
+    /// The direction of the motion of `w` relative to `n`, where it moves, at an interior
+    /// minimum (at an end of the path the track leaves from `d`).
+    motion: Option<Vector3<f64>>,
+    chord: Chord,
 }
 
 /// A run's rotation vector with the model at its deepest minimum.
@@ -473,6 +482,13 @@ impl<'a, R: Robot> Job<'a, R> {
     /// The chord `|w - n|` the rotations aim at.
     fn aim_chord(&self) -> f64 {
         2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 2.0 * self.settings.refine_margin)).sin()
+    }
+
+    /// The chord under which a point of a group's predicted track gets a row of its own:
+    /// halfway between the check's target and the aim, so that a point the rows already
+    /// hold at the aim is not cut again for rounding.
+    fn cut_chord(&self) -> f64 {
+        2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 1.5 * self.settings.refine_margin)).sin()
     }
 
     /// The support `[u_lo, u_hi]` of control points `range`.
@@ -655,6 +671,7 @@ impl<'a, R: Robot> Job<'a, R> {
             let u = member.minima.first().map_or(member.domain.u_d, |m| m.u);
             deepest.push(self.local(u)?);
         }
+        let track = self.track(group)?;
         let eq26 = match self.settings.method {
             _ if pass > 0 => None,
             CorrectionMethod::Minimal => None,
@@ -664,54 +681,90 @@ impl<'a, R: Robot> Job<'a, R> {
         if let Some(with_mu) = eq26 {
             // Eq. 26 at each run's deepest minimum, pushing w along e there: s = w x e.
             let threshold = self.settings.eps_threshold;
-            return Ok(Some(
-                deepest
-                    .into_iter()
-                    .map(|l| {
-                        let mu = if with_mu { l.mu } else { 0.0 };
-                        let s = l.w.cross(&l.e).normalize();
-                        (s * (threshold / (1.0 + mu)), l)
-                    })
-                    .collect(),
-            ));
+            let mut sigmas: Vec<Vector3<f64>> = deepest
+                .iter()
+                .map(|l| {
+                    let mu = if with_mu { l.mu } else { 0.0 };
+                    l.chord.w.cross(&l.e).normalize() * (threshold / (1.0 + mu))
+                })
+                .collect();
+            // Eq. 33's sign is the direction of travel's: of s and -s, the one that leaves
+            // the group's whole track further from n (the side the track bends away from).
+            for j in 0..sigmas.len() {
+                let kept = clearance(&track, group, &sigmas);
+                sigmas[j] = -sigmas[j];
+                if clearance(&track, group, &sigmas) <= kept {
+                    sigmas[j] = -sigmas[j];
+                }
+            }
+            return Ok(Some(sigmas.into_iter().zip(deepest).collect()));
         }
         let aim = self.aim_chord();
         let mut locals = Vec::new();
         for minimum in group.iter().flat_map(|m| &m.minima).take(MAX_ROWS) {
             locals.push(self.local(minimum.u)?);
         }
-        let rows: Vec<(f64, Row)> =
-            locals.iter().map(|l| (l.e.dot(&l.d), Row { c: l.row(&l.e, group), b: aim })).collect();
-        let Some(mut sigmas) = least_rotations(&rows) else { return Ok(None) };
+        let level = self.cut_chord();
+        let cut = |sigmas: &[Vector3<f64>]| shortfall(&track, group, sigmas, level, aim);
+        let rows: Vec<(f64, Row)> = locals
+            .iter()
+            .map(|l| (l.e.dot(&l.chord.d), Row { c: l.chord.row(&l.e, group), b: aim }))
+            .collect();
+        let Some((mut sigmas, mut cuts)) = least_rotations(&rows, cut) else { return Ok(None) };
         // The clearance of a minimum is |w - n|, not its part along one direction: linearise
-        // again where the first solution moves each minimum to (an end of the path, pushed
-        // sideways, clears without being pushed along its own direction too).
+        // again where the first solution moves each minimum (and each point of the track
+        // that needed a row of its own) to (an end of the path, pushed sideways, clears
+        // without being pushed along its own direction too).
         let chord_threshold = self.chord_threshold();
         for _ in 0..4 {
-            let rows: Vec<Row> = locals
+            let mut rows: Vec<Row> = locals
                 .iter()
                 .map(|l| {
-                    let moved = l.predict(group, &sigmas);
+                    let moved = l.chord.predict(group, &sigmas);
                     let (e, _) = l.direction(moved, None, chord_threshold);
                     let e = if moved.norm() < 1e-2 * chord_threshold { l.e } else { e };
-                    Row { c: l.row(&e, group), b: aim - e.dot(&l.d) }
+                    Row { c: l.chord.row(&e, group), b: aim - e.dot(&l.chord.d) }
                 })
                 .collect();
+            rows.extend(cuts.iter().map(|cut| {
+                let at = &track[cut.at];
+                let moved = at.predict(group, &sigmas);
+                let e = moved.try_normalize(1e-2 * chord_threshold).unwrap_or(cut.e);
+                Row { c: at.row(&e, group), b: aim - e.dot(&at.d) }
+            }));
             match least_norm(&rows) {
                 Some(next) => sigmas = next,
                 None => break,
+            }
+            if cuts.len() < MAX_CUTS
+                && let Some(more) = cut(&sigmas)
+            {
+                cuts.push(more);
             }
         }
         Ok(Some(sigmas.into_iter().zip(deepest).collect()))
     }
 
-    /// The first-order model at `u` on the current path.
+    /// The first-order model of the chord at `u` on the current path, and `mu` there.
+    fn chord(&self, u: f64) -> Result<(Chord, f64), PathError> {
+        let (at, axis_norm) = self.current.sample_with_axis_norm(self.robot, u)?;
+        let (w, n) = (at.pose.axis().into_inner(), at.n.into_inner());
+        let d = (w - n) - (w - n).dot(&n) * n;
+        let spline = self.current.axis_spline();
+        let span = spline.find_span(u);
+        let basis = spline.basis_functions(span, u);
+        let first = span - spline.degree();
+        let q = spline.control_points();
+        let active = (0..=spline.degree()).map(|r| (first + r, basis[r], q[first + r])).collect();
+        Ok((Chord { w, n, d, scale: (1.0 + at.mu) / axis_norm, active }, at.mu))
+    }
+
+    /// The first-order model at a minimum `u` on the current path, with its direction.
     fn local(&self, u: f64) -> Result<Local, PathError> {
         let path = &self.current;
-        let (at, axis_norm) = path.sample_with_axis_norm(self.robot, u)?;
-        let (w, n) = (at.pose.axis().into_inner(), at.n.into_inner());
+        let (chord, mu) = self.chord(u)?;
+        let n = chord.n;
         let tangent = |x: Vector3<f64>| x - x.dot(&n) * n;
-        let d = tangent(w - n);
         // The motion of w relative to n, by central differences over 10^-7 of u.
         let h = 1e-7;
         let (ua, ub) = ((u - h).max(0.0), (u + h).min(1.0));
@@ -720,26 +773,34 @@ impl<'a, R: Robot> Job<'a, R> {
         let v = tangent((rel(&sb) - rel(&sa)) / (ub - ua));
         let boundary = u <= 1e-9 || u >= 1.0 - 1e-9;
         let motion = if boundary { None } else { v.try_normalize(1e-300) };
-        let spline = path.axis_spline();
-        let span = spline.find_span(u);
-        let basis = spline.basis_functions(span, u);
-        let first = span - spline.degree();
-        let q = spline.control_points();
-        let active = (0..=spline.degree()).map(|r| (first + r, basis[r], q[first + r])).collect();
-        let mut local = Local {
-            e: Vector3::zeros(),
-            rule: RotationAxisRule::AnyNormal,
-            w,
-            n,
-            mu: at.mu,
-            d,
-            motion,
-            scale: (1.0 + at.mu) / axis_norm,
-            active,
-        };
+        let mut local =
+            Local { e: Vector3::zeros(), rule: RotationAxisRule::AnyNormal, mu, motion, chord };
         let chord_threshold = self.chord_threshold();
-        (local.e, local.rule) = local.direction(d, v.try_normalize(1e-300), chord_threshold);
+        (local.e, local.rule) =
+            local.direction(local.chord.d, v.try_normalize(1e-300), chord_threshold);
         Ok(local)
+    }
+
+    /// The model at [`TRACK_POINTS`] evenly spaced parameters of every knot span of the
+    /// group's supports: where the rotations can move the chord, so where a rotation solved
+    /// at the minima alone may bring another point of the track under the aim.
+    fn track(&self, group: &[Member]) -> Result<Vec<Chord>, PathError> {
+        let (knots, degree) = (self.knots(), self.degree());
+        let mut track = Vec::new();
+        for member in group {
+            let range = &member.span.control_points;
+            for j in *range.start()..=*range.end() + degree {
+                let (a, b) = (knots[j], knots[j + 1]);
+                if b > a {
+                    for k in 0..TRACK_POINTS {
+                        #[allow(clippy::cast_precision_loss)]
+                        let t = k as f64 / TRACK_POINTS as f64;
+                        track.push(self.chord(a + (b - a) * t)?.0);
+                    }
+                }
+            }
+        }
+        Ok(track)
     }
 
     /// Restores the control points of every connected changed stretch that holds a group
@@ -794,13 +855,16 @@ impl Local {
         if normal.norm() >= 1e-2 * chord_threshold {
             (normal.normalize(), RotationAxisRule::NormalToAxes)
         } else if let Some(v) = v {
-            (self.n.cross(&v).normalize(), RotationAxisRule::RelativeMotion)
+            (self.chord.n.cross(&v).normalize(), RotationAxisRule::RelativeMotion)
         } else {
-            let helper = if self.n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-            (self.n.cross(&helper).normalize(), RotationAxisRule::AnyNormal)
+            let n = self.chord.n;
+            let helper = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            (n.cross(&helper).normalize(), RotationAxisRule::AnyNormal)
         }
     }
+}
 
+impl Chord {
     /// How `e . (w - n)` grows per unit of each member's rotation vector (first order, the
     /// rotated control points of Eqs. 23 and 27):
     /// `(1 + mu) / |w| sum_i N_i(u) (Q_i x e_w)`, with `e_w` the part of `e` normal to `w`.
@@ -857,13 +921,20 @@ fn overlaps(a: (f64, f64), b: (f64, f64)) -> bool {
 /// `along + c . sigma >= b` with `e` or `-e`: each minimum may be pushed to either side of
 /// its track, and every choice of sides is tried for the six deepest (the others are pushed
 /// to the side they are on); at most [`MAX_ROWS`] minima, the deepest, are taken (a
-/// refinement pass sees to the rest). `None` when no choice can be satisfied.
-fn least_rotations(rows: &[(f64, Row)]) -> Option<Vec<Vector3<f64>>> {
+/// refinement pass sees to the rest). For each choice, a point of the track that its
+/// solution leaves under the aim (`cut`) gets a row of its own and the choice is solved
+/// again, up to [`MAX_CUTS`] times: on the side a curved track bends toward, clearing the
+/// minimum alone does not clear its neighbours. A choice whose whole track clears beats one
+/// whose does not, then the smaller sum. `None` when no choice can be satisfied.
+fn least_rotations(
+    rows: &[(f64, Row)],
+    cut: impl Fn(&[Vector3<f64>]) -> Option<Cut>,
+) -> Option<(Vec<Vector3<f64>>, Vec<Cut>)> {
     const FREE: usize = 6;
     let free = rows.len().min(FREE);
-    let mut best: Option<(f64, Vec<Vector3<f64>>)> = None;
+    let mut best: Option<((bool, f64), Vec<Vector3<f64>>, Vec<Cut>)> = None;
     for pattern in 0..1usize << free {
-        let signed: Vec<Row> = rows
+        let mut signed: Vec<Row> = rows
             .iter()
             .enumerate()
             .map(|(j, (along, row))| {
@@ -872,14 +943,68 @@ fn least_rotations(rows: &[(f64, Row)]) -> Option<Vec<Vector3<f64>>> {
                 Row { c: row.c.iter().map(|c| sign * c).collect(), b: row.b - sign * along }
             })
             .collect();
-        if let Some(x) = least_norm(&signed) {
-            let cost: f64 = x.iter().map(Vector3::norm_squared).sum();
-            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
-                best = Some((cost, x));
+        let Some(mut x) = least_norm(&signed) else { continue };
+        let mut cuts = Vec::new();
+        let mut short = false;
+        while let Some(more) = cut(&x) {
+            short = true;
+            if cuts.len() == MAX_CUTS {
+                break;
             }
+            signed.push(more.row.clone());
+            let Some(next) = least_norm(&signed) else { break };
+            (x, short) = (next, false);
+            cuts.push(more);
+        }
+        let cost: f64 = x.iter().map(Vector3::norm_squared).sum();
+        let key = (short, cost);
+        if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
+            best = Some((key, x, cuts));
         }
     }
-    best.map(|(_, x)| x)
+    best.map(|(_, x, cuts)| (x, cuts))
+}
+
+/// A point of a group's track that rotations solved at its minima leave under the aim: its
+/// index in the track, the direction its row pushes it along, and the row.
+#[derive(Debug, Clone)]
+struct Cut {
+    at: usize,
+    e: Vector3<f64>,
+    row: Row,
+}
+
+/// Points of the track a group's solution may add rows for (per choice of sides).
+const MAX_CUTS: usize = 4;
+
+/// Points per knot span at which a group's track is predicted.
+const TRACK_POINTS: usize = 16;
+
+/// The point of `track` that `sigmas` leave closest to `n` (first order), with the row that
+/// pushes it to `aim` along where it is moved to, when it is left under `level`.
+fn shortfall(
+    track: &[Chord],
+    members: &[Member],
+    sigmas: &[Vector3<f64>],
+    level: f64,
+    aim: f64,
+) -> Option<Cut> {
+    let (at, moved) = track
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (k, c.predict(members, sigmas)))
+        .min_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))?;
+    if moved.norm() >= level {
+        return None;
+    }
+    let e = moved.try_normalize(1e-300)?;
+    let chord = &track[at];
+    Some(Cut { at, e, row: Row { c: chord.row(&e, members), b: aim - e.dot(&chord.d) } })
+}
+
+/// The smallest chord `|w - n|` along `track` after `sigmas` (first order).
+fn clearance(track: &[Chord], members: &[Member], sigmas: &[Vector3<f64>]) -> f64 {
+    track.iter().map(|c| c.predict(members, sigmas).norm()).fold(f64::INFINITY, f64::min)
 }
 
 /// Minima a group's rotations are solved against at once.

@@ -416,6 +416,30 @@ fn a_graze_is_turned_only_as_far_as_it_needs() {
     assert!(v.eps_min_after >= 1.001e-3);
 }
 
+/// Case 1946 of the family's measurement (`examples/crossing_family.rs`, seed 2026): an
+/// out-and-back pair 0.8 spans apart in the first spans, whose two passes are one minimum of
+/// one domain. Its track curves, and on the side it bends toward, clearing the minimum does
+/// not clear its neighbours: pushed there, it took a refinement and 1.067 eps_w. The whole
+/// track is predicted, so both rules push it to the side it bends away from.
+#[test]
+fn a_curved_track_is_pushed_to_the_side_it_bends_away_from() {
+    let mut numbers = crossings::Numbers(2026);
+    let spec = (0..=1946).map(|_| numbers.spec(false)).last().unwrap();
+    assert_eq!((spec.kind, spec.points), (crossings::Kind::Pair, 55));
+    let path = ToolPath::interpolate(&spec.poses()).unwrap();
+    for method in [CorrectionMethod::Minimal, CorrectionMethod::VariableSingularAxis] {
+        let settings = CorrectionSettings { method, keep_samples: false, ..Default::default() };
+        let c = correct_path(&TriMule::default(), &path, &settings).unwrap();
+        assert_eq!((c.domains.len(), c.unresolved.len()), (1, 0));
+        if method == CorrectionMethod::Minimal {
+            assert!(c.rotations.iter().all(|r| r.pass == 0), "{:?}", c.rotations);
+        }
+        let v = crossings::verdict(&path, &c.path);
+        assert!(v.eps_min_after >= crossings::EPS, "{v:?}");
+        assert!(v.axis_change < 1.02 * v.eps_w(), "{method:?}: {v:?}");
+    }
+}
+
 /// The detection finds a domain between samples however sparse they are, and only there.
 #[test]
 fn detection_between_samples_is_guaranteed() {
