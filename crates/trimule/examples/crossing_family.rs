@@ -4,7 +4,9 @@
 //! rule on the paper's case and on grazes. The same file builds against older versions of the
 //! library, which is how the "before" figures were measured.
 //!
-//! `cargo run --release -p trimule --example crossing_family -- 2000`
+//! `cargo run --release -p trimule --example crossing_family -- 2000` measures both rules;
+//! `-- 2000 paper` or `-- 2000 minimal` one of them (to run the two side by side). Each case
+//! that fails is printed with its number in the seed's sequence.
 
 #[path = "../tests/library/crossings.rs"]
 mod crossings;
@@ -39,7 +41,7 @@ fn run(method: CorrectionMethod, count: usize) -> Tally {
         graze_sum: 0.0,
         grazes: 0,
     };
-    for _ in 0..count {
+    for index in 0..count {
         let spec = numbers.spec(false);
         let path = ToolPath::interpolate(&spec.poses()).expect("the family interpolates");
         let settings = CorrectionSettings {
@@ -49,13 +51,18 @@ fn run(method: CorrectionMethod, count: usize) -> Tally {
             ..CorrectionSettings::default()
         };
         t.cases += 1;
-        let Ok(c) = correct_path(&robot, &path, &settings) else {
-            t.errors += 1;
-            continue;
+        let c = match correct_path(&robot, &path, &settings) {
+            Ok(c) => c,
+            Err(e) => {
+                println!("case {index}: {e}");
+                t.errors += 1;
+                continue;
+            }
         };
         let v = crossings::verdict(&path, &c.path);
         let ratio = v.axis_change / v.eps_w();
         if v.eps_min_after < crossings::EPS {
+            println!("case {index}: left in the cone, {v:?}");
             t.still_singular += 1;
             continue;
         }
@@ -67,6 +74,7 @@ fn run(method: CorrectionMethod, count: usize) -> Tally {
         if spec.is_crossing() {
             t.worst_crossing = t.worst_crossing.max(ratio);
             if ratio > 1.05 + straddle {
+                println!("case {index}: {ratio:.4} eps_w (straddle {straddle:.4}), {spec:?}");
                 t.over_bound += 1;
             }
         } else {
@@ -80,11 +88,13 @@ fn run(method: CorrectionMethod, count: usize) -> Tally {
 
 fn main() {
     let count: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1000);
-    for (name, method) in [
-        ("default rule", CorrectionSettings::default().method),
-        ("paper's rule (Eq. 26)", CorrectionMethod::VariableSingularAxis),
-    ] {
-        let t = run(method, count);
+    let only = std::env::args().nth(2);
+    let rules = [
+        ("default rule", "minimal", CorrectionSettings::default().method),
+        ("paper's rule (Eq. 26)", "paper", CorrectionMethod::VariableSingularAxis),
+    ];
+    for (name, _, method) in rules.iter().filter(|r| only.as_deref().is_none_or(|o| o == r.1)) {
+        let t = run(*method, count);
         println!(
             "{name}: {} cases; {} errors, {} left in the cone, {} crossings over 1.05 eps_w; worst crossing {:.4} eps_w; grazes: worst {:.4}, mean {:.4} eps_w over {}",
             t.cases,
@@ -99,11 +109,8 @@ fn main() {
     }
     let robot = TriMule::default();
     let path = PaperCase::default().tool_path().expect("the paper's arc");
-    for (name, method) in [
-        ("default rule", CorrectionSettings::default().method),
-        ("paper's rule (Eq. 26)", CorrectionMethod::VariableSingularAxis),
-    ] {
-        let settings = CorrectionSettings { method, ..CorrectionSettings::default() };
+    for (name, _, method) in rules.iter().filter(|r| only.as_deref().is_none_or(|o| o == r.1)) {
+        let settings = CorrectionSettings { method: *method, ..CorrectionSettings::default() };
         let c = correct_path(&robot, &path, &settings).expect("the paper's arc corrects");
         let v = crossings::verdict(&path, &c.path);
         println!(

@@ -484,11 +484,15 @@ impl<'a, R: Robot> Job<'a, R> {
         2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 2.0 * self.settings.refine_margin)).sin()
     }
 
-    /// The chord under which a point of a group's predicted track gets a row of its own:
-    /// halfway between the check's target and the aim, so that a point the rows already
-    /// hold at the aim is not cut again for rounding.
-    fn cut_chord(&self) -> f64 {
-        2.0 * (0.5 * self.settings.eps_threshold * (1.0 + 1.5 * self.settings.refine_margin)).sin()
+    /// The chords a group's predicted track is held to ([`Levels`]).
+    fn levels(&self) -> Levels {
+        let chord = |factor: f64| 2.0 * (0.5 * self.settings.eps_threshold * factor).sin();
+        let margin = self.settings.refine_margin;
+        Levels {
+            target: chord(1.0 + margin),
+            halfway: chord(1.0 + 1.5 * margin),
+            aim: self.aim_chord(),
+        }
     }
 
     /// The support `[u_lo, u_hi]` of control points `range`.
@@ -704,8 +708,8 @@ impl<'a, R: Robot> Job<'a, R> {
         for minimum in group.iter().flat_map(|m| &m.minima).take(MAX_ROWS) {
             locals.push(self.local(minimum.u)?);
         }
-        let level = self.cut_chord();
-        let cut = |sigmas: &[Vector3<f64>]| shortfall(&track, group, sigmas, level, aim);
+        let levels = self.levels();
+        let cut = |sigmas: &[Vector3<f64>]| shortfall(&track, group, sigmas, &levels);
         let rows: Vec<(f64, Row)> = locals
             .iter()
             .map(|l| (l.e.dot(&l.chord.d), Row { c: l.chord.row(&l.e, group), b: aim }))
@@ -730,7 +734,7 @@ impl<'a, R: Robot> Job<'a, R> {
                 let at = &track[cut.at];
                 let moved = at.predict(group, &sigmas);
                 let e = moved.try_normalize(1e-2 * chord_threshold).unwrap_or(cut.e);
-                Row { c: at.row(&e, group), b: aim - e.dot(&at.d) }
+                Row { c: at.row(&e, group), b: cut.required - e.dot(&at.d) }
             }));
             match least_norm(&rows) {
                 Some(next) => sigmas = next,
@@ -965,12 +969,14 @@ fn least_rotations(
     best.map(|(_, x, cuts)| (x, cuts))
 }
 
-/// A point of a group's track that rotations solved at its minima leave under the aim: its
-/// index in the track, the direction its row pushes it along, and the row.
+/// A point of a group's track that rotations solved at its minima leave under its floor
+/// ([`shortfall`]): its index in the track, the direction its row pushes it along, the chord
+/// it must reach, and the row.
 #[derive(Debug, Clone)]
 struct Cut {
     at: usize,
     e: Vector3<f64>,
+    required: f64,
     row: Row,
 }
 
@@ -980,26 +986,45 @@ const MAX_CUTS: usize = 4;
 /// Points per knot span at which a group's track is predicted.
 const TRACK_POINTS: usize = 16;
 
-/// The point of `track` that `sigmas` leave closest to `n` (first order), with the row that
-/// pushes it to `aim` along where it is moved to, when it is left under `level`.
+/// The chords `|w - n|` a group's predicted track is held to: the check's target
+/// (`[eps] (1 + refine_margin)`), halfway from it to the aim, and the aim
+/// (`[eps] (1 + 2 refine_margin)`).
+struct Levels {
+    target: f64,
+    halfway: f64,
+    aim: f64,
+}
+
+/// The point of `track` that `sigmas` leave furthest under its floor (first order), with the
+/// row that lifts it, along where it is moved to: a point under the target (one of a domain's)
+/// has the halfway mark for its floor and must reach the aim, as the minima do; a point over
+/// it must not be brought under the target, and must stay where it was (at most at halfway),
+/// since asking a point the rotation barely moves to rise costs a large rotation.
 fn shortfall(
     track: &[Chord],
     members: &[Member],
     sigmas: &[Vector3<f64>],
-    level: f64,
-    aim: f64,
+    levels: &Levels,
 ) -> Option<Cut> {
-    let (at, moved) = track
-        .iter()
-        .enumerate()
-        .map(|(k, c)| (k, c.predict(members, sigmas)))
-        .min_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))?;
-    if moved.norm() >= level {
-        return None;
+    let mut worst: Option<(f64, usize, Vector3<f64>, f64)> = None;
+    for (at, chord) in track.iter().enumerate() {
+        let moved = chord.predict(members, sigmas);
+        let now = chord.d.norm();
+        let (floor, required) = if now < levels.target {
+            (levels.halfway, levels.aim)
+        } else {
+            (levels.target, now.min(levels.halfway))
+        };
+        let deficit = floor - moved.norm();
+        if deficit > 0.0 && worst.is_none_or(|(w, ..)| deficit > w) {
+            worst = Some((deficit, at, moved, required));
+        }
     }
+    let (_, at, moved, required) = worst?;
     let e = moved.try_normalize(1e-300)?;
     let chord = &track[at];
-    Some(Cut { at, e, row: Row { c: chord.row(&e, members), b: aim - e.dot(&chord.d) } })
+    let row = Row { c: chord.row(&e, members), b: required - e.dot(&chord.d) };
+    Some(Cut { at, e, required, row })
 }
 
 /// The smallest chord `|w - n|` along `track` after `sigmas` (first order).
