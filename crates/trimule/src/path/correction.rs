@@ -787,7 +787,7 @@ impl<'a, R: Robot> Job<'a, R> {
 
     /// The model at [`TRACK_POINTS`] evenly spaced parameters of every knot span of the
     /// group's supports: where the rotations can move the chord, so where a rotation solved
-    /// at the minima alone may bring another point of the track under the aim.
+    /// at the minima alone may leave another point of the track under the target.
     fn track(&self, group: &[Member]) -> Result<Vec<Chord>, PathError> {
         let (knots, degree) = (self.knots(), self.degree());
         let mut track = Vec::new();
@@ -926,17 +926,19 @@ fn overlaps(a: (f64, f64), b: (f64, f64)) -> bool {
 /// its track, and every choice of sides is tried for the six deepest (the others are pushed
 /// to the side they are on); at most [`MAX_ROWS`] minima, the deepest, are taken (a
 /// refinement pass sees to the rest). For each choice, a point of the track that its
-/// solution leaves under the aim (`cut`) gets a row of its own and the choice is solved
-/// again, up to [`MAX_CUTS`] times: on the side a curved track bends toward, clearing the
-/// minimum alone does not clear its neighbours. A choice whose whole track clears beats one
-/// whose does not, then the smaller sum. `None` when no choice can be satisfied.
+/// solution leaves under its floor (`cut`, [`shortfall`]) gets a row of its own and the
+/// choice is solved again, up to [`MAX_CUTS`] times: on the side a curved track bends
+/// toward, clearing the minimum alone does not clear its neighbours. A choice whose whole
+/// track clears beats one whose does not, then the smaller sum. `None` when no choice can be
+/// satisfied.
 fn least_rotations(
     rows: &[(f64, Row)],
     cut: impl Fn(&[Vector3<f64>]) -> Option<Cut>,
-) -> Option<(Vec<Vector3<f64>>, Vec<Cut>)> {
+) -> Option<Rotations> {
     const FREE: usize = 6;
     let free = rows.len().min(FREE);
-    let mut best: Option<((bool, f64), Vec<Vector3<f64>>, Vec<Cut>)> = None;
+    // (whether the track is left short, the sum of squares) and the solution.
+    let mut best: Option<((bool, f64), Rotations)> = None;
     for pattern in 0..1usize << free {
         let mut signed: Vec<Row> = rows
             .iter()
@@ -962,12 +964,15 @@ fn least_rotations(
         }
         let cost: f64 = x.iter().map(Vector3::norm_squared).sum();
         let key = (short, cost);
-        if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
-            best = Some((key, x, cuts));
+        if best.as_ref().is_none_or(|(k, _)| key < *k) {
+            best = Some((key, (x, cuts)));
         }
     }
-    best.map(|(_, x, cuts)| (x, cuts))
+    best.map(|(_, solution)| solution)
 }
+
+/// A group's rotation vectors, with the points of its track that needed rows of their own.
+type Rotations = (Vec<Vector3<f64>>, Vec<Cut>);
 
 /// A point of a group's track that rotations solved at its minima leave under its floor
 /// ([`shortfall`]): its index in the track, the direction its row pushes it along, the chord
