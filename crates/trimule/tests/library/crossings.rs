@@ -284,7 +284,7 @@ fn golden(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
 }
 
 /// `(u, value)` of the smallest `f` over 50 samples per knot span, every sampled local
-/// minimum refined by golden sections.
+/// minimum refined by golden sections (but not every sample of a flat stretch).
 fn smallest(path: &ToolPath, f: impl Fn(f64) -> f64) -> (f64, f64) {
     let knots = path.tip_spline().knots();
     let mut us: Vec<f64> = Vec::new();
@@ -297,7 +297,11 @@ fn smallest(path: &ToolPath, f: impl Fn(f64) -> f64) -> (f64, f64) {
     for k in 0..us.len() {
         let left = if k == 0 { f64::INFINITY } else { values[k - 1] };
         let right = values.get(k + 1).copied().unwrap_or(f64::INFINITY);
-        if values[k] <= left && values[k] <= right {
+        // Not inside a flat stretch (both neighbours equal): the axis change is exactly 0
+        // outside the corrected support, and refining each of those samples was nearly all
+        // of a 10^4-point case's check (12 s of 12).
+        let flat = values[k] == left && values[k] == right;
+        if values[k] <= left && values[k] <= right && !flat {
             let (a, b) = (us[k.saturating_sub(1)], us[(k + 1).min(us.len() - 1)]);
             let m = golden(a, b, &f);
             if m.1 < best.1 {
