@@ -682,27 +682,6 @@ impl<'a, R: Robot> Job<'a, R> {
             CorrectionMethod::VariableSingularAxis => Some(true),
             CorrectionMethod::FixedSingularAxis => Some(false),
         };
-        if let Some(with_mu) = eq26 {
-            // Eq. 26 at each run's deepest minimum, pushing w along e there: s = w x e.
-            let threshold = self.settings.eps_threshold;
-            let mut sigmas: Vec<Vector3<f64>> = deepest
-                .iter()
-                .map(|l| {
-                    let mu = if with_mu { l.mu } else { 0.0 };
-                    l.chord.w.cross(&l.e).normalize() * (threshold / (1.0 + mu))
-                })
-                .collect();
-            // Eq. 33's sign is the direction of travel's: of s and -s, the one that leaves
-            // the group's whole track further from n (the side the track bends away from).
-            for j in 0..sigmas.len() {
-                let kept = clearance(&track, group, &sigmas);
-                sigmas[j] = -sigmas[j];
-                if clearance(&track, group, &sigmas) <= kept {
-                    sigmas[j] = -sigmas[j];
-                }
-            }
-            return Ok(Some(sigmas.into_iter().zip(deepest).collect()));
-        }
         let aim = self.aim_chord();
         let mut locals = Vec::new();
         for minimum in group.iter().flat_map(|m| &m.minima).take(MAX_ROWS) {
@@ -744,6 +723,18 @@ impl<'a, R: Robot> Job<'a, R> {
                 && let Some(more) = cut(&sigmas)
             {
                 cuts.push(more);
+            }
+        }
+        if let Some(with_mu) = eq26 {
+            // Eq. 26's angle about the axis the group's least rotations turn each run about:
+            // for one domain with one minimum, s = w x e there (Eqs. 32-33), on the side its
+            // track bends away from; for several minima, the axis that serves them all, so
+            // that the check only adds the length a group needs beyond eps_w.
+            let threshold = self.settings.eps_threshold;
+            for (sigma, l) in sigmas.iter_mut().zip(&deepest) {
+                let mu = if with_mu { l.mu } else { 0.0 };
+                let s = sigma.try_normalize(1e-300).unwrap_or_else(|| l.chord.w.cross(&l.e));
+                *sigma = s.normalize() * (threshold / (1.0 + mu));
             }
         }
         Ok(Some(sigmas.into_iter().zip(deepest).collect()))
@@ -1030,11 +1021,6 @@ fn shortfall(
     let chord = &track[at];
     let row = Row { c: chord.row(&e, members), b: required - e.dot(&chord.d) };
     Some(Cut { at, e, required, row })
-}
-
-/// The smallest chord `|w - n|` along `track` after `sigmas` (first order).
-fn clearance(track: &[Chord], members: &[Member], sigmas: &[Vector3<f64>]) -> f64 {
-    track.iter().map(|c| c.predict(members, sigmas).norm()).fold(f64::INFINITY, f64::min)
 }
 
 /// Minima a group's rotations are solved against at once.
