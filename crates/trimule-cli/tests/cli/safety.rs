@@ -357,17 +357,27 @@ fn absurd_feeds_and_points_are_refused_before_the_work() {
         predicate::str::contains("lines 7-107: not sampled: 100 point(s) out of reach")
             .and(predicate::str::contains("--workpiece-offset=0,0,1e20\n")),
     );
-    // `fix` looks for singular domains only, and finds none there, quickly.
+    // `fix` looks for singular domains only, and is done quickly. At 1e20 mm a double holds
+    // the arc's points to no better than 1e4 mm, and the robot's singular axis is the same at
+    // every one: the domain is corrected (exit 0) or named as left (exit 3), either way with
+    // the file written and nothing else wrong.
     let fixed = dir.path().join("f.cls");
-    trimule()
+    let out = trimule()
         .arg("fix")
         .arg(arc())
         .args(paper_at(1e20))
         .arg("-o")
         .arg(&fixed)
         .timeout(QUICK)
-        .assert()
-        .success();
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    match out.status.code() {
+        Some(0) => assert!(stdout.contains("no singular domain remains"), "{stdout}"),
+        Some(3) => assert!(stdout.contains("singular domain left as it was"), "{stdout}"),
+        other => panic!("exit {other:?}: {stdout}"),
+    }
+    assert!(fixed.exists());
 }
 
 #[test]
