@@ -37,6 +37,8 @@ fn check_reports_the_singular_domain_with_exit_status_3() {
     assert_eq!(code, 3);
     assert_eq!(v["clean"], false);
     assert_eq!(v["summary"]["singular_domains"], 1);
+    // Its singular point at theta = 0 is a singular domain, not a point out of reach.
+    assert_eq!(v["summary"]["unreachable_points"], 0, "{}", v["summary"]);
     let arc_move = &v["operations"][0]["moves"][0];
     let domain = &arc_move["singular_domains"][0];
     assert!(

@@ -351,19 +351,21 @@ fn check_segment<R: Robot>(
 ) -> Result<(), CamError> {
     let line = |k: usize| program.points[segment.points[k]].line;
     for (k, pose) in segment.poses.iter().enumerate() {
-        if let Err(problem) = robot.inverse_within_stroke(pose) {
-            check.unreachable.push(PointFinding { line: line(k), problem });
-        } else if let Err(problem) = robot.check_workspace(pose) {
-            check.outside_workspace.push(PointFinding { line: line(k), problem });
+        match robot.inverse_within_stroke(pose) {
+            // A singular point is within reach: it lies in a singular domain, which the scan
+            // below finds and `fix` mends.
+            Err(KinematicsError::Singular { .. }) => {}
+            Err(problem) => check.unreachable.push(PointFinding { line: line(k), problem }),
+            Ok(_) => {
+                if let Err(problem) = robot.check_workspace(pose) {
+                    check.outside_workspace.push(PointFinding { line: line(k), problem });
+                }
+            }
         }
     }
-    // A point out of reach (not merely singular, which `fix` mends) is not sampled around: a
-    // part placed 1e20 mm away would only cost time and memory to find nothing more.
-    let beyond = check
-        .unreachable
-        .iter()
-        .filter(|u| !matches!(u.problem, KinematicsError::Singular { .. }))
-        .count();
+    // A point out of reach is not sampled around: a part placed 1e20 mm away would only cost
+    // time and memory to find nothing more.
+    let beyond = check.unreachable.len();
     if beyond > 0 {
         check.notes.push(format!(
             "lines {}-{}: not sampled: {beyond} point(s) out of reach",
