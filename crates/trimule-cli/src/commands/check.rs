@@ -201,14 +201,17 @@ fn move_report(out: &mut String, m: &MoveCheck, view: View) {
         m.points,
         m.length_mm,
     );
-    let _ = writeln!(
-        out,
-        "    fit deviation from the programmed path: {} mm, {:.2e} rad (tolerance {} mm, {:.1e} rad, half of it for the fit)",
-        mm(m.fit_deviation.tip_mm),
-        m.fit_deviation.axis_rad,
-        m.tolerance.tip_mm,
-        m.tolerance.axis_rad
-    );
+    // A move of one point has no path to fit.
+    if m.points > 1 {
+        let _ = writeln!(
+            out,
+            "    fit deviation from the programmed path: {} mm, {:.2e} rad (tolerance {} mm, {:.1e} rad, half of it for the fit)",
+            mm(m.fit_deviation.tip_mm),
+            m.fit_deviation.axis_rad,
+            m.tolerance.tip_mm,
+            m.tolerance.axis_rad
+        );
+    }
     if !m.default_feed_lines.is_empty() && m.points > 1 {
         let _ = writeln!(
             out,

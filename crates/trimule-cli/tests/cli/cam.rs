@@ -46,13 +46,14 @@ fn check_reports_the_singular_domain_with_exit_status_3() {
     );
     assert!(arc_move["joint_jumps"].as_array().unwrap().len() >= 2);
     assert_eq!(v["placement"]["source"], "given");
-    // The text report names the lines too.
+    // The text report names the lines too; the one-point move after the arc has no fit.
     trimule().arg("check").arg(arc()).args(PAPER).assert().code(3).stdout(
         predicate::str::contains(
             "singular: near line 57 the tool axis comes within 0.00000 degrees",
         )
         .and(predicate::str::contains("problems found"))
-        .and(predicate::str::contains("u 0.").not()),
+        .and(predicate::str::contains("u 0.").not())
+        .and(predicate::str::contains("fit deviation from the programmed path").count(1)),
     );
     // The paper's notation only with --verbose.
     trimule()
