@@ -44,24 +44,24 @@ pub(super) fn study<R: Robot + Sync>(
 ) -> Result<Option<StretchStudy<R::Passive>>, CamError> {
     let (robot, settings) = (job.robot, job.settings);
     let segments = super::path_segments(job.program, job.frame, settings)?;
-    let mut longest: Option<(usize, usize)> = None;
+    // The fitted path of the longest stretch so far, kept so that no stretch is fitted twice.
+    let mut longest: Option<(usize, ToolPath)> = None;
     let mut chosen = None;
     for (k, segment) in segments.iter().enumerate() {
         let Ok(Some(path)) = segment.tool_path() else { continue };
-        if longest.is_none_or(|(_, n)| segment.points.len() > n) {
-            longest = Some((k, segment.points.len()));
-        }
         let m = segment.samples(settings, &path);
         if find_singular_domains(robot, &path, m, settings.correction.eps_threshold)
             .is_ok_and(|(domains, _)| !domains.is_empty())
         {
-            chosen = Some(k);
+            chosen = Some((k, path));
             break;
         }
+        if longest.as_ref().is_none_or(|(j, _)| segment.points.len() > segments[*j].points.len()) {
+            longest = Some((k, path));
+        }
     }
-    let Some(k) = chosen.or(longest.map(|(k, _)| k)) else { return Ok(None) };
+    let Some((k, path)) = chosen.or(longest) else { return Ok(None) };
     let segment = &segments[k];
-    let path = segment.tool_path()?.expect("a stretch of two points or more");
     let correction = CorrectionSettings {
         samples: segment.samples(settings, &path),
         keep_samples: true,
