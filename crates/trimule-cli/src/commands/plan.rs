@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use miette::{Result, miette};
 use serde_json::json;
 use trimule::CamJob;
-use trimule::cam::{CamError, FIT_SHARE, MergedBlocks, PlannedMove, ProgramPlan};
+use trimule::cam::{CamError, MergedBlocks, PlannedMove, ProgramPlan};
 use trimule::formats::ProgramSettings;
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
@@ -144,10 +144,9 @@ impl std::ops::Deref for Planned {
 }
 
 impl Planned {
-    /// The tip's deviation from the programmed path of move `k` as written: the plan's, and
-    /// the program's blocks' on top.
-    fn written_deviation(&self, k: usize) -> f64 {
-        self.plan.moves[k].max_deviation_mm + self.blocks.as_ref().map_or(0.0, |b| b[k])
+    /// What the program's blocks add to move `k`'s tip deviation, mm (0 with no program).
+    fn block_deviation(&self, k: usize) -> f64 {
+        self.blocks.as_ref().map_or(0.0, |b| b[k])
     }
 
     /// Whether every move keeps its tolerance as written.
@@ -157,7 +156,7 @@ impl Planned {
 
     fn move_within_tolerance(&self, k: usize) -> bool {
         let m = &self.plan.moves[k];
-        m.within_tolerance() && self.written_deviation(k) <= m.tolerance.tip_mm
+        m.within_tolerance() && m.tip_within_tolerance(self.block_deviation(k))
     }
 }
 
@@ -236,31 +235,31 @@ fn lowest_feed(m: &PlannedMove) -> String {
 fn tolerance_breaches(plan: &Planned, k: usize) -> Vec<String> {
     let m = &plan.moves[k];
     let mut found = Vec::new();
-    let (tip, fit) = (m.tolerance, m.fit_deviation);
-    if m.max_deviation_mm > tip.tip_mm || fit.tip_mm > tip.tip_mm * FIT_SHARE {
+    let (tolerance, fit) = (m.tolerance, m.fit_deviation);
+    let written = m.max_deviation_mm + plan.block_deviation(k);
+    if !m.tip_within_tolerance(0.0) {
         found.push(format!(
             "the tip leaves the programmed path by {} mm (fit {} mm), beyond {} mm",
             mm(m.max_deviation_mm),
             mm(fit.tip_mm),
-            tip.tip_mm
+            tolerance.tip_mm
         ));
-    } else if plan.written_deviation(k) > tip.tip_mm {
+    } else if !m.tip_within_tolerance(plan.block_deviation(k)) {
         found.push(format!(
             "the joint program's blocks (merged within --program-tolerance) take the tip {} mm from the planned samples, {} mm from the programmed path with the plan's {} mm, beyond {} mm",
-            mm(plan.written_deviation(k) - m.max_deviation_mm),
-            mm(plan.written_deviation(k)),
+            mm(plan.block_deviation(k)),
+            mm(written),
             mm(m.max_deviation_mm),
-            tip.tip_mm
+            tolerance.tip_mm
         ));
     }
-    let axis = fit.axis_rad + m.max_axis_following_rad;
-    if axis > tip.axis_rad || fit.axis_rad > tip.axis_rad * FIT_SHARE {
+    if !m.axis_within_tolerance() {
         found.push(format!(
             "the tool axis strays {} rad from the programmed axis (fit {} rad, motion {} rad), beyond {} rad",
-            Sig(axis),
+            Sig(fit.axis_rad + m.max_axis_following_rad),
             Sig(fit.axis_rad),
             Sig(m.max_axis_following_rad),
-            tip.axis_rad
+            tolerance.axis_rad
         ));
     }
     found

@@ -16,19 +16,18 @@ pub(crate) fn joint_label(joint: Joint) -> &'static str {
     }
 }
 
-/// A joint's change in its own unit: mm for a leg, degrees for the wrist.
-/// One sample over a limit, for people: "q3 Speed 263 against 250, 5.2 % over".
+/// One sample over a limit, for people: "leg W speed 263 against 250, 5.2 % over".
 pub(crate) fn violation(v: &LimitViolation) -> String {
     format!(
-        "{} {:?} {} against {}, {} % over",
-        joint_label(v.joint),
-        v.kind,
+        "{} {} against {}, {} % over",
+        limit_label(v.joint, v.kind),
         Sig(v.value),
         Sig(v.limit),
         Sig(100.0 * (v.value.abs() / v.limit - 1.0))
     )
 }
 
+/// A joint's change in its own unit: mm for a leg, degrees for the wrist.
 pub(crate) fn joint_amount(joint: Joint, value: f64) -> String {
     match joint {
         Joint::Q1 | Joint::Q2 | Joint::Q3 => format!("{value:.3} mm"),

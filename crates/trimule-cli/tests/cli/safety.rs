@@ -5,7 +5,7 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use predicates::prelude::*;
 
@@ -394,9 +394,8 @@ fn many_short_moves_and_repeated_points_cost_little() {
     short += "END-OF-PATH\n";
     let path = dir.path().join("short.cls");
     std::fs::write(&path, short).unwrap();
-    let start = Instant::now();
+    // The timeout is the bound on its work.
     trimule().args(["plan", "-q"]).arg(&path).timeout(QUICK).assert().success();
-    let planned = start.elapsed();
     // 10^5 copies of one point: one point, not 10^5 splits where "the tool turns in place".
     let same = "GOTO/0.0000,0.0000,0.0000,0.0000000,0.1000000,0.9949874\n".repeat(100_000);
     let path = dir.path().join("same.cls");
@@ -408,7 +407,6 @@ fn many_short_moves_and_repeated_points_cost_little() {
     let out = trimule().args(["check", "-q"]).arg(&path).timeout(QUICK).output().unwrap();
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert!(stdout.len() < 4096 && !stdout.contains("turns in place"), "{stdout}");
-    assert!(planned < QUICK);
 }
 
 #[test]

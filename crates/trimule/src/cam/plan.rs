@@ -3,7 +3,7 @@
 use std::f64::consts::TAU;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::cam::{CamError, CamJob, CamSettings, estimate_work};
+use crate::cam::{CamError, CamJob, CamSettings, FIT_SHARE, estimate_work};
 use crate::formats::{ClProgram, ProgramSettings, program_blocks};
 use crate::math::Sig;
 use crate::motion::{
@@ -117,9 +117,36 @@ impl PlannedMove {
     /// ```
     #[must_use]
     pub fn within_tolerance(&self) -> bool {
-        self.fit_within_tolerance
-            && self.max_deviation_mm <= self.tolerance.tip_mm
-            && self.fit_deviation.axis_rad + self.max_axis_following_rad <= self.tolerance.axis_rad
+        self.fit_within_tolerance && self.tip_within_tolerance(0.0) && self.axis_within_tolerance()
+    }
+
+    /// Whether the tip keeps its tolerance: the fit within its share
+    /// ([`crate::cam::FIT_SHARE`]), and the planned tip, `extra_mm` farther (what a joint
+    /// program's blocks add, [`ProgramPlan::block_deviation`]), within the chord tolerance.
+    ///
+    /// ```
+    /// # use trimule::cam::{CamJob, CamSettings, auto_placement};
+    /// # use trimule::formats::read_cl_csv;
+    /// # let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n50,0,0,0.1,0,1\n")?;
+    /// # let robot = trimule::TriMule::default();
+    /// # let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let m = &CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap().moves[0];
+    /// assert!(m.tip_within_tolerance(0.0) && !m.tip_within_tolerance(m.tolerance.tip_mm));
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn tip_within_tolerance(&self, extra_mm: f64) -> bool {
+        let tip = self.tolerance.tip_mm;
+        self.fit_deviation.tip_mm <= tip * FIT_SHARE && self.max_deviation_mm + extra_mm <= tip
+    }
+
+    /// Whether the tool axis keeps its tolerance: the fit within its share, and the fit's and
+    /// the motion's own axis deviation together within the axis tolerance.
+    #[must_use]
+    pub fn axis_within_tolerance(&self) -> bool {
+        let axis = self.tolerance.axis_rad;
+        let fit = self.fit_deviation.axis_rad;
+        fit <= axis * FIT_SHARE && fit + self.max_axis_following_rad <= axis
     }
 }
 
@@ -307,7 +334,6 @@ impl ProgramPlan {
         let mut m = 0;
         for &(first, last) in blocks {
             let ((t0, a), (t1, b)) = (self.samples[first], self.samples[last]);
-            let (a, b) = (a.to_array(), b.to_array());
             for &(t, joints) in &self.samples[first + 1..last] {
                 while m < self.moves.len() && self.moves[m].end_t < t {
                     m += 1;
@@ -317,8 +343,7 @@ impl ProgramPlan {
                     continue;
                 };
                 let alpha = (t - t0) / (t1 - t0);
-                let line =
-                    Joints::from_array(std::array::from_fn(|j| a[j] + alpha * (b[j] - a[j])));
+                let line = a.lerp(&b, alpha);
                 let fk = |q: &Joints, seed: &R::Passive| {
                     robot.forward(q, seed).map_err(|source| CamError::Motion {
                         first_line: cutting.first_line,
@@ -530,7 +555,7 @@ fn plan_segment<R: Robot>(
         .map(|d| domain_finding(program, segment, &fit.path, d))
         .collect();
     let path = correction.path;
-    let axis_change = path.fit_deviation().map_err(|e| segment.path_error(e))?.axis_rad;
+    let axis_change = path.fit_axis_deviation().map_err(|e| segment.path_error(e))?;
     // Where the motion cannot be planned through a domain left, the stretch is left out.
     let unplanned = |domains_left: Vec<DomainFinding>, e: MotionError| {
         if domains_left.is_empty() {

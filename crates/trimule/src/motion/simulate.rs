@@ -324,12 +324,10 @@ fn follow<R: Robot>(
     at(Instant { t: first.t, pose, a: first, b: first, alpha: 0.0 })?;
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
-        let (qa, qb) = (a.solution.joints.to_array(), b.solution.joints.to_array());
         for step in 1..=steps {
             #[allow(clippy::cast_precision_loss)]
             let alpha = step as f64 / steps as f64;
-            let joints =
-                Joints::from_array(std::array::from_fn(|j| qa[j] + alpha * (qb[j] - qa[j])));
+            let joints = a.solution.joints.lerp(&b.solution.joints, alpha);
             let t = a.t + alpha * control;
             let pose = instant(t, &joints)?;
             at(Instant { t, pose, a, b, alpha })?;

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use crate::path::{PATH_DEGREE, PathError, Piece, ProgrammedPath, ToolPath};
 use crate::robot::{Pose, cone_angle};
-use crate::spline::BSpline;
+use crate::spline::{BSpline, span_from};
 
 /// How far a spline may stray from the programmed path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -226,10 +226,8 @@ fn intervals_outside(path: &ToolPath, tolerance: &FitTolerance) -> Result<Vec<bo
     let mut bound = HullBound::new(path);
     let mut outside = Vec::with_capacity(path.params().len());
     for w in path.params().windows(2) {
-        let within = bound
-            .as_mut()
-            .and_then(|b| b.bound(w[0], w[1]))
-            .is_some_and(|d| d.tip_mm <= tolerance.tip_mm && d.axis_rad <= tolerance.axis_rad);
+        let within =
+            bound.as_mut().and_then(|b| b.bound(w[0], w[1])).is_some_and(|d| d.within(tolerance));
         outside.push(!within && !interval_deviation(path, w[0], w[1])?.within(tolerance));
     }
     Ok(outside)
@@ -299,7 +297,8 @@ impl<'a> HullBound<'a> {
         })
     }
 
-    /// The splines at `u`, not before the last breakpoint evaluated.
+    /// The splines and their rates at `u` (Eq. 17 with the basis of Eq. 18), not before the
+    /// last breakpoint evaluated.
     fn at(&mut self, u: f64) -> Local {
         if let Some((v, local)) = self.last
             && v == u
@@ -307,10 +306,8 @@ impl<'a> HullBound<'a> {
             return local;
         }
         let (tip, axis) = (self.path.tip_spline(), self.path.axis_spline());
-        let (knots, last) = (tip.knots(), tip.control_points().len() - 1);
-        while self.span < last && knots[self.span + 1] <= u {
-            self.span += 1;
-        }
+        let last = tip.control_points().len() - 1;
+        self.span = span_from(tip.knots(), PATH_DEGREE, last, u, self.span);
         let span = self.span;
         let basis = tip.basis_functions(span, u);
         let rate = self.tip_rate.basis_functions(span - 1, u);
@@ -455,9 +452,10 @@ impl ToolPath {
 mod tests {
     use nalgebra::{Rotation3, Vector3};
 
+    use crate::paper::PaperCase;
     use crate::path::{CorrectionSettings, ToolPath, correct_path};
     use crate::robot::Pose;
-    use crate::{PaperCase, TriMule};
+    use crate::robot::trimule::TriMule;
 
     use super::HullBound;
 

@@ -116,6 +116,20 @@ impl Joints {
         Self { q1: a[0], q2: a[1], q3: a[2], theta4: a[3], theta5: a[4] }
     }
 
+    /// The joints a fraction `alpha` of the way from `self` to `other`, each linearly: what a
+    /// controller commands between two samples or along a block.
+    ///
+    /// ```
+    /// use trimule::robot::Joints;
+    /// let (a, b) = (Joints::from_array([0.0; 5]), Joints::from_array([2.0, 4.0, 6.0, 8.0, 10.0]));
+    /// assert_eq!(a.lerp(&b, 0.5).to_array(), [1.0, 2.0, 3.0, 4.0, 5.0]);
+    /// ```
+    #[must_use]
+    pub fn lerp(&self, other: &Self, alpha: f64) -> Self {
+        let (a, b) = (self.to_array(), other.to_array());
+        Self::from_array(std::array::from_fn(|j| a[j] + alpha * (b[j] - a[j])))
+    }
+
     /// One joint's value.
     ///
     /// ```

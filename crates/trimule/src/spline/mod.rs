@@ -11,6 +11,7 @@ mod interpolate;
 mod parameters;
 mod power;
 
+pub(crate) use bspline::span_from;
 pub use bspline::{BSpline, MAX_DEGREE};
 pub use error::SplineError;
 pub use interpolate::Interpolation;

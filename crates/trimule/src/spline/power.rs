@@ -65,8 +65,8 @@ impl PowerSpan {
         Self { start: a, inverse_width: 1.0 / (b - a), degree: p, coefficients }
     }
 
-    /// The curve at `u` by Horner's rule; meant for `u` in the span (outside it, the span's
-    /// polynomial continued).
+    /// The curve point `C(u)` of Eq. 17 by Horner's rule; meant for `u` in the span (outside
+    /// it, the span's polynomial continued).
     ///
     /// ```
     /// use nalgebra::Vector3;

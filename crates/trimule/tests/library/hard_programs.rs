@@ -108,17 +108,17 @@ pub(crate) fn hard_program(shape: &HardProgram) -> String {
             }
             ([x, y, z], axis)
         };
+        // 10 mm back along the tool axis: where the rapids approach and leave a pass.
+        let lifted = |tip: [f64; 3], axis: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|c| tip[c] + 10.0 * axis[c])
+        };
         let (first, first_axis) = point(along[0].0, along[0].1);
         out.push_str("RAPID\n");
+        let above = lifted(first, first_axis);
         let _ = writeln!(
             out,
             "GOTO/{:.4},{:.4},{:.4},{:.7},{:.7},{:.7}",
-            first[0] + 10.0 * first_axis[0],
-            first[1] + 10.0 * first_axis[1],
-            first[2] + 10.0 * first_axis[2],
-            first_axis[0],
-            first_axis[1],
-            first_axis[2]
+            above[0], above[1], above[2], first_axis[0], first_axis[1], first_axis[2]
         );
         out.push_str("FEDRAT/MMPM,250.0000\n");
         let mut written: Option<[f64; 3]> = None;
@@ -144,15 +144,9 @@ pub(crate) fn hard_program(shape: &HardProgram) -> String {
             }
             last = (tip, written.unwrap_or(axis));
         }
-        let (tip, axis) = last;
+        let above = lifted(last.0, last.1);
         out.push_str("RAPID\n");
-        let _ = writeln!(
-            out,
-            "GOTO/{:.4},{:.4},{:.4}",
-            tip[0] + 10.0 * axis[0],
-            tip[1] + 10.0 * axis[1],
-            tip[2] + 10.0 * axis[2]
-        );
+        let _ = writeln!(out, "GOTO/{:.4},{:.4},{:.4}", above[0], above[1], above[2]);
     }
     out.push_str("END-OF-PATH\n");
     out

@@ -56,6 +56,15 @@ fn plan_within_limits(name: &str, program: &ClProgram, frame: &WorkpieceFrame) {
     assert!(over.is_empty(), "{name}: {} over, first {:?}", over.len(), &over[..over.len().min(5)]);
     assert_eq!(plan.limits.samples_in_violation, 0, "{name}");
     assert!(plan.samples.len() > 10, "{name}");
+    // No stretch comes to rest inside (docs/conventions.md, "Dynamic singularities").
+    for m in &plan.moves {
+        assert!(
+            m.min_feed_mm_s > 0.0,
+            "{name}: lines {}-{} come to rest",
+            m.first_line,
+            m.last_line
+        );
+    }
 }
 
 #[test]
