@@ -24,7 +24,7 @@ pub(crate) struct Global {
 
     /// The most samples a CAM job may take, estimated from the file's lengths and feeds
     /// before any work starts: path samples (Eq. 28) and, apart, control samples at --period
-    /// (1 to 1e10; the default 1e7 keeps a plan within about 1 GiB). A larger estimate is an
+    /// (1 to 1e10; at the default 1e7 a plan holds about 2 GB, README "Commands"). A larger estimate is an
     /// error naming the stretch, its length or its feed.
     #[arg(long, global = true, default_value_t = 10_000_000, value_name = "N")]
     pub(crate) max_samples: usize,
