@@ -8,8 +8,8 @@ use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use rayon::prelude::*;
 use trimule::formats::{
     Columns, LinuxcncSettings, ProgramSettings, npy_header, push_csv_header, push_csv_rows,
-    push_npy_rows, read_columns, read_npy, write_joint_program, write_linuxcnc_config,
-    write_trajectory_csv,
+    push_npy_rows, read_columns, read_npy, write_joint_program, write_joint_program_blocks,
+    write_linuxcnc_config, write_trajectory_csv,
 };
 use trimule::robot::{Joints, Robot as _};
 use trimule::{RobotConfig, TriMule};
@@ -262,10 +262,13 @@ impl MotionArgs {
 /// header comments carry `about` (what the program is), how to read its words, and the robot
 /// configuration, and a LinuxCNC configuration homed at the first sample for blocks of at
 /// least `period` seconds (its directory is created now, its files staged with the others).
+/// `blocks` are the program's blocks where they were merged already
+/// (`ProgramPlan::merged_blocks`, within `args.program_tolerance`); else they are merged here.
 pub(crate) fn stage_motion(
     outputs: &mut Outputs,
     args: &MotionArgs,
     samples: &[(f64, Joints)],
+    blocks: Option<&[(usize, usize)]>,
     about: Vec<String>,
     config: &RobotConfig,
     period: f64,
@@ -299,7 +302,11 @@ pub(crate) fn stage_motion(
             merge_tolerance: args.program_tolerance,
             ..ProgramSettings::default()
         };
-        outputs.stage(path, write_joint_program(samples, &settings).as_bytes())?;
+        let program = match blocks {
+            Some(blocks) => write_joint_program_blocks(samples, blocks, &settings),
+            None => write_joint_program(samples, &settings),
+        };
+        outputs.stage(path, program.as_bytes())?;
     }
     if let Some(dir) = &args.linuxcnc {
         let Some((_, start)) = samples.first() else {

@@ -96,7 +96,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     if let Some(m) = &merged {
         motion.program_tolerance = m.merge_tolerance;
     }
-    let plan = Planned { plan, blocks: merged.map(|m| m.deviation) };
+    let plan = Planned { plan, merged };
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
         OutputFormat::Json => json_text(&json_summary(&job.input.name, &placement, &plan))?,
@@ -113,7 +113,16 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     about.extend(incomplete_lines(&plan));
     let mut outputs = Outputs::default();
-    stage_motion(&mut outputs, &motion, &plan.samples, about, &job.config, args.cam.period)?;
+    let blocks = plan.merged.as_ref().map(|m| m.blocks.as_slice());
+    stage_motion(
+        &mut outputs,
+        &motion,
+        &plan.samples,
+        blocks,
+        about,
+        &job.config,
+        args.cam.period,
+    )?;
     outputs.commit()?;
     for path in args.motion.written() {
         eprintln!("wrote {}", path.display());
@@ -129,11 +138,11 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     }
 }
 
-/// A plan, with what its joint program's blocks add to each move's tip deviation when one is
-/// written ([`ProgramPlan::block_deviation`]).
+/// A plan, with its joint program's blocks and what they add to each move's tip deviation
+/// when one is written ([`ProgramPlan::merged_blocks`]).
 struct Planned {
     plan: ProgramPlan,
-    blocks: Option<Vec<f64>>,
+    merged: Option<MergedBlocks>,
 }
 
 impl std::ops::Deref for Planned {
@@ -146,7 +155,7 @@ impl std::ops::Deref for Planned {
 impl Planned {
     /// What the program's blocks add to move `k`'s tip deviation, mm (0 with no program).
     fn block_deviation(&self, k: usize) -> f64 {
-        self.blocks.as_ref().map_or(0.0, |b| b[k])
+        self.merged.as_ref().map_or(0.0, |m| m.deviation[k])
     }
 
     /// Whether every move keeps its tolerance as written.
@@ -328,8 +337,8 @@ fn text_summary(name: &str, placement: &Placement, plan: &Planned) -> String {
     let mut out = String::new();
     let _ = write!(out, "{name}: {}", placement.lines(""));
     for (k, m) in plan.moves.iter().enumerate() {
-        let blocks = plan.blocks.as_ref().map_or_else(String::new, |b| {
-            format!(", {} mm more by the joint program's blocks", mm(b[k]))
+        let blocks = plan.merged.as_ref().map_or_else(String::new, |b| {
+            format!(", {} mm more by the joint program's blocks", mm(b.deviation[k]))
         });
         let deviation = format!(
             ", deviation from the programmed path {} mm (every {} ms){blocks}",
@@ -461,7 +470,7 @@ fn json_summary(name: &str, placement: &Placement, plan: &Planned) -> serde_json
             "max_axis_following_rad": m.max_axis_following_rad,
             "deviation_period_s": m.deviation_period_s,
             "feed_scale": m.feed_scale,
-            "program_block_deviation_mm": plan.blocks.as_ref().map(|b| b[k]),
+            "program_block_deviation_mm": plan.merged.as_ref().map(|b| b.deviation[k]),
             "within_tolerance": plan.move_within_tolerance(k),
         })).collect::<Vec<_>>(),
     })

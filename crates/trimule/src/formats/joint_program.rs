@@ -92,6 +92,28 @@ const MAX_SAMPLES_PER_BLOCK: usize = 200;
 /// ```
 #[must_use]
 pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings) -> String {
+    write_joint_program_blocks(samples, &program_blocks(samples, settings), settings)
+}
+
+/// [`write_joint_program`] with its blocks given ([`program_blocks`] of the same samples and
+/// settings, or blocks chosen for them as `cam::ProgramPlan::merged_blocks` does), so that
+/// samples are not merged twice.
+///
+/// ```
+/// use trimule::formats::{ProgramSettings, program_blocks, write_joint_program, write_joint_program_blocks};
+/// use trimule::robot::Joints;
+/// let j = |q1| Joints { q1, q2: 690.5, q3: 690.5, theta4: 0.0, theta5: -0.1 };
+/// let samples = [(0.0, j(700.0)), (0.01, j(700.5)), (0.02, j(701.0))];
+/// let settings = ProgramSettings::default();
+/// let blocks = program_blocks(&samples, &settings);
+/// assert_eq!(write_joint_program_blocks(&samples, &blocks, &settings), write_joint_program(&samples, &settings));
+/// ```
+#[must_use]
+pub fn write_joint_program_blocks(
+    samples: &[(f64, Joints)],
+    blocks: &[(usize, usize)],
+    settings: &ProgramSettings,
+) -> String {
     let mut out = String::with_capacity(72 * (samples.len() + settings.header.len() + 6));
     out.push_str("%\n");
     for line in &settings.header {
@@ -114,7 +136,7 @@ pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings
     let values: Vec<[f64; 5]> = samples.iter().map(|(_, j)| rounded(j, ld, ad)).collect();
     let times: Vec<f64> = samples.iter().map(|(t, _)| *t).collect();
     let mut number = settings.block_numbers;
-    for (start, end) in blocks(&times, &values, settings.merge_tolerance) {
+    for &(start, end) in blocks {
         if let Some((n, step)) = number.as_mut() {
             let _ = write!(out, "N{n} ");
             *n += *step;

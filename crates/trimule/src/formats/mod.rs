@@ -26,7 +26,8 @@ pub use clsf::{
 };
 pub use error::ParseError;
 pub use joint_program::{
-    ProgramSettings, parse_joint_program, program_blocks, write_joint_program, write_trajectory_csv,
+    ProgramSettings, parse_joint_program, program_blocks, write_joint_program,
+    write_joint_program_blocks, write_trajectory_csv,
 };
 pub use linuxcnc::{LinuxcncConfig, LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};
 pub use npy::{npy_header, push_npy_rows, read_npy, write_npy};

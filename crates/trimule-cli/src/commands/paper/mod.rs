@@ -208,7 +208,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     // A motion the robot cannot follow is not written: exit 0 means what was written is safe.
     let unsafe_motion = args.motion.written().next().and_then(|_| unsafe_report(&robot, written));
     if unsafe_motion.is_none() {
-        stage_motion(&mut outputs, &args.motion, &samples, about, &config, args.period)?;
+        stage_motion(&mut outputs, &args.motion, &samples, None, about, &config, args.period)?;
     }
     outputs.commit()?;
     let text = match args.format {
