@@ -66,11 +66,7 @@ fn run(method: CorrectionMethod, count: usize) -> Tally {
             t.still_singular += 1;
             continue;
         }
-        let straddle = if spec.kind == crossings::Kind::Pair {
-            v.eps_min_before / crossings::EPS
-        } else {
-            0.0
-        };
+        let straddle = v.straddle(&spec);
         if spec.is_crossing() {
             t.worst_crossing = t.worst_crossing.max(ratio);
             if ratio > 1.05 + straddle {

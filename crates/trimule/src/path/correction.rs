@@ -253,10 +253,10 @@ pub fn surface_error(tool_radius: f64, eps_w: f64) -> f64 {
 /// guaranteed detection at the target `[eps] (1 + refine_margin)`, and each stretch still
 /// under it starts a refinement pass: the smallest further rotation of its knot span that
 /// clears it. Domains whose rotated control points' supports overlap are corrected together:
-/// one least-squares rotation field (one rotation per run of control points, all solved at
-/// once against every minimum of the group, and against every point of the group's track
-/// that a solution at the minima alone would leave under the aim), so that one pass cannot
-/// undo another.
+/// one least-squares rotation field (one rotation per run of control points, or per part of
+/// a merged run whose passes lie on different control points, all solved at once against
+/// every minimum of the group, and against every point of the group's track that a solution
+/// at the minima alone would leave under the aim), so that one pass cannot undo another.
 ///
 /// A domain not cleared within `max_passes`, or needing more than `max_rotation [eps]`, is
 /// restored and listed in [`Correction::unresolved`]; every other domain is still corrected.
@@ -406,6 +406,8 @@ struct Chord {
     /// `(1 + mu) / |w(u)|`: Eq. 25 moves `n` by `-mu` times `w`'s move, so `w - n` moves by
     /// `(1 + mu)` times it.
     scale: f64,
+    /// `1 / |w(u)|`, which turns a move of the axis spline's value into the tool axis's.
+    inv_norm: f64,
     /// `(i, N_i(u), Q_i)` of the control points active at `u`.
     active: Vec<(usize, f64, Vector3<f64>)>,
 }
@@ -425,6 +427,9 @@ struct Local {
 
 /// A run's rotation vector with the model at its deepest minimum.
 type Turn = (Vector3<f64>, Local);
+
+/// The runs a group is turned by, with their turns.
+type Solution = (Vec<Member>, Vec<Turn>);
 
 /// The state of one correction.
 struct Job<'a, R> {
@@ -626,14 +631,14 @@ impl<'a, R: Robot> Job<'a, R> {
                 self.support(&group[group.len() - 1].span.control_points).1,
             );
             let limit = self.settings.max_rotation * self.settings.eps_threshold;
-            let rotations = match self.solve(pass, group)? {
-                Some(r) if r.iter().all(|(sigma, _)| sigma.norm() <= limit) => r,
+            let (runs, rotations) = match self.solve(pass, group)? {
+                Some((runs, r)) if r.iter().all(|(sigma, _)| sigma.norm() <= limit) => (runs, r),
                 _ => {
                     self.failed.push(support);
                     continue;
                 }
             };
-            for (member, (sigma, local)) in group.iter().zip(rotations) {
+            for (member, (sigma, local)) in runs.iter().zip(rotations) {
                 let angle = sigma.norm();
                 let Some(s) = Unit::try_new(sigma, 1e-300) else { continue };
                 let rotation = Rotation3::from_axis_angle(&s, angle);
@@ -667,28 +672,130 @@ impl<'a, R: Robot> Job<'a, R> {
         Ok(())
     }
 
-    /// The rotation vector of each member of a group, with the model at its deepest
-    /// minimum; `None` when no rotation clears the group.
-    fn solve(&self, pass: usize, group: &[Member]) -> Result<Option<Vec<Turn>>, PathError> {
-        let mut deepest = Vec::with_capacity(group.len());
-        for member in group {
+    /// The runs a group is turned by, each with its rotation vector and the model at its
+    /// deepest minimum; `None` when no rotation clears the group.
+    ///
+    /// A run merged from domains whose minima lie on different control points is also
+    /// solved split between them, one rotation per part ([`Job::split`]): where a track
+    /// passes `n` on both sides within shared control points, one rigid rotation must carry
+    /// one pass across `n` (Eq. 31's equal rotation of `a - p ..= b` costs the far pass's
+    /// offset on top of `eps_w`), while the parts push each pass to its own side. The split
+    /// is kept when its least rotations leave the predicted track no shorter and change the
+    /// tool axis at least 2 % less along it; the paper's angle (Eq. 26) is then given to
+    /// each part about its own axis.
+    fn solve(&self, pass: usize, group: &[Member]) -> Result<Option<Solution>, PathError> {
+        let track = self.track(group)?;
+        let levels = self.levels();
+        let Some(rigid) = self.least_turns(group, &track)? else { return Ok(None) };
+        let score = |runs: &[Member], sigmas: &[Vector3<f64>]| {
+            let short = shortfall(&track, runs, sigmas, &levels).is_some();
+            let change = track.iter().map(|c| c.axis_change(runs, sigmas)).fold(0.0, f64::max);
+            (short, change)
+        };
+        let mut chosen = (group.to_vec(), rigid);
+        if let Some(split) = self.split(group)
+            && let Some(parts) = self.least_turns(&split, &track)?
+        {
+            let (rigid_short, rigid_change) = score(group, &chosen.1);
+            let (split_short, split_change) = score(&split, &parts);
+            if (rigid_short || !split_short) && split_change < 0.98 * rigid_change {
+                chosen = (split, parts);
+            }
+        }
+        let (runs, mut sigmas) = chosen;
+        let mut deepest = Vec::with_capacity(runs.len());
+        for member in &runs {
             let u = member.minima.first().map_or(member.domain.u_d, |m| m.u);
             deepest.push(self.local(u)?);
         }
-        let track = self.track(group)?;
         let eq26 = match self.settings.method {
             _ if pass > 0 => None,
             CorrectionMethod::Minimal => None,
             CorrectionMethod::VariableSingularAxis => Some(true),
             CorrectionMethod::FixedSingularAxis => Some(false),
         };
+        if let Some(with_mu) = eq26 {
+            // Eq. 26's angle about the axis the group's least rotations turn each run about:
+            // for one domain with one minimum, s = w x e there (Eqs. 32-33), on the side its
+            // track bends away from; for several minima, the axis that serves them all, so
+            // that the check only adds the length a group needs beyond eps_w.
+            let threshold = self.settings.eps_threshold;
+            for (sigma, l) in sigmas.iter_mut().zip(&deepest) {
+                let mu = if with_mu { l.mu } else { 0.0 };
+                let s = sigma.try_normalize(1e-300).unwrap_or_else(|| l.chord.w.cross(&l.e));
+                *sigma = s.normalize() * (threshold / (1.0 + mu));
+            }
+        }
+        let turns = sigmas.into_iter().zip(deepest).collect();
+        Ok(Some((runs, turns)))
+    }
+
+    /// A group's runs with each merged run cut between the control points its minima lie on
+    /// (the control point whose Greville abscissa is nearest each minimum; a cut half way
+    /// between two that are at least two apart), at most three parts a run; `None` when no
+    /// run has minima on different control points.
+    fn split(&self, group: &[Member]) -> Option<Vec<Member>> {
+        const MAX_PARTS: usize = 3;
+        let (knots, degree) = (self.knots(), self.degree());
+        #[allow(clippy::cast_precision_loss)]
+        let greville = |i: usize| knots[i + 1..=i + degree].iter().sum::<f64>() / degree as f64;
+        let mut runs = Vec::with_capacity(group.len() + 2);
+        let mut any = false;
+        for member in group {
+            let range = member.span.control_points.clone();
+            let nearest = |u: f64| {
+                range
+                    .clone()
+                    .min_by(|&a, &b| (greville(a) - u).abs().total_cmp(&(greville(b) - u).abs()))
+            };
+            let mut centres: Vec<usize> =
+                member.minima.iter().filter_map(|m| nearest(m.u)).collect();
+            centres.sort_unstable();
+            centres.dedup();
+            let mut cuts: Vec<usize> = centres
+                .windows(2)
+                .filter(|w| w[1] - w[0] >= 2)
+                .map(|w| (w[0] + w[1]) / 2)
+                .collect();
+            cuts.truncate(MAX_PARTS - 1);
+            if cuts.is_empty() {
+                runs.push(member.clone());
+                continue;
+            }
+            any = true;
+            let mut first = *range.start();
+            for last in cuts.into_iter().chain([*range.end()]) {
+                let (lo, hi) = (greville(first), greville(last));
+                let minima: Vec<Minimum> = member
+                    .minima
+                    .iter()
+                    .filter(|m| nearest(m.u).is_some_and(|c| (first..=last).contains(&c)))
+                    .copied()
+                    .collect();
+                let u = minima.first().map_or(0.5 * (lo + hi), |m| m.u);
+                let domain = SingularDomain { u_d: u, ..member.domain };
+                let span = KnotSpan { control_points: first..=last, ..member.span.clone() };
+                runs.push(Member { domain, span, minima });
+                first = last + 1;
+            }
+        }
+        any.then_some(runs)
+    }
+
+    /// The least rotation vectors of `runs` that clear their minima and their track (first
+    /// order), before any rule's angle; `None` when no choice of sides can be satisfied.
+    fn least_turns(
+        &self,
+        group: &[Member],
+        track: &[Chord],
+    ) -> Result<Option<Vec<Vector3<f64>>>, PathError> {
         let aim = self.aim_chord();
         let mut locals = Vec::new();
         for minimum in group.iter().flat_map(|m| &m.minima).take(MAX_ROWS) {
             locals.push(self.local(minimum.u)?);
         }
         let levels = self.levels();
-        let cut = |sigmas: &[Vector3<f64>]| shortfall(&track, group, sigmas, &levels);
+        let cut = |sigmas: &[Vector3<f64>]| shortfall(track, group, sigmas, &levels);
         let rows: Vec<(f64, Row)> = locals
             .iter()
             .map(|l| (l.e.dot(&l.chord.d), Row { c: l.chord.row(&l.e, group), b: aim }))
@@ -725,19 +832,7 @@ impl<'a, R: Robot> Job<'a, R> {
                 cuts.push(more);
             }
         }
-        if let Some(with_mu) = eq26 {
-            // Eq. 26's angle about the axis the group's least rotations turn each run about:
-            // for one domain with one minimum, s = w x e there (Eqs. 32-33), on the side its
-            // track bends away from; for several minima, the axis that serves them all, so
-            // that the check only adds the length a group needs beyond eps_w.
-            let threshold = self.settings.eps_threshold;
-            for (sigma, l) in sigmas.iter_mut().zip(&deepest) {
-                let mu = if with_mu { l.mu } else { 0.0 };
-                let s = sigma.try_normalize(1e-300).unwrap_or_else(|| l.chord.w.cross(&l.e));
-                *sigma = s.normalize() * (threshold / (1.0 + mu));
-            }
-        }
-        Ok(Some(sigmas.into_iter().zip(deepest).collect()))
+        Ok(Some(sigmas))
     }
 
     /// The first-order model of the chord at `u` on the current path, and `mu` there.
@@ -751,7 +846,8 @@ impl<'a, R: Robot> Job<'a, R> {
         let first = span - spline.degree();
         let q = spline.control_points();
         let active = (0..=spline.degree()).map(|r| (first + r, basis[r], q[first + r])).collect();
-        Ok((Chord { w, n, d, scale: (1.0 + at.mu) / axis_norm, active }, at.mu))
+        let scale = (1.0 + at.mu) / axis_norm;
+        Ok((Chord { w, n, d, scale, inv_norm: axis_norm.recip(), active }, at.mu))
     }
 
     /// The first-order model at a minimum `u` on the current path, with its direction.
@@ -880,6 +976,18 @@ impl Chord {
     /// `w - n` after the members turn by `sigmas` (first order, Eqs. 23 and 27), in the plane
     /// normal to `n`.
     fn predict(&self, members: &[Member], sigmas: &[Vector3<f64>]) -> Vector3<f64> {
+        let d = self.d + self.scale * self.spline_move(members, sigmas);
+        d - d.dot(&self.n) * self.n
+    }
+
+    /// The angle the tool axis turns by when the members turn by `sigmas` (first order).
+    fn axis_change(&self, members: &[Member], sigmas: &[Vector3<f64>]) -> f64 {
+        self.inv_norm * self.spline_move(members, sigmas).norm()
+    }
+
+    /// The move of the axis spline's value normal to `w` (Eq. 23 with the rotated control
+    /// points of Eq. 27, to first order).
+    fn spline_move(&self, members: &[Member], sigmas: &[Vector3<f64>]) -> Vector3<f64> {
         let mut moved = Vector3::zeros();
         for (member, sigma) in members.iter().zip(sigmas) {
             for (i, basis, q) in &self.active {
@@ -888,9 +996,7 @@ impl Chord {
                 }
             }
         }
-        let moved = moved - moved.dot(&self.w) * self.w;
-        let d = self.d + self.scale * moved;
-        d - d.dot(&self.n) * self.n
+        moved - moved.dot(&self.w) * self.w
     }
 }
 

@@ -245,6 +245,9 @@ pub(crate) fn clsf(poses: &[Pose], feed_mm_min: f64) -> String {
 pub(crate) struct Verdict {
     /// The smallest `eps` of the original path (50 samples per span, minima refined).
     pub(crate) eps_min_before: f64,
+    /// The largest of its local minima inside the cone: the pass of the track furthest from
+    /// `n` of those that cross the cone.
+    pub(crate) far_pass_before: f64,
     /// `mu` there.
     pub(crate) mu_before: f64,
     /// The smallest `eps` of the corrected path, the same way.
@@ -259,6 +262,16 @@ impl Verdict {
     /// Eq. 26's `eps_w` at the original path's minimum.
     pub(crate) fn eps_w(&self) -> f64 {
         EPS / (1.0 + self.mu_before)
+    }
+
+    /// What a pair may add to `eps_w`, as a fraction of it: the far pass's offset. Where the
+    /// passes of a track through the cone lie on both sides of `n` within shared control
+    /// points, those points move every pass together: pushed by `t` along `e`, pass `k` must
+    /// rise from `e . d_k` to the aim, so `t (1 + mu) <= aim + |d_k|` for the pass furthest
+    /// from `n`, and no direction asks less of all passes than the worst of them on its far
+    /// side. Zero for a single crossing.
+    pub(crate) fn straddle(&self, spec: &Spec) -> f64 {
+        if spec.kind == Kind::Pair { self.far_pass_before / EPS } else { 0.0 }
     }
 }
 
@@ -286,6 +299,14 @@ fn golden(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
 /// `(u, value)` of the smallest `f` over 50 samples per knot span, every sampled local
 /// minimum refined by golden sections (but not every sample of a flat stretch).
 fn smallest(path: &ToolPath, f: impl Fn(f64) -> f64) -> (f64, f64) {
+    local_minima(path, f)
+        .into_iter()
+        .fold((0.0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m })
+}
+
+/// `(u, value)` of every local minimum of `f` over 50 samples per knot span, refined by
+/// golden sections (not every sample of a flat stretch).
+fn local_minima(path: &ToolPath, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
     let knots = path.tip_spline().knots();
     let mut us: Vec<f64> = Vec::new();
     for w in knots.windows(2).filter(|w| w[1] > w[0]) {
@@ -293,7 +314,7 @@ fn smallest(path: &ToolPath, f: impl Fn(f64) -> f64) -> (f64, f64) {
     }
     us.push(1.0);
     let values: Vec<f64> = us.iter().map(|&u| f(u)).collect();
-    let mut best = (us[0], values[0]);
+    let mut minima = Vec::new();
     for k in 0..us.len() {
         let left = if k == 0 { f64::INFINITY } else { values[k - 1] };
         let right = values.get(k + 1).copied().unwrap_or(f64::INFINITY);
@@ -304,12 +325,10 @@ fn smallest(path: &ToolPath, f: impl Fn(f64) -> f64) -> (f64, f64) {
         if values[k] <= left && values[k] <= right && !flat {
             let (a, b) = (us[k.saturating_sub(1)], us[(k + 1).min(us.len() - 1)]);
             let m = golden(a, b, &f);
-            if m.1 < best.1 {
-                best = m;
-            }
+            minima.push(if m.1 < values[k] { m } else { (us[k], values[k]) });
         }
     }
-    best
+    minima
 }
 
 /// Looks at a corrected path independently of the correction.
@@ -318,7 +337,10 @@ pub(crate) fn verdict(original: &ToolPath, corrected: &ToolPath) -> Verdict {
     fn eps<'a>(robot: &'a TriMule, path: &'a ToolPath) -> impl Fn(f64) -> f64 + 'a {
         move |u| path.sample_at(robot, u).map_or(f64::NEG_INFINITY, |s| s.eps)
     }
-    let (u0, eps_min_before) = smallest(original, eps(robot, original));
+    let passes = local_minima(original, eps(robot, original));
+    let (u0, eps_min_before) =
+        passes.iter().copied().fold((0.0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+    let far_pass_before = passes.iter().map(|p| p.1).filter(|&e| e <= EPS).fold(0.0, f64::max);
     let mu_before = original.sample_at(robot, u0).map_or(0.35, |s| s.mu);
     let (_, eps_min_after) = smallest(corrected, eps(robot, corrected));
     let change = |u: f64| {
@@ -331,6 +353,7 @@ pub(crate) fn verdict(original: &ToolPath, corrected: &ToolPath) -> Verdict {
     let (_, negative) = smallest(original, change);
     Verdict {
         eps_min_before,
+        far_pass_before,
         mu_before,
         eps_min_after,
         axis_change: -negative,

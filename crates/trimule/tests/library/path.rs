@@ -303,9 +303,9 @@ fn correction_without_samples_is_the_same_correction() {
 /// independently ([`crossings::verdict`]: 50 samples per knot span plus every local minimum
 /// refined): `correct_path` clears every domain, `eps >= [eps]` everywhere, the tips are
 /// bit for bit the same, and the largest change of the tool axis is at most 1.05 Eq. 26's
-/// `eps_w` at a crossing (for a pair whose two passes straddle `n`, plus the straddle, which
-/// any rotation of the shared control points must add), below `eps_w` for a graze with the
-/// minimal rule.
+/// `eps_w` at a crossing (for a pair whose passes lie on both sides of `n`, plus the far
+/// pass's offset, which a rotation of the control points the passes share must add:
+/// [`crossings::Verdict::straddle`]), below `eps_w` for a graze with the minimal rule.
 ///
 /// 12 cases by default; `TRIMULE_FAMILY_CASES=10000 cargo test --release -p trimule --test
 /// library family` runs the full set, 10^4-point paths included. The seed is fixed.
@@ -325,8 +325,7 @@ fn check_case(spec: &crossings::Spec, method: CorrectionMethod) -> Result<(), Te
     prop_assert!(v.tips_unchanged);
     prop_assert!(v.eps_min_after >= crossings::EPS, "{v:?}");
     let ratio = v.axis_change / v.eps_w();
-    let straddle =
-        if spec.kind == crossings::Kind::Pair { v.eps_min_before / crossings::EPS } else { 0.0 };
+    let straddle = v.straddle(spec);
     if spec.is_crossing() || method != CorrectionMethod::Minimal {
         prop_assert!(ratio <= 1.05 + straddle, "ratio {ratio}: {v:?}");
     } else {
@@ -488,4 +487,70 @@ fn a_domain_that_cannot_be_cleared_is_left_and_the_others_corrected() {
     assert!(!l.rotations.is_empty());
     assert!(l.rotations.iter().all(|r| r.angle <= 0.72e-3));
     assert!(l.min_eps_after() < 1e-9 && l.max_axis_change() > 0.6e-3);
+}
+
+/// Case 2624 of the family's measurement (seed 2026): a pair whose two passes lie on
+/// different control points of one merged run, on opposite sides of `n`. One rotation of the
+/// run carried one pass across `n` (1.062 eps_w with either rule); the run is turned in two
+/// parts, each pass to its own side: below `eps_w` with the minimal rule, Eq. 26's `eps_w`
+/// exactly with the paper's.
+#[test]
+fn a_pair_on_both_sides_of_the_singular_axis_is_turned_in_parts() {
+    let mut numbers = crossings::Numbers(2026);
+    let spec = (0..=2624).map(|_| numbers.spec(false)).last().unwrap();
+    assert_eq!(spec.kind, crossings::Kind::Pair);
+    let path = ToolPath::interpolate(&spec.poses()).unwrap();
+    for (method, most) in
+        [(CorrectionMethod::Minimal, 0.95), (CorrectionMethod::VariableSingularAxis, 1.0 + 1e-6)]
+    {
+        let settings = CorrectionSettings { method, keep_samples: false, ..Default::default() };
+        let c = correct_path(&TriMule::default(), &path, &settings).unwrap();
+        assert!(c.unresolved.is_empty());
+        let first: Vec<_> = c.rotations.iter().filter(|r| r.pass == 0).collect();
+        // Two parts of one run, side by side, turned about different axes.
+        assert_eq!(first.len(), 2, "{method:?}: {first:?}");
+        assert_eq!(first[0].span.control_points.end() + 1, *first[1].span.control_points.start());
+        assert!(first[0].s.dot(&first[1].s) < 0.9, "{method:?}: {first:?}");
+        let v = crossings::verdict(&path, &c.path);
+        assert!(v.eps_min_after >= crossings::EPS, "{v:?}");
+        assert!(
+            v.axis_change <= most * v.eps_w(),
+            "{method:?}: {} eps_w",
+            v.axis_change / v.eps_w()
+        );
+    }
+}
+
+/// The family's case that a rigid rotation cannot do better on (found by the 10^4-case run,
+/// shrunk): the interpolated track of a pair passes `n` six times within three knot spans,
+/// on both sides, closer together than the control points, so any rotation of them moves
+/// the passes together and the far one (0.2 [eps] from `n`) is carried across: 1.19 eps_w,
+/// within the pair's allowance, and the split is not taken.
+#[test]
+fn a_track_that_zigzags_across_the_singular_axis_is_pushed_as_a_whole() {
+    let x = [
+        0.8799047612702101,
+        0.4825549855950861,
+        0.6086280511961201,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.8404214470721341,
+        0.5085790793594006,
+        0.17081150834386882,
+        0.8150497433747403,
+        0.6741197395366259,
+    ];
+    let spec = crossings::Spec::from_unit(&x, true);
+    assert_eq!((spec.kind, spec.points), (crossings::Kind::Pair, 70));
+    for method in [CorrectionMethod::Minimal, CorrectionMethod::VariableSingularAxis] {
+        check_case(&spec, method).unwrap();
+    }
+    let path = ToolPath::interpolate(&spec.poses()).unwrap();
+    let c = correct_path(&TriMule::default(), &path, &CorrectionSettings::default()).unwrap();
+    let v = crossings::verdict(&path, &c.path);
+    assert!(v.far_pass_before > 0.15e-3 && v.eps_min_before < 0.02e-3, "{v:?}");
+    let ratio = v.axis_change / v.eps_w();
+    assert!(ratio > 1.15 && ratio <= 1.05 + v.straddle(&spec), "{ratio}: {v:?}");
 }
