@@ -15,6 +15,7 @@ use trimule::robot::{Joints, Robot as _};
 use trimule::{RobotConfig, TriMule};
 
 use crate::global::Global;
+use crate::options;
 
 /// An input named on the command line: a file, or `-` for standard input.
 pub(crate) struct Input {
@@ -238,7 +239,7 @@ pub(crate) struct MotionArgs {
     pub(crate) program: Option<PathBuf>,
     /// Merge consecutive samples into one block of --program while every sample between lies
     /// within this of the block's time-linear interpolation: mm for the legs, degrees for the
-    /// wrist; 0 writes one block per sample.
+    /// wrist, from 0 (one block per sample) to 1.
     #[arg(long, default_value_t = 0.001, value_name = "MM_OR_DEG")]
     pub(crate) program_tolerance: f64,
     /// Write the joint trajectory here as CSV: t,q1,q2,q3,theta4,theta5 (s, mm, rad).
@@ -251,6 +252,12 @@ pub(crate) struct MotionArgs {
 }
 
 impl MotionArgs {
+    /// Checks the options' ranges, before any input is read.
+    pub(crate) fn validate(&self) -> Result<()> {
+        options::PROGRAM_TOLERANCE.check(self.program_tolerance)?;
+        Ok(())
+    }
+
     /// What [`stage_motion`] writes, in order: the program, the trajectory, the LinuxCNC
     /// configuration's directory.
     pub(crate) fn written(&self) -> impl Iterator<Item = &PathBuf> {
@@ -273,12 +280,6 @@ pub(crate) fn stage_motion(
     config: &RobotConfig,
     period: f64,
 ) -> Result<()> {
-    if !(args.program_tolerance >= 0.0 && args.program_tolerance.is_finite()) {
-        return Err(miette!(
-            "--program-tolerance must be 0 or more, got {}",
-            args.program_tolerance
-        ));
-    }
     if let Some(path) = &args.trajectory {
         outputs.stage(path, write_trajectory_csv(samples).as_bytes())?;
     }

@@ -77,6 +77,11 @@ impl Range {
 /// 0.5 rad.
 pub(crate) const EPS_THRESHOLD: Range =
     Range { name: "--eps-threshold [eps]", open_high: true, ..Range::closed("", 1e-6, 0.5, "rad") };
+/// How far the joint program's merged blocks may leave the samples, mm for the legs and
+/// degrees for the wrist: 0 writes one block per sample; a millimetre is far beyond any
+/// machining tolerance the tip tolerance would then hold.
+pub(crate) const PROGRAM_TOLERANCE: Range =
+    Range::closed("--program-tolerance", 0.0, 1.0, "mm or deg");
 /// The control period: from a fast servo loop to one block a second.
 pub(crate) const PERIOD: Range = Range::closed("--period", 1e-4, 1.0, "s");
 /// The machining-error simulation's period (no longer than the control period, checked apart).

@@ -69,6 +69,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
+    args.motion.validate()?;
     let job = args.cam.job(global, robot_config(global)?)?;
     let (_, program, placement) = args.cam.read(&job)?;
     let bar = Stretches::new(global.quiet, "planning");

@@ -275,6 +275,12 @@ fn options_are_checked_against_their_ranges_before_any_work() {
         (&["paper", "--accel", "1e-9"], "--accel must lie in [1, 100000] mm/s^2"),
         (&["paper", "--sweep-threshold", "--sweep-values", "0.001,10"], "--sweep-values"),
         (&["--max-samples", "0", "check", arc], "--max-samples must lie in [1, 1e10]"),
+        (
+            &["plan", arc, "--program-tolerance=-0.5"],
+            "--program-tolerance must lie in [0, 1] mm or deg, not -0.5",
+        ),
+        (&["plan", arc, "--program-tolerance", "NaN"], "--program-tolerance must lie in [0, 1]"),
+        (&["paper", "--program-tolerance", "5"], "--program-tolerance must lie in [0, 1]"),
     ];
     for (args, message) in cases {
         trimule()
