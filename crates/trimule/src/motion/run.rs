@@ -3,10 +3,11 @@
 
 use crate::motion::{
     ArcLength, FeedProfile, LimitReport, MotionError, ScheduleSettings, Simulation, Trajectory,
-    Trapezoid, check_joint_limits, joint_trajectory, schedule_feed, simulate_machining,
+    Trapezoid, check_joint_limits, joint_trajectory, outside_reach, schedule_feed,
+    simulate_machining,
 };
 use crate::path::ToolPath;
-use crate::robot::Robot;
+use crate::robot::{KinematicsError, Robot};
 
 /// The controller and simulation periods of a motion run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +49,42 @@ impl<P> MotionRun<P> {
     #[must_use]
     pub fn cycle_time(&self) -> f64 {
         self.trajectory.samples.last().map_or(0.0, |s| s.t)
+    }
+
+    /// The samples the robot cannot reach ([`outside_reach`]: beyond a leg's stroke or not
+    /// finite), with what is wrong, in time order.
+    ///
+    /// ```
+    /// use trimule::motion::{Periods, constant_feed_motion};
+    /// use trimule::{PaperCase, TriMule};
+    /// let robot = TriMule::default();
+    /// let run = constant_feed_motion(&robot, &PaperCase::default().tool_path()?, 20.0, 200.0, Periods::default())?;
+    /// assert!(run.out_of_reach(&robot).is_empty());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn out_of_reach<R: Robot>(&self, robot: &R) -> Vec<(f64, KinematicsError)> {
+        let samples = self.trajectory.samples.iter().map(|s| (s.t, s.solution.joints));
+        outside_reach(robot, samples).collect()
+    }
+
+    /// Whether the robot can run the motion: every sample within the stroke and every joint
+    /// within its speed and acceleration limits at the control period.
+    ///
+    /// ```
+    /// use trimule::motion::{Periods, constant_feed_motion};
+    /// use trimule::{PaperCase, TriMule};
+    /// let robot = TriMule::default();
+    /// let path = PaperCase::default().tool_path()?;
+    /// // The paper's constant 20 mm/s takes the C axis over its acceleration limit at the
+    /// // singular pass (Figs. 8-9).
+    /// let run = constant_feed_motion(&robot, &path, 20.0, 200.0, Periods::default())?;
+    /// assert!(!run.is_safe(&robot) && run.limits.samples_in_violation > 0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn is_safe<R: Robot>(&self, robot: &R) -> bool {
+        self.limits.samples_in_violation == 0 && self.out_of_reach(robot).is_empty()
     }
 }
 

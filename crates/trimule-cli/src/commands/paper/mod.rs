@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use trimule::TriMule;
 use trimule::math::Sig;
-use trimule::motion::{MotionRun, Periods, outside_reach};
+use trimule::motion::{MotionRun, Periods};
 use trimule::paper::{Reproduction, ReproductionSettings, sweep_threshold};
 use trimule::path::CorrectionSettings;
 use trimule::robot::trimule::PassiveLimb;
@@ -229,12 +229,11 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
 /// Why the motion asked for is not safe to run (samples over a joint limit, legs outside their
 /// stroke), or `None` when it is.
 fn unsafe_report(robot: &TriMule, motion: &MotionRun<PassiveLimb>) -> Option<String> {
-    let samples = motion.trajectory.samples.iter().map(|s| (s.t, s.solution.joints));
-    let outside: Vec<_> = outside_reach(robot, samples).collect();
-    let limits = &motion.limits;
-    if outside.is_empty() && limits.samples_in_violation == 0 {
+    if motion.is_safe(robot) {
         return None;
     }
+    let outside = motion.out_of_reach(robot);
+    let limits = &motion.limits;
     let mut out = String::new();
     if let Some((t, problem)) = outside.first() {
         let _ = writeln!(
