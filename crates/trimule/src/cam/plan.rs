@@ -7,9 +7,9 @@ use crate::cam::{CamError, CamJob, CamSettings, FIT_SHARE, estimate_work};
 use crate::formats::{ClProgram, ProgramSettings, program_blocks};
 use crate::math::Sig;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, LimitKind, LimitReport, MotionError, Schedule,
-    ScheduleSettings, Trapezoid, check_joint_limits, joint_trajectory, outside_reach,
-    programmed_deviation, sample_times, schedule_feed_along, simulate_machining,
+    ArcLength, FeedProfile, FeedSteps, LimitKind, LimitReport, MotionError, ScheduleSettings,
+    Trajectory, Trapezoid, check_joint_limits, outside_reach, programmed_deviation, sample_times,
+    schedule_feed_checked, simulate_machining,
 };
 use crate::path::{FitDeviation, FitTolerance};
 use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
@@ -590,19 +590,19 @@ fn plan_segment<R: Robot>(
             check_period: Some(period),
             ..settings.schedule
         };
-        let (schedule, grid) =
-            schedule_feed_along(robot, &path, &arc, &schedule_settings, &feeds.scaled(scale))?;
-        let slowest = schedule.slowest_cruising(
-            &grid,
+        let checked =
+            schedule_feed_checked(robot, &path, &arc, &schedule_settings, &feeds.scaled(scale))?;
+        let slowest = checked.schedule.slowest_cruising(
+            &checked.grid,
             robot.limits(),
             feed * scale,
             settings.path_accel,
             arc.length(),
         );
-        Ok((schedule, slowest))
+        Ok((checked.schedule, slowest, checked.trajectory))
     };
-    let motion = |arc: &ArcLength, schedule: &Schedule| -> Result<_, MotionError> {
-        let trajectory = joint_trajectory(robot, &path, arc, schedule, period)?;
+    // The trajectory the schedule was checked on, at the control period.
+    let motion = |arc: &ArcLength, trajectory: Trajectory<R::Passive>| -> Result<_, MotionError> {
         let deviation = if simulate {
             let sim = simulate_machining(robot, &path, arc, &trajectory, check_period)?;
             let tip = sim.max_tip_deviation().tip_mm;
@@ -616,15 +616,16 @@ fn plan_segment<R: Robot>(
     // Slower, the joints' chords between samples come closer to the path (the chord error
     // goes with the square of the step): scale the feed and the joint limits planned for
     // until the tip keeps within the tolerance, at most a few times. Every attempt's control
-    // samples count against the cap before they are taken.
+    // samples count against the cap before they are kept (the schedule's check at the
+    // control period has taken them once, a stretch at a time).
     let mut scale = 1.0;
     let (schedule, slowest, trajectory, deviation) = loop {
-        let (schedule, slowest) = match plan_schedule(scale) {
+        let (schedule, slowest, trajectory) = match plan_schedule(scale) {
             Ok(s) => s,
             Err(e) => return unplanned(domains_left, e),
         };
         count_samples(segment, settings, schedule.duration(), arc.length(), sampled)?;
-        let (trajectory, deviation) = match motion(&arc, &schedule) {
+        let (trajectory, deviation) = match motion(&arc, trajectory) {
             Ok(m) => m,
             Err(e) => return unplanned(domains_left, e),
         };

@@ -111,12 +111,25 @@ pub struct LimitReport {
 /// ```
 #[must_use]
 pub fn check_joint_limits(joints: &[Joints], period: f64, limits: &JointLimits) -> LimitReport {
+    check_joint_limits_of(joints, period, limits, 0..joints.len())
+}
+
+/// [`check_joint_limits`] of the samples `checked` alone, their neighbours in `joints` taken
+/// as they are (and rest beyond the ends of `joints`): a stretch of a longer motion, whose
+/// first and last samples are checked only where `joints` begins or ends the motion. Indices
+/// and times are from the first of `joints`.
+pub(crate) fn check_joint_limits_of(
+    joints: &[Joints],
+    period: f64,
+    limits: &JointLimits,
+    checked: std::ops::Range<usize>,
+) -> LimitReport {
     let q: Vec<[f64; 5]> = joints.iter().map(Joints::to_array).collect();
     let mut peaks = JointPeak::at_rest(limits);
     let mut violations = Vec::new();
     let mut samples_in_violation = 0;
     let at = |k: isize| q[k.clamp(0, q.len() as isize - 1) as usize];
-    for k in 0..q.len() {
+    for k in checked {
         let ki = k as isize;
         let (prev, here, next) = (at(ki - 1), at(ki), at(ki + 1));
         let mut any = false;

@@ -26,7 +26,10 @@ pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
 pub use run::{
     MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,
 };
-pub use schedule::{ScheduleSettings, programmed_feed_profile, schedule_feed, schedule_feed_along};
+pub use schedule::{
+    CheckedSchedule, ScheduleSettings, programmed_feed_profile, schedule_feed, schedule_feed_along,
+    schedule_feed_checked,
+};
 pub use simulate::{
     Deviation, PathDeviation, Simulation, programmed_deviation, simulate_machining,
 };

@@ -1,14 +1,16 @@
 //! The feed scheduled within every joint's limits along a path: the TOPP-RA grid built by
 //! inverse kinematics, checked at the control period.
 
+use crate::motion::limits::check_joint_limits_of;
 use crate::motion::topp::time_optimal_schedule_scaled;
+use crate::motion::trajectory::sample_profile;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, GridPoint, LimitViolation, MotionError, Schedule,
-    ScheduleLimits, Trapezoid, check_joint_limits, joint_trajectory,
-    time_optimal_schedule_with_feeds,
+    ArcLength, FeedProfile, FeedSteps, GridPoint, LimitReport, MotionError, Schedule,
+    ScheduleLimits, Trajectory, TrajectorySample, Trapezoid, check_joint_limits, joint_trajectory,
+    sample_times, time_optimal_schedule_with_feeds,
 };
 use crate::path::ToolPath;
-use crate::robot::{Joints, Robot};
+use crate::robot::{JointLimits, Joints, Robot};
 
 /// Settings of the joint-limited feed schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +128,179 @@ pub fn schedule_feed_along<R: Robot>(
     settings: &ScheduleSettings,
     feeds: &FeedSteps,
 ) -> Result<(Schedule, Vec<GridPoint>), MotionError> {
+    if settings.check_period.is_none() {
+        let (planned, grid) = planned_grid(robot, path, arc_length, settings, feeds)?;
+        return Ok((time_optimal_schedule_with_feeds(&grid, &planned, feeds)?, grid));
+    }
+    let checked = schedule_feed_checked(robot, path, arc_length, settings, feeds)?;
+    Ok((checked.schedule, checked.grid))
+}
+
+/// A schedule checked at the control period, with the joint trajectory it was checked on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedSchedule<P> {
+    /// The schedule.
+    pub schedule: Schedule,
+    /// The grid it was computed on.
+    pub grid: Vec<GridPoint>,
+    /// Its joint trajectory at the check period: every sample within the joint limits.
+    pub trajectory: Trajectory<P>,
+}
+
+/// [`schedule_feed_along`], with the trajectory at `settings.check_period` that the last
+/// check took (the caller need not sample it again).
+///
+/// The first schedule is checked over the whole path. After a refinement or a local scaling
+/// only the samples where the new schedule differs from the one before (and
+/// [`WINDOW_MARGIN`] more each way) are taken and checked; once they are within the limits,
+/// the whole trajectory is sampled and checked again, since later samples fall at other arc
+/// lengths than before. A schedule is returned only after a check of every sample.
+///
+/// # Errors
+/// As [`schedule_feed`]; [`MotionError::InvalidSettings`] without a check period.
+///
+/// ```
+/// use trimule::{PaperCase, TriMule};
+/// use trimule::motion::{ArcLength, FeedSteps, ScheduleSettings, check_joint_limits, schedule_feed_checked};
+/// use trimule::path::{CorrectionSettings, correct_path};
+/// use trimule::robot::Robot;
+/// let robot = TriMule::default();
+/// let path = correct_path(&robot, &PaperCase::default().tool_path()?, &CorrectionSettings::default())?.path;
+/// let arc = ArcLength::new(path.tip_spline())?;
+/// let settings = ScheduleSettings::default();
+/// let checked = schedule_feed_checked(&robot, &path, &arc, &settings, &FeedSteps::constant(20.0))?;
+/// let report = check_joint_limits(&checked.trajectory.joints(), 0.01, robot.limits());
+/// assert_eq!(report.samples_in_violation, 0);
+/// assert!(checked.trajectory.samples.last().unwrap().t >= checked.schedule.duration() - 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn schedule_feed_checked<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    feeds: &FeedSteps,
+) -> Result<CheckedSchedule<R::Passive>, MotionError> {
+    let Some(period) = settings.check_period else {
+        return Err(MotionError::InvalidSettings {
+            reason: "a checked schedule needs a check period".into(),
+        });
+    };
+    let (planned, mut grid) = planned_grid(robot, path, arc_length, settings, feeds)?;
+    let limits = robot.limits();
+    // The share of the planned limits each grid point keeps: 1 until the local time scaling
+    // lowers it around a sample still over a limit.
+    let mut scale = vec![1.0; grid.len()];
+    let mut round: usize = 0;
+    // The schedule before the last refinement or scaling: where the new one differs from it
+    // is checked first.
+    let mut before: Option<Schedule> = None;
+    loop {
+        let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
+        let mut checks = match before.take() {
+            Some(before) => {
+                check_changes(robot, path, arc_length, &schedule, &before, period, limits)?
+            }
+            None => Vec::new(),
+        };
+        if checks.iter().all(|c| c.report.violations.is_empty()) {
+            let trajectory = joint_trajectory(robot, path, arc_length, &schedule, period)?;
+            let report = check_joint_limits(&trajectory.joints(), period, limits);
+            if report.violations.is_empty() {
+                return Ok(CheckedSchedule { schedule, grid, trajectory });
+            }
+            checks = vec![Check { samples: trajectory.samples, report }];
+        }
+        // The zones widen by a sample each way with every round of scaling: a violation that
+        // moves to the edge of the slowed stretch is taken in with it.
+        let widen = round.saturating_sub(settings.max_refinements).min(MAX_WIDENING);
+        let zones = violation_zones(&checks, widen);
+        let progress = if round < settings.max_refinements {
+            (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
+            true
+        } else {
+            round < settings.max_refinements + MAX_SCALINGS
+                && scale_zones(&grid, &mut scale, &zones)
+        };
+        if !progress {
+            // The worst sample left, and where it is.
+            let (worst, s_mm) = checks
+                .iter()
+                .flat_map(|c| c.report.violations.iter().map(|v| (v, c.samples[v.index].state.s)))
+                .max_by(|(a, _), (b, _)| {
+                    (a.value.abs() / a.limit).total_cmp(&(b.value.abs() / b.limit))
+                })
+                .expect("a violation");
+            let at = grid.partition_point(|p| p.s < s_mm).min(grid.len() - 1);
+            return Err(MotionError::LimitNotMet {
+                s_mm,
+                joint: worst.joint,
+                kind: worst.kind,
+                value: worst.value,
+                limit: worst.limit,
+                min_scale: scale[at] * settings.limit_fraction,
+            });
+        }
+        before = Some(schedule);
+        round += 1;
+    }
+}
+
+/// Samples of a stretch of a trajectory and their limit check (indices from the first).
+struct Check<P> {
+    samples: Vec<TrajectorySample<P>>,
+    report: LimitReport,
+}
+
+/// A check of the changes samples this many control periods beyond each end of a span where
+/// the schedule changed: the zones of [`violation_zones`] reach that far.
+const WINDOW_MARGIN: usize = MAX_WIDENING + 2;
+
+/// The samples of `schedule` where it differs from `before` ([`Schedule::changed_since`]),
+/// [`WINDOW_MARGIN`] more each way, checked against the limits, window by window.
+fn check_changes<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    schedule: &Schedule,
+    before: &Schedule,
+    period: f64,
+    limits: &JointLimits,
+) -> Result<Vec<Check<R::Passive>>, MotionError> {
+    let times = sample_times(schedule, period)?;
+    let last = times.len() - 1;
+    let mut windows: Vec<(usize, usize)> = Vec::new();
+    for (from, to) in schedule.changed_since(before) {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let (first, end) = ((from / period).floor() as usize, (to / period).ceil() as usize);
+        let window = (first.saturating_sub(WINDOW_MARGIN), (end + WINDOW_MARGIN).min(last));
+        match windows.last_mut() {
+            Some(previous) if window.0 <= previous.1 + 1 => previous.1 = previous.1.max(window.1),
+            _ => windows.push(window),
+        }
+    }
+    windows
+        .into_iter()
+        .map(|(first, end)| {
+            let samples = sample_profile(robot, path, arc_length, schedule, &times[first..=end])?;
+            let joints: Vec<Joints> = samples.iter().map(|s| s.solution.joints).collect();
+            // A window's first and last samples are checked only at the ends of the motion:
+            // elsewhere their neighbours outside it are not sampled.
+            let checked = usize::from(first > 0)..joints.len() - usize::from(end < last);
+            let report = check_joint_limits_of(&joints, period, limits, checked);
+            Ok(Check { samples, report })
+        })
+        .collect()
+}
+
+/// The planned limits and the adaptive grid of [`schedule_feed_along`], its settings checked.
+fn planned_grid<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    feeds: &FeedSteps,
+) -> Result<(ScheduleLimits, Vec<GridPoint>), MotionError> {
     let resolution = [
         settings.leg_resolution_mm,
         settings.leg_resolution_mm,
@@ -159,52 +334,8 @@ pub fn schedule_feed_along<R: Robot>(
     stops.extend_from_slice(feeds.changes());
     stops.sort_by(f64::total_cmp);
     stops.dedup();
-    let mut grid = build_grid(robot, path, arc_length, settings, &resolution, &stops)?;
-    let Some(period) = settings.check_period else {
-        return Ok((time_optimal_schedule_with_feeds(&grid, &planned, feeds)?, grid));
-    };
-    // The share of the planned limits each grid point keeps: 1 until the local time scaling
-    // lowers it around a sample still over a limit.
-    let mut scale = vec![1.0; grid.len()];
-    let mut round: usize = 0;
-    loop {
-        let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
-        let trajectory = joint_trajectory(robot, path, arc_length, &schedule, period)?;
-        let report = check_joint_limits(&trajectory.joints(), period, limits);
-        if report.violations.is_empty() {
-            return Ok((schedule, grid));
-        }
-        // The zones widen by a sample each way with every round of scaling: a violation that
-        // moves to the edge of the slowed stretch is taken in with it.
-        let widen = round.saturating_sub(settings.max_refinements).min(MAX_WIDENING);
-        let zones = violation_zones(&report.violations, &trajectory.samples, widen);
-        let progress = if round < settings.max_refinements {
-            (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
-            true
-        } else {
-            round < settings.max_refinements + MAX_SCALINGS
-                && scale_zones(&grid, &mut scale, &zones)
-        };
-        if !progress {
-            // The worst sample left, and where it is.
-            let worst = report
-                .violations
-                .iter()
-                .max_by(|a, b| (a.value.abs() / a.limit).total_cmp(&(b.value.abs() / b.limit)))
-                .expect("a violation");
-            let s_mm = trajectory.samples[worst.index].state.s;
-            let at = grid.partition_point(|p| p.s < s_mm).min(grid.len() - 1);
-            return Err(MotionError::LimitNotMet {
-                s_mm,
-                joint: worst.joint,
-                kind: worst.kind,
-                value: worst.value,
-                limit: worst.limit,
-                min_scale: scale[at] * settings.limit_fraction,
-            });
-        }
-        round += 1;
-    }
+    let grid = build_grid(robot, path, arc_length, settings, &resolution, &stops)?;
+    Ok((planned, grid))
 }
 
 /// Rounds of local time scaling after the refinements, at most.
@@ -221,19 +352,15 @@ const MIN_REFINED_STEP: f64 = 1e-5;
 /// limit: from the sample before each to the sample after it (the finite differences reach
 /// that far), `widen` more samples each way, merged where they overlap, with the factor that would bring the worst of them
 /// back to its limit.
-fn violation_zones<P>(
-    violations: &[LimitViolation],
-    samples: &[crate::motion::TrajectorySample<P>],
-    widen: usize,
-) -> Vec<(f64, f64, f64)> {
-    let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
-    let mut zones: Vec<(f64, f64, f64)> = violations
-        .iter()
-        .map(|v| {
+fn violation_zones<P>(checks: &[Check<P>], widen: usize) -> Vec<(f64, f64, f64)> {
+    let mut zones: Vec<(f64, f64, f64)> = Vec::new();
+    for Check { samples, report } in checks {
+        let at = |k: usize| samples[k.min(samples.len() - 1)].state.s;
+        zones.extend(report.violations.iter().map(|v| {
             let (from, to) = (v.index.saturating_sub(1 + widen), v.index + 1 + widen);
             (at(from), at(to), v.limit / v.value.abs())
-        })
-        .collect();
+        }));
+    }
     zones.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut merged: Vec<(f64, f64, f64)> = Vec::with_capacity(zones.len());
     for z in zones {

@@ -305,6 +305,40 @@ pub(crate) fn time_optimal_schedule_scaled(
 }
 
 impl Schedule {
+    /// The time spans of this schedule, `(from, to)` in s, where its feed differs from
+    /// `before`'s at the same arc length (beyond rounding): from the grid point before each
+    /// run of points that differ to the one after it. Every grid point of `before` is one of
+    /// this schedule's (a refinement only adds points), and `s-dot^2` is linear in `s`
+    /// between grid points, so the two motions are the same up to the first span.
+    pub(crate) fn changed_since(&self, before: &Schedule) -> Vec<(f64, f64)> {
+        let n = self.s.len();
+        let mut spans = Vec::new();
+        let mut run: Option<usize> = None;
+        let mut j = 0;
+        for i in 0..n {
+            let s = self.s[i];
+            while j + 2 < before.s.len() && before.s[j + 1] <= s {
+                j += 1;
+            }
+            let (s0, s1) = (before.s[j], before.s[j + 1]);
+            let w = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+            let old = before.x[j] + w * (before.x[j + 1] - before.x[j]);
+            let changed = (self.x[i] - old).abs() > 1e-9 * self.x[i].max(old);
+            match (changed, run) {
+                (true, None) => run = Some(i),
+                (false, Some(first)) => {
+                    spans.push((self.t[first.saturating_sub(1)], self.t[i]));
+                    run = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(first) = run {
+            spans.push((self.t[first.saturating_sub(1)], self.t[n - 1]));
+        }
+        spans
+    }
+
     /// Arc length of each grid point, mm.
     ///
     /// ```

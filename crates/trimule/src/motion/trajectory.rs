@@ -157,8 +157,22 @@ pub fn joint_trajectory<R: Robot>(
     period: f64,
 ) -> Result<Trajectory<R::Passive>, MotionError> {
     let times = sample_times(profile, period)?;
+    let samples = sample_profile(robot, path, arc_length, profile, &times)?;
+    let jumps = find_jumps(&samples, robot.limits().speed, period);
+    Ok(Trajectory { period, samples, jumps })
+}
+
+/// The samples of `profile` at `times`, in order: inverse kinematics at each, `theta4` and
+/// `theta5` unwrapped from one sample to the next (the first keeps its own branch).
+pub(crate) fn sample_profile<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    profile: &dyn FeedProfile,
+    times: &[f64],
+) -> Result<Vec<TrajectorySample<R::Passive>>, MotionError> {
     let mut samples: Vec<TrajectorySample<R::Passive>> = Vec::with_capacity(times.len());
-    for t in times {
+    for &t in times {
         let state = profile.state_at(t);
         let u = arc_length.u_at(state.s);
         let pose = path.pose_at(u).map_err(|e| MotionError::Path { t, source: e })?;
@@ -171,8 +185,7 @@ pub fn joint_trajectory<R: Robot>(
         }
         samples.push(TrajectorySample { t, state, u, pose, solution });
     }
-    let jumps = find_jumps(&samples, robot.limits().speed, period);
-    Ok(Trajectory { period, samples, jumps })
+    Ok(samples)
 }
 
 fn find_jumps<P>(
