@@ -2,7 +2,7 @@
 //! inverse kinematics, checked at the control period.
 
 use crate::motion::limits::check_joint_limits_of;
-use crate::motion::topp::time_optimal_schedule_scaled;
+use crate::motion::topp::{Solved, time_optimal_schedule_scaled};
 use crate::motion::trajectory::sample_profile;
 use crate::motion::{
     ArcLength, FeedProfile, FeedSteps, GridPoint, LimitReport, MotionError, Schedule,
@@ -192,13 +192,16 @@ pub fn schedule_feed_checked<R: Robot>(
     // lowers it around a sample still over a limit.
     let mut scale = vec![1.0; grid.len()];
     let mut round: usize = 0;
-    // The schedule before the last refinement or scaling: where the new one differs from it
-    // is checked first.
-    let mut before: Option<Schedule> = None;
+    // The schedule before the last refinement or scaling, with its grid and scale: the new
+    // one takes over its passes where they agree, and where it differs is checked first.
+    let mut before: Option<(Vec<GridPoint>, Vec<f64>, Schedule)> = None;
     loop {
-        let schedule = time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i])?;
+        let solved =
+            before.as_ref().map(|(grid, scale, schedule)| Solved { grid, scale, schedule });
+        let schedule =
+            time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i], solved.as_ref())?;
         let mut checks = match before.take() {
-            Some(before) => {
+            Some((_, _, before)) => {
                 check_changes(robot, path, arc_length, &schedule, &before, period, limits)?
             }
             None => Vec::new(),
@@ -215,12 +218,16 @@ pub fn schedule_feed_checked<R: Robot>(
         // moves to the edge of the slowed stretch is taken in with it.
         let widen = round.saturating_sub(settings.max_refinements).min(MAX_WIDENING);
         let zones = violation_zones(&checks, widen);
-        let progress = if round < settings.max_refinements {
-            (grid, scale) = refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
-            true
+        let old_scale = scale.clone();
+        let (progress, old_grid) = if round < settings.max_refinements {
+            let (refined, refined_scale) =
+                refine_grid(robot, path, arc_length, settings, &grid, &scale, &zones)?;
+            scale = refined_scale;
+            (true, std::mem::replace(&mut grid, refined))
         } else {
-            round < settings.max_refinements + MAX_SCALINGS
-                && scale_zones(&grid, &mut scale, &zones)
+            let lowered = round < settings.max_refinements + MAX_SCALINGS
+                && scale_zones(&grid, &mut scale, &zones);
+            (lowered, grid.clone())
         };
         if !progress {
             // The worst sample left, and where it is.
@@ -241,7 +248,7 @@ pub fn schedule_feed_checked<R: Robot>(
                 min_scale: scale[at] * settings.limit_fraction,
             });
         }
-        before = Some(schedule);
+        before = Some((old_grid, old_scale, schedule));
         round += 1;
     }
 }

@@ -311,16 +311,14 @@ fn follow<R: Robot>(
     let Some(first) = samples.first() else {
         return Err(MotionError::InvalidSettings { reason: "an empty trajectory".into() });
     };
-    let mut seed = first.solution.passive;
     let mut max_fk_iterations = 0;
-    let mut instant = |t: f64, joints: &Joints| -> Result<Pose, MotionError> {
+    let mut instant = |t: f64, joints: &Joints, seed: &R::Passive| {
         let fk =
-            robot.forward(joints, &seed).map_err(|source| MotionError::Kinematics { t, source })?;
-        seed = fk.passive;
+            robot.forward(joints, seed).map_err(|source| MotionError::Kinematics { t, source })?;
         max_fk_iterations = max_fk_iterations.max(fk.iterations);
-        Ok(fk.pose)
+        Ok::<_, MotionError>((fk.pose, fk.passive))
     };
-    let pose = instant(first.t, &first.solution.joints)?;
+    let (pose, mut seed) = instant(first.t, &first.solution.joints, &first.solution.passive)?;
     at(Instant { t: first.t, pose, a: first, b: first, alpha: 0.0 })?;
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
@@ -329,7 +327,10 @@ fn follow<R: Robot>(
             let alpha = step as f64 / steps as f64;
             let joints = a.solution.joints.lerp(&b.solution.joints, alpha);
             let t = a.t + alpha * control;
-            let pose = instant(t, &joints)?;
+            // At a sample, its own inverse kinematics is the nearest seed.
+            let from = if step == steps { b.solution.passive } else { seed };
+            let pose;
+            (pose, seed) = instant(t, &joints, &from)?;
             at(Instant { t, pose, a, b, alpha })?;
         }
     }

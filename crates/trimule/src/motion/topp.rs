@@ -178,6 +178,8 @@ pub struct Schedule {
     s: Vec<f64>,
     x: Vec<f64>,
     t: Vec<f64>,
+    /// The controllable sets `K_i` of the backward pass.
+    sets: Vec<(f64, f64)>,
 }
 
 /// Computes the time-optimal schedule of a path grid from rest to rest (TOPP-RA).
@@ -233,16 +235,36 @@ pub fn time_optimal_schedule_with_feeds(
     limits: &ScheduleLimits,
     feeds: &FeedSteps,
 ) -> Result<Schedule, MotionError> {
-    time_optimal_schedule_scaled(grid, limits, feeds, &|_| 1.0)
+    time_optimal_schedule_scaled(grid, limits, feeds, &|_| 1.0, None)
+}
+
+/// A schedule solved before, on `grid` with the joint limits at `scale` times their value:
+/// [`time_optimal_schedule_scaled`] takes over its passes where the new grid and scale agree
+/// with these.
+pub(crate) struct Solved<'a> {
+    /// The grid it was solved on.
+    pub grid: &'a [GridPoint],
+    /// The share of the limits at each of its points.
+    pub scale: &'a [f64],
+    /// The schedule.
+    pub schedule: &'a Schedule,
 }
 
 /// [`time_optimal_schedule_with_feeds`] with the joint limits at grid point `i` taken at
 /// `scale(i)` times their value: the local time scaling of [`crate::motion::schedule_feed_along`].
+///
+/// With a schedule solved `before` (same limits and feeds) the passes are taken over from it
+/// where they cannot differ: a stage's bounds depend on its point and its two neighbours
+/// alone, so the backward pass keeps the old sets along the grid's unchanged end and stops
+/// where a new set equals the old one inside its unchanged start; the forward pass keeps the
+/// old feeds up to the first stage or set that changed, and the rest once it meets the old
+/// feed again along the unchanged end. The result is the one solved from scratch.
 pub(crate) fn time_optimal_schedule_scaled(
     grid: &[GridPoint],
     limits: &ScheduleLimits,
     feeds: &FeedSteps,
     scale: &dyn Fn(usize) -> f64,
+    before: Option<&Solved<'_>>,
 ) -> Result<Schedule, MotionError> {
     let invalid = |reason: String| Err(MotionError::InvalidSettings { reason });
     if grid.len() < 2 {
@@ -276,32 +298,87 @@ pub(crate) fn time_optimal_schedule_scaled(
         stage
     };
     let n = grid.len() - 1;
+    // The points `before` shares with this grid: `start` at its start, `end` at its end
+    // (where this grid's index is the old one plus `shift`).
+    let (start, end, shift) = before.map_or((0, 0, 0), |b| common_ends(grid, scale, b));
+    let old = before.map(|b| b.schedule);
+    // From `top` on, a stage and its point's neighbours are all in the common end.
+    let top = (n + 2).saturating_sub(end).min(n);
 
     // Backward pass: controllable sets, ending at rest.
     let mut sets = vec![(0.0, 0.0); n + 1];
-    for i in (0..n).rev() {
+    if let Some(old) = old {
+        sets[top..].copy_from_slice(&old.sets[top - shift..]);
+    }
+    // The lowest index whose set may differ from the old one.
+    let mut changed_from = 0;
+    for i in (0..top).rev() {
         let delta = grid[i + 1].s - grid[i].s;
         sets[i] = stage(i).controllable(delta, sets[i + 1].0, sets[i + 1].1);
+        if let Some(old) = old
+            && i + 2 <= start
+            && sets[i] == old.sets[i]
+        {
+            sets[..i].copy_from_slice(&old.sets[..i]);
+            changed_from = i + 1;
+            break;
+        }
     }
 
     // Forward pass: from rest, the largest admissible step at each stage.
     let mut x = vec![0.0; n + 1];
-    let mut t = vec![0.0; n + 1];
-    for i in 0..n {
+    let first = match old {
+        Some(old) => {
+            let first = start.saturating_sub(1).min(changed_from.saturating_sub(1));
+            x[..=first].copy_from_slice(&old.x[..=first]);
+            first
+        }
+        None => 0,
+    };
+    for i in first..n {
+        if let Some(old) = old
+            && i >= top
+            && x[i] == old.x[i - shift]
+        {
+            x[i..].copy_from_slice(&old.x[i - shift..]);
+            break;
+        }
         let delta = grid[i + 1].s - grid[i].s;
         let u = stage(i).greatest_u(x[i], delta, sets[i + 1].1);
         // Rounding may leave the step a hair outside K_{i+1}; it is clamped back in.
         x[i + 1] = (x[i] + 2.0 * delta * u).clamp(sets[i + 1].0, sets[i + 1].1);
-        let speeds = x[i].sqrt() + x[i + 1].sqrt();
-        t[i + 1] = t[i] + if speeds > 0.0 { 2.0 * delta / speeds } else { f64::INFINITY };
     }
     x[n] = 0.0;
+    let mut t = vec![0.0; n + 1];
+    for i in 0..n {
+        let speeds = x[i].sqrt() + x[i + 1].sqrt();
+        let delta = grid[i + 1].s - grid[i].s;
+        t[i + 1] = t[i] + if speeds > 0.0 { 2.0 * delta / speeds } else { f64::INFINITY };
+    }
     if !t[n].is_finite() {
         return invalid(
             "the path cannot be traversed: a joint's limits stop the motion inside it".into(),
         );
     }
-    Ok(Schedule { s: grid.iter().map(|p| p.s).collect(), x, t })
+    Ok(Schedule { s: grid.iter().map(|p| p.s).collect(), x, t, sets })
+}
+
+/// How many points `grid` (with `scale`) shares with `before`'s at its start and at its end,
+/// and how many more points it has: `(start, end, shift)`. Nothing is shared when it has
+/// fewer.
+fn common_ends(
+    grid: &[GridPoint],
+    scale: &dyn Fn(usize) -> f64,
+    before: &Solved<'_>,
+) -> (usize, usize, usize) {
+    let (n, old_n) = (grid.len(), before.grid.len());
+    if n < old_n {
+        return (0, 0, 0);
+    }
+    let same = |i: usize, k: usize| grid[i] == before.grid[k] && scale(i) == before.scale[k];
+    let start = (0..old_n).take_while(|&i| same(i, i)).count();
+    let end = (1..=old_n - start).take_while(|&k| same(n - k, old_n - k)).count();
+    (start, end, n - old_n)
 }
 
 impl Schedule {

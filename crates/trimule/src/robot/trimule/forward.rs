@@ -86,7 +86,10 @@ pub(super) fn forward(
         if taken == settings.max_iterations || !residual.is_finite() {
             break;
         }
-        let Some(step) = jac.lu().solve(&f) else { break };
+        // The 3x3 inverse by cofactors: a fraction of the cost of a pivoted LU, as accurate
+        // on this well-conditioned Jacobian (None where it is singular).
+        let Some(inverse) = jac.try_inverse() else { break };
+        let step = inverse * f;
         x -= step;
         taken += 1;
     }
