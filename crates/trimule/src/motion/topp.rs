@@ -254,11 +254,10 @@ pub(crate) struct Solved<'a> {
 /// `scale(i)` times their value: the local time scaling of [`crate::motion::schedule_feed_along`].
 ///
 /// With a schedule solved `before` (same limits and feeds) the passes are taken over from it
-/// where they cannot differ: a stage's bounds depend on its point and its two neighbours
-/// alone, so the backward pass keeps the old sets along the grid's unchanged end and stops
-/// where a new set equals the old one inside its unchanged start; the forward pass keeps the
-/// old feeds up to the first stage or set that changed, and the rest once it meets the old
-/// feed again along the unchanged end. The result is the one solved from scratch.
+/// where they cannot differ: a stage whose bounds are the old one's (its point and its two
+/// neighbours unchanged) and whose next set is the old one keeps its old set; in the forward
+/// pass, from the old feed, it keeps the old next feed too. The result is the one solved from
+/// scratch, for the cost of the stages that changed and of those the change reaches.
 pub(crate) fn time_optimal_schedule_scaled(
     grid: &[GridPoint],
     limits: &ScheduleLimits,
@@ -298,55 +297,38 @@ pub(crate) fn time_optimal_schedule_scaled(
         stage
     };
     let n = grid.len() - 1;
-    // The points `before` shares with this grid: `start` at its start, `end` at its end
-    // (where this grid's index is the old one plus `shift`).
-    let (start, end, shift) = before.map_or((0, 0, 0), |b| common_ends(grid, scale, b));
-    let old = before.map(|b| b.schedule);
-    // From `top` on, a stage and its point's neighbours are all in the common end.
-    let top = (n + 2).saturating_sub(end).min(n);
+    // The stages that are the same as one of `before`'s, with the next point the next there.
+    let same = before.map(|b| same_stages(grid, scale, b));
+    let reused = |i: usize| same.as_ref().and_then(|same| same[i]).zip(before);
 
     // Backward pass: controllable sets, ending at rest.
     let mut sets = vec![(0.0, 0.0); n + 1];
-    if let Some(old) = old {
-        sets[top..].copy_from_slice(&old.sets[top - shift..]);
-    }
-    // The lowest index whose set may differ from the old one.
-    let mut changed_from = 0;
-    for i in (0..top).rev() {
-        let delta = grid[i + 1].s - grid[i].s;
-        sets[i] = stage(i).controllable(delta, sets[i + 1].0, sets[i + 1].1);
-        if let Some(old) = old
-            && i + 2 <= start
-            && sets[i] == old.sets[i]
-        {
-            sets[..i].copy_from_slice(&old.sets[..i]);
-            changed_from = i + 1;
-            break;
-        }
+    for i in (0..n).rev() {
+        sets[i] = match reused(i) {
+            Some((k, b)) if sets[i + 1] == b.schedule.sets[k + 1] => b.schedule.sets[k],
+            _ => {
+                let delta = grid[i + 1].s - grid[i].s;
+                stage(i).controllable(delta, sets[i + 1].0, sets[i + 1].1)
+            }
+        };
     }
 
     // Forward pass: from rest, the largest admissible step at each stage.
     let mut x = vec![0.0; n + 1];
-    let first = match old {
-        Some(old) => {
-            let first = start.saturating_sub(1).min(changed_from.saturating_sub(1));
-            x[..=first].copy_from_slice(&old.x[..=first]);
-            first
-        }
-        None => 0,
-    };
-    for i in first..n {
-        if let Some(old) = old
-            && i >= top
-            && x[i] == old.x[i - shift]
-        {
-            x[i..].copy_from_slice(&old.x[i - shift..]);
-            break;
-        }
-        let delta = grid[i + 1].s - grid[i].s;
-        let u = stage(i).greatest_u(x[i], delta, sets[i + 1].1);
-        // Rounding may leave the step a hair outside K_{i+1}; it is clamped back in.
-        x[i + 1] = (x[i] + 2.0 * delta * u).clamp(sets[i + 1].0, sets[i + 1].1);
+    for i in 0..n {
+        x[i + 1] = match reused(i) {
+            Some((k, b))
+                if sets[i + 1] == b.schedule.sets[k + 1] && x[i] == b.schedule.x[k] =>
+            {
+                b.schedule.x[k + 1]
+            }
+            _ => {
+                let delta = grid[i + 1].s - grid[i].s;
+                let u = stage(i).greatest_u(x[i], delta, sets[i + 1].1);
+                // Rounding may leave the step a hair outside K_{i+1}; it is clamped back in.
+                (x[i] + 2.0 * delta * u).clamp(sets[i + 1].0, sets[i + 1].1)
+            }
+        };
     }
     x[n] = 0.0;
     let mut t = vec![0.0; n + 1];
@@ -363,22 +345,36 @@ pub(crate) fn time_optimal_schedule_scaled(
     Ok(Schedule { s: grid.iter().map(|p| p.s).collect(), x, t, sets })
 }
 
-/// How many points `grid` (with `scale`) shares with `before`'s at its start and at its end,
-/// and how many more points it has: `(start, end, shift)`. Nothing is shared when it has
-/// fewer.
-fn common_ends(
+/// For each stage of `grid` (with `scale`), the index of the same stage in `before`: the
+/// same point with the same share of the limits, and the same neighbours with theirs (a
+/// stage's bounds depend on nothing else), so that the segment to the next point is the
+/// same too.
+fn same_stages(
     grid: &[GridPoint],
     scale: &dyn Fn(usize) -> f64,
     before: &Solved<'_>,
-) -> (usize, usize, usize) {
-    let (n, old_n) = (grid.len(), before.grid.len());
-    if n < old_n {
-        return (0, 0, 0);
-    }
-    let same = |i: usize, k: usize| grid[i] == before.grid[k] && scale(i) == before.scale[k];
-    let start = (0..old_n).take_while(|&i| same(i, i)).count();
-    let end = (1..=old_n - start).take_while(|&k| same(n - k, old_n - k)).count();
-    (start, end, n - old_n)
+) -> Vec<Option<usize>> {
+    let old = before.grid;
+    let mut k = 0;
+    let found: Vec<Option<usize>> = grid
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            while k < old.len() && old[k].s < p.s {
+                k += 1;
+            }
+            (k < old.len() && old[k] == *p && before.scale[k] == scale(i)).then_some(k)
+        })
+        .collect();
+    let n = grid.len() - 1;
+    (0..=n)
+        .map(|i| {
+            let k = found[i]?;
+            let previous = (i == 0 && k == 0) || (i > 0 && k > 0 && found[i - 1] == Some(k - 1));
+            let next = i < n && found[i + 1] == Some(k + 1);
+            (previous && next).then_some(k)
+        })
+        .collect()
 }
 
 impl Schedule {
