@@ -1,7 +1,7 @@
 //! The machining-error simulation (Fig. 9): joints interpolated at 1 ms, forward kinematics,
 //! distance to the programmed path.
 
-use nalgebra::Vector3;
+use nalgebra::{Unit, Vector3};
 
 use crate::motion::{ArcLength, MotionError, Trajectory, TrajectorySample};
 use crate::path::ToolPath;
@@ -257,12 +257,13 @@ pub fn programmed_deviation<R: Robot>(
     let programmed = path.programmed();
     let last = programmed.pieces().len() - 1;
     let mut worst = PathDeviation { tip_mm: 0.0, axis_rad: 0.0, path_axis_rad: 0.0, t: 0.0 };
+    let (mut path_axis, mut programmed_axis) = (WidestAngle::default(), WidestAngle::default());
     follow(robot, trajectory, period, |at| {
         // The path parameter interpolated as the joints are: exact at the samples, and off by
         // the square of the step between them, far below an axis tolerance.
         let u = at.a.u + at.alpha * (at.b.u - at.a.u);
-        let planned = path.pose_at(u).map_err(|source| MotionError::Path { t: at.t, source })?;
-        worst.path_axis_rad = worst.path_axis_rad.max(cone_angle(&at.pose.axis(), &planned.axis()));
+        let planned = path.axis_at(u).map_err(|source| MotionError::Path { t: at.t, source })?;
+        path_axis.offer(&at.pose.axis(), &planned);
         let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
         let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
         let near = programmed.nearest(&at.pose.tip(), range);
@@ -271,10 +272,35 @@ pub fn programmed_deviation<R: Robot>(
             worst.tip_mm = near.distance;
             worst.t = at.t;
         }
-        worst.axis_rad = worst.axis_rad.max(cone_angle(&at.pose.axis(), &axis));
+        programmed_axis.offer(&at.pose.axis(), &axis);
         Ok(())
     })?;
+    worst.path_axis_rad = path_axis.angle();
+    worst.axis_rad = programmed_axis.angle();
     Ok(worst)
+}
+
+/// The widest angle between pairs of unit vectors offered one at a time: compared by their
+/// chord `|a - b|`, which grows with the angle from 0 to pi, the angle itself taken once, of
+/// the widest pair ([`cone_angle`]).
+#[derive(Default)]
+struct WidestAngle {
+    chord_squared: f64,
+    pair: Option<(Unit<Vector3<f64>>, Unit<Vector3<f64>>)>,
+}
+
+impl WidestAngle {
+    fn offer(&mut self, a: &Unit<Vector3<f64>>, b: &Unit<Vector3<f64>>) {
+        let chord_squared = (a.as_ref() - b.as_ref()).norm_squared();
+        if chord_squared > self.chord_squared {
+            self.chord_squared = chord_squared;
+            self.pair = Some((*a, *b));
+        }
+    }
+
+    fn angle(&self) -> f64 {
+        self.pair.map_or(0.0, |(a, b)| cone_angle(&a, &b))
+    }
 }
 
 /// One instant of a trajectory's joints interpolated between samples `a` and `b`.
@@ -318,8 +344,10 @@ fn follow<R: Robot>(
         max_fk_iterations = max_fk_iterations.max(fk.iterations);
         Ok::<_, MotionError>((fk.pose, fk.passive))
     };
-    let (pose, mut seed) = instant(first.t, &first.solution.joints, &first.solution.passive)?;
+    let (pose, mut last) = instant(first.t, &first.solution.joints, &first.solution.passive)?;
     at(Instant { t: first.t, pose, a: first, b: first, alpha: 0.0 })?;
+    // The passive joints an instant before `last`, once there is one.
+    let mut before: Option<R::Passive> = None;
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
         for step in 1..=steps {
@@ -327,10 +355,15 @@ fn follow<R: Robot>(
             let alpha = step as f64 / steps as f64;
             let joints = a.solution.joints.lerp(&b.solution.joints, alpha);
             let t = a.t + alpha * control;
-            // At a sample, its own inverse kinematics is the nearest seed.
-            let from = if step == steps { b.solution.passive } else { seed };
-            let pose;
-            (pose, seed) = instant(t, &joints, &from)?;
+            // At a sample, its own inverse kinematics is the nearest seed; between samples,
+            // the last two instants carried on.
+            let seed = match before {
+                _ if step == steps => b.solution.passive,
+                Some(before) => robot.next_seed(&before, &last),
+                None => last,
+            };
+            let (pose, passive) = instant(t, &joints, &seed)?;
+            (before, last) = (Some(last), passive);
             at(Instant { t, pose, a, b, alpha })?;
         }
     }

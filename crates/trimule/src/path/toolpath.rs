@@ -320,6 +320,15 @@ impl ToolPath {
         self.pose_and_axis(u).map(|(pose, _)| pose)
     }
 
+    /// The normalised axis `w(u)` alone: [`ToolPath::pose_at`]'s, without the tip.
+    pub(crate) fn axis_at(&self, u: f64) -> Result<Unit<Vector3<f64>>, PathError> {
+        let span = self.axis.find_span(u);
+        let axis = self.axis.combine(span, &self.axis.basis_functions(span, u));
+        Pose::try_new(Vector3::zeros(), axis)
+            .map(|pose| pose.axis())
+            .map_err(|source| PathError::Kinematics { u, source })
+    }
+
     /// The pose at `u` and the axis spline's value `W(u)` before normalisation.
     fn pose_and_axis(&self, u: f64) -> Result<(Pose, Vector3<f64>), PathError> {
         // The two splines share their knots, so one span search and one basis serve both.

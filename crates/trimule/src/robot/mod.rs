@@ -78,6 +78,24 @@ pub trait Robot {
     /// A documented seed for forward kinematics when no previous configuration is known.
     fn home(&self) -> Self::Passive;
 
+    /// A seed for forward kinematics at the next of evenly spaced instants, from the passive
+    /// joints at the two before it (`before`, then `last`). By default `last`; a robot whose
+    /// passive joints are coordinates extrapolates them linearly, which leaves the iteration
+    /// an error of the second order in the spacing to remove instead of the first.
+    ///
+    /// ```
+    /// use trimule::robot::trimule::PassiveLimb;
+    /// use trimule::{Robot, TriMule};
+    /// let robot = TriMule::default();
+    /// let (a, b) = (PassiveLimb { theta1: 0.1, theta2: 0.0, q4: 900.0 }, PassiveLimb { theta1: 0.2, theta2: -0.1, q4: 901.0 });
+    /// let next = robot.next_seed(&a, &b);
+    /// assert!((next.theta1 - 0.3).abs() < 1e-15 && (next.theta2 + 0.2).abs() < 1e-15 && next.q4 == 902.0);
+    /// ```
+    fn next_seed(&self, before: &Self::Passive, last: &Self::Passive) -> Self::Passive {
+        let _ = before;
+        *last
+    }
+
     /// The singular axis `n` of a pose (Eq. 22): singularity occurs when the tool axis
     /// coincides with it.
     ///

@@ -174,6 +174,14 @@ impl Robot for TriMule {
         PassiveLimb { theta1: (-c.y).atan2(c.z), theta2: 0.0, q4: c.norm() - self.geometry.e }
     }
 
+    fn next_seed(&self, before: &PassiveLimb, last: &PassiveLimb) -> PassiveLimb {
+        PassiveLimb {
+            theta1: 2.0 * last.theta1 - before.theta1,
+            theta2: 2.0 * last.theta2 - before.theta2,
+            q4: 2.0 * last.q4 - before.q4,
+        }
+    }
+
     fn singular_axis(&self, pose: &Pose) -> Result<Unit<Vector3<f64>>, KinematicsError> {
         let r_q = inverse::r_q(&self.geometry, pose);
         Unit::try_new(r_q, 1e-9).ok_or_else(|| KinematicsError::Unreachable {
