@@ -161,7 +161,7 @@ pub struct CheckedSchedule<P> {
 ///
 /// ```
 /// use trimule::{PaperCase, TriMule};
-/// use trimule::motion::{ArcLength, FeedSteps, ScheduleSettings, check_joint_limits, schedule_feed_checked};
+/// use trimule::motion::{ArcLength, FeedProfile, FeedSteps, ScheduleSettings, check_joint_limits, schedule_feed_checked};
 /// use trimule::path::{CorrectionSettings, correct_path};
 /// use trimule::robot::Robot;
 /// let robot = TriMule::default();

@@ -286,7 +286,7 @@ pub fn programmed_deviation<R: Robot>(
 #[derive(Default)]
 struct WidestAngle {
     chord_squared: f64,
-    pair: Option<(Unit<Vector3<f64>>, Unit<Vector3<f64>>)>,
+    pair: Option<[Unit<Vector3<f64>>; 2]>,
 }
 
 impl WidestAngle {
@@ -294,12 +294,12 @@ impl WidestAngle {
         let chord_squared = (a.as_ref() - b.as_ref()).norm_squared();
         if chord_squared > self.chord_squared {
             self.chord_squared = chord_squared;
-            self.pair = Some((*a, *b));
+            self.pair = Some([*a, *b]);
         }
     }
 
     fn angle(&self) -> f64 {
-        self.pair.map_or(0.0, |(a, b)| cone_angle(&a, &b))
+        self.pair.map_or(0.0, |[a, b]| cone_angle(&a, &b))
     }
 }
 

@@ -317,9 +317,7 @@ pub(crate) fn time_optimal_schedule_scaled(
     let mut x = vec![0.0; n + 1];
     for i in 0..n {
         x[i + 1] = match reused(i) {
-            Some((k, b))
-                if sets[i + 1] == b.schedule.sets[k + 1] && x[i] == b.schedule.x[k] =>
-            {
+            Some((k, b)) if sets[i + 1] == b.schedule.sets[k + 1] && x[i] == b.schedule.x[k] => {
                 b.schedule.x[k + 1]
             }
             _ => {
