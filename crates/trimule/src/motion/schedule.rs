@@ -161,7 +161,7 @@ pub struct CheckedSchedule<P> {
 ///
 /// ```
 /// use trimule::{PaperCase, TriMule};
-/// use trimule::motion::{ArcLength, FeedProfile, FeedSteps, ScheduleSettings, check_joint_limits, schedule_feed_checked};
+/// use trimule::motion::{ArcLength, FeedProfile, FeedSteps, ScheduleSettings, check_joint_limits, joint_trajectory, schedule_feed_checked};
 /// use trimule::path::{CorrectionSettings, correct_path};
 /// use trimule::robot::Robot;
 /// let robot = TriMule::default();
@@ -172,6 +172,8 @@ pub struct CheckedSchedule<P> {
 /// let report = check_joint_limits(&checked.trajectory.joints(), 0.01, robot.limits());
 /// assert_eq!(report.samples_in_violation, 0);
 /// assert!(checked.trajectory.samples.last().unwrap().t >= checked.schedule.duration() - 1e-9);
+/// // The trajectory of the schedule returned, sampled from the start.
+/// assert_eq!(checked.trajectory, joint_trajectory(&robot, &path, &arc, &checked.schedule, 0.01)?);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn schedule_feed_checked<R: Robot>(
@@ -259,8 +261,8 @@ struct Check<P> {
     report: LimitReport,
 }
 
-/// A check of the changes samples this many control periods beyond each end of a span where
-/// the schedule changed: the zones of [`violation_zones`] reach that far.
+/// How many samples beyond each end of a span where the schedule changed are checked with
+/// it: the zones of [`violation_zones`] reach that far.
 const WINDOW_MARGIN: usize = MAX_WIDENING + 2;
 
 /// The samples of `schedule` where it differs from `before` ([`Schedule::changed_since`]),

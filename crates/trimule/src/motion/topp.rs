@@ -52,10 +52,11 @@ pub struct ScheduleLimits {
 }
 
 /// Linear bounds `u >= a x + b` (lower) and `u <= a x + b` (upper) at one stage, plus a plain
-/// upper bound on `x`.
+/// upper bound on `x`; seven of each at most, and a slot for the reach of
+/// [`Stage::controllable`].
 struct Stage {
-    lower: [(f64, f64); 7],
-    upper: [(f64, f64); 7],
+    lower: [(f64, f64); 8],
+    upper: [(f64, f64); 8],
     count_lower: usize,
     count_upper: usize,
     x_max: f64,
@@ -67,8 +68,8 @@ impl Stage {
     fn new(point: &GridPoint, limits: &ScheduleLimits, feed: f64, scale: f64) -> Self {
         let feed = feed.min(limits.feed);
         let mut stage = Self {
-            lower: [(0.0, 0.0); 7],
-            upper: [(0.0, 0.0); 7],
+            lower: [(0.0, 0.0); 8],
+            upper: [(0.0, 0.0); 8],
             count_lower: 0,
             count_upper: 0,
             x_max: feed * feed,
@@ -135,10 +136,14 @@ impl Stage {
         let reach_lower = (-k, next_lo * k);
         let reach_upper = (-k, next_hi * k);
         let (mut lo, mut hi) = (0.0f64, self.x_max);
-        let lowers = self.lower[..self.count_lower].iter().chain(std::iter::once(&reach_lower));
-        for &(a, b) in lowers {
-            let uppers = self.upper[..self.count_upper].iter().chain(std::iter::once(&reach_upper));
-            for &(c, d) in uppers {
+        // The stage's bounds and the reach's, in one array each (plain slices loop faster than
+        // chained iterators; the pairs are visited in the same order).
+        let (mut lowers, mut uppers) = (self.lower, self.upper);
+        let (nl, nu) = (self.count_lower, self.count_upper);
+        lowers[nl] = reach_lower;
+        uppers[nu] = reach_upper;
+        for &(a, b) in &lowers[..=nl] {
+            for &(c, d) in &uppers[..=nu] {
                 // a x + b <= c x + d  <=>  (a - c) x <= d - b.
                 let (slope, room) = (a - c, d - b);
                 if slope > 0.0 {
@@ -610,5 +615,82 @@ impl FeedProfile for Schedule {
         let s =
             (self.s[i] - self.s[0] + v0 * tau + 0.5 * u * tau * tau).min(self.s[i + 1] - self.s[0]);
         PathState { s, feed: v0 + u * tau, accel: u }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 100 mm along which the first joint's `q'` swings, so that its speed and acceleration
+    /// limits bind in places and the schedule brakes and speeds up along it.
+    fn swinging_grid(points: usize) -> Vec<GridPoint> {
+        #[allow(clippy::cast_precision_loss)]
+        let step = 100.0 / (points - 1) as f64;
+        (0..points)
+            .map(|k| {
+                #[allow(clippy::cast_precision_loss)]
+                let s = k as f64 * step;
+                let mut dq = [0.0; 5];
+                let mut ddq = [0.0; 5];
+                dq[0] = 2.0 + 1.5 * (0.2 * s).sin();
+                ddq[0] = 0.3 * (0.2 * s).cos();
+                GridPoint { s, dq, ddq }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_schedule_taken_over_from_before_is_the_one_solved_from_scratch() {
+        let grid = swinging_grid(401);
+        let limits =
+            ScheduleLimits { speed: [30.0; 5], accel: [200.0; 5], feed: 20.0, path_accel: 200.0 };
+        let feeds = FeedSteps::from_ends(&[(50.0, 20.0), (100.0, 12.0)]).unwrap();
+        let ones = vec![1.0; grid.len()];
+        let base = time_optimal_schedule_scaled(&grid, &limits, &feeds, &|_| 1.0, None).unwrap();
+        let base_solved = Solved { grid: &grid, scale: &ones, schedule: &base };
+
+        // Scaled locally: points 120..160 keep 40 % of the limits.
+        let scale: Vec<f64> =
+            (0..grid.len()).map(|i| if (120..160).contains(&i) { 0.4 } else { 1.0 }).collect();
+        let fresh = time_optimal_schedule_scaled(&grid, &limits, &feeds, &|i| scale[i], None);
+        let reused =
+            time_optimal_schedule_scaled(&grid, &limits, &feeds, &|i| scale[i], Some(&base_solved));
+        let (fresh, reused) = (fresh.unwrap(), reused.unwrap());
+        assert_eq!(reused, fresh);
+        assert!(reused.duration() > base.duration() + 0.01);
+        // The motion changed around the scaled points only, and the same before them.
+        let spans = reused.changed_since(&base);
+        assert!(!spans.is_empty());
+        let (t_first, t_last) = (reused.t[120], reused.t[159]);
+        assert!(spans[0].0 <= t_first && spans.iter().any(|&(a, b)| a <= t_last && t_last <= b));
+        assert!(spans[0].0 > 0.0 && reused.t[..100] == base.t[..100]);
+
+        // Refined: the segments of points 300..320 halved, the new points between their
+        // neighbours, the scale carried over.
+        let mut refined = Vec::new();
+        let mut refined_scale = Vec::new();
+        for i in 0..grid.len() {
+            refined.push(grid[i]);
+            refined_scale.push(scale[i]);
+            if (300..320).contains(&i) {
+                let (a, b) = (grid[i], grid[i + 1]);
+                let mid = |u: [f64; 5], v: [f64; 5]| std::array::from_fn(|j| 0.5 * (u[j] + v[j]));
+                let s = 0.5 * (a.s + b.s);
+                refined.push(GridPoint { s, dq: mid(a.dq, b.dq), ddq: mid(a.ddq, b.ddq) });
+                refined_scale.push(scale[i]);
+            }
+        }
+        let solved = Solved { grid: &grid, scale: &scale, schedule: &fresh };
+        let from_scratch =
+            time_optimal_schedule_scaled(&refined, &limits, &feeds, &|i| refined_scale[i], None);
+        let taken_over = time_optimal_schedule_scaled(
+            &refined,
+            &limits,
+            &feeds,
+            &|i| refined_scale[i],
+            Some(&solved),
+        );
+        assert_eq!(taken_over.unwrap(), from_scratch.unwrap());
     }
 }
