@@ -20,6 +20,8 @@ import toppra.algorithm as algo
 import toppra.constraint as constraint
 
 ROOT = Path(__file__).resolve().parents[2]
+# `trimule plan`'s default control period, s: the period its schedule is checked at.
+PERIOD = 0.01
 
 
 def main() -> int:
@@ -59,6 +61,10 @@ def main() -> int:
     sd = instance.compute_parameterization(0, 0)[1]
     inside = sd[len(sd) // 20 : -(len(sd) // 20) or None]
     rests = int(np.sum(inside < 1e-3))
+    over, worst = over_limits(trajectory, np.array(ours["speed"]), np.array(ours["accel"]))
+    # toppra's schedule made to pass the same check by the least uniform slow-down
+    # (speeds scale by 1/k, accelerations by 1/k^2): what it would take to run it as it is.
+    slow = max(1.0, worst["speed"], np.sqrt(worst["accel"]))
     print(json.dumps({
         "path": which,
         "grid_points": len(s),
@@ -70,9 +76,28 @@ def main() -> int:
         "speedup": best / ours["compute_s"],
         "toppra_rests_inside": rests,
         "toppra_lowest_feed_inside_mm_s": float(inside.min()),
+        "toppra_samples_over_a_limit_at_10ms": over,
+        "toppra_worst_use_of_a_limit_at_10ms": worst,
+        "toppra_duration_within_limits_s": theirs * slow,
+        "duration_ratio_within_limits": ours["duration_s"] / (theirs * slow),
     }, indent=2))
     ok = abs(ours["duration_s"] / theirs - 1.0) <= 0.01 and best / ours["compute_s"] >= 10.0
     return 0 if ok else 1
+
+
+def over_limits(trajectory, speed, accel, period=PERIOD):
+    """Samples of a toppra trajectory at `period` (plan's default control period) whose joint
+    speed or acceleration, by trimule's finite differences (`motion::check_joint_limits`: at
+    rest before the first sample and after the last), is over the robot's own limits, and the
+    largest ratio of each to its limit."""
+    ts = np.append(np.arange(0.0, trajectory.duration, period), trajectory.duration)
+    q = trajectory(ts)[:, :5]
+    q = np.vstack([q[:1], q, q[-1:]])
+    v = np.diff(q, axis=0)[1:] / period
+    a = (q[2:] - 2.0 * q[1:-1] + q[:-2]) / period**2
+    v_use, a_use = np.abs(v) / speed, np.abs(a) / accel
+    bad = (v_use > 1.0 + 1e-9).any(axis=1) | (a_use > 1.0 + 1e-9).any(axis=1)
+    return int(bad.sum()), {"speed": float(v_use.max()), "accel": float(a_use.max())}
 
 
 if __name__ == "__main__":
