@@ -5,6 +5,7 @@
 use crate::cam::{CamError, CamSettings, StretchFeeds};
 use crate::formats::ClProgram;
 use crate::math::Sig;
+use crate::motion::{FeedProfile as _, Trapezoid};
 
 use super::segments::PathSegment;
 
@@ -207,28 +208,8 @@ fn chords(segment: &PathSegment) -> impl Iterator<Item = f64> + '_ {
 /// allows is refused; the schedule's own samples are counted again before they are taken.
 fn duration(segment: &PathSegment, length: f64, feeds: &StretchFeeds, accel: f64) -> f64 {
     let at_feeds: f64 = chords(segment).zip(&feeds.spans).map(|(c, f)| c / f).sum();
-    at_feeds.max(trapezoid_duration(length, feeds.highest(), accel))
-}
-
-/// How long a trapezoid at `feed` and `accel` takes over `length`, s: a triangle when the
-/// path is too short to reach the feed.
-fn trapezoid_duration(length: f64, feed: f64, accel: f64) -> f64 {
-    if length * accel >= feed * feed {
-        length / feed + feed / accel
-    } else {
-        2.0 * (length / accel).sqrt()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::trapezoid_duration;
-
-    #[test]
-    fn trapezoid_and_triangle_durations() {
-        // 100 mm at 20 mm/s and 200 mm/s^2: 0.1 s to reach the feed, 4.9 s at it, 0.1 s down.
-        assert!((trapezoid_duration(100.0, 20.0, 200.0) - 5.1).abs() < 1e-12);
-        // 1 mm: a triangle, 2 sqrt(1 / 200) s.
-        assert!((trapezoid_duration(1.0, 20.0, 200.0) - 2.0 * 0.005f64.sqrt()).abs() < 1e-12);
-    }
+    // A feed or acceleration the trapezoid refuses bounds nothing: the feeds' sum stands.
+    let trapezoid =
+        Trapezoid::try_new(length, feeds.highest(), accel).map_or(0.0, |p| p.duration());
+    at_feeds.max(trapezoid)
 }
