@@ -4,8 +4,10 @@
 
 use std::ops::RangeInclusive;
 
+use nalgebra::{Unit, Vector3};
+
 use crate::path::{PathError, PathSample, SingularDomain, ToolPath};
-use crate::robot::Robot;
+use crate::robot::{Pose, Robot};
 use crate::spline::BSpline;
 
 /// The guarantee's resolution: a sample interval is cleared once the bound shows
@@ -23,6 +25,14 @@ const PROMINENCE: f64 = 0.05;
 
 /// At most this many minima are kept per domain; shallower ones are merged into neighbours.
 const MAX_MINIMA: usize = 32;
+
+/// A scan leaps over samples only where the bound keeps `eps` above this many thresholds:
+/// far enough that no search between the samples it passes over could come near one.
+const SKIP_MARGIN: f64 = 2.0;
+
+/// The most samples one leap passes over, so that a stretch the leaps passed over whose
+/// bound does not clear the lowest sample is searched again in few evaluations.
+const MAX_STRIDE: usize = 4096;
 
 /// Per knot span, bounds on `|r_C'(u)|` and `|w'(u)|` (the axis spline before
 /// normalisation): the largest control point of each derivative curve active on the span
@@ -53,11 +63,11 @@ impl RateBounds {
         }
     }
 
-    /// `(max |r_C'|, max |w'|)` over `[a, b]`.
-    fn over(&self, path: &ToolPath, a: f64, b: f64) -> (f64, f64) {
-        let spline = path.tip_spline();
-        let (first, last) = (spline.find_span(a) - self.degree, spline.find_span(b) - self.degree);
-        (first..=last).fold((0.0, 0.0), |(t, w), j| (t.max(self.tip[j]), w.max(self.axis[j])))
+    /// `(max |r_C'|, max |w'|)` over the knot spans `a..=b` (as [`BSpline::find_span`]
+    /// numbers them).
+    fn over(&self, a: usize, b: usize) -> (f64, f64) {
+        (a - self.degree..=b - self.degree)
+            .fold((0.0, 0.0), |(t, w), j| (t.max(self.tip[j]), w.max(self.axis[j])))
     }
 }
 
@@ -87,10 +97,30 @@ pub(crate) struct Scan {
 /// One evaluated point.
 #[derive(Debug, Clone, Copy)]
 struct Point {
+    /// Its sample index.
+    k: usize,
     u: f64,
+    /// Its knot span.
+    span: usize,
     eps: f64,
     axis_norm: f64,
-    sample: PathSample,
+    pose: Pose,
+    n: Unit<Vector3<f64>>,
+}
+
+/// Samples `first..=last` left unevaluated by a scan, between the evaluated samples `a`
+/// (`first - 1`) and `b` (`last + 1`): the bound proved `eps > bound` across them.
+struct Skipped {
+    a: Point,
+    b: Point,
+    bound: f64,
+}
+
+/// The lowest sample of a scan: its index, with the [`Candidate`] around it.
+#[derive(Debug, Clone, Copy)]
+struct Lowest {
+    k: usize,
+    candidate: Candidate,
 }
 
 /// A sampled local minimum inside a run: the sample and its neighbours' parameters.
@@ -146,9 +176,32 @@ impl<'a, R: Robot> Scanner<'a, R> {
         a.min(self.m)..=b.min(self.m)
     }
 
-    fn point(&self, u: f64) -> Result<Point, PathError> {
-        let (sample, axis_norm) = self.path.sample_with_axis_norm(self.robot, u)?;
-        Ok(Point { u, eps: sample.eps, axis_norm, sample })
+    /// The point at sample `k`, its knot span walked forward from `from` (a span at or
+    /// before it) or searched for.
+    fn point(&self, k: usize, from: Option<usize>) -> Result<Point, PathError> {
+        let u = self.u(k);
+        let span = match from {
+            Some(from) => self.path.span_from(u, from),
+            None => self.path.tip_spline().find_span(u),
+        };
+        let (pose, n, eps, axis_norm) = self.path.detection_at(self.robot, span, u)?;
+        Ok(Point { k, u, span, eps, axis_norm, pose, n })
+    }
+
+    /// The lowest sample so far, `k` with `eps`, or `best` where it is lower (the first of
+    /// equal ones, as the scan meets them), with its neighbours' parameters in `lo..=hi`.
+    fn lower(&self, best: &mut Option<Lowest>, range: (usize, usize), k: usize, eps: f64) {
+        let lower = match best {
+            None => eps < f64::INFINITY,
+            Some(b) => eps < b.candidate.eps || (eps == b.candidate.eps && k < b.k),
+        };
+        if !lower {
+            return;
+        }
+        let u = self.u(k);
+        let lo = if k == range.0 { u } else { self.u(k - 1) };
+        let hi = if k == range.1 { u } else { self.u(k + 1) };
+        *best = Some(Lowest { k, candidate: Candidate { lo, u, hi, eps } });
     }
 
     fn eps(&self, u: f64) -> Result<f64, PathError> {
@@ -164,6 +217,13 @@ impl<'a, R: Robot> Scanner<'a, R> {
     /// is bisected (with the same `L`) until every piece is shown clear to within
     /// [`RESOLUTION`] or a point inside the threshold is found. Domains closer together than
     /// the sample spacing are reported as one.
+    ///
+    /// Unless the samples are kept, the same bound over a longer stretch lets the scan leap
+    /// over samples: where it shows `eps > SKIP_MARGIN * threshold` from one evaluated sample
+    /// to one further on, the samples between are left out, since none of them, nor anything
+    /// between them, can be in a domain. The smallest `eps` is still the smallest sample's:
+    /// stretches left out whose bound does not clear the lowest sample evaluated are searched
+    /// for a lower one at the end ([`Scanner::lowest_skipped`]).
     pub(crate) fn scan(&self, range: RangeInclusive<usize>, keep: bool) -> Result<Scan, PathError> {
         let (lo, hi) = (*range.start(), *range.end());
         let mut scan = Scan { min_eps: f64::INFINITY, ..Scan::default() };
@@ -171,35 +231,36 @@ impl<'a, R: Robot> Scanner<'a, R> {
         let mut prev2_eps = f64::INFINITY;
         let mut run: Option<Run> = None;
         // The smallest sample and its neighbours, for the minimum between samples.
-        let mut lowest: Option<Candidate> = None;
-        let mut lowest_pending = false;
-        for k in range {
-            let point = self.point(self.u(k))?;
+        let mut lowest: Option<Lowest> = None;
+        let mut skipped: Vec<Skipped> = Vec::new();
+        // Samples the next leap tries to pass over, doubled after each leap that holds.
+        let mut stride = 1;
+        // The next point when a leap evaluated it, and whether the leap passed over samples.
+        let mut next: Option<(Point, bool)> = None;
+        let mut k = lo;
+        while k <= hi {
+            let (point, leapt) = match next.take() {
+                Some(n) => n,
+                None => (self.point(k, prev.map(|p| p.span))?, false),
+            };
             if keep {
-                scan.samples.push(point.sample);
-            }
-            if lowest_pending {
-                if let Some(c) = lowest.as_mut() {
-                    c.hi = point.u;
-                }
-                lowest_pending = false;
-            }
-            if point.eps < scan.min_eps {
-                scan.min_eps = point.eps;
-                lowest = Some(Candidate {
-                    lo: prev.map_or(point.u, |p| p.u),
+                scan.samples.push(PathSample {
                     u: point.u,
-                    hi: point.u,
+                    pose: point.pose,
+                    n: point.n,
                     eps: point.eps,
+                    mu: self.robot.mu(&point.pose),
                 });
-                lowest_pending = true;
             }
+            self.lower(&mut lowest, (lo, hi), k, point.eps);
             let inside = point.eps <= self.threshold;
             match prev {
                 None if inside => {
                     run = Some(Run { f: k, u_f: point.u, candidates: Vec::new(), peak: point.eps });
                 }
                 None => {}
+                // Nothing lies between the samples a leap passed over (no run is open).
+                Some(_) if leapt => {}
                 Some(p) => {
                     let was_inside = p.eps <= self.threshold;
                     if let Some(r) = run.as_mut() {
@@ -235,6 +296,28 @@ impl<'a, R: Robot> Scanner<'a, R> {
             }
             prev2_eps = prev.map_or(f64::INFINITY, |p| p.eps);
             prev = Some(point);
+            k += 1;
+            // A leap from an evaluated sample outside the threshold, never to past the last
+            // (whose run, if any, closes the scan) nor while a run is open.
+            if !keep && run.is_none() && !inside && k < hi {
+                let to = (k + stride - 1).min(hi);
+                let b = self.point(to, Some(point.span))?;
+                let bound = 0.5 * (point.eps + b.eps - self.rate(&point, &b) * (b.u - point.u));
+                if bound > SKIP_MARGIN * self.threshold && b.eps > self.threshold {
+                    if to > k {
+                        skipped.push(Skipped { a: point, b, bound });
+                        // Sample `to - 1` is unknown, but no run opens at `to`: it is never read.
+                        prev2_eps = f64::INFINITY;
+                    }
+                    next = Some((b, true));
+                    k = to;
+                    stride = (2 * stride).min(MAX_STRIDE);
+                } else {
+                    // The next sample is the one evaluated; one further on is thrown away.
+                    next = (to == k).then_some((b, false));
+                    stride = 1;
+                }
+            }
         }
         if let (Some(mut r), Some(p)) = (run.take(), prev) {
             // The run reaches the end of the range: its last sample may be a minimum.
@@ -252,7 +335,15 @@ impl<'a, R: Robot> Scanner<'a, R> {
             .flat_map(|f| f.minima.first())
             .map(|m| m.eps)
             .fold(f64::INFINITY, f64::min);
-        if let Some(c) = lowest
+        // A sample left out can only matter where its bound does not clear both.
+        for s in &skipped {
+            let clears = lowest.map_or(f64::INFINITY, |l| l.candidate.eps).min(found_min);
+            if s.bound <= clears {
+                self.lowest_skipped(&mut lowest, (lo, hi), &s.a, &s.b)?;
+            }
+        }
+        scan.min_eps = lowest.map_or(f64::INFINITY, |l| l.candidate.eps);
+        if let Some(Lowest { candidate: c, .. }) = lowest
             && found_min > c.eps
         {
             scan.min_eps = self.minimise(c.lo, c.u, c.hi, c.eps)?.eps;
@@ -261,10 +352,34 @@ impl<'a, R: Robot> Scanner<'a, R> {
         Ok(scan)
     }
 
+    /// The lowest of the samples strictly between the evaluated `a` and `b` into `best`,
+    /// where the bound between them does not clear `best` (branch and bound by halves).
+    fn lowest_skipped(
+        &self,
+        best: &mut Option<Lowest>,
+        range: (usize, usize),
+        a: &Point,
+        b: &Point,
+    ) -> Result<(), PathError> {
+        let (ka, kb) = (a.k, b.k);
+        if kb <= ka + 1 {
+            return Ok(());
+        }
+        let bound = 0.5 * (a.eps + b.eps - self.rate(a, b) * (b.u - a.u));
+        if best.is_some_and(|l| bound > l.candidate.eps) {
+            return Ok(());
+        }
+        let mid = ka + (kb - ka) / 2;
+        let m = self.point(mid, Some(a.span))?;
+        self.lower(best, range, mid, m.eps);
+        self.lowest_skipped(best, range, a, &m)?;
+        self.lowest_skipped(best, range, &m, b)
+    }
+
     /// A bound `L` on `|d eps/du|` between two points (`INFINITY` where none holds).
     fn rate(&self, a: &Point, b: &Point) -> f64 {
         let du = b.u - a.u;
-        let (tip_rate, axis_rate) = self.rates.over(self.path, a.u, b.u);
+        let (tip_rate, axis_rate) = self.rates.over(a.span, b.span);
         let shortest_axis = 0.5 * (a.axis_norm + b.axis_norm - axis_rate * du);
         if !(shortest_axis > 0.0) {
             return f64::INFINITY;
@@ -272,7 +387,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
         let w_rate = axis_rate / shortest_axis;
         let n_rate = self
             .robot
-            .singular_axis_rate(&a.sample.pose, &b.sample.pose, du, tip_rate, w_rate)
+            .singular_axis_rate(&a.pose, &b.pose, du, tip_rate, w_rate)
             .unwrap_or(f64::INFINITY);
         w_rate + n_rate
     }

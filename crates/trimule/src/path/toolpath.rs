@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use crate::path::{Nearest, PathError, ProgrammedPath};
 use crate::robot::{KinematicsError, Pose, Robot, cone_angle};
-use crate::spline::{BSpline, Interpolation};
+use crate::spline::{BSpline, Interpolation, span_from};
 
 /// A tool path as two cubic B-splines on one parameter `u in [0, 1]` (Eq. 17): the tool tip
 /// `r_C(u)` and the tool axis `w(u)`, interpolating CAM poses at centripetal parameters of the
@@ -331,8 +331,12 @@ impl ToolPath {
 
     /// The pose at `u` and the axis spline's value `W(u)` before normalisation.
     fn pose_and_axis(&self, u: f64) -> Result<(Pose, Vector3<f64>), PathError> {
+        self.pose_and_axis_in(self.tip.find_span(u), u)
+    }
+
+    /// [`ToolPath::pose_and_axis`] in a known knot span of `u`.
+    fn pose_and_axis_in(&self, span: usize, u: f64) -> Result<(Pose, Vector3<f64>), PathError> {
         // The two splines share their knots, so one span search and one basis serve both.
-        let span = self.tip.find_span(u);
         let basis = self.tip.basis_functions(span, u);
         let axis = self.axis.combine(span, &basis);
         let pose = Pose::try_new(self.tip.combine(span, &basis), axis)
@@ -402,6 +406,27 @@ impl ToolPath {
         let sample =
             PathSample { u, pose, n, eps: cone_angle(&pose.axis(), &n), mu: robot.mu(&pose) };
         Ok((sample, axis.norm()))
+    }
+
+    /// The knot span of `u` (as [`BSpline::find_span`] numbers it), walked forward from `from`,
+    /// a span at or before it: a scan's parameters come in increasing order.
+    pub(crate) fn span_from(&self, u: f64, from: usize) -> usize {
+        let n = self.tip.control_points().len() - 1;
+        span_from(self.tip.knots(), self.tip.degree(), n, u, from)
+    }
+
+    /// What the detection needs of the path at `u` in its knot span `span`: the pose, its
+    /// singular axis `n` (Eq. 22), `eps` (Eq. 29) and `|w(u)|` before normalisation, without
+    /// `mu`; the same values as [`ToolPath::sample_with_axis_norm`].
+    pub(crate) fn detection_at<R: Robot>(
+        &self,
+        robot: &R,
+        span: usize,
+        u: f64,
+    ) -> Result<(Pose, Unit<Vector3<f64>>, f64, f64), PathError> {
+        let (pose, axis) = self.pose_and_axis_in(span, u)?;
+        let n = singular_axis(robot, &pose, u)?;
+        Ok((pose, n, cone_angle(&pose.axis(), &n), axis.norm()))
     }
 
     /// `eps(u)` alone (Eq. 29), as [`ToolPath::sample_at`] gives it, without `mu`: what the
