@@ -606,7 +606,95 @@ pub(crate) fn brent(
 
 #[cfg(test)]
 mod tests {
-    use super::brent;
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+
+    use super::{Scan, Scanner, brent};
+    use crate::path::ToolPath;
+    use crate::robot::Pose;
+    use crate::robot::trimule::TriMule;
+
+    /// Tips along x through the point the tool at `(0, 0, 1400)` along z points at B4 from
+    /// (eps = 0 there), shifted by `y` and tilted by `tilt` per point.
+    fn pass(y: &[f64], tilt: &[f64]) -> ToolPath {
+        let last = (y.len() - 1) as f64;
+        let poses: Vec<Pose> = y
+            .iter()
+            .zip(tilt)
+            .enumerate()
+            .map(|(k, (&y, &t))| {
+                let x = 60.0 * (k as f64 / last) - 30.0;
+                Pose::new(Vector3::new(x, y, 1400.0), Vector3::new(t, 0.5 * t, 1.0))
+            })
+            .collect();
+        ToolPath::interpolate(&poses).unwrap()
+    }
+
+    /// The same domains, minima and smallest `eps`, to the bit, as when every sample is
+    /// evaluated (kept samples make the scan step through all of them).
+    fn assert_same(leaping: &Scan, stepping: &Scan) {
+        assert_eq!(leaping.min_eps.to_bits(), stepping.min_eps.to_bits());
+        assert_eq!(leaping.found.len(), stepping.found.len());
+        for (a, b) in leaping.found.iter().zip(&stepping.found) {
+            assert_eq!(a.domain, b.domain);
+            assert_eq!(a.minima, b.minima);
+        }
+    }
+
+    /// A leap's bound holds on every sample it passes over, and the scan that leaps finds
+    /// what the one that evaluates every sample finds.
+    #[test]
+    fn leaps_pass_over_clear_samples_only_and_change_nothing() {
+        let robot = TriMule::default();
+        let path = pass(&[0.0; 13], &[0.0; 13]);
+        let m = 20_000;
+        let scanner = Scanner::new(&robot, &path, m, 1e-3);
+        let stepping = scanner.scan(0..=m, true).unwrap();
+        let leaping = scanner.scan(0..=m, false).unwrap();
+        assert_eq!(stepping.found.len(), 1, "the pass crosses the singular axis");
+        assert_same(&leaping, &stepping);
+        // The stretch this test leans on: far from the domain, a leap of a thousand samples.
+        let (a, b) = (scanner.point(0, None).unwrap(), scanner.point(1000, None).unwrap());
+        let bound = 0.5 * (a.eps + b.eps - scanner.rate(&a, &b) * (b.u - a.u));
+        assert!(bound > super::SKIP_MARGIN * 1e-3, "{bound}");
+        for s in &stepping.samples[1..1000] {
+            assert!(s.eps >= bound, "{} < {bound}", s.eps);
+        }
+        // A range inside the path, as a correction's pass scans it.
+        let inner = scanner.index_range(0.1, 0.7);
+        assert_same(&scanner.scan(inner.clone(), false).unwrap(), &scanner.scan(inner, true).unwrap());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// On passes near the singular axis: the bound between two samples, however far
+        /// apart, is under `eps` at every sample between, and leaping changes no finding.
+        #[test]
+        fn leaping_scans_agree_with_stepping_ones(
+            y in prop::collection::vec(-3.0f64..3.0, 8),
+            tilt in prop::collection::vec(-0.03f64..0.03, 8),
+            threshold in 1e-3f64..2e-2,
+            m in 200usize..4000,
+            pair in (0.0f64..1.0, 0.0f64..1.0),
+        ) {
+            let robot = TriMule::default();
+            let path = pass(&y, &tilt);
+            let scanner = Scanner::new(&robot, &path, m, threshold);
+            let stepping = scanner.scan(0..=m, true).unwrap();
+            assert_same(&scanner.scan(0..=m, false).unwrap(), &stepping);
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let (ka, kb) = {
+                let k = |t: f64| (t * m as f64) as usize;
+                (k(pair.0.min(pair.1)), k(pair.0.max(pair.1)))
+            };
+            let (a, b) = (scanner.point(ka, None).unwrap(), scanner.point(kb, None).unwrap());
+            let bound = 0.5 * (a.eps + b.eps - scanner.rate(&a, &b) * (b.u - a.u));
+            for s in &stepping.samples[ka..=kb] {
+                prop_assert!(s.eps >= bound, "sample {} eps {} < bound {bound}", s.u, s.eps);
+            }
+        }
+    }
 
     #[test]
     fn brent_finds_a_smooth_and_a_kinked_minimum() {
