@@ -254,6 +254,19 @@ pub(crate) fn basis_functions(
     span: usize,
     u: f64,
 ) -> [f64; MAX_DEGREE + 1] {
+    // The degrees of the paths get the recurrence with a constant degree, unrolled by the
+    // compiler: the same operations in the same order, so the same bits.
+    match p {
+        1 => cox_de_boor(knots, 1, span, u),
+        2 => cox_de_boor(knots, 2, span, u),
+        3 => cox_de_boor(knots, 3, span, u),
+        _ => cox_de_boor(knots, p, span, u),
+    }
+}
+
+/// The triangular Cox-de Boor recurrence of [`basis_functions`].
+#[inline(always)]
+fn cox_de_boor(knots: &[f64], p: usize, span: usize, u: f64) -> [f64; MAX_DEGREE + 1] {
     let k = knots;
     let mut n = [0.0; MAX_DEGREE + 1];
     let mut left = [0.0; MAX_DEGREE + 1];

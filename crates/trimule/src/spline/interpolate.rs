@@ -7,6 +7,42 @@ use super::banded::BandedLu;
 use super::bspline::{basis_functions, span_from};
 use crate::spline::{BSpline, MAX_DEGREE, SplineError, averaged_knots, centripetal_parameters};
 
+/// The factored collocation matrix `N_{i,p}(u_bar_k)` (Eqs. 18, 21) in a band of
+/// `bandwidth` each side of the diagonal; `None` when a non-zero falls outside a band narrower
+/// than the degree.
+fn collocation(
+    params: &[f64],
+    knots: &[f64],
+    degree: usize,
+    bandwidth: usize,
+) -> Result<Option<BandedLu>, SplineError> {
+    // The parameters increase, so their spans are found by one walk along the knots.
+    let n = params.len() - 1;
+    let mut span = degree;
+    let mut outside = false;
+    let lu = BandedLu::from_rows(params.len(), bandwidth, |k, row| {
+        let u = params[k];
+        span = span_from(knots, degree, n, u, span);
+        let basis = basis_functions(knots, degree, span, u);
+        for (r, &value) in basis.iter().enumerate().take(degree + 1) {
+            let col = span - degree + r;
+            // Schoenberg-Whitney: with averaged knots every non-zero lies in the band.
+            if col.abs_diff(k) <= bandwidth {
+                row[bandwidth + col - k] = value;
+            } else if value != 0.0 {
+                outside = true;
+                return Err(SplineError::SingularSystem { row: k });
+            }
+        }
+        Ok(())
+    });
+    match lu {
+        Ok(lu) => Ok(Some(lu)),
+        Err(_) if outside && bandwidth < degree => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
 /// Global B-spline interpolation (Eq. 21) at fixed parameters and knots: the collocation
 /// matrix `N_{i,p}(u_bar_k)` is factored once, and every data set sharing the parameters (the
 /// tool tips and the tool axes of one path) is solved against it in `O(n p)`.
@@ -69,24 +105,17 @@ impl Interpolation {
                 reason: "the degree must be at most 7".into(),
             });
         }
-        // The parameters increase, so their spans are found by one walk along the knots.
-        let n = params.len() - 1;
-        let mut span = degree;
-        let lu = BandedLu::from_rows(params.len(), degree, |k, row| {
-            let u = params[k];
-            span = span_from(&knots, degree, n, u, span);
-            let basis = basis_functions(&knots, degree, span, u);
-            for (r, &value) in basis.iter().enumerate().take(degree + 1) {
-                let col = span - degree + r;
-                // Schoenberg-Whitney: with averaged knots every non-zero lies in the band.
-                if col.abs_diff(k) <= degree {
-                    row[degree + col - k] = value;
-                } else if value != 0.0 {
-                    return Err(SplineError::SingularSystem { row: k });
-                }
-            }
-            Ok(())
-        })?;
+        // With averaged knots, `u_bar_k` lies in span `k + 1` or `k + 2` of a cubic (`k + 1` of
+        // a quadratic), so its row's non-zeros lie within `ceil(p / 2)` of the diagonal, not
+        // `p`: the narrower band, unless rounding put a parameter outside it. Its elimination
+        // and solution skip only products with the zeros of the wider band.
+        let narrow = degree.div_ceil(2);
+        let lu = match collocation(&params, &knots, degree, narrow)? {
+            Some(lu) => lu,
+            // The full band holds every row, or names the one it does not.
+            None => collocation(&params, &knots, degree, degree)?
+                .ok_or(SplineError::SingularSystem { row: 0 })?,
+        };
         Ok(Self { degree, params, knots, lu })
     }
 
