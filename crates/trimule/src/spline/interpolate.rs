@@ -169,3 +169,58 @@ impl Interpolation {
         BSpline::try_new(self.degree, self.knots.clone(), self.lu.solve(values))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+
+    use super::collocation;
+    use crate::spline::averaged_knots;
+
+    proptest! {
+        /// The narrow band of averaged knots holds every row of quadratic and cubic
+        /// collocation, and solves to the same bits as the full band of the degree.
+        #[test]
+        fn the_narrow_band_solves_as_the_full_one(
+            steps in prop::collection::vec(1e-6f64..1.0, 4..200),
+            degree in 2usize..=3,
+            seed in 0.0f64..10.0,
+        ) {
+            let total: f64 = steps.iter().sum();
+            let mut params: Vec<f64> = steps
+                .iter()
+                .scan(0.0, |u, s| { *u += s; Some(*u / total) })
+                .collect();
+            params.insert(0, 0.0);
+            *params.last_mut().unwrap() = 1.0;
+            prop_assume!(params.windows(2).all(|w| w[1] > w[0]));
+            let knots = averaged_knots(&params, degree).unwrap();
+            let narrow = collocation(&params, &knots, degree, degree.div_ceil(2)).unwrap();
+            let full = collocation(&params, &knots, degree, degree).unwrap().unwrap();
+            let narrow = narrow.expect("every row inside the narrow band");
+            let values: Vec<Vector3<f64>> = (0..params.len())
+                .map(|k| {
+                    let x = seed + k as f64;
+                    Vector3::new(x.sin() * 100.0, x.cos(), 1400.0 + x * 0.3)
+                })
+                .collect();
+            let (a, b) = (narrow.solve(&values), full.solve(&values));
+            for (p, q) in a.iter().zip(&b) {
+                for c in 0..3 {
+                    prop_assert_eq!(p[c].to_bits(), q[c].to_bits());
+                }
+            }
+        }
+    }
+
+    /// A band narrower than the rows is reported as such (the fit then takes the full one),
+    /// and a full band never is.
+    #[test]
+    fn a_band_too_narrow_is_reported() {
+        let params: Vec<f64> = (0..=10).map(|k| f64::from(k) / 10.0).collect();
+        let knots = averaged_knots(&params, 3).unwrap();
+        assert!(collocation(&params, &knots, 3, 1).unwrap().is_none());
+        assert!(collocation(&params, &knots, 3, 3).unwrap().is_some());
+    }
+}
