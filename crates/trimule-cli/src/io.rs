@@ -150,9 +150,18 @@ impl Outputs {
     /// Stages `bytes` for `path`: a new file gets the permissions `fs::write` would give it,
     /// an existing one keeps its own.
     pub(crate) fn stage(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
-        let fail = |e: io::Error| {
-            miette::Report::from_err(e).wrap_err(format!("cannot write {}", path.display()))
-        };
+        self.stage_with(path, |file| file.write_all(bytes).map_err(write_error(path)))
+    }
+
+    /// Stages for `path` what `write` writes to the file as it comes (see [`Outputs::stage`]):
+    /// an output as large as its input is never held whole in memory. An error of `write`
+    /// leaves no file staged.
+    pub(crate) fn stage_with<T>(
+        &mut self,
+        path: &Path,
+        write: impl FnOnce(&mut dyn Write) -> Result<T>,
+    ) -> Result<T> {
+        let fail = write_error(path);
         // A symbolic link stays one: the file it points to is replaced.
         let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         let dir = match target.parent() {
@@ -171,7 +180,8 @@ impl Outputs {
             .suffix(".tmp")
             .tempfile_in(&dir)
             .map_err(fail)?;
-        temp.write_all(bytes).and_then(|()| temp.as_file().sync_all()).map_err(fail)?;
+        let written = write(&mut temp)?;
+        temp.as_file().sync_all().map_err(fail)?;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
@@ -182,7 +192,7 @@ impl Outputs {
             fs::set_permissions(temp.path(), fs::Permissions::from_mode(mode)).map_err(fail)?;
         }
         self.staged.push((target, temp));
-        Ok(())
+        Ok(written)
     }
 
     /// Renames every staged file into place, one rename right after the other (a kill can
@@ -225,9 +235,23 @@ fn umask() -> u32 {
 
 /// Writes one file atomically (see [`Outputs`]).
 pub(crate) fn write_file(path: &Path, text: &str) -> Result<()> {
+    write_file_with(path, |file| file.write_all(text.as_bytes()).map_err(write_error(path)))
+}
+
+/// A failed write of `path`, as a report that names it.
+pub(crate) fn write_error(path: &Path) -> impl Fn(io::Error) -> miette::Report + Copy + '_ {
+    move |e| miette::Report::from_err(e).wrap_err(format!("cannot write {}", path.display()))
+}
+
+/// Writes one file atomically (see [`Outputs`]) as `write` streams it.
+pub(crate) fn write_file_with<T>(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<T>,
+) -> Result<T> {
     let mut outputs = Outputs::default();
-    outputs.stage(path, text.as_bytes())?;
-    outputs.commit()
+    let written = outputs.stage_with(path, write)?;
+    outputs.commit()?;
+    Ok(written)
 }
 
 /// Where `plan` and `paper` write the joint motion.

@@ -1,6 +1,7 @@
 //! `trimule fix`: the cutter-location file with its singular domains corrected.
 
 use std::fmt::Write as _;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -8,13 +9,13 @@ use miette::{IntoDiagnostic, Result, miette};
 use serde_json::json;
 use trimule::CamJob;
 use trimule::cam::{DomainFinding, ProgramFix};
-use trimule::formats::{placement_comment, rewrite_cl_csv, written_cl_csv_axes};
+use trimule::formats::{WriteError, placement_comment, rewrite_cl_csv, written_cl_csv_axes};
 use trimule::path::OutsideReason;
 
 use super::cam::{CamArgs, OutputFormat, Parsed, Placement, cam_error};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{json_text, robot_config, write_file, write_stdout};
+use crate::io::{json_text, robot_config, write_error, write_file, write_file_with, write_stdout};
 use crate::progress::Stretches;
 
 /// Correct the singular domains of a cutter-location file (Sec. 3) and write it back.
@@ -101,20 +102,36 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     };
     // The program is not needed to write the file: it goes before the output is formed.
     drop(program);
-    let (bytes, restored, remaining) = match (&parsed, csv) {
+    let to_stdout = args.output.as_os_str() == "-";
+    let (restored, remaining) = match (&parsed, csv) {
         (Parsed::Clsf(file), _) => {
-            let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
             // The placement goes first, so that `check` and `plan` of the output place the
             // part as it was corrected for (the first such comment counts).
             let comment = placement.source != "from the file";
-            if comment {
-                let end = if file.text().contains("\r\n") { "\r\n" } else { "\n" };
-                out.extend_from_slice(placement_comment(&placement.frame).as_bytes());
-                out.extend_from_slice(end.as_bytes());
-            }
-            let summary = file
-                .write(&fix.changes, &mut out)
-                .map_err(|e| miette!("{}: {e}", job.input.name))?;
+            let write = |out: &mut dyn Write| {
+                if comment {
+                    let end = if file.text().contains("\r\n") { "\r\n" } else { "\n" };
+                    out.write_all(placement_comment(&placement.frame).as_bytes())
+                        .and_then(|()| out.write_all(end.as_bytes()))
+                        .map_err(write_error(&args.output))?;
+                }
+                file.write(&fix.changes, out).map_err(|e| match e {
+                    WriteError::Io(e) => write_error(&args.output)(e),
+                    e => miette!("{}: {e}", job.input.name),
+                })
+            };
+            let summary = if to_stdout {
+                let mut out = Vec::with_capacity(job.input.bytes.len() + 64 * fix.changes.len());
+                let summary = write(&mut out)?;
+                write_stdout(std::str::from_utf8(&out).into_diagnostic()?)?;
+                summary
+            } else {
+                // Streamed into the staged file: the unchanged stretches go from the input's
+                // bytes straight to the file, the new records through the buffer.
+                write_file_with(&args.output, |file| {
+                    write(&mut std::io::BufWriter::with_capacity(1 << 16, file))
+                })?
+            };
             // Lines of the written file: one more after the placement comment.
             let shift = u64::from(comment);
             let remaining = remaining
@@ -125,17 +142,19 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
                     ..d
                 })
                 .collect();
-            (out, summary.restored.len(), remaining)
+            (summary.restored.len(), remaining)
         }
-        (Parsed::Csv, csv) => (csv.unwrap_or_default().into_bytes(), 0, remaining),
+        (Parsed::Csv, csv) => {
+            let text = csv.unwrap_or_default();
+            if to_stdout {
+                write_stdout(&text)?;
+            } else {
+                write_file(&args.output, &text)?;
+            }
+            (0, remaining)
+        }
     };
     let margin = settings.correction.refine_margin;
-    let to_stdout = args.output.as_os_str() == "-";
-    if to_stdout {
-        write_stdout(std::str::from_utf8(&bytes).into_diagnostic()?)?;
-    } else {
-        write_file(&args.output, std::str::from_utf8(&bytes).into_diagnostic()?)?;
-    }
     let summary = match args.format {
         OutputFormat::Text => text_summary(
             &job.input.name,
