@@ -6,6 +6,7 @@ use std::ops::RangeInclusive;
 
 use nalgebra::{Unit, Vector3};
 
+use crate::path::toolpath::Detection;
 use crate::path::{PathError, PathSample, SingularDomain, ToolPath};
 use crate::robot::{Pose, Robot};
 use crate::spline::BSpline;
@@ -184,7 +185,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
             Some(from) => self.path.span_from(u, from),
             None => self.path.tip_spline().find_span(u),
         };
-        let (pose, n, eps, axis_norm) = self.path.detection_at(self.robot, span, u)?;
+        let Detection { pose, n, eps, axis_norm } = self.path.detection_at(self.robot, span, u)?;
         Ok(Point { k, u, span, eps, axis_norm, pose, n })
     }
 
@@ -662,7 +663,10 @@ mod tests {
         }
         // A range inside the path, as a correction's pass scans it.
         let inner = scanner.index_range(0.1, 0.7);
-        assert_same(&scanner.scan(inner.clone(), false).unwrap(), &scanner.scan(inner, true).unwrap());
+        assert_same(
+            &scanner.scan(inner.clone(), false).unwrap(),
+            &scanner.scan(inner, true).unwrap(),
+        );
     }
 
     proptest! {

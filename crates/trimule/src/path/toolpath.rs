@@ -423,10 +423,10 @@ impl ToolPath {
         robot: &R,
         span: usize,
         u: f64,
-    ) -> Result<(Pose, Unit<Vector3<f64>>, f64, f64), PathError> {
+    ) -> Result<Detection, PathError> {
         let (pose, axis) = self.pose_and_axis_in(span, u)?;
         let n = singular_axis(robot, &pose, u)?;
-        Ok((pose, n, cone_angle(&pose.axis(), &n), axis.norm()))
+        Ok(Detection { pose, n, eps: cone_angle(&pose.axis(), &n), axis_norm: axis.norm() })
     }
 
     /// `eps(u)` alone (Eq. 29), as [`ToolPath::sample_at`] gives it, without `mu`: what the
@@ -435,6 +435,18 @@ impl ToolPath {
         let pose = self.pose_at(u)?;
         Ok(cone_angle(&pose.axis(), &singular_axis(robot, &pose, u)?))
     }
+}
+
+/// What [`ToolPath::detection_at`] gives at one parameter.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Detection {
+    pub(crate) pose: Pose,
+    /// The singular axis (Eq. 22).
+    pub(crate) n: Unit<Vector3<f64>>,
+    /// Eq. 29, rad.
+    pub(crate) eps: f64,
+    /// `|w(u)|` before normalisation.
+    pub(crate) axis_norm: f64,
 }
 
 /// The singular axis `n` of `pose` (Eq. 22), its error placed at `u`.
