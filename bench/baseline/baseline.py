@@ -94,10 +94,12 @@ def main():
         poses_file, tips_file = Path(tmp, "poses.f64"), Path(tmp, "tips.f64")
         np.concatenate([x, y, z, wx, wy, wz]).astype("<f8").tofile(poses_file)
         tips.T.reshape(-1).astype("<f8").tofile(tips_file)
+        control_file = Path(tmp, "control.f64")
         ours = json.loads(subprocess.run(
             ["cargo", "run", "--quiet", "--release", "-p", "trimule", "--example", "baseline_timings", "--",
-             str(poses_file), str(tips_file)],
+             str(poses_file), str(tips_file), str(control_file)],
             cwd=ROOT, check=True, capture_output=True, text=True).stdout)
+        control = np.fromfile(control_file, dtype="<f8").reshape(-1, 3)
 
     ik_numpy = best(5, lambda: inverse(x, y, z, wx, wy, wz))
     fit_scipy = best(3, lambda: fit(tips))
@@ -105,7 +107,8 @@ def main():
     spline = fit(tips)
     # Agreement: the same equations and the same spline.
     ik_error = max(abs(ours["q1"][k] - q1[i]) for k, i in enumerate([0, count // 2, count - 1]))
-    fit_error = float(np.max(np.abs(np.array(ours["control_point_mid"]) - spline.c[points // 2])))
+    # Every control point against SciPy's.
+    fit_error = float(np.max(np.abs(control - spline.c)))
     result = {
         "poses": count,
         "ik_numpy_ns_per_pose": 1e9 * ik_numpy / count,
@@ -123,7 +126,7 @@ def main():
         "fit_max_control_point_difference_mm": fit_error,
     }
     print(json.dumps(result, indent=2))
-    ok = ik_error < 1e-9 and fit_error < 1e-6 and result["ik_speedup_batch_one_thread_vs_numpy"] >= 20 \
+    ok = ik_error < 1e-9 and fit_error <= 1e-9 and result["ik_speedup_batch_one_thread_vs_numpy"] >= 20 \
         and result["fit_speedup_vs_scipy"] > 1
     return 0 if ok else 1
 

@@ -3,7 +3,8 @@
 //! batch on one thread, on all threads) and the B-spline fit (Eqs. 19-21) of the tips, and
 //! prints the figures and a few results to check against the baseline, as JSON.
 //!
-//! `cargo run --release -p trimule --example baseline_timings -- POSES.f64 TIPS.f64`
+//! `cargo run --release -p trimule --example baseline_timings -- POSES.f64 TIPS.f64 [CONTROL.f64]`
+//! (the fitted control points written to CONTROL.f64, x, y, z of each in turn)
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -59,6 +60,12 @@ fn main() {
     let fit = best(3, || Interpolation::centripetal(&points, 3).unwrap().fit(&points).unwrap());
     let curve = Interpolation::centripetal(&points, 3).unwrap().fit(&points).unwrap();
     let q = curve.control_points();
+    // Every control point, for the baseline to compare with SciPy's one by one.
+    if let Some(path) = args.next() {
+        let bytes: Vec<u8> =
+            q.iter().flat_map(|p| p.iter().flat_map(|c| c.to_le_bytes())).collect();
+        std::fs::write(&path, bytes).unwrap_or_else(|e| panic!("{path}: {e}"));
+    }
     println!(
         "{{\"poses\": {n}, \"ik_scalar_s\": {scalar}, \"ik_batch_one_thread_s\": {one_thread}, \"ik_batch_all_threads_s\": {all_threads}, \
          \"threads\": {}, \"q1\": [{}, {}, {}], \"theta4\": [{}, {}, {}], \"points\": {m}, \"fit_s\": {fit}, \

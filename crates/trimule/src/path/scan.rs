@@ -305,10 +305,15 @@ impl<'a, R: Robot> Scanner<'a, R> {
                 let b = self.point(to, Some(point.span))?;
                 let bound = 0.5 * (point.eps + b.eps - self.rate(&point, &b) * (b.u - point.u));
                 if bound > SKIP_MARGIN * self.threshold && b.eps > self.threshold {
+                    // The step-by-step scan's search between two samples here cannot find a
+                    // point inside the threshold: `eps > bound` all along. It reports its
+                    // lowest point when its budget runs out, which takes that pair's own bound
+                    // to exceed thousands of thresholds over one sample spacing (the axis spline
+                    // near zero length): a point this stretch's bound shows clear.
+                    // Sample `to - 1` stays unknown: it is read only as the neighbour of a
+                    // run's sample, and no run opens at `to`.
                     if to > k {
                         skipped.push(Skipped { a: point, b, bound });
-                        // Sample `to - 1` is unknown, but no run opens at `to`: it is never read.
-                        prev2_eps = f64::INFINITY;
                     }
                     next = Some((b, true));
                     k = to;
