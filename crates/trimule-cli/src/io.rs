@@ -35,7 +35,8 @@ pub(crate) fn read_input(path: Option<&Path>, max_bytes: u64) -> Result<Input> {
             let file = fs::File::open(p)
                 .into_diagnostic()
                 .wrap_err_with(|| format!("cannot read {name}"))?;
-            let bytes = read_text(file, max_bytes).map_err(|e| miette!("{name}: {e}"))?;
+            let size = file.metadata().ok().filter(fs::Metadata::is_file).map(|m| m.len());
+            let bytes = read_text(file, size, max_bytes).map_err(|e| miette!("{name}: {e}"))?;
             Ok(Input { name, bytes })
         }
     }
@@ -43,14 +44,23 @@ pub(crate) fn read_input(path: Option<&Path>, max_bytes: u64) -> Result<Input> {
 
 fn read_stdin(max_bytes: u64) -> Result<Input> {
     let name = "<stdin>".to_owned();
-    let bytes = read_text(io::stdin().lock(), max_bytes).map_err(|e| miette!("{name}: {e}"))?;
+    // Standard input redirected from a file has its length, which sizes the buffer once.
+    let size = fs::metadata("/dev/stdin").ok().filter(fs::Metadata::is_file).map(|m| m.len());
+    let bytes =
+        read_text(io::stdin().lock(), size, max_bytes).map_err(|e| miette!("{name}: {e}"))?;
     Ok(Input { name, bytes })
 }
 
 /// Reads `reader` to its end in blocks, refusing a NUL byte (naming its line) and more than
-/// `max_bytes`.
-fn read_text(mut reader: impl Read, max_bytes: u64) -> std::result::Result<Vec<u8>, String> {
-    let mut bytes = Vec::new();
+/// `max_bytes`; `size`, the length the reader is expected to have, is reserved up front (up to
+/// `max_bytes`), so that a large input is not copied again each time the buffer grows.
+fn read_text(
+    mut reader: impl Read,
+    size: Option<u64>,
+    max_bytes: u64,
+) -> std::result::Result<Vec<u8>, String> {
+    let reserve = size.map_or(0, |s| s.min(max_bytes));
+    let mut bytes = Vec::with_capacity(usize::try_from(reserve).unwrap_or(0));
     let mut block = vec![0u8; 1 << 16];
     loop {
         let n = match reader.read(&mut block) {
@@ -61,7 +71,7 @@ fn read_text(mut reader: impl Read, max_bytes: u64) -> std::result::Result<Vec<u
         };
         // NumPy's `.npy` (for `ik` and `fk`) is binary by design, recognised by its magic.
         let binary = bytes.starts_with(b"\x93NUMPY") || block[..n].starts_with(b"\x93NUMPY");
-        if let Some(k) = block[..n].iter().position(|&b| b == 0).filter(|_| !binary) {
+        if let Some(k) = memchr::memchr(0, &block[..n]).filter(|_| !binary) {
             bytes.extend_from_slice(&block[..k]);
             let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
             return Err(format!(
@@ -491,12 +501,27 @@ mod tests {
 
     #[test]
     fn text_stops_at_the_first_nul_and_at_the_cap() {
-        let e = read_text(&b"GOTO/1,2,3\nGOTO/\0\0\0"[..], 1 << 20).unwrap_err();
+        let e = read_text(&b"GOTO/1,2,3\nGOTO/\0\0\0"[..], None, 1 << 20).unwrap_err();
         assert_eq!(e, "line 2: a NUL byte (offset 16): not a text file");
-        let e = read_text(std::io::repeat(b'x'), 1 << 20).unwrap_err();
+        let e = read_text(std::io::repeat(b'x'), None, 1 << 20).unwrap_err();
         assert!(e.contains("larger than 1 MiB"), "{e}");
-        assert_eq!(read_text(&b"a\nb\n"[..], 4).unwrap(), b"a\nb\n");
+        // A size that understates the stream is no cap: the cap is.
+        let e = read_text(std::io::repeat(b'x'), Some(10), 1 << 20).unwrap_err();
+        assert!(e.contains("larger than 1 MiB"), "{e}");
+        assert_eq!(read_text(&b"a\nb\n"[..], None, 4).unwrap(), b"a\nb\n");
         let npy = b"\x93NUMPY\x01\x00v\x00{'descr'";
-        assert_eq!(read_text(&npy[..], 1 << 20).unwrap(), npy);
+        assert_eq!(read_text(&npy[..], None, 1 << 20).unwrap(), npy);
+    }
+
+    /// The size reserves the buffer, and a wrong one changes nothing that is read.
+    #[test]
+    fn a_size_hint_sizes_the_buffer_only() {
+        let text: Vec<u8> = (0..200_000u32).flat_map(|k| format!("{k},1\n").into_bytes()).collect();
+        for size in [None, Some(0), Some(10), Some(text.len() as u64), Some(1 << 40)] {
+            let read = read_text(&text[..], size, 1 << 30).unwrap();
+            assert_eq!(read, text, "{size:?}");
+        }
+        let exact = read_text(&text[..], Some(text.len() as u64), 1 << 30).unwrap();
+        assert_eq!(exact.capacity(), text.len());
     }
 }

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use crate::path::{PATH_DEGREE, PathError, Piece, ProgrammedPath, ToolPath};
 use crate::robot::{Pose, cone_angle};
-use crate::spline::{BSpline, span_from};
+use crate::spline::{BSpline, cubic_and_quadratic_basis, span_from};
 
 /// How far a spline may stray from the programmed path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -309,8 +309,9 @@ impl<'a> HullBound<'a> {
         let last = tip.control_points().len() - 1;
         self.span = span_from(tip.knots(), PATH_DEGREE, last, u, self.span);
         let span = self.span;
-        let basis = tip.basis_functions(span, u);
-        let rate = self.tip_rate.basis_functions(span - 1, u);
+        // The rates' basis (degree 2, span - 1 of the derivatives' knots) is a row of the
+        // tip's recurrence.
+        let (basis, rate) = cubic_and_quadratic_basis(tip.knots(), span, u);
         let local = Local {
             tip: tip.combine(span, &basis),
             axis: axis.combine(span, &basis),

@@ -257,22 +257,43 @@ pub(crate) fn basis_functions(
     // The degrees of the paths get the recurrence with a constant degree, unrolled by the
     // compiler: the same operations in the same order, so the same bits.
     match p {
-        1 => cox_de_boor(knots, 1, span, u),
-        2 => cox_de_boor(knots, 2, span, u),
-        3 => cox_de_boor(knots, 3, span, u),
-        _ => cox_de_boor(knots, p, span, u),
+        1 => cox_de_boor(knots, 1, span, u).0,
+        2 => cox_de_boor(knots, 2, span, u).0,
+        3 => cox_de_boor(knots, 3, span, u).0,
+        _ => cox_de_boor(knots, p, span, u).0,
     }
 }
 
-/// The triangular Cox-de Boor recurrence of [`basis_functions`].
+/// The basis functions of degree 3 and of degree 2 in `span` at `u`, from one recurrence: the
+/// degree-2 ones are those of the derivative of a cubic on these knots (its knots are these
+/// less the first and last, its span `span - 1`), the same bits as evaluating them apart.
+pub(crate) fn cubic_and_quadratic_basis(
+    knots: &[f64],
+    span: usize,
+    u: f64,
+) -> ([f64; MAX_DEGREE + 1], [f64; MAX_DEGREE + 1]) {
+    cox_de_boor(knots, 3, span, u)
+}
+
+/// The triangular Cox-de Boor recurrence of [`basis_functions`]: the functions of degree `p`,
+/// and of degree `p - 1` on the way (all zero for `p = 0`).
 #[inline(always)]
-fn cox_de_boor(knots: &[f64], p: usize, span: usize, u: f64) -> [f64; MAX_DEGREE + 1] {
+fn cox_de_boor(
+    knots: &[f64],
+    p: usize,
+    span: usize,
+    u: f64,
+) -> ([f64; MAX_DEGREE + 1], [f64; MAX_DEGREE + 1]) {
     let k = knots;
     let mut n = [0.0; MAX_DEGREE + 1];
+    let mut lower = [0.0; MAX_DEGREE + 1];
     let mut left = [0.0; MAX_DEGREE + 1];
     let mut right = [0.0; MAX_DEGREE + 1];
     n[0] = 1.0;
     for j in 1..=p {
+        if j == p {
+            lower = n;
+        }
         left[j] = u - k[span + 1 - j];
         right[j] = k[span + j] - u;
         let mut saved = 0.0;
@@ -283,7 +304,7 @@ fn cox_de_boor(knots: &[f64], p: usize, span: usize, u: f64) -> [f64; MAX_DEGREE
         }
         n[j] = saved;
     }
-    n
+    (n, lower)
 }
 
 /// The knot span of `u` on a clamped `knots` of degree `p` with `n + 1` control points, found
@@ -299,4 +320,36 @@ pub(crate) fn span_from(knots: &[f64], p: usize, n: usize, u: f64, from: usize) 
         span += 1;
     }
     span
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+
+    use super::{BSpline, cubic_and_quadratic_basis};
+
+    proptest! {
+        /// One recurrence gives a cubic's basis and its derivative's, to the bit.
+        #[test]
+        fn the_quadratic_row_is_the_derivatives_basis(
+            steps in prop::collection::vec(1e-3f64..1.0, 1..12),
+            t in 0.0f64..1.0,
+        ) {
+            let total: f64 = steps.iter().sum();
+            let mut knots = vec![0.0; 4];
+            knots.extend(steps.iter().scan(0.0, |u, s| { *u += s; Some(*u / total) }));
+            knots.pop();
+            knots.extend([1.0; 4]);
+            let n = knots.len() - 4;
+            let points: Vec<Vector3<f64>> = (0..n).map(|k| Vector3::new(k as f64, 1.0, 0.0)).collect();
+            let cubic = BSpline::try_new(3, knots, points).unwrap();
+            let rate = cubic.derivative().unwrap();
+            let span = cubic.find_span(t);
+            let (basis, lower) = cubic_and_quadratic_basis(cubic.knots(), span, t);
+            let (a, b) = (cubic.basis_functions(span, t), rate.basis_functions(span - 1, t));
+            prop_assert_eq!(basis.map(f64::to_bits), a.map(f64::to_bits));
+            prop_assert_eq!(lower[..3].iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b[..3].iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        }
+    }
 }

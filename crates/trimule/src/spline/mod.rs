@@ -11,8 +11,8 @@ mod interpolate;
 mod parameters;
 mod power;
 
-pub(crate) use bspline::span_from;
 pub use bspline::{BSpline, MAX_DEGREE};
+pub(crate) use bspline::{cubic_and_quadratic_basis, span_from};
 pub use error::SplineError;
 pub use interpolate::Interpolation;
 pub use parameters::{averaged_knots, centripetal_parameters};
