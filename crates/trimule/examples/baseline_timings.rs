@@ -57,8 +57,9 @@ fn main() {
     let m = tips.len() / 3;
     let points: Vec<Vector3<f64>> =
         (0..m).map(|k| Vector3::new(tips[k], tips[m + k], tips[2 * m + k])).collect();
-    let fit = best(3, || Interpolation::centripetal(&points, 3).unwrap().fit(&points).unwrap());
-    let curve = Interpolation::centripetal(&points, 3).unwrap().fit(&points).unwrap();
+    let fit =
+        best(3, || Interpolation::centripetal(&points, 3).unwrap().into_fit(&points).unwrap());
+    let curve = Interpolation::centripetal(&points, 3).unwrap().into_fit(&points).unwrap();
     let q = curve.control_points();
     // Every control point, for the baseline to compare with SciPy's one by one.
     if let Some(path) = args.next() {

@@ -69,7 +69,8 @@ fn splines(poses: &[Pose], degree: usize) -> Result<(Vec<f64>, BSpline, BSpline)
     let tips: Vec<Vector3<f64>> = poses.iter().map(Pose::tip).collect();
     let axes: Vec<Vector3<f64>> = poses.iter().map(|p| p.axis().into_inner()).collect();
     let fit = Interpolation::centripetal(&tips, degree)?;
-    Ok((fit.params().to_vec(), fit.fit(&tips)?, fit.fit(&axes)?))
+    let (params, tip) = (fit.params().to_vec(), fit.fit(&tips)?);
+    Ok((params, tip, fit.into_fit(&axes)?))
 }
 
 /// One sample of a path: parameter, pose, singular axis `n` (Eq. 22), `eps` (Eq. 29), `mu`.

@@ -157,6 +157,31 @@ impl Interpolation {
     /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     pub fn fit(&self, values: &[Vector3<f64>]) -> Result<BSpline, SplineError> {
+        BSpline::try_new(self.degree, self.knots.clone(), self.control_points(values)?)
+    }
+
+    /// [`Interpolation::fit`] of the last data set at these parameters: the knots go to the
+    /// curve instead of a copy of them.
+    ///
+    /// # Errors
+    /// As [`Interpolation::fit`].
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::spline::Interpolation;
+    /// let points: Vec<_> = (0..6).map(|k| Vector3::new(k as f64, (k as f64).sin(), 0.0)).collect();
+    /// let fit = Interpolation::centripetal(&points, 3)?;
+    /// let copy = fit.fit(&points)?;
+    /// assert_eq!(fit.into_fit(&points)?, copy);
+    /// # Ok::<(), trimule::spline::SplineError>(())
+    /// ```
+    pub fn into_fit(self, values: &[Vector3<f64>]) -> Result<BSpline, SplineError> {
+        let control_points = self.control_points(values)?;
+        BSpline::try_new(self.degree, self.knots, control_points)
+    }
+
+    /// The control points through `values` (Eq. 21), the values checked.
+    fn control_points(&self, values: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, SplineError> {
         if values.len() != self.params.len() {
             return Err(SplineError::WrongCount {
                 count: values.len(),
@@ -166,7 +191,7 @@ impl Interpolation {
         if let Some(index) = values.iter().position(|q| !q.iter().all(|c| c.is_finite())) {
             return Err(SplineError::NonFinite { index });
         }
-        BSpline::try_new(self.degree, self.knots.clone(), self.lu.solve(values))
+        Ok(self.lu.solve(values))
     }
 }
 
