@@ -158,26 +158,36 @@ pub fn read_npy<const N: usize>(
     if needed.is_none_or(|n| data.len() < n) {
         return Err(header_error(&format!("the data is shorter than {rows} rows")));
     }
-    let at = |index: usize| {
-        let b = &data[8 * index..8 * index + 8];
-        f64::from_le_bytes(b.try_into().expect("eight bytes"))
-    };
+    let value = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("eight bytes"));
     let mut table = Columns::<N> {
         lines: (1..=rows as u64).collect(),
         values: std::array::from_fn(|_| Vec::with_capacity(rows)),
     };
-    for (c, column) in table.values.iter_mut().enumerate() {
-        let (offset, step) = place[c];
-        for k in 0..rows {
-            let v = at(offset + k * step);
-            if !v.is_finite() {
-                return Err(ParseError::at(
-                    k as u64 + 1,
-                    columns[c],
-                    format!("{v} is not a finite number"),
-                ));
+    let stride = place[0].1;
+    if stride > 1 && place.iter().all(|&(_, step)| step == stride) {
+        // Records one after the other (a structured or a C-order array): one pass over the
+        // data, each record's fields to their columns.
+        for record in data[..8 * rows * stride].chunks_exact(8 * stride) {
+            for (column, &(offset, _)) in table.values.iter_mut().zip(&place) {
+                column.push(value(&record[8 * offset..8 * offset + 8]));
             }
-            column.push(v);
+        }
+    } else {
+        for (column, &(offset, step)) in table.values.iter_mut().zip(&place) {
+            column.extend((0..rows).map(|k| {
+                let at = 8 * (offset + k * step);
+                value(&data[at..at + 8])
+            }));
+        }
+    }
+    // The first value that is not finite, column by column as they are asked for.
+    for (c, column) in table.values.iter().enumerate() {
+        if let Some(k) = column.iter().position(|v| !v.is_finite()) {
+            return Err(ParseError::at(
+                k as u64 + 1,
+                columns[c],
+                format!("{} is not a finite number", column[k]),
+            ));
         }
     }
     Ok(table)
@@ -255,6 +265,26 @@ mod tests {
         let at = f4.windows(3).position(|w| w == b"<f8").unwrap();
         f4[at + 2] = b'4';
         assert!(err(&f4).contains("'<f4', not '<f8'"));
+    }
+
+    /// The first value that is not finite is named column by column as they are asked for,
+    /// however the array lays its values out.
+    #[test]
+    fn the_first_non_finite_value_is_named_by_column_then_row() {
+        let data = [1.0, 2.0, 3.0, f64::INFINITY, f64::NAN, 6.0];
+        let structured =
+            write_npy(&["a", "b"], &[&[1.0, 3.0, f64::NAN], &[2.0, f64::INFINITY, 6.0]]);
+        for bytes in [
+            plain(3, 2, false, &data),
+            plain(3, 2, true, &[1.0, 3.0, f64::NAN, 2.0, f64::INFINITY, 6.0]),
+            structured.clone(),
+        ] {
+            let e = read_npy(&bytes, ["a", "b"]).unwrap_err().to_string();
+            assert!(e.contains("line 3, column a: NaN is not a finite number"), "{e}");
+        }
+        // A structured array's fields by name: asked in the other order, b's comes first.
+        let e = read_npy(&structured, ["b", "a"]).unwrap_err().to_string();
+        assert!(e.contains("line 2, column b: inf is not a finite number"), "{e}");
     }
 
     #[test]
