@@ -10,7 +10,7 @@ set -euo pipefail
 baseline="$(realpath "$1")"
 shift
 cd "$(dirname "$0")/../.."
-cargo build --quiet --release -p trimule-cli -p trimule --example generate_clsf
+cargo build --quiet --release -p trimule-cli -p trimule --bin trimule --example generate_clsf
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT
 cp target/release/trimule "$dir/trimule"
