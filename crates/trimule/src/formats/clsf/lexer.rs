@@ -113,7 +113,7 @@ impl<'a> Lexer<'a> {
         loop {
             let line_start = self.pos;
             let rest = &text[line_start..];
-            let (body_len, next, had_newline) = match rest.find('\n') {
+            let (body_len, next, had_newline) = match memchr::memchr(b'\n', rest.as_bytes()) {
                 Some(nl) => (nl, line_start + nl + 1, true),
                 None => (rest.len(), text.len(), false),
             };
@@ -222,9 +222,13 @@ fn comment_start(body: &str) -> Option<usize> {
 /// Rejects control characters: a CLSF file is text, and a NUL or a lone carriage return
 /// means binary data or a damaged file rather than a record to pass through.
 fn check_text(body: &str, line: u64) -> Result<(), ParseError> {
-    let Some(bad) = body.bytes().position(|b| (b < 0x20 && b != b'\t') || b == 0x7f) else {
+    let control = |b: u8| (b < 0x20 && b != b'\t') || b == 0x7f;
+    // A line is nearly always clean: one pass without an early exit, which the compiler
+    // vectorises, and the search for the first bad byte only when there is one.
+    if !body.bytes().fold(false, |bad, b| bad | control(b)) {
         return Ok(());
-    };
+    }
+    let Some(bad) = body.bytes().position(control) else { return Ok(()) };
     let column = (body[..bad].chars().count() + 1).to_string();
     let b = body.as_bytes()[bad];
     let message = if b == b'\r' {
