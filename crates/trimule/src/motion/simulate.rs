@@ -266,8 +266,7 @@ pub fn programmed_deviation<R: Robot>(
         path_axis.offer(&at.pose.axis(), &planned);
         let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
         let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
-        let near = programmed.nearest(&at.pose.tip(), range);
-        let axis = programmed.pieces()[near.piece].axis_at(near.t);
+        let (near, axis) = programmed.nearest_with_axis(&at.pose.tip(), range);
         if near.distance > worst.tip_mm {
             worst.tip_mm = near.distance;
             worst.t = at.t;

@@ -202,7 +202,6 @@ fn interval_deviations(path: &ToolPath) -> Result<Vec<FitDeviation>, PathError> 
 
 /// [`interval_deviations`] of the interval from `a` to `b`.
 fn interval_deviation(path: &ToolPath, a: f64, b: f64) -> Result<FitDeviation, PathError> {
-    let pieces = path.programmed().pieces();
     let k = path.piece_at(0.5 * (a + b));
     let chord = (path.tip_at(b) - path.tip_at(a)).norm();
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
@@ -212,8 +211,8 @@ fn interval_deviation(path: &ToolPath, a: f64, b: f64) -> Result<FitDeviation, P
         #[allow(clippy::cast_precision_loss)]
         let u = a + (b - a) * i as f64 / n as f64;
         let pose = path.pose_at(u)?;
-        let near = path.programmed().nearest(&pose.tip(), k.saturating_sub(1)..k + 2);
-        let axis = pieces[near.piece].axis_at(near.t);
+        let (near, axis) =
+            path.programmed().nearest_with_axis(&pose.tip(), k.saturating_sub(1)..k + 2);
         worst = worst
             .max(FitDeviation { tip_mm: near.distance, axis_rad: cone_angle(&pose.axis(), &axis) });
     }

@@ -562,4 +562,28 @@ impl ProgrammedPath {
         }
         best
     }
+
+    /// [`ProgrammedPath::nearest`], with the programmed tool axis at that point (the slerp of
+    /// its piece's end axes).
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::Pose;
+    /// use trimule::path::ProgrammedPath;
+    /// let poses = [Pose::new(Vector3::new(0.0, 0.0, 1400.0), Vector3::z()), Pose::new(Vector3::new(50.0, 0.0, 1400.0), Vector3::x())];
+    /// let path = ProgrammedPath::polyline(&poses)?;
+    /// let (near, axis) = path.nearest_with_axis(&Vector3::new(25.0, 3.0, 1400.0), 0..1);
+    /// assert_eq!((near.piece, near.t, near.distance), (0, 0.5, 3.0));
+    /// assert!((axis.into_inner() - Vector3::new(1.0, 0.0, 1.0).normalize()).norm() < 1e-12);
+    /// # Ok::<(), trimule::path::PathError>(())
+    /// ```
+    #[must_use]
+    pub fn nearest_with_axis(
+        &self,
+        p: &Vector3<f64>,
+        range: Range<usize>,
+    ) -> (Nearest, Unit<Vector3<f64>>) {
+        let near = self.nearest(p, range);
+        (near, self.pieces[near.piece].axis_at(near.t))
+    }
 }

@@ -217,8 +217,7 @@ impl ToolPath {
         u_lo: f64,
         u_hi: f64,
     ) -> (Nearest, Unit<Vector3<f64>>) {
-        let near = self.programmed.path.nearest(tip, self.piece_at(u_lo)..self.piece_at(u_hi) + 1);
-        (near, self.programmed.path.pieces()[near.piece].axis_at(near.t))
+        self.programmed.path.nearest_with_axis(tip, self.piece_at(u_lo)..self.piece_at(u_hi) + 1)
     }
 
     /// The parameters `u_bar_k` of the CAM poses.
