@@ -59,8 +59,13 @@ fn read_text(
     size: Option<u64>,
     max_bytes: u64,
 ) -> std::result::Result<Vec<u8>, String> {
-    let reserve = size.map_or(0, |s| s.min(max_bytes));
-    let mut bytes = Vec::with_capacity(usize::try_from(reserve).unwrap_or(0));
+    let reserve = usize::try_from(size.map_or(0, |s| s.min(max_bytes))).unwrap_or(0);
+    // A hint the memory cannot hold (a large --max-input-mib) is no reason to fail before a
+    // byte is read: the buffer then grows as the input does, each step checked.
+    let mut bytes = Vec::new();
+    if bytes.try_reserve_exact(reserve).is_err() {
+        bytes = Vec::new();
+    }
     let mut block = vec![0u8; 1 << 16];
     loop {
         let n = match reader.read(&mut block) {
@@ -82,6 +87,9 @@ fn read_text(
         if (bytes.len() + n) as u64 > max_bytes {
             return Err(format!("larger than {} MiB (--max-input-mib)", max_bytes >> 20));
         }
+        bytes.try_reserve(n).map_err(|_| {
+            format!("cannot hold more than {} MiB of it in memory", bytes.len() >> 20)
+        })?;
         bytes.extend_from_slice(&block[..n]);
     }
 }
@@ -523,5 +531,10 @@ mod tests {
         }
         let exact = read_text(&text[..], Some(text.len() as u64), 1 << 30).unwrap();
         assert_eq!(exact.capacity(), text.len());
+        // A hint no memory holds (a sparse file of exabytes under a cap lifted as far as it
+        // goes) is not reserved: the input is read as it comes, not aborted on.
+        let huge = read_text(&text[..], Some(1 << 62), u64::MAX).unwrap();
+        assert_eq!(huge, text);
+        assert!(huge.capacity() < 1 << 40);
     }
 }

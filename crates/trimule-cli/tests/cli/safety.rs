@@ -493,6 +493,26 @@ fn a_file_that_is_not_text_stops_at_its_first_nul() {
         .stderr(
             predicate::str::contains("NUL byte").or(predicate::str::contains("larger than 1 MiB")),
         );
+    // A sparse file of 60 GiB under the largest cap: its length sizes no buffer the memory
+    // cannot hold (that aborted), so its first block's NUL is the error, named or read as
+    // standard input.
+    let dir = tempfile::tempdir().unwrap();
+    let sparse = dir.path().join("sparse.cls");
+    std::fs::File::create(&sparse).unwrap().set_len(60 << 30).unwrap();
+    let cap = ["--max-input-mib", "65536", "check"];
+    let message = "line 1: a NUL byte (offset 0): not a text file";
+    trimule()
+        .args(cap)
+        .arg(&sparse)
+        .timeout(QUICK)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(message));
+    let mut redirected = std::process::Command::new(assert_cmd::cargo::cargo_bin("trimule"));
+    redirected.args(cap).arg("-").stdin(std::fs::File::open(&sparse).unwrap());
+    let out = redirected.output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(message));
 }
 
 #[test]
