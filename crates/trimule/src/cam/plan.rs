@@ -684,8 +684,10 @@ fn plan_segment<R: Robot>(
     })
 }
 
-/// Counts a schedule's control samples against what is left of the cap, before it is
-/// sampled: the joint-limited schedule can be far slower than the estimate's programmed feed.
+/// Counts a schedule's control samples against what is left of the cap, before the
+/// stretch's motion is stitched and simulated: the joint-limited schedule can be far slower
+/// than the estimate's programmed feed. (The schedule's own check has sampled the stretch
+/// by then, once per round, each round's samples dropped before the next.)
 fn count_samples(
     segment: &PathSegment,
     settings: &CamSettings,

@@ -150,11 +150,22 @@ pub(crate) struct Scanner<'a, R> {
     m: usize,
     threshold: f64,
     rates: RateBounds,
+    /// How many points were evaluated, for the tests that a leap leaves samples out.
+    #[cfg(test)]
+    evaluations: std::sync::atomic::AtomicUsize,
 }
 
 impl<'a, R: Robot> Scanner<'a, R> {
     pub(crate) fn new(robot: &'a R, path: &'a ToolPath, m: usize, threshold: f64) -> Self {
-        Self { robot, path, m, threshold, rates: RateBounds::new(path) }
+        Self {
+            robot,
+            path,
+            m,
+            threshold,
+            rates: RateBounds::new(path),
+            #[cfg(test)]
+            evaluations: std::sync::atomic::AtomicUsize::new(0),
+        }
     }
 
     pub(crate) fn u(&self, k: usize) -> f64 {
@@ -185,6 +196,8 @@ impl<'a, R: Robot> Scanner<'a, R> {
             Some(from) => self.path.span_from(u, from),
             None => self.path.tip_spline().find_span(u),
         };
+        #[cfg(test)]
+        self.evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let Detection { pose, n, eps, axis_norm } = self.path.detection_at(self.robot, span, u)?;
         Ok(Point { k, u, span, eps, axis_norm, pose, n })
     }
@@ -303,7 +316,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
             if !keep && run.is_none() && !inside && k < hi {
                 let to = (k + stride - 1).min(hi);
                 let b = self.point(to, Some(point.span))?;
-                let bound = 0.5 * (point.eps + b.eps - self.rate(&point, &b) * (b.u - point.u));
+                let bound = self.bound(&point, &b);
                 if bound > SKIP_MARGIN * self.threshold && b.eps > self.threshold {
                     // The step-by-step scan's search between two samples here cannot find a
                     // point inside the threshold: `eps > bound` all along. It reports its
@@ -371,7 +384,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
         if kb <= ka + 1 {
             return Ok(());
         }
-        let bound = 0.5 * (a.eps + b.eps - self.rate(a, b) * (b.u - a.u));
+        let bound = self.bound(a, b);
         if best.is_some_and(|l| bound > l.candidate.eps) {
             return Ok(());
         }
@@ -380,6 +393,12 @@ impl<'a, R: Robot> Scanner<'a, R> {
         self.lower(best, range, mid, m.eps);
         self.lowest_skipped(best, range, a, &m)?;
         self.lowest_skipped(best, range, &m, b)
+    }
+
+    /// The least `eps` can be between two points: `(eps_a + eps_b - L (u_b - u_a)) / 2`, where
+    /// the two slopes `L` from each end meet.
+    fn bound(&self, a: &Point, b: &Point) -> f64 {
+        0.5 * (a.eps + b.eps - self.rate(a, b) * (b.u - a.u))
     }
 
     /// A bound `L` on `|d eps/du|` between two points (`INFINITY` where none holds).
@@ -655,13 +674,18 @@ mod tests {
         let path = pass(&[0.0; 13], &[0.0; 13]);
         let m = 20_000;
         let scanner = Scanner::new(&robot, &path, m, 1e-3);
+        let evaluations = || scanner.evaluations.swap(0, std::sync::atomic::Ordering::Relaxed);
         let stepping = scanner.scan(0..=m, true).unwrap();
+        let stepped = evaluations();
         let leaping = scanner.scan(0..=m, false).unwrap();
+        let leapt = evaluations();
         assert_eq!(stepping.found.len(), 1, "the pass crosses the singular axis");
         assert_same(&leaping, &stepping);
+        // The leaps leave most samples out (the domain's and its neighbours' are evaluated).
+        assert!(stepped > m && leapt < m / 4, "{leapt} of {stepped} evaluations");
         // The stretch this test leans on: far from the domain, a leap of a thousand samples.
         let (a, b) = (scanner.point(0, None).unwrap(), scanner.point(1000, None).unwrap());
-        let bound = 0.5 * (a.eps + b.eps - scanner.rate(&a, &b) * (b.u - a.u));
+        let bound = scanner.bound(&a, &b);
         assert!(bound > super::SKIP_MARGIN * 1e-3, "{bound}");
         for s in &stepping.samples[1..1000] {
             assert!(s.eps >= bound, "{} < {bound}", s.eps);
@@ -698,7 +722,7 @@ mod tests {
                 (k(pair.0.min(pair.1)), k(pair.0.max(pair.1)))
             };
             let (a, b) = (scanner.point(ka, None).unwrap(), scanner.point(kb, None).unwrap());
-            let bound = 0.5 * (a.eps + b.eps - scanner.rate(&a, &b) * (b.u - a.u));
+            let bound = scanner.bound(&a, &b);
             for s in &stepping.samples[ka..=kb] {
                 prop_assert!(s.eps >= bound, "sample {} eps {} < bound {bound}", s.u, s.eps);
             }
