@@ -681,27 +681,37 @@ impl<'a, R: Robot> Job<'a, R> {
     /// one pass across `n` (Eq. 31's equal rotation of `a - p ..= b` costs the far pass's
     /// offset on top of `eps_w`), while the parts push each pass to its own side. The split
     /// is kept when its least rotations leave the predicted track no shorter and change the
-    /// tool axis at least 2 % less along it; the paper's angle (Eq. 26) is then given to
-    /// each part about its own axis.
+    /// tool axis at least 2 % less along it, or when one rotation has no solution; the
+    /// paper's angle (Eq. 26) is then given to each part about its own axis.
     fn solve(&self, pass: usize, group: &[Member]) -> Result<Option<Solution>, PathError> {
         let track = self.track(group)?;
         let levels = self.levels();
-        let Some(rigid) = self.least_turns(group, &track)? else { return Ok(None) };
         let score = |runs: &[Member], sigmas: &[Vector3<f64>]| {
             let short = shortfall(&track, runs, sigmas, &levels).is_some();
             let change = track.iter().map(|c| c.axis_change(runs, sigmas)).fold(0.0, f64::max);
             (short, change)
         };
-        let mut chosen = (group.to_vec(), rigid);
-        if let Some(split) = self.split(group)
-            && let Some(parts) = self.least_turns(&split, &track)?
-        {
-            let (rigid_short, rigid_change) = score(group, &chosen.1);
-            let (split_short, split_change) = score(&split, &parts);
-            if (rigid_short || !split_short) && split_change < 0.98 * rigid_change {
-                chosen = (split, parts);
+        let rigid = self.least_turns(group, &track)?.map(|sigmas| (group.to_vec(), sigmas));
+        let split = match self.split(group) {
+            Some(split) => self.least_turns(&split, &track)?.map(|parts| (split, parts)),
+            None => None,
+        };
+        // The parts where the one rotation has no solution at all, or beats it as above.
+        let chosen = match (rigid, split) {
+            (Some(rigid), Some(split)) => {
+                let (rigid_short, rigid_change) = score(&rigid.0, &rigid.1);
+                let (split_short, split_change) = score(&split.0, &split.1);
+                if (rigid_short || !split_short) && split_change < 0.98 * rigid_change {
+                    split
+                } else {
+                    rigid
+                }
             }
-        }
+            (rigid, split) => match rigid.or(split) {
+                Some(chosen) => chosen,
+                None => return Ok(None),
+            },
+        };
         let (runs, mut sigmas) = chosen;
         let mut deepest = Vec::with_capacity(runs.len());
         for member in &runs {

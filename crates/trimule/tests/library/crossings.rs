@@ -245,8 +245,9 @@ pub(crate) fn clsf(poses: &[Pose], feed_mm_min: f64) -> String {
 pub(crate) struct Verdict {
     /// The smallest `eps` of the original path (50 samples per span, minima refined).
     pub(crate) eps_min_before: f64,
-    /// The largest of its local minima inside the cone: the pass of the track furthest from
-    /// `n` of those that cross the cone.
+    /// The largest of its local minima inside the cone where two of them lie on opposite
+    /// sides of `n` (the pass furthest from `n` of those a rotation must carry across), else
+    /// 0.
     pub(crate) far_pass_before: f64,
     /// `mu` there.
     pub(crate) mu_before: f64,
@@ -269,7 +270,7 @@ impl Verdict {
     /// points, those points move every pass together: pushed by `t` along `e`, pass `k` must
     /// rise from `e . d_k` to the aim, so `t (1 + mu) <= aim + |d_k|` for the pass furthest
     /// from `n`, and no direction asks less of all passes than the worst of them on its far
-    /// side. Zero for a single crossing.
+    /// side. Zero for a single crossing and for a pair whose passes lie on one side of `n`.
     pub(crate) fn straddle(&self, spec: &Spec) -> f64 {
         if spec.kind == Kind::Pair { self.far_pass_before / EPS } else { 0.0 }
     }
@@ -340,7 +341,20 @@ pub(crate) fn verdict(original: &ToolPath, corrected: &ToolPath) -> Verdict {
     let passes = local_minima(original, eps(robot, original));
     let (u0, eps_min_before) =
         passes.iter().copied().fold((0.0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
-    let far_pass_before = passes.iter().map(|p| p.1).filter(|&e| e <= EPS).fold(0.0, f64::max);
+    // The passes inside the cone, with `w - n` normal to `n` there: they straddle `n` when two
+    // of them lie on opposite sides of it.
+    let inside: Vec<(f64, Vector3<f64>)> = passes
+        .iter()
+        .filter(|p| p.1 <= EPS)
+        .filter_map(|&(u, e)| {
+            let s = original.sample_at(robot, u).ok()?;
+            let (w, n) = (s.pose.axis().into_inner(), s.n.into_inner());
+            Some((e, (w - n) - (w - n).dot(&n) * n))
+        })
+        .collect();
+    let straddle = inside.iter().any(|a| inside.iter().any(|b| a.1.dot(&b.1) < 0.0));
+    let far_pass_before =
+        if straddle { inside.iter().map(|p| p.0).fold(0.0, f64::max) } else { 0.0 };
     let mu_before = original.sample_at(robot, u0).map_or(0.35, |s| s.mu);
     let (_, eps_min_after) = smallest(corrected, eps(robot, corrected));
     let change = |u: f64| {
