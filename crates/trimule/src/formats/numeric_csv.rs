@@ -326,7 +326,10 @@ pub fn push_number(out: &mut Vec<u8>, value: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(value).as_bytes();
-    let Some(e) = memchr::memchr(b'e', text) else {
+    // An exponent, where zmij writes one, is among the last five bytes (`e-308`): a search of
+    // those is cheaper than `memchr`'s set-up on a string this short.
+    let tail = text.len().saturating_sub(5);
+    let Some(e) = text[tail..].iter().position(|&b| b == b'e').map(|i| tail + i) else {
         // The common case, one copy: zmij's `123.0` is Display's `123`.
         out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
