@@ -285,6 +285,12 @@ fn check_program(
         v["largest_joint_difference"],
         planned.deviation_mm
     );
+    eprintln!(
+        "{name}: LinuxCNC {} ms behind the trajectory at best, then joint difference at the \
+         same time {:?}",
+        v["lag_s"].as_f64().unwrap_or(f64::NAN) * 1e3,
+        v["largest_joint_difference_after_lag"]
+    );
     assert_eq!(v["ok"], true, "{name}: {v}");
     assert_eq!(v["errors"].as_array().map(Vec::len), Some(0), "{name}: {v}");
     assert!((ratio - 1.0).abs() <= 0.03, "{name}: LinuxCNC took {ratio} times the planned time");

@@ -197,19 +197,22 @@ def read_trajectory(path):
     return times, rows
 
 
-def compare(rows, period, first, times, planned):
+def compare(rows, period, first, times, planned, lag=0.0):
     """Largest joint difference at the planned sample times, LinuxCNC's first move aligned
-    with the trajectory's first sample; LinuxCNC held at its last sample past its end."""
+    with the trajectory's first sample and then read `lag` seconds later; LinuxCNC held at its
+    first sample before its start and at its last past its end."""
     t0 = times[0]
     # The sample before the first move is where LinuxCNC stood at the trajectory's start.
     start = max(first - 1, 0)
     worst = [0.0] * 5
     at = [None] * 5
     for t, q in zip(times, planned):
-        x = (t - t0) / period
+        x = (t - t0 + lag) / period
         i = start + int(math.floor(x))
         f = x - math.floor(x)
-        if i + 1 < len(rows):
+        if i < 0:
+            lc = rows[0]
+        elif i + 1 < len(rows):
             lc = [a + f * (b - a) for a, b in zip(rows[i], rows[i + 1])]
         else:
             lc = rows[-1]
@@ -218,6 +221,17 @@ def compare(rows, period, first, times, planned):
             if d > worst[j]:
                 worst[j], at[j] = d, round(t, 6)
     return worst, at
+
+
+def best_lag(rows, period, first, times, planned, span=0.01):
+    """The constant delay of LinuxCNC behind the trajectory, within +-span seconds, that makes
+    the largest joint difference at the same time least (mm and degrees alike): a search in
+    steps of 0.5 ms, then of 0.02 ms around the best."""
+    def cost(lag):
+        return max(compare(rows, period, first, times, planned, lag)[0])
+    steps = [k * 0.0005 for k in range(-int(span / 0.0005), int(span / 0.0005) + 1)]
+    coarse = min(steps, key=cost)
+    return min((coarse + k * 0.00002 for k in range(-25, 26)), key=cost)
 
 
 def path_deviation(rows, period, first, last, times, planned, window_s=0.5):
@@ -432,6 +446,9 @@ def main():
                     worst, at = compare(rows, period, first, times, planned)
                     result["largest_joint_difference"] = worst
                     result["largest_joint_difference_at_s"] = at
+                    lag = best_lag(rows, period, first, times, planned)
+                    result["lag_s"] = round(lag, 6)
+                    result["largest_joint_difference_after_lag"] = compare(rows, period, first, times, planned, lag)[0]
                     result["largest_path_deviation"] = path_deviation(rows, period, first, last, times, planned)
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(result, f, indent=1)
