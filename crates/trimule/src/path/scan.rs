@@ -150,9 +150,10 @@ pub(crate) struct Scanner<'a, R> {
     m: usize,
     threshold: f64,
     rates: RateBounds,
-    /// How many points were evaluated, for the tests that a leap leaves samples out.
+    /// The samples evaluated, in order, for the tests that a leap leaves samples out and
+    /// that no sample is evaluated twice.
     #[cfg(test)]
-    evaluations: std::sync::atomic::AtomicUsize,
+    evaluated: std::sync::Mutex<Vec<usize>>,
 }
 
 impl<'a, R: Robot> Scanner<'a, R> {
@@ -164,7 +165,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
             threshold,
             rates: RateBounds::new(path),
             #[cfg(test)]
-            evaluations: std::sync::atomic::AtomicUsize::new(0),
+            evaluated: std::sync::Mutex::default(),
         }
     }
 
@@ -197,7 +198,7 @@ impl<'a, R: Robot> Scanner<'a, R> {
             None => self.path.tip_spline().find_span(u),
         };
         #[cfg(test)]
-        self.evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.evaluated.lock().expect("not poisoned").push(k);
         let Detection { pose, n, eps, axis_norm } = self.path.detection_at(self.robot, span, u)?;
         Ok(Point { k, u, span, eps, axis_norm, pose, n })
     }
@@ -251,11 +252,15 @@ impl<'a, R: Robot> Scanner<'a, R> {
         let mut stride = 1;
         // The next point when a leap evaluated it, and whether the leap passed over samples.
         let mut next: Option<(Point, bool)> = None;
+        // The far points of leaps that did not hold, for when the scan reaches them: each
+        // nearer than the one before (a leap lands on them, never past), the nearest last.
+        let mut far: Vec<Point> = Vec::new();
         let mut k = lo;
         while k <= hi {
-            let (point, leapt) = match next.take() {
-                Some(n) => n,
-                None => (self.point(k, prev.map(|p| p.span))?, false),
+            let (point, leapt) = match (next.take(), far.pop_if(|f| f.k == k)) {
+                (Some(n), _) => n,
+                (None, Some(f)) => (f, false),
+                (None, None) => (self.point(k, prev.map(|p| p.span))?, false),
             };
             if keep {
                 scan.samples.push(PathSample {
@@ -314,8 +319,12 @@ impl<'a, R: Robot> Scanner<'a, R> {
             // A leap from an evaluated sample outside the threshold, never to past the last
             // (whose run, if any, closes the scan) nor while a run is open.
             if !keep && run.is_none() && !inside && k < hi {
-                let to = (k + stride - 1).min(hi);
-                let b = self.point(to, Some(point.span))?;
+                // A leap lands on a far point already evaluated rather than past it.
+                let to = (k + stride - 1).min(hi).min(far.last().map_or(usize::MAX, |f| f.k));
+                let b = match far.pop_if(|f| f.k == to) {
+                    Some(f) => f,
+                    None => self.point(to, Some(point.span))?,
+                };
                 let bound = self.bound(&point, &b);
                 if bound > SKIP_MARGIN * self.threshold && b.eps > self.threshold {
                     // The step-by-step scan's search between two samples here cannot find a
@@ -331,9 +340,12 @@ impl<'a, R: Robot> Scanner<'a, R> {
                     next = Some((b, true));
                     k = to;
                     stride = (2 * stride).min(MAX_STRIDE);
+                } else if to == k {
+                    next = Some((b, false));
+                    stride = 1;
                 } else {
-                    // The next sample is the one evaluated; one further on is thrown away.
-                    next = (to == k).then_some((b, false));
+                    // Kept for when the scan or a leap reaches it.
+                    far.push(b);
                     stride = 1;
                 }
             }
@@ -666,6 +678,13 @@ mod tests {
         }
     }
 
+    impl<R> Scanner<'_, R> {
+        /// The samples evaluated since the last call.
+        fn take_evaluated(&self) -> Vec<usize> {
+            std::mem::take(&mut *self.evaluated.lock().unwrap())
+        }
+    }
+
     /// A leap's bound holds on every sample it passes over, and the scan that leaps finds
     /// what the one that evaluates every sample finds.
     #[test]
@@ -674,11 +693,10 @@ mod tests {
         let path = pass(&[0.0; 13], &[0.0; 13]);
         let m = 20_000;
         let scanner = Scanner::new(&robot, &path, m, 1e-3);
-        let evaluations = || scanner.evaluations.swap(0, std::sync::atomic::Ordering::Relaxed);
         let stepping = scanner.scan(0..=m, true).unwrap();
-        let stepped = evaluations();
+        let stepped = scanner.take_evaluated().len();
         let leaping = scanner.scan(0..=m, false).unwrap();
-        let leapt = evaluations();
+        let leapt = scanner.take_evaluated().len();
         assert_eq!(stepping.found.len(), 1, "the pass crosses the singular axis");
         assert_same(&leaping, &stepping);
         // The leaps leave most samples out (the domain's and its neighbours' are evaluated).
@@ -715,7 +733,14 @@ mod tests {
             let path = pass(&y, &tilt);
             let scanner = Scanner::new(&robot, &path, m, threshold);
             let stepping = scanner.scan(0..=m, true).unwrap();
+            scanner.take_evaluated();
             assert_same(&scanner.scan(0..=m, false).unwrap(), &stepping);
+            // A leap that does not hold keeps its far point: no sample is evaluated twice.
+            let mut evaluated = scanner.take_evaluated();
+            let all = evaluated.len();
+            evaluated.sort_unstable();
+            evaluated.dedup();
+            prop_assert_eq!(evaluated.len(), all);
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let (ka, kb) = {
                 let k = |t: f64| (t * m as f64) as usize;
