@@ -1,9 +1,13 @@
 //! Writes a corrected path on trimule's schedule grid, `s,q1,q2,q3,theta4,theta5`, and
 //! trimule's time-optimal traversal time, for the independent check against the `toppra`
 //! Python package in `bench/toppra/`: the paper's arc, or stretch `K` of the tests' generated
-//! 2000-GOTO program (`tests/library/hard_programs.rs`, placed by Eq. 34).
+//! 2000-GOTO program (`tests/library/hard_programs.rs`, placed by Eq. 34). With `N` above 1,
+//! each grid segment is cut into `N` equal parts and the path written at every cut too (by
+//! inverse kinematics, as at the grid points): rows `0, N, 2N, ...` are trimule's grid, the
+//! rows between give toppra the path finer than a spline through the grid alone, and the
+//! grids its own solve is given on.
 //!
-//! `cargo run --release -p trimule --example schedule_grid -- GRID.csv [paper | hard:K]`
+//! `cargo run --release -p trimule --example schedule_grid -- GRID.csv [paper | hard:K] [N]`
 
 #[path = "../tests/library/hard_programs.rs"]
 mod hard_programs;
@@ -43,6 +47,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let out = args.next().ok_or("usage: schedule_grid GRID.csv [paper | hard:K]")?;
     let which = args.next().unwrap_or_else(|| "paper".into());
+    let cuts: usize = args.next().map_or(Ok(1), |n| n.parse())?;
+    if cuts == 0 {
+        return Err("N must be at least 1".into());
+    }
     let robot = TriMule::default();
     let path = correct_path(&robot, &tool_path(&which)?, &CorrectionSettings::default())?.path;
     let arc = ArcLength::new(path.tip_spline())?;
@@ -61,8 +69,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let mut csv = String::from("s,q1,q2,q3,theta4,theta5\n");
     let mut previous: Option<trimule::robot::Joints> = None;
-    for point in &grid {
-        let pose = path.pose_at(arc.u_at(point.s))?;
+    let last = grid.last().map_or(0.0, |p| p.s);
+    #[allow(clippy::cast_precision_loss)]
+    let rows = grid.windows(2).flat_map(|pair| {
+        (0..cuts).map(move |k| pair[0].s + (pair[1].s - pair[0].s) * k as f64 / cuts as f64)
+    });
+    for s in rows.chain(std::iter::once(last)) {
+        let pose = path.pose_at(arc.u_at(s))?;
         let mut j = robot.inverse(&pose)?.joints;
         if let Some(p) = previous {
             // The same unwrapping as the schedule's derivatives.
@@ -74,7 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         previous = Some(j);
         csv.push_str(&format!(
             "{},{},{},{},{},{}\n",
-            point.s, j.q1, j.q2, j.q3, j.theta4, j.theta5
+            s, j.q1, j.q2, j.q3, j.theta4, j.theta5
         ));
     }
     std::fs::write(&out, csv)?;

@@ -96,10 +96,13 @@ impl Stage {
         stage
     }
 
-    /// `x <= a_j / max |q''_j|` for every joint whose `q'_j` changes sign between `point` and
-    /// its neighbour `other`, or that has just passed zero going to `other` downstream: with
-    /// `|q'_j|` growing (`q'_j q''_j > 0`) and within `2 ds |q''_j|`, an `x` above `a_j / |q''_j|`
-    /// asks for a brake that stops the tool within the segment.
+    /// `x <= a_j / |q''_j|` (this point's `q''_j`) for every joint whose `q'_j` changes sign
+    /// between `point` and its neighbour `other`, or that has just passed zero going to `other`
+    /// downstream: with `|q'_j|` growing (`q'_j q''_j > 0`) and within `2 ds |q''_j|`, an `x`
+    /// above `a_j / |q''_j|` asks for a brake that stops the tool within the segment. Each
+    /// point takes its own `q''_j`, not the larger of the two: at a tool-axis corner `q''_j`
+    /// changes many times over within a segment, and the neighbour's held the point beside it
+    /// far below what its joint needs there (2 % of the cycle time on a generated stretch).
     fn hold_dynamic_singularities(
         &mut self,
         point: &GridPoint,
@@ -109,8 +112,8 @@ impl Stage {
     ) {
         let step = other.s - point.s;
         for j in 0..5 {
-            let curvature = point.ddq[j].abs().max(other.ddq[j].abs());
             let (d1, d2) = (point.dq[j], point.ddq[j]);
+            let curvature = d2.abs();
             let crossed = d1 * other.dq[j] < 0.0;
             let just_passed = step > 0.0 && d1 * d2 >= 0.0 && d1.abs() <= 2.0 * step * d2.abs();
             if (crossed || just_passed) && curvature > 0.0 {
