@@ -85,10 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         previous = Some(j);
-        csv.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            s, j.q1, j.q2, j.q3, j.theta4, j.theta5
-        ));
+        csv.push_str(&format!("{},{},{},{},{},{}\n", s, j.q1, j.q2, j.q3, j.theta4, j.theta5));
     }
     std::fs::write(&out, csv)?;
     let limits = robot.limits();

@@ -188,15 +188,29 @@ pub fn schedule_feed_checked<R: Robot>(
             reason: "a checked schedule needs a check period".into(),
         });
     };
-    let (planned, mut grid) = planned_grid(robot, path, arc_length, settings, feeds)?;
+    let (planned, first_grid) = planned_grid(robot, path, arc_length, settings, feeds)?;
     let limits = robot.limits();
+    // Segments that take longer than a share of the control period are cut first: there the
+    // constant path acceleration per segment is far from the optimum's, and between the
+    // grid points the joints leave their limits.
+    let unit = vec![1.0; first_grid.len()];
+    let first = time_optimal_schedule_scaled(&first_grid, &planned, feeds, &|_| 1.0, None)?;
+    let mut grid = split_long_segments(
+        robot,
+        path,
+        arc_length,
+        settings,
+        feeds,
+        (&first_grid, &first),
+        SEGMENT_SHARE * period,
+    )?;
     // The share of the planned limits each grid point keeps: 1 until the local time scaling
     // lowers it around a sample still over a limit.
     let mut scale = vec![1.0; grid.len()];
     let mut round: usize = 0;
     // The schedule before the last refinement or scaling, with its grid and scale: the new
     // one takes over its passes where they agree, and where it differs is checked first.
-    let mut before: Option<(Vec<GridPoint>, Vec<f64>, Schedule)> = None;
+    let mut before: Option<(Vec<GridPoint>, Vec<f64>, Schedule)> = Some((first_grid, unit, first));
     loop {
         let solved =
             before.as_ref().map(|(grid, scale, schedule)| Solved { grid, scale, schedule });
@@ -345,6 +359,56 @@ fn planned_grid<R: Robot>(
     stops.dedup();
     let grid = build_grid(robot, path, arc_length, settings, &resolution, &stops)?;
     Ok((planned, grid))
+}
+
+/// A grid segment takes at most this share of the check period after the first schedule.
+const SEGMENT_SHARE: f64 = 0.5;
+/// A long segment is cut into at most this many.
+const MAX_CUTS: usize = 16;
+/// A feed at this share of the one in force or more is cruising: no joint holds it back.
+const CRUISING: f64 = 0.99;
+
+/// The grid of `schedule` with every segment it takes longer than `longest` over, below the
+/// feed in force at either end (where a joint's limit or the path acceleration holds the
+/// tool back; at the programmed feed a finer grid changes nothing), cut into equal parts
+/// that take about `longest` each (at most [`MAX_CUTS`], none shorter than
+/// [`MIN_REFINED_STEP`]): at most `duration / longest` new points, and 15 per segment.
+fn split_long_segments<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    feeds: &FeedSteps,
+    (grid, schedule): (&[GridPoint], &Schedule),
+    longest: f64,
+) -> Result<Vec<GridPoint>, MotionError> {
+    let (t, feed) = (schedule.grid_t(), schedule.feeds());
+    let held = |i: usize| feed[i] < CRUISING * feeds.at(grid[i].s).min(settings.feed);
+    let mut new_grid = Vec::with_capacity(grid.len());
+    for (i, pair) in grid.windows(2).enumerate() {
+        new_grid.push(pair[0]);
+        let (dt, ds) = (t[i + 1] - t[i], pair[1].s - pair[0].s);
+        if dt <= longest || !(held(i) || held(i + 1)) {
+            continue;
+        }
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let cuts = ((dt / longest).ceil().min(MAX_CUTS as f64) as usize)
+            .min((ds / MIN_REFINED_STEP) as usize)
+            .max(1);
+        for k in 1..cuts {
+            #[allow(clippy::cast_precision_loss)]
+            let s = pair[0].s + ds * k as f64 / cuts as f64;
+            new_grid.push(joint_derivatives(
+                robot,
+                path,
+                arc_length,
+                s,
+                settings.derivative_step_mm,
+            )?);
+        }
+    }
+    new_grid.push(grid[grid.len() - 1]);
+    Ok(new_grid)
 }
 
 /// Rounds of local time scaling after the refinements, at most.

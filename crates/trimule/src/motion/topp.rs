@@ -96,13 +96,16 @@ impl Stage {
         stage
     }
 
-    /// `x <= a_j / |q''_j|` (this point's `q''_j`) for every joint whose `q'_j` changes sign
-    /// between `point` and its neighbour `other`, or that has just passed zero going to `other`
-    /// downstream: with `|q'_j|` growing (`q'_j q''_j > 0`) and within `2 ds |q''_j|`, an `x`
-    /// above `a_j / |q''_j|` asks for a brake that stops the tool within the segment. Each
-    /// point takes its own `q''_j`, not the larger of the two: at a tool-axis corner `q''_j`
-    /// changes many times over within a segment, and the neighbour's held the point beside it
-    /// far below what its joint needs there (2 % of the cycle time on a generated stretch).
+    /// `x <= a_j / |q''_j|` for every joint whose `q'_j` changes sign between `point` and its
+    /// neighbour `other`, or that has just passed zero going to `other` downstream: with
+    /// `|q'_j|` growing (`q'_j q''_j > 0`) and within `2 ds |q''_j|`, an `x` above `a_j / |q''_j|`
+    /// asks for a brake that stops the tool within the segment. `q''_j` is this point's, and
+    /// where `q'_j` changes sign the one at the zero too (the larger; linear between the two
+    /// points, at the zero of `q'_j` linear between them): `x` is linear in `s` on a segment,
+    /// so both ends within `a_j / |q''_j|` at the zero keep it there. Not the neighbour's: at
+    /// a tool-axis corner `q''_j` changes many times over within a segment, and the
+    /// neighbour's held the point beside it far below what its joint needs (2 % of the cycle
+    /// time on a generated stretch).
     fn hold_dynamic_singularities(
         &mut self,
         point: &GridPoint,
@@ -113,9 +116,14 @@ impl Stage {
         let step = other.s - point.s;
         for j in 0..5 {
             let (d1, d2) = (point.dq[j], point.ddq[j]);
-            let curvature = d2.abs();
             let crossed = d1 * other.dq[j] < 0.0;
             let just_passed = step > 0.0 && d1 * d2 >= 0.0 && d1.abs() <= 2.0 * step * d2.abs();
+            let curvature = if crossed {
+                let w = d1 / (d1 - other.dq[j]);
+                d2.abs().max((d2 + w * (other.ddq[j] - d2)).abs())
+            } else {
+                d2.abs()
+            };
             if (crossed || just_passed) && curvature > 0.0 {
                 self.x_max = self.x_max.min(scale * limits.accel[j] / curvature);
             }
@@ -431,6 +439,11 @@ impl Schedule {
     #[must_use]
     pub fn grid_s(&self) -> &[f64] {
         &self.s
+    }
+
+    /// The time the schedule reaches each grid point, s.
+    pub(crate) fn grid_t(&self) -> &[f64] {
+        &self.t
     }
 
     /// The feed `s-dot` at each grid point, mm/s.

@@ -5,9 +5,9 @@
 //! file, and on generated hard programs (tool-axis corners, RAPIDs, singular crossings).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use trimule::cam::auto_placement;
+use trimule::cam::{auto_placement, path_segments};
 use trimule::formats::{ClProgram, ProgramOptions, parse_clsf};
-use trimule::motion::{ArcLength, ScheduleSettings, joint_trajectory, schedule_feed};
+use trimule::motion::{ArcLength, FeedProfile, ScheduleSettings, joint_trajectory, schedule_feed};
 use trimule::path::{CorrectionSettings, correct_path};
 use trimule::robot::{JointLimits, Joints, Robot, WorkpieceFrame};
 use trimule::{CamJob, CamSettings, PaperCase, TriMule};
@@ -134,6 +134,49 @@ fn generated_hard_programs_are_planned_within_every_limit() {
             parse_clsf(text.as_bytes()).unwrap().program(&ProgramOptions::default()).unwrap();
         plan_within_limits(&format!("{shape:?}"), &program, &generated_frame());
     }
+}
+
+/// Stretch 1 of the generated 2000-GOTO program (`bench/toppra`'s `hard:1`: axis corners of
+/// 5.6 degrees within 0.05 mm), checked at 10 ms, takes at most 1.25 % longer than the
+/// unchecked schedule on a grid four times as fine (which leaves the limits between its grid
+/// points, so is near the time-optimum from below). Measured 0.9 %; 1.9 % without the
+/// cutting of segments that take over half the control period where a joint holds the tool
+/// back, 3.5 % before that and when each grid point beside a dynamic singularity took its
+/// neighbour's larger `q''`.
+#[test]
+fn a_generated_stretch_is_planned_near_its_time_optimum() {
+    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 };
+    let program = parse_clsf(hard_program(&shape).as_bytes())
+        .unwrap()
+        .program(&ProgramOptions::default())
+        .unwrap();
+    let segments = path_segments(&program, &generated_frame(), &CamSettings::default()).unwrap();
+    let robot = TriMule::default();
+    let tool_path = segments[1].tool_path().unwrap().unwrap();
+    let path = correct_path(&robot, &tool_path, &CorrectionSettings::default()).unwrap().path;
+    let arc = ArcLength::new(path.tip_spline()).unwrap();
+    let settings = ScheduleSettings::default();
+    let (checked, _) = schedule_feed(&robot, &path, &arc, &settings).unwrap();
+    let fine = ScheduleSettings {
+        check_period: None,
+        max_step_mm: settings.max_step_mm / 4.0,
+        leg_resolution_mm: settings.leg_resolution_mm / 4.0,
+        angle_resolution_rad: settings.angle_resolution_rad / 4.0,
+        ..settings
+    };
+    let (optimum, _) = schedule_feed(&robot, &path, &arc, &fine).unwrap();
+    let ratio = checked.duration() / optimum.duration();
+    assert!(
+        ratio > 1.0 && ratio <= 1.0125,
+        "{} s against {} s",
+        checked.duration(),
+        optimum.duration()
+    );
+    let trajectory = joint_trajectory(&robot, &path, &arc, &checked, 0.01).unwrap();
+    let samples: Vec<(f64, Joints)> =
+        trajectory.samples.iter().map(|s| (s.t, s.solution.joints)).collect();
+    let over = over_limits(&samples, 0.01, robot.limits());
+    assert!(over.is_empty(), "{:?}", &over[..over.len().min(5)]);
 }
 
 /// The generator is deterministic and makes what it says: as many passes and cutting GOTOs,

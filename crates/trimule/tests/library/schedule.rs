@@ -203,3 +203,37 @@ fn a_joint_turning_back_is_passed_at_its_acceleration_limit_without_a_stop() {
         assert!(feeds.iter().all(|&f| f <= 1.0 + 1e-9), "offset {offset}");
     }
 }
+
+/// A joint turning back where its `q''` changes steeply across the zero of `q'`
+/// (`q'' = 1 + 0.9 tanh(20 (s - s0))`, from 0.1 to 1.9, 1 at the zero, six times over within
+/// a 0.1 mm segment): the grid point before the zero, where `q''` is small, is not held to
+/// what the larger `q''` of the point after it allows (as it was when each point took the
+/// larger of the two), and at the zero the tool passes near
+/// `s-dot^2 = a / |q''(s0)|` (`x` is linear between grid points; `q''` at the zero is
+/// estimated linearly between them, 11 % over at most here; with each point's own `q''`
+/// alone, 36 %).
+#[test]
+fn a_joint_turning_back_under_a_changing_curvature_is_held_by_its_own() {
+    let limits =
+        ScheduleLimits { speed: [100.0; 5], accel: [1.0; 5], feed: 20.0, path_accel: 200.0 };
+    let k = 20.0;
+    for offset in [0.0, 0.013, 0.031, 0.05, 0.077] {
+        let s0 = 10.0 + offset;
+        let dq = |s: f64| [0.0, 0.0, 0.0, (s - s0) + 0.9 / k * (k * (s - s0)).cosh().ln(), 0.0];
+        let ddq = |s: f64| [0.0, 0.0, 0.0, 1.0 + 0.9 * (k * (s - s0)).tanh(), 0.0];
+        let g = grid(20.0, 0.1, dq, ddq);
+        let schedule = time_optimal_schedule(&g, &limits).unwrap();
+        let x: Vec<f64> = schedule.feeds().iter().map(|f| f * f).collect();
+        // The grid points either side of the zero.
+        let after = g.partition_point(|p| p.s <= s0);
+        let before = after - 1;
+        let w = (s0 - g[before].s) / (g[after].s - g[before].s);
+        let at_zero = x[before] + w * (x[after] - x[before]);
+        // The larger q'' after the zero would have held the point before it to this.
+        let neighbours = 1.0 / ddq(g[after].s)[3];
+        assert!(at_zero <= 1.15 / ddq(s0)[3], "offset {offset}: x {at_zero} at the zero");
+        assert!(x[before] > 1.2 * neighbours, "offset {offset}: x {} before", x[before]);
+        // No stop inside the path.
+        assert!(x[1..x.len() - 1].iter().all(|&x| x > 0.01), "offset {offset}");
+    }
+}
