@@ -12,16 +12,16 @@ construction). toppra holds the limits at its grid points only, so on trimule's 
 over them between (`toppra_samples_over_a_limit_at_10ms`). The fair reference is toppra within
 the limits at 10 ms, two ways, each solved again from scratch:
 
-- `denser_grid`: trimule's grid with each segment cut into 2, 4, 8 equal parts, on the path
-  written at every cut by inverse kinematics (the spline through the 8-fold samples is within
-  1e-6 mm of the path), until toppra's trajectory has no sample over a limit, with both of its
-  parametrizers (`ParametrizeConstAccel`, the constant path acceleration per segment that
-  TOPP-RA assumes, and `ParametrizeSpline`);
+- `denser_grid`: trimule's grid with each segment cut into 1, 2, 4, 8 equal parts, on the
+  path written at every cut by inverse kinematics (the spline through the 8-fold samples is
+  within about 1e-6 mm of the path), with both of toppra's parametrizers
+  (`ParametrizeConstAccel`, the constant path acceleration per segment that TOPP-RA assumes,
+  and `ParametrizeSpline`); the finer its grid, the nearer toppra comes to the time optimum;
 - `tightened`: trimule's grid, toppra's joint acceleration limits multiplied by the largest
   factor (bisection, 12 steps) that leaves no sample over a limit.
 
-The check passes when ours is within 1 % of the fastest toppra trajectory that is within the
-limits (`fair_reference`), either way. The compute times are those of the same grid (toppra's
+The check passes when ours is within 1 % of the fastest of these toppra trajectories that is
+within the limits (`fair_reference`), either way. The compute times are those of the same grid (toppra's
 best of 3, ours best of 10) and are reported, not checked: on a loaded machine they vary.
 The figures without the check (`toppra_duration_s`, `duration_ratio`: toppra on trimule's grid,
 the path a spline through the grid alone; and its uniform slow-down until within the limits)
@@ -96,8 +96,6 @@ def main() -> int:
         for parametrizer in PARAMETRIZERS:
             run, _ = solve(path, grid, vmax, amax, parametrizer)
             denser.append(variant(run, speed, accel, cuts=cuts, grid_points=len(grid), parametrizer=parametrizer))
-        if any(v["samples_over_a_limit_at_10ms"] == 0 for v in denser[-len(PARAMETRIZERS):]):
-            break
         cuts *= 2
     tightened = [tighten(path, s, vmax, amax, speed, accel, parametrizer) for parametrizer in PARAMETRIZERS]
     within = [v for v in denser + tightened if v["samples_over_a_limit_at_10ms"] == 0]

@@ -364,7 +364,7 @@ fn planned_grid<R: Robot>(
 /// A grid segment takes at most this share of the check period after the first schedule.
 const SEGMENT_SHARE: f64 = 0.5;
 /// A long segment is cut into at most this many.
-const MAX_CUTS: usize = 16;
+const MAX_CUTS: usize = 4;
 /// A feed at this share of the one in force or more is cruising: no joint holds it back.
 const CRUISING: f64 = 0.99;
 
@@ -372,7 +372,7 @@ const CRUISING: f64 = 0.99;
 /// feed in force at either end (where a joint's limit or the path acceleration holds the
 /// tool back; at the programmed feed a finer grid changes nothing), cut into equal parts
 /// that take about `longest` each (at most [`MAX_CUTS`], none shorter than
-/// [`MIN_REFINED_STEP`]): at most `duration / longest` new points, and 15 per segment.
+/// [`MIN_REFINED_STEP`]): at most `duration / longest` new points, and 3 per segment.
 fn split_long_segments<R: Robot>(
     robot: &R,
     path: &ToolPath,
