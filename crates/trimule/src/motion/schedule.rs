@@ -150,7 +150,9 @@ pub struct CheckedSchedule<P> {
 /// [`schedule_feed_along`], with the trajectory at `settings.check_period` that the last
 /// check took (the caller need not sample it again).
 ///
-/// The first schedule is checked over the whole path. After a refinement or a local scaling
+/// The segments the first schedule takes more than half the period over, below the feed in
+/// force, are cut first (into at most 4 parts each), and the schedule on
+/// that grid is checked over the whole path. After a refinement or a local scaling
 /// only the samples where the new schedule differs from the one before (and
 /// [`WINDOW_MARGIN`] more each way) are taken and checked; once they are within the limits,
 /// the whole trajectory is sampled and checked again, since later samples fall at other arc

@@ -139,7 +139,7 @@ fn generated_hard_programs_are_planned_within_every_limit() {
 /// Stretch 1 of the generated 2000-GOTO program (`bench/toppra`'s `hard:1`: axis corners of
 /// 5.6 degrees within 0.05 mm), checked at 10 ms, takes at most 1.25 % longer than the
 /// unchecked schedule on a grid four times as fine (which leaves the limits between its grid
-/// points, so is near the time-optimum from below). Measured 0.9 %; 1.9 % without the
+/// points, so is near the time-optimum from below). Measured 0.8 %; 1.9 % without the
 /// cutting of segments that take over half the control period where a joint holds the tool
 /// back, 3.5 % before that and when each grid point beside a dynamic singularity took its
 /// neighbour's larger `q''`.
