@@ -1,15 +1,15 @@
 //! Files, standard streams and the robot configuration: the command line's edge.
 
 use std::fs;
-use std::io::{self, IsTerminal as _, Read, Write};
+use std::io::{self, IsTerminal as _, Read, Seek as _, Write};
 use std::path::{Path, PathBuf};
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use rayon::prelude::*;
 use trimule::formats::{
-    Columns, LinuxcncSettings, ProgramSettings, npy_header, push_csv_header, push_csv_rows,
-    push_npy_rows, read_columns, read_npy, write_joint_program, write_joint_program_blocks,
-    write_linuxcnc_config, write_trajectory_csv,
+    Columns, LinuxcncSettings, PROGRAM_END, ProgramSettings, TRAJECTORY_HEADER, npy_header,
+    program_blocks, program_start, push_csv_header, push_csv_rows, push_npy_rows,
+    push_program_blocks, push_trajectory_rows, read_columns, read_npy, write_linuxcnc_config,
 };
 use trimule::robot::{Joints, Robot as _};
 use trimule::{RobotConfig, TriMule};
@@ -180,26 +180,17 @@ impl Outputs {
         path: &Path,
         write: impl FnOnce(&mut dyn Write) -> Result<T>,
     ) -> Result<T> {
-        let fail = write_error(path);
-        // A symbolic link stays one: the file it points to is replaced.
-        let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let file_name = target.file_name().map_or_else(
-            || Err(fail(io::Error::other("not a file name"))),
-            |n| Ok(n.to_string_lossy().into_owned()),
-        )?;
-        if target.is_dir() {
-            return Err(fail(io::Error::other("it is a directory")));
-        }
-        let mut temp = tempfile::Builder::new()
-            .prefix(&format!(".{file_name}."))
-            .suffix(".tmp")
-            .tempfile_in(&dir)
-            .map_err(fail)?;
-        let written = write(&mut temp)?;
+        let mut staged = Staged::create(path)?;
+        let written = write(&mut staged.temp)?;
+        self.push(staged)?;
+        Ok(written)
+    }
+
+    /// Stages a file written already: flushed to the disk, with the permissions
+    /// [`Outputs::stage`] gives it.
+    fn push(&mut self, staged: Staged) -> Result<()> {
+        let Staged { target, temp } = staged;
+        let fail = write_error(&target);
         temp.as_file().sync_all().map_err(fail)?;
         #[cfg(unix)]
         {
@@ -211,7 +202,7 @@ impl Outputs {
             fs::set_permissions(temp.path(), fs::Permissions::from_mode(mode)).map_err(fail)?;
         }
         self.staged.push((target, temp));
-        Ok(written)
+        Ok(())
     }
 
     /// Renames every staged file into place, one rename right after the other (a kill can
@@ -235,6 +226,43 @@ impl Outputs {
             let _ = fs::File::open(dir).and_then(|d| d.sync_all());
         }
         Ok(())
+    }
+}
+
+/// A file being written for [`Outputs`]: a temporary file beside its target, removed when
+/// dropped before it is staged.
+struct Staged {
+    target: PathBuf,
+    temp: tempfile::NamedTempFile,
+}
+
+impl Staged {
+    /// A temporary file beside `path` (beside the file a symbolic link points to: the link
+    /// stays one), or an error naming `path`.
+    fn create(path: &Path) -> Result<Self> {
+        let fail = write_error(path);
+        let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        let file_name = target.file_name().map_or_else(
+            || Err(fail(io::Error::other("not a file name"))),
+            |n| Ok(n.to_string_lossy().into_owned()),
+        )?;
+        if target.is_dir() {
+            return Err(fail(io::Error::other("it is a directory")));
+        }
+        let temp = tempfile::Builder::new()
+            .prefix(&format!(".{file_name}."))
+            .suffix(".tmp")
+            .tempfile_in(dir_of(&target))
+            .map_err(fail)?;
+        Ok(Self { target, temp })
+    }
+}
+
+/// The directory a file is in: `.` for a bare file name.
+fn dir_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
     }
 }
 
@@ -301,73 +329,152 @@ impl MotionArgs {
         Ok(())
     }
 
-    /// What [`stage_motion`] writes, in order: the program, the trajectory, the LinuxCNC
+    /// What [`MotionWriter`] writes, in order: the program, the trajectory, the LinuxCNC
     /// configuration's directory.
     pub(crate) fn written(&self) -> impl Iterator<Item = &PathBuf> {
         self.program.iter().chain(&self.trajectory).chain(&self.linuxcnc)
     }
 }
 
-/// Stages a joint motion where asked: the trajectory as CSV, the joint NC program, whose
-/// header comments carry `about` (what the program is), how to read its words, and the robot
-/// configuration, and a LinuxCNC configuration homed at the first sample for blocks of at
-/// least `period` seconds (its directory is created now, its files staged with the others).
-/// `blocks` are the program's blocks where they were merged already
-/// (`ProgramPlan::merged_blocks`, within `args.program_tolerance`); else they are merged here.
-pub(crate) fn stage_motion(
-    outputs: &mut Outputs,
-    args: &MotionArgs,
-    samples: &[(f64, Joints)],
-    blocks: Option<&[(usize, usize)]>,
-    about: Vec<String>,
-    config: &RobotConfig,
-    period: f64,
-) -> Result<()> {
-    if let Some(path) = &args.trajectory {
-        outputs.stage(path, write_trajectory_csv(samples).as_bytes())?;
-    }
-    let mut about = about.into_iter();
-    let title = about.next().unwrap_or_default();
-    let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
-    header.extend(about);
-    if let Some(path) = &args.program {
-        let mut header = header.clone();
-        header.push("U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned());
-        header.push(format!(
-            "G93: F = 60 / the block's seconds; samples merged within {} mm or degrees",
-            args.program_tolerance
-        ));
-        header.push("robot configuration:".to_owned());
-        header.extend(
-            config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
-        );
-        let settings = ProgramSettings {
-            header,
-            merge_tolerance: args.program_tolerance,
-            ..ProgramSettings::default()
+/// A joint motion written where asked as it comes, piece by piece, to temporary files beside
+/// the targets: the trajectory as CSV, the joint NC program's blocks. Nothing reaches a
+/// target before [`MotionWriter::stage`] hands the files to [`Outputs`] for its commit;
+/// dropped before, the writer leaves no file behind. The program's header, which says what
+/// the whole motion turned out to be, is written at the stage, before its blocks (copied
+/// from their temporary file).
+pub(crate) struct MotionWriter<'a> {
+    args: &'a MotionArgs,
+    trajectory: Option<(Staged, io::BufWriter<fs::File>)>,
+    /// The program's blocks so far, and the next block number.
+    program: Option<(io::BufWriter<fs::File>, Option<(u64, u64)>)>,
+    /// Where the motion starts.
+    start: Option<Joints>,
+    /// The text of a piece, reused.
+    text: String,
+}
+
+impl<'a> MotionWriter<'a> {
+    /// Opens the temporary files `args` asks for.
+    pub(crate) fn new(args: &'a MotionArgs) -> Result<Self> {
+        let trajectory = match &args.trajectory {
+            Some(path) => {
+                let staged = Staged::create(path)?;
+                let file = staged.temp.as_file().try_clone().map_err(write_error(path))?;
+                let mut out = io::BufWriter::new(file);
+                out.write_all(TRAJECTORY_HEADER.as_bytes()).map_err(write_error(path))?;
+                Some((staged, out))
+            }
+            None => None,
         };
-        let program = match blocks {
-            Some(blocks) => write_joint_program_blocks(samples, blocks, &settings),
-            None => write_joint_program(samples, &settings),
+        let program = match &args.program {
+            Some(path) => {
+                let target = fs::canonicalize(path).unwrap_or_else(|_| path.clone());
+                let body = tempfile::tempfile_in(dir_of(&target)).map_err(write_error(path))?;
+                Some((io::BufWriter::new(body), ProgramSettings::default().block_numbers))
+            }
+            None => None,
         };
-        outputs.stage(path, program.as_bytes())?;
+        Ok(Self { args, trajectory, program, start: None, text: String::new() })
     }
-    if let Some(dir) = &args.linuxcnc {
-        let Some((_, start)) = samples.first() else {
-            return Err(miette!("no motion to write a LinuxCNC configuration for"));
-        };
-        let settings =
-            LinuxcncSettings { shortest_block: period, header, ..LinuxcncSettings::default() };
-        let robot = TriMule::from_config(config);
-        let files = write_linuxcnc_config(robot.limits(), robot.stroke(), start, &settings);
-        fs::create_dir_all(dir)
-            .into_diagnostic()
-            .wrap_err_with(|| format!("cannot create {}", dir.display()))?;
-        outputs.stage(&dir.join("trimule.ini"), files.ini.as_bytes())?;
-        outputs.stage(&dir.join("trimule.hal"), files.hal.as_bytes())?;
-        outputs.stage(&dir.join("trimule.tbl"), files.tool_table.as_bytes())?;
+
+    /// Writes the samples of a piece of the motion after its first `carried` (written with
+    /// the piece before, where the piece starts), and the program's `blocks` of them
+    /// ((first, last) indices into `samples`; merged here within `--program-tolerance` when
+    /// not given).
+    pub(crate) fn write(
+        &mut self,
+        samples: &[(f64, Joints)],
+        carried: usize,
+        blocks: Option<&[(usize, usize)]>,
+    ) -> Result<()> {
+        if self.start.is_none() {
+            self.start = samples.first().map(|(_, j)| *j);
+        }
+        if let (Some((_, out)), Some(path)) = (&mut self.trajectory, &self.args.trajectory) {
+            self.text.clear();
+            push_trajectory_rows(&mut self.text, &samples[carried..]);
+            out.write_all(self.text.as_bytes()).map_err(write_error(path))?;
+        }
+        if let (Some((out, numbers)), Some(path)) = (&mut self.program, &self.args.program) {
+            let settings = ProgramSettings {
+                merge_tolerance: self.args.program_tolerance,
+                ..ProgramSettings::default()
+            };
+            let merged;
+            let blocks = match blocks {
+                Some(blocks) => blocks,
+                None => {
+                    merged = program_blocks(samples, &settings);
+                    &merged
+                }
+            };
+            self.text.clear();
+            push_program_blocks(&mut self.text, samples, blocks, &settings, numbers);
+            out.write_all(self.text.as_bytes()).map_err(write_error(path))?;
+        }
+        Ok(())
     }
-    Ok(())
+
+    /// Stages what was written: the trajectory, the joint NC program, whose header comments
+    /// carry `about` (what the program is), how to read its words (`merged_within`: the
+    /// merge tolerance its blocks keep, as text) and the robot configuration, and a LinuxCNC
+    /// configuration homed at the first sample for blocks of at least `period` seconds (its
+    /// directory is created now, its files staged with the others).
+    pub(crate) fn stage(
+        self,
+        outputs: &mut Outputs,
+        about: Vec<String>,
+        merged_within: &str,
+        config: &RobotConfig,
+        period: f64,
+    ) -> Result<()> {
+        if let (Some((staged, out)), Some(path)) = (self.trajectory, &self.args.trajectory) {
+            out.into_inner().map_err(|e| write_error(path)(e.into_error()))?;
+            outputs.push(staged)?;
+        }
+        let mut about = about.into_iter();
+        let title = about.next().unwrap_or_default();
+        let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
+        header.extend(about);
+        if let (Some((out, _)), Some(path)) = (self.program, &self.args.program) {
+            let fail = write_error(path);
+            let mut body = out.into_inner().map_err(|e| fail(e.into_error()))?;
+            body.seek(io::SeekFrom::Start(0)).map_err(fail)?;
+            let mut header = header.clone();
+            header.push("U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned());
+            header.push(format!(
+                "G93: F = 60 / the block's seconds; samples merged within {merged_within} mm or degrees"
+            ));
+            header.push("robot configuration:".to_owned());
+            header.extend(
+                config.to_toml_string().lines().filter(|l| !l.is_empty()).map(|l| format!("  {l}")),
+            );
+            let settings = ProgramSettings { header, ..ProgramSettings::default() };
+            outputs.stage_with(path, |file| {
+                let mut file = io::BufWriter::new(file);
+                file.write_all(program_start(&settings).as_bytes()).map_err(fail)?;
+                io::copy(&mut body, &mut file).map_err(fail)?;
+                file.write_all(PROGRAM_END.as_bytes()).map_err(fail)?;
+                file.flush().map_err(fail)
+            })?;
+        }
+        if let Some(dir) = &self.args.linuxcnc {
+            let Some(start) = self.start else {
+                return Err(miette!("no motion to write a LinuxCNC configuration for"));
+            };
+            let settings =
+                LinuxcncSettings { shortest_block: period, header, ..LinuxcncSettings::default() };
+            let robot = TriMule::from_config(config);
+            let files = write_linuxcnc_config(robot.limits(), robot.stroke(), &start, &settings);
+            fs::create_dir_all(dir)
+                .into_diagnostic()
+                .wrap_err_with(|| format!("cannot create {}", dir.display()))?;
+            outputs.stage(&dir.join("trimule.ini"), files.ini.as_bytes())?;
+            outputs.stage(&dir.join("trimule.hal"), files.hal.as_bytes())?;
+            outputs.stage(&dir.join("trimule.tbl"), files.tool_table.as_bytes())?;
+        }
+        Ok(())
+    }
 }
 
 /// Whether an error is a closed pipe on standard output (`trimule ... | head`): a normal end.

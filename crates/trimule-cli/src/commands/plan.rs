@@ -1,12 +1,13 @@
 //! `trimule plan`: a CAM file as joint motion the robot can follow.
 
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 use std::process::ExitCode;
 
 use miette::{Result, miette};
 use serde_json::json;
 use trimule::CamJob;
-use trimule::cam::{CamError, MergedBlocks, PlannedMove, ProgramPlan};
+use trimule::cam::{BlockSummary, CamError, PlanSummary, PlanWindow, PlannedMove};
 use trimule::formats::ProgramSettings;
 use trimule::math::Sig;
 use trimule::motion::JointPeak;
@@ -16,9 +17,7 @@ use super::fix::domain_json;
 use super::words::{feed_range, joint_label, limit_label, line_list, mm_min, violation};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{
-    MotionArgs, Outputs, json_text, robot_config, stage_motion, thousands, write_stdout,
-};
+use crate::io::{MotionArgs, MotionWriter, Outputs, json_text, robot_config, thousands, write_stdout};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -72,12 +71,32 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     args.motion.validate()?;
     let job = args.cam.job(global, robot_config(global)?)?;
     let (_, program, placement) = args.cam.read(&job)?;
+    // The joint program's blocks leave the samples by up to --program-tolerance per joint:
+    // what that makes at the tip counts against each move's tolerance, window by window.
+    let blocks = args.motion.program.as_ref().map(|_| ProgramSettings {
+        merge_tolerance: args.motion.program_tolerance,
+        ..ProgramSettings::default()
+    });
+    // Each window of the plan is written to the temporary files as it comes, and dropped.
+    let mut writer = MotionWriter::new(&args.motion)?;
+    let mut failed = None;
     let bar = Stretches::new(global.quiet, "planning");
     let planned = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)
-        .plan(args.simulate);
+        .plan_streamed(args.simulate, blocks.as_ref(), &mut |window: &PlanWindow<'_>| {
+            match writer.write(window.samples, window.carried, window.blocks) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(e) => {
+                    failed = Some(e);
+                    ControlFlow::Break(())
+                }
+            }
+        });
     drop(bar);
-    let plan = match planned {
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    let mut plan = match planned {
         Ok(plan) => plan,
         // A cap on the work is the run's settings, not the robot's reach.
         Err(e @ CamError::TooMuchWork { .. }) => return Err(cam_error(&job.input.name, &e)),
@@ -87,22 +106,17 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
             return Ok(ExitCode::from(exit::PROBLEMS));
         }
     };
-    // The joint program's blocks leave the samples by up to --program-tolerance per joint:
-    // what that makes at the tip counts against each move's tolerance.
-    let merged = match &args.motion.program {
-        Some(_) if plan.is_safe() => Some(merged_blocks(&job, &plan, &args.motion)?),
-        _ => None,
-    };
-    let mut motion = args.motion.clone();
-    if let Some(m) = &merged {
-        motion.program_tolerance = m.merge_tolerance;
-    }
+    // A plan not safe to run writes no program: its blocks say nothing.
+    let merged = plan.blocks.take().filter(|_| plan.is_safe());
+    let merged_within = merged.as_ref().map(|m| merged_within(&job.input.name, m));
     let plan = Planned { plan, merged };
     let text = match args.format {
         OutputFormat::Text => text_summary(&job.input.name, &placement, &plan),
         OutputFormat::Json => json_text(&json_summary(&job.input.name, &placement, &plan))?,
     };
     if !plan.is_safe() {
+        // The temporary files go with the writer: nothing is written.
+        drop(writer);
         write_stdout(&text)?;
         eprint!("{}", unsafe_report(&job.input.name, &plan));
         return Ok(ExitCode::from(exit::PROBLEMS));
@@ -114,16 +128,8 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     about.extend(incomplete_lines(&plan));
     let mut outputs = Outputs::default();
-    let blocks = plan.merged.as_ref().map(|m| m.blocks.as_slice());
-    stage_motion(
-        &mut outputs,
-        &motion,
-        &plan.samples,
-        blocks,
-        about,
-        &job.config,
-        args.cam.period,
-    )?;
+    let merged_within = merged_within.unwrap_or_else(|| args.motion.program_tolerance.to_string());
+    writer.stage(&mut outputs, about, &merged_within, &job.config, args.cam.period)?;
     outputs.commit()?;
     for path in args.motion.written() {
         eprintln!("wrote {}", path.display());
@@ -139,16 +145,16 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     }
 }
 
-/// A plan, with its joint program's blocks and what they add to each move's tip deviation
-/// when one is written ([`ProgramPlan::merged_blocks`]).
+/// A plan, with what its joint program's blocks add to each move's tip deviation when one is
+/// written ([`trimule::cam::merge_blocks`], window by window).
 struct Planned {
-    plan: ProgramPlan,
-    merged: Option<MergedBlocks>,
+    plan: PlanSummary,
+    merged: Option<BlockSummary>,
 }
 
 impl std::ops::Deref for Planned {
-    type Target = ProgramPlan;
-    fn deref(&self) -> &ProgramPlan {
+    type Target = PlanSummary;
+    fn deref(&self) -> &PlanSummary {
         &self.plan
     }
 }
@@ -170,26 +176,25 @@ impl Planned {
     }
 }
 
-/// [`ProgramPlan::merged_blocks`] of the blocks --program writes; says so when the merge
-/// tolerance had to be lowered to hold the tip tolerance.
-fn merged_blocks(
-    job: &super::cam::Job,
-    plan: &ProgramPlan,
-    motion: &MotionArgs,
-) -> Result<MergedBlocks> {
-    let settings =
-        ProgramSettings { merge_tolerance: motion.program_tolerance, ..ProgramSettings::default() };
-    let merged =
-        plan.merged_blocks(&job.robot, &settings).map_err(|e| cam_error(&job.input.name, &e))?;
-    if merged.merge_tolerance < motion.program_tolerance {
+/// The merge tolerance the program's blocks keep, for its header: one number where every
+/// window was merged within the same, else the range; says so on standard error when it had
+/// to be lower than --program-tolerance to hold the tip tolerance.
+fn merged_within(name: &str, merged: &BlockSummary) -> String {
+    let (within, lowered) = if merged.lowest == merged.highest {
+        (merged.lowest.to_string(), Sig(merged.lowest).to_string())
+    } else {
+        (
+            format!("{} to {}", merged.lowest, merged.highest),
+            format!("{} to {}", Sig(merged.lowest), Sig(merged.highest)),
+        )
+    };
+    if merged.lowest < merged.asked {
         eprintln!(
-            "{}: joint program blocks merged within {} mm or degrees, not --program-tolerance {}: its blocks would take the tip beyond the tolerance",
-            job.input.name,
-            Sig(merged.merge_tolerance),
-            motion.program_tolerance
+            "{name}: joint program blocks merged within {lowered} mm or degrees, not --program-tolerance {}: its blocks would take the tip beyond the tolerance",
+            merged.asked
         );
     }
-    Ok(merged)
+    within
 }
 
 /// What an incomplete plan leaves undone, for the joint program's header and standard error:
@@ -277,7 +282,7 @@ fn tolerance_breaches(plan: &Planned, k: usize) -> Vec<String> {
 
 /// Why a plan is not safe to run, by time and lines: samples beyond the stroke, and the
 /// joint limits.
-fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
+fn unsafe_report(name: &str, plan: &PlanSummary) -> String {
     let mut out = String::new();
     if plan.samples_out_of_reach > 0 {
         let _ = writeln!(
@@ -322,16 +327,12 @@ fn unsafe_report(name: &str, plan: &ProgramPlan) -> String {
 }
 
 /// The lines of the stretch under way at `t`, or of the one the joint rapid under way leads to.
-fn where_in_program(plan: &ProgramPlan, t: f64) -> String {
+fn where_in_program(plan: &PlanSummary, t: f64) -> String {
     match plan.moves.iter().find(|m| t <= m.end_t) {
         Some(m) if t >= m.start_t => format!("lines {}-{}", m.first_line, m.last_line),
         Some(m) => format!("the joint rapid to lines {}-{}", m.first_line, m.last_line),
         None => "the last joint rapid".to_owned(),
     }
-}
-
-fn cycle_time(plan: &ProgramPlan) -> f64 {
-    plan.samples.last().map_or(0.0, |(t, _)| *t)
 }
 
 fn text_summary(name: &str, placement: &Placement, plan: &Planned) -> String {
@@ -417,8 +418,8 @@ fn text_summary(name: &str, placement: &Placement, plan: &Planned) -> String {
         "{} moves, {} joint rapids, {} samples, cycle time {:.2} s; highest use of each joint's limits: {}; samples over a limit: {}; samples out of reach: {}",
         plan.moves.len(),
         plan.rapids,
-        plan.samples.len(),
-        cycle_time(plan),
+        plan.sample_count,
+        plan.duration_s,
         peaks.join("; "),
         plan.limits.samples_in_violation,
         plan.samples_out_of_reach
@@ -430,8 +431,8 @@ fn json_summary(name: &str, placement: &Placement, plan: &Planned) -> serde_json
     json!({
         "file": name,
         "placement": placement.to_json(),
-        "cycle_time_s": cycle_time(plan),
-        "samples": plan.samples.len(),
+        "cycle_time_s": plan.duration_s,
+        "samples": plan.sample_count,
         "rapids": plan.rapids,
         "limit_violations": plan.limits.samples_in_violation,
         "samples_out_of_reach": plan.samples_out_of_reach,

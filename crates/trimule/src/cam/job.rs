@@ -1,10 +1,13 @@
 //! One job on one program: the robot, the program, where the part sits and the settings,
 //! with check, fix, plan and the study of one stretch as its methods.
 
+use std::ops::ControlFlow;
+
 use crate::cam::{
-    CamError, CamSettings, DomainFinding, ProgramCheck, ProgramFix, ProgramPlan, StretchStudy,
+    CamError, CamSettings, DomainFinding, PlanSink, PlanSummary, PlanWindow, ProgramCheck,
+    ProgramFix, ProgramPlan, StretchStudy,
 };
-use crate::formats::ClProgram;
+use crate::formats::{ClProgram, ProgramSettings};
 use crate::progress::Progress;
 use crate::robot::{Robot, WorkpieceFrame};
 
@@ -154,7 +157,58 @@ impl<'a, R: Robot + Sync> CamJob<'a, R> {
     /// [`CamError`] naming the lines of a stretch that cannot be corrected, scheduled or
     /// sampled (a point out of reach, say).
     pub fn plan(&self, simulate: bool) -> Result<ProgramPlan, CamError> {
-        super::plan::plan_program(self, simulate)
+        let mut samples = Vec::new();
+        let summary = self.plan_streamed(simulate, None, &mut |window: &PlanWindow<'_>| {
+            samples.extend_from_slice(window.new_samples());
+            ControlFlow::Continue(())
+        })?;
+        Ok(ProgramPlan { samples, summary })
+    }
+
+    /// [`CamJob::plan`] with its samples handed to `sink` a window at a time and dropped, so
+    /// that memory is bounded by a window's stretches, not by the program's length: the
+    /// stretches are planned side by side [`crate::cam::STRETCHES_PER_THREAD`] per thread at
+    /// a time, joined in order while the next window is planned, every sample checked for
+    /// reach and the joint limits (across the windows' joins too), and the window handed on
+    /// ([`PlanWindow`]). With `blocks`, each window's joint program blocks are merged too
+    /// ([`crate::cam::merge_blocks`] of its samples and stretches, the merge tolerance
+    /// lowered for that window alone where a stretch needs it). A window is handed on
+    /// before the samples after it are checked: a sink that writes should keep what it
+    /// wrote until the plan is done and [`PlanSummary::is_safe`].
+    ///
+    /// When `sink` breaks, the plan stops after that window: the summary covers the windows
+    /// handed on.
+    ///
+    /// # Errors
+    /// As [`CamJob::plan`].
+    ///
+    /// ```
+    /// use std::ops::ControlFlow;
+    /// use trimule::cam::{CamJob, CamSettings, auto_placement};
+    /// use trimule::formats::{ProgramSettings, read_cl_csv};
+    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0,1\n20,20,0,0.1,0,1\n")?;
+    /// let robot = trimule::TriMule::default();
+    /// let (frame, settings) = (auto_placement(&robot, &program), CamSettings::default());
+    /// let job = CamJob::new(&robot, &program, &frame, &settings);
+    /// let (mut samples, mut blocks) = (0, 0);
+    /// let summary = job
+    ///     .plan_streamed(false, Some(&ProgramSettings::default()), &mut |window| {
+    ///         samples += window.new_samples().len();
+    ///         blocks += window.blocks.map_or(0, <[_]>::len);
+    ///         ControlFlow::Continue(())
+    ///     })
+    ///     .unwrap();
+    /// assert_eq!(samples, summary.sample_count);
+    /// assert_eq!(Some(blocks), summary.blocks.map(|b| b.count));
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn plan_streamed(
+        &self,
+        simulate: bool,
+        blocks: Option<&ProgramSettings>,
+        sink: &mut PlanSink<'_>,
+    ) -> Result<PlanSummary, CamError> {
+        super::plan::plan_program(self, simulate, blocks, sink)
     }
 
     /// The stretch a report features (the first with a singular domain, else the one with the

@@ -29,8 +29,9 @@ pub use placement::{
     AutoPlacement, PLACEMENT_MARGIN_RAD, Setup, auto_placement, auto_placement_detail,
 };
 pub use plan::{
-    LISTED_SAMPLES, MERGE_ROUNDS, MergedBlocks, NotPlanned, PlannedMove, ProgramPlan,
-    SampleFinding, SlowPoint, joint_rapid,
+    BlockSummary, LISTED_SAMPLES, MERGE_ROUNDS, MergedBlocks, NotPlanned, PlanSink, PlanSummary,
+    PlanWindow, PlannedMove, ProgramPlan, STRETCHES_PER_THREAD, SampleFinding, SlowPoint,
+    block_deviation, joint_rapid, merge_blocks,
 };
 pub use segments::{Between, FIT_SHARE, PathSegment, path_segments};
 pub use study::StretchStudy;

@@ -1,22 +1,24 @@
 //! `plan`: a whole program as one joint motion, stretch by stretch, joined by joint rapids.
 
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::cam::{CamError, CamJob, CamSettings, FIT_SHARE, estimate_work};
 use crate::formats::{ClProgram, ProgramSettings, program_blocks};
 use crate::math::Sig;
 use crate::motion::{
-    ArcLength, FeedProfile, FeedSteps, LimitKind, LimitReport, MotionError, ScheduleSettings,
-    Trajectory, Trapezoid, check_joint_limits, outside_reach, programmed_deviation, sample_times,
+    ArcLength, FeedProfile, FeedSteps, LimitChecker, LimitKind, LimitReport, MotionError,
+    ScheduleSettings, Trajectory, Trapezoid, outside_reach, programmed_deviation, sample_times,
     schedule_feed_checked, simulate_machining,
 };
+use crate::progress::Progress;
 use crate::path::{FitDeviation, FitTolerance};
 use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 
 use super::budget::too_much;
 use super::check::{DomainFinding, domain_finding, nearest_point};
-use super::segments::{PathSegment, map_segments, path_segments};
+use super::segments::{PathSegment, map_segments, path_segments, side_by_side, worker_threads};
 
 /// Where a stretch is slowest ([`crate::motion::Schedule::slowest`]), in the program.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,7 +152,69 @@ impl PlannedMove {
     }
 }
 
-/// The joint program's blocks as [`ProgramPlan::merged_blocks`] chose them.
+/// A whole program as joint motion with its samples kept: what [`CamJob::plan`] collects of
+/// [`CamJob::plan_streamed`]. The summary's fields read through it (`plan.moves`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgramPlan {
+    /// The joint commands at the control period, from the first point to the last.
+    pub samples: Vec<(f64, Joints)>,
+    /// What the plan found besides.
+    pub summary: PlanSummary,
+}
+
+impl std::ops::Deref for ProgramPlan {
+    type Target = PlanSummary;
+    fn deref(&self) -> &PlanSummary {
+        &self.summary
+    }
+}
+
+/// What a plan found, without its samples: all that a streamed plan keeps
+/// ([`CamJob::plan_streamed`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanSummary {
+    /// The cutting stretches, in order.
+    pub moves: Vec<PlannedMove>,
+    /// How many joint-space rapids join them.
+    pub rapids: usize,
+    /// The joint limits over the whole motion (across the joins of its windows): the peaks
+    /// and the count of every sample, the first [`LISTED_SAMPLES`] violations.
+    pub limits: LimitReport,
+    /// Stretches left out of the motion: a singular domain the correction could not clear
+    /// made their joint motion impossible. The rapids join the stretches around them.
+    pub not_planned: Vec<NotPlanned>,
+    /// The first [`LISTED_SAMPLES`] samples outside the robot's reach (a leg beyond its
+    /// stroke, a joint not finite), in time order.
+    pub out_of_reach: Vec<SampleFinding>,
+    /// How many samples are outside the robot's reach in all.
+    pub samples_out_of_reach: usize,
+    /// How many samples the motion has.
+    pub sample_count: usize,
+    /// The time of its last sample (the cycle time), s.
+    pub duration_s: f64,
+    /// The joint program's blocks, when the plan was asked for them.
+    pub blocks: Option<BlockSummary>,
+}
+
+/// The joint program's blocks of a streamed plan, merged window by window
+/// ([`merge_blocks`] of each window's samples and moves).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockSummary {
+    /// How many blocks there are.
+    pub count: usize,
+    /// The merge tolerance asked for (mm for the legs, degrees for the wrist).
+    pub asked: f64,
+    /// The lowest merge tolerance a window's blocks were merged within: `asked` where no
+    /// window had to merge less.
+    pub lowest: f64,
+    /// The highest merge tolerance a window's blocks were merged within: below `asked` where
+    /// every window had to merge less.
+    pub highest: f64,
+    /// How far the blocks take the tip from the planned samples, per move, mm.
+    pub deviation: Vec<f64>,
+}
+
+/// The joint program's blocks as [`merge_blocks`] chose them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MergedBlocks {
     /// The merge tolerance they were merged within (mm for the legs, degrees for the wrist).
@@ -161,29 +225,8 @@ pub struct MergedBlocks {
     pub deviation: Vec<f64>,
 }
 
-/// [`ProgramPlan::merged_blocks`] lowers the merge tolerance at most this many times.
+/// [`merge_blocks`] lowers the merge tolerance at most this many times.
 pub const MERGE_ROUNDS: usize = 4;
-
-/// A whole program as joint motion.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ProgramPlan {
-    /// The joint commands at the control period, from the first point to the last.
-    pub samples: Vec<(f64, Joints)>,
-    /// The cutting stretches, in order.
-    pub moves: Vec<PlannedMove>,
-    /// How many joint-space rapids join them.
-    pub rapids: usize,
-    /// The joint limits over the whole motion.
-    pub limits: LimitReport,
-    /// Stretches left out of the motion: a singular domain the correction could not clear
-    /// made their joint motion impossible. The rapids join the stretches around them.
-    pub not_planned: Vec<NotPlanned>,
-    /// The first [`LISTED_SAMPLES`] samples outside the robot's reach (a leg beyond its
-    /// stroke, a joint not finite), in time order.
-    pub out_of_reach: Vec<SampleFinding>,
-    /// How many samples are outside the robot's reach in all.
-    pub samples_out_of_reach: usize,
-}
 
 /// A stretch left out of a plan, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -198,7 +241,8 @@ pub struct NotPlanned {
     pub reason: String,
 }
 
-/// At most this many samples outside the robot's reach are kept in a [`ProgramPlan`].
+/// At most this many samples outside the robot's reach, and violations of the joint limits,
+/// are kept in a [`PlanSummary`].
 pub const LISTED_SAMPLES: usize = 10;
 
 /// A planned sample the robot cannot take: every sample is checked before anything is written.
@@ -213,10 +257,10 @@ pub struct SampleFinding {
     pub problem: KinematicsError,
 }
 
-impl ProgramPlan {
+impl PlanSummary {
     /// Whether the robot can run the motion as planned: every sample within the stroke and
     /// every joint within its speed and acceleration limits. A safe plan may still be
-    /// incomplete ([`ProgramPlan::is_complete`]).
+    /// incomplete ([`PlanSummary::is_complete`]).
     ///
     /// ```
     /// use trimule::cam::{CamJob, auto_placement};
@@ -245,12 +289,10 @@ impl ProgramPlan {
     pub fn within_tolerance(&self) -> bool {
         self.moves.iter().all(PlannedMove::within_tolerance)
     }
+}
 
-    /// The blocks of the joint program `settings` asks for, with the merge tolerance lowered
-    /// where needed (at most [`MERGE_ROUNDS`] times, in proportion to what each move has left
-    /// of its tolerance) so that every move keeps its tip tolerance as written: the plan's
-    /// deviation and the blocks' ([`ProgramPlan::block_deviation`]) add up to within it. A
-    /// move already outside its tolerance asks nothing of the merge.
+impl ProgramPlan {
+    /// [`merge_blocks`] of the whole motion: one merge tolerance for every block.
     ///
     /// # Errors
     /// As [`ProgramPlan::block_deviation`].
@@ -274,40 +316,13 @@ impl ProgramPlan {
         robot: &R,
         settings: &ProgramSettings,
     ) -> Result<MergedBlocks, CamError> {
-        let mut merge_tolerance = settings.merge_tolerance;
-        let mut round = 0;
-        loop {
-            let settings = ProgramSettings { merge_tolerance, ..settings.clone() };
-            let blocks = program_blocks(&self.samples, &settings);
-            let deviation = self.block_deviation(robot, &blocks)?;
-            // The share of each move's remaining tolerance its blocks take.
-            let worst = self
-                .moves
-                .iter()
-                .zip(&deviation)
-                .filter(|(m, _)| m.within_tolerance())
-                .map(|(m, &d)| d / (m.tolerance.tip_mm - m.max_deviation_mm))
-                .fold(0.0, f64::max);
-            if worst <= 1.0 || round == MERGE_ROUNDS || merge_tolerance == 0.0 {
-                return Ok(MergedBlocks { merge_tolerance, blocks, deviation });
-            }
-            // The blocks' deviation grows with the merge tolerance about linearly.
-            merge_tolerance *= 0.9 / worst;
-            round += 1;
-        }
+        merge_blocks(robot, &self.samples, &self.moves, settings)
     }
 
-    /// How far, per move, a joint program that runs the samples as `blocks` (index ranges
-    /// whose joints it moves linearly in time, [`crate::formats::program_blocks`]) takes the
-    /// tip from the planned samples, mm: forward kinematics of the block's joints against the
-    /// sample's at every sample a block passes over. The program's joints differ from the
-    /// samples' own linear interpolation piecewise linearly in time, so the largest joint
-    /// difference is at a sample; the program keeps a move's tolerance when this and the
-    /// move's `max_deviation_mm` add up to within it (the triangle inequality).
+    /// [`block_deviation`] of the whole motion.
     ///
     /// # Errors
-    /// [`CamError::Motion`] where forward kinematics fails (a block's joints the robot cannot
-    /// take).
+    /// As [`block_deviation`].
     ///
     /// ```
     /// use trimule::cam::{CamJob, auto_placement};
@@ -329,38 +344,95 @@ impl ProgramPlan {
         robot: &R,
         blocks: &[(usize, usize)],
     ) -> Result<Vec<f64>, CamError> {
-        let mut worst = vec![0.0f64; self.moves.len()];
-        let (mut on_samples, mut on_blocks) = (robot.home(), robot.home());
-        let mut m = 0;
-        for &(first, last) in blocks {
-            let ((t0, a), (t1, b)) = (self.samples[first], self.samples[last]);
-            for &(t, joints) in &self.samples[first + 1..last] {
-                while m < self.moves.len() && self.moves[m].end_t < t {
-                    m += 1;
-                }
-                // Rapids between the moves are not cut: no tolerance there.
-                let Some(cutting) = self.moves.get(m).filter(|mv| t >= mv.start_t) else {
-                    continue;
-                };
-                let alpha = (t - t0) / (t1 - t0);
-                let line = a.lerp(&b, alpha);
-                let fk = |q: &Joints, seed: &R::Passive| {
-                    robot.forward(q, seed).map_err(|source| CamError::Motion {
-                        first_line: cutting.first_line,
-                        last_line: cutting.last_line,
-                        source: MotionError::Kinematics { t, source },
-                    })
-                };
-                let sample = fk(&joints, &on_samples)?;
-                let run = fk(&line, &on_blocks)?;
-                (on_samples, on_blocks) = (sample.passive, run.passive);
-                worst[m] = worst[m].max((sample.pose.tip() - run.pose.tip()).norm());
-            }
-        }
-        Ok(worst)
+        block_deviation(robot, &self.samples, &self.moves, blocks)
     }
 }
 
+/// The blocks of the joint program `settings` asks for over `samples` (of the stretches
+/// `moves`, in order), with the merge tolerance lowered where needed (at most
+/// [`MERGE_ROUNDS`] times, in proportion to what each move has left of its tolerance) so
+/// that every move keeps its tip tolerance as written: the plan's deviation and the
+/// blocks' ([`block_deviation`]) add up to within it. A move already outside its tolerance
+/// asks nothing of the merge.
+///
+/// # Errors
+/// As [`block_deviation`].
+pub fn merge_blocks<R: Robot>(
+    robot: &R,
+    samples: &[(f64, Joints)],
+    moves: &[PlannedMove],
+    settings: &ProgramSettings,
+) -> Result<MergedBlocks, CamError> {
+    let mut merge_tolerance = settings.merge_tolerance;
+    let mut round = 0;
+    loop {
+        let settings = ProgramSettings { merge_tolerance, ..settings.clone() };
+        let blocks = program_blocks(samples, &settings);
+        let deviation = block_deviation(robot, samples, moves, &blocks)?;
+        // The share of each move's remaining tolerance its blocks take.
+        let worst = moves
+            .iter()
+            .zip(&deviation)
+            .filter(|(m, _)| m.within_tolerance())
+            .map(|(m, &d)| d / (m.tolerance.tip_mm - m.max_deviation_mm))
+            .fold(0.0, f64::max);
+        if worst <= 1.0 || round == MERGE_ROUNDS || merge_tolerance == 0.0 {
+            return Ok(MergedBlocks { merge_tolerance, blocks, deviation });
+        }
+        // The blocks' deviation grows with the merge tolerance about linearly.
+        merge_tolerance *= 0.9 / worst;
+        round += 1;
+    }
+}
+
+/// How far, per move of `moves` (the stretches `samples` carry, in order), a joint program
+/// that runs the samples as `blocks` (index ranges whose joints it moves linearly in time,
+/// [`crate::formats::program_blocks`]) takes the tip from the planned samples, mm: forward
+/// kinematics of the block's joints against the sample's at every sample a block passes
+/// over. The program's joints differ from the samples' own linear interpolation piecewise
+/// linearly in time, so the largest joint difference is at a sample; the program keeps a
+/// move's tolerance when this and the move's `max_deviation_mm` add up to within it (the
+/// triangle inequality).
+///
+/// # Errors
+/// [`CamError::Motion`] where forward kinematics fails (a block's joints the robot cannot
+/// take).
+pub fn block_deviation<R: Robot>(
+    robot: &R,
+    samples: &[(f64, Joints)],
+    moves: &[PlannedMove],
+    blocks: &[(usize, usize)],
+) -> Result<Vec<f64>, CamError> {
+    let mut worst = vec![0.0f64; moves.len()];
+    let (mut on_samples, mut on_blocks) = (robot.home(), robot.home());
+    let mut m = 0;
+    for &(first, last) in blocks {
+        let ((t0, a), (t1, b)) = (samples[first], samples[last]);
+        for &(t, joints) in &samples[first + 1..last] {
+            while m < moves.len() && moves[m].end_t < t {
+                m += 1;
+            }
+            // Rapids between the moves are not cut: no tolerance there.
+            let Some(cutting) = moves.get(m).filter(|mv| t >= mv.start_t) else {
+                continue;
+            };
+            let alpha = (t - t0) / (t1 - t0);
+            let line = a.lerp(&b, alpha);
+            let fk = |q: &Joints, seed: &R::Passive| {
+                robot.forward(q, seed).map_err(|source| CamError::Motion {
+                    first_line: cutting.first_line,
+                    last_line: cutting.last_line,
+                    source: MotionError::Kinematics { t, source },
+                })
+            };
+            let sample = fk(&joints, &on_samples)?;
+            let run = fk(&line, &on_blocks)?;
+            (on_samples, on_blocks) = (sample.passive, run.passive);
+            worst[m] = worst[m].max((sample.pose.tip() - run.pose.tip()).norm());
+        }
+    }
+    Ok(worst)
+}
 /// A rapid in joint space from rest to rest: every joint moves along the same normalised
 /// trapezoid, whose speed and acceleration are the largest that keep each joint within its
 /// limits. Samples at `period` after `from`, ending at `to`.
@@ -396,69 +468,222 @@ pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64
         .collect()
 }
 
+/// Stretches planned side by side per worker thread: a window of the program is this many
+/// stretches per thread, planned together, then joined in order, checked and handed to the
+/// sink while the next window is planned ([`CamJob::plan_streamed`]). The samples held at
+/// once are those of two windows.
+pub const STRETCHES_PER_THREAD: usize = 4;
+
+/// One window of a streamed plan ([`CamJob::plan_streamed`]): the stretches of a window of
+/// the program, joined to the motion before by rapids, every sample checked for reach and
+/// every joint's speed and acceleration across the joins too (the window's last sample's
+/// acceleration once the next window's first is known).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanWindow<'a> {
+    /// The window's samples: the last sample of the window before, where there is one (it
+    /// begins the rapid or stretch that follows), then the window's own.
+    pub samples: &'a [(f64, Joints)],
+    /// How many of `samples` were handed over with the window before: 0 or 1.
+    pub carried: usize,
+    /// The stretches finished in the window.
+    pub moves: &'a [PlannedMove],
+    /// The joint program's blocks of the window as (first, last) indices into `samples`,
+    /// when the plan was asked for them: a block never spans two windows, and the blocks of
+    /// consecutive windows meet at the carried sample.
+    pub blocks: Option<&'a [(usize, usize)]>,
+}
+
+impl PlanWindow<'_> {
+    /// The samples not handed over before: the whole motion is these of every window, in
+    /// order.
+    #[must_use]
+    pub fn new_samples(&self) -> &[(f64, Joints)] {
+        &self.samples[self.carried..]
+    }
+}
+
+/// What a streamed plan hands each window to: `Break` stops the plan after it.
+pub type PlanSink<'s> = dyn FnMut(&PlanWindow<'_>) -> ControlFlow<()> + Send + 's;
+
+/// Tells `progress` of the stretches done in a window as of the whole program.
+struct Offset<'a> {
+    progress: &'a dyn Progress,
+    first: usize,
+    total: usize,
+}
+
+impl Progress for Offset<'_> {
+    fn advance(&self, done: usize, _total: usize) {
+        self.progress.advance(self.first + done, self.total);
+    }
+}
+
 pub(super) fn plan_program<R: Robot + Sync>(
     job: &CamJob<'_, R>,
     simulate: bool,
-) -> Result<ProgramPlan, CamError> {
+    blocks: Option<&ProgramSettings>,
+    sink: &mut PlanSink<'_>,
+) -> Result<PlanSummary, CamError> {
     let CamJob { robot, program, frame, settings, progress } = *job;
-    let period = settings.periods.control;
     let segments = path_segments(program, frame, settings)?;
     reject_unreachable(robot, program, &segments)?;
     estimate_work(program, &segments, settings, true)?;
-    // The stretches are planned side by side, then joined in order; the control samples of
-    // their schedules, slower than the estimate's programmed feed, are counted as they come.
+    // The stretches are planned side by side a window at a time, and joined in order while
+    // the next window is planned; the control samples of their schedules, slower than the
+    // estimate's programmed feed, are counted as they come.
     let sampled = AtomicUsize::new(0);
-    let pieces = map_segments(&segments, progress, |segment| {
-        plan_segment(robot, program, settings, simulate, segment, &sampled)
-    });
-    let mut samples: Vec<(f64, Joints)> = Vec::new();
-    let mut moves = Vec::new();
-    let mut rapids = 0;
-    let mut not_planned = Vec::new();
-    for (segment, piece) in segments.iter().zip(pieces) {
-        let (mut joints, times, planned) = match piece? {
-            Piece::Point(joints) => {
-                let mut to = [joints];
-                if let Some(&(_, previous)) = samples.last() {
-                    nearest_branch(&previous, &mut to);
-                }
-                append_rapid(&mut samples, &mut rapids, to[0], robot.limits(), period);
-                continue;
-            }
-            Piece::Left(left) => {
-                not_planned.push(left);
-                continue;
-            }
-            Piece::Stretch { joints, times, planned } => (joints, times, planned),
-        };
-        if let Some(&(_, previous)) = samples.last() {
-            nearest_branch(&previous, &mut joints);
-            append_rapid(&mut samples, &mut rapids, joints[0], robot.limits(), period);
+    let (total, width) = (segments.len(), STRETCHES_PER_THREAD * worker_threads());
+    let plan_window = |first: usize| {
+        let progress = Offset { progress, first, total };
+        map_segments(&segments[first..(first + width).min(total)], &progress, |segment| {
+            plan_segment(robot, program, settings, simulate, segment, &sampled)
+        })
+    };
+    let mut joined = Joined::new(robot, settings.periods.control, blocks);
+    let mut first = 0;
+    let mut pieces = (total > 0).then(|| plan_window(0));
+    while let Some(window) = pieces.take() {
+        let next = first + width;
+        let (after, flow) = side_by_side(
+            || (next < total).then(|| plan_window(next)),
+            || joined.window(&segments[first..], window, sink),
+        );
+        if flow?.is_break() {
+            break;
         }
-        // The stretch's first sample is where the rapid ended; time runs on from there.
-        let (start_t, skip) = samples.last().map_or((0.0, 0), |(t, _)| (*t, 1));
-        samples.extend(times.iter().zip(&joints).skip(skip).map(|(t, j)| (start_t + t, *j)));
-        let end_t = samples.last().map_or(0.0, |(t, _)| *t);
-        moves.push(PlannedMove {
-            start_t,
-            end_t,
-            first_line: segment.first_line,
-            last_line: segment.last_line,
-            ..*planned
-        });
+        (pieces, first) = (after, next);
     }
-    let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
-    let limits = check_joint_limits(&joints, period, robot.limits());
-    let (out_of_reach, samples_out_of_reach) = check_reach(robot, &samples, &moves);
-    Ok(ProgramPlan {
-        samples,
-        moves,
-        rapids,
-        limits,
-        not_planned,
-        out_of_reach,
-        samples_out_of_reach,
-    })
+    Ok(joined.finish())
+}
+
+/// The motion joined so far, window by window: what a plan keeps of it, and the last sample,
+/// where the next window starts.
+struct Joined<'a, R> {
+    robot: &'a R,
+    period: f64,
+    blocks: Option<&'a ProgramSettings>,
+    last: Option<(f64, Joints)>,
+    limits: LimitChecker<'a>,
+    moves: Vec<PlannedMove>,
+    rapids: usize,
+    not_planned: Vec<NotPlanned>,
+    /// The first samples out of reach, with what is wrong.
+    out_of_reach: Vec<(f64, KinematicsError)>,
+    samples_out_of_reach: usize,
+    sample_count: usize,
+    merged: Option<BlockSummary>,
+}
+
+impl<'a, R: Robot> Joined<'a, R> {
+    fn new(robot: &'a R, period: f64, blocks: Option<&'a ProgramSettings>) -> Self {
+        Self {
+            robot,
+            period,
+            blocks,
+            last: None,
+            limits: LimitChecker::new(period, robot.limits(), LISTED_SAMPLES),
+            moves: Vec::new(),
+            rapids: 0,
+            not_planned: Vec::new(),
+            out_of_reach: Vec::new(),
+            samples_out_of_reach: 0,
+            sample_count: 0,
+            merged: blocks.map(|s| BlockSummary {
+                count: 0,
+                asked: s.merge_tolerance,
+                lowest: f64::INFINITY,
+                highest: f64::NEG_INFINITY,
+                deviation: Vec::new(),
+            }),
+        }
+    }
+
+    /// Joins a window's stretches (`pieces`, planned from the first of `segments` on) to the
+    /// motion, checks its samples and hands them to `sink`.
+    fn window(
+        &mut self,
+        segments: &[PathSegment],
+        pieces: Vec<Result<Piece, CamError>>,
+        sink: &mut PlanSink<'_>,
+    ) -> Result<ControlFlow<()>, CamError> {
+        let (robot, period) = (self.robot, self.period);
+        let mut samples: Vec<(f64, Joints)> = self.last.into_iter().collect();
+        let carried = samples.len();
+        let first_move = self.moves.len();
+        for (segment, piece) in segments.iter().zip(pieces) {
+            let (mut joints, times, planned) = match piece? {
+                Piece::Point(joints) => {
+                    let mut to = [joints];
+                    if let Some(&(_, previous)) = samples.last() {
+                        nearest_branch(&previous, &mut to);
+                    }
+                    append_rapid(&mut samples, &mut self.rapids, to[0], robot.limits(), period);
+                    continue;
+                }
+                Piece::Left(left) => {
+                    self.not_planned.push(left);
+                    continue;
+                }
+                Piece::Stretch { joints, times, planned } => (joints, times, planned),
+            };
+            if let Some(&(_, previous)) = samples.last() {
+                nearest_branch(&previous, &mut joints);
+                append_rapid(&mut samples, &mut self.rapids, joints[0], robot.limits(), period);
+            }
+            // The stretch's first sample is where the rapid ended; time runs on from there.
+            let (start_t, skip) = samples.last().map_or((0.0, 0), |(t, _)| (*t, 1));
+            samples.extend(times.iter().zip(&joints).skip(skip).map(|(t, j)| (start_t + t, *j)));
+            let end_t = samples.last().map_or(0.0, |(t, _)| *t);
+            self.moves.push(PlannedMove {
+                start_t,
+                end_t,
+                first_line: segment.first_line,
+                last_line: segment.last_line,
+                ..*planned
+            });
+        }
+        let new = &samples[carried..];
+        let joints: Vec<Joints> = new.iter().map(|(_, j)| *j).collect();
+        self.limits.push(&joints);
+        self.samples_out_of_reach += check_reach(robot, new, &mut self.out_of_reach);
+        self.sample_count += new.len();
+        let moves = &self.moves[first_move..];
+        let merged = match self.blocks {
+            Some(settings) => Some(merge_blocks(robot, &samples, moves, settings)?),
+            None => None,
+        };
+        if let (Some(m), Some(summary)) = (&merged, &mut self.merged) {
+            summary.count += m.blocks.len();
+            summary.lowest = summary.lowest.min(m.merge_tolerance);
+            summary.highest = summary.highest.max(m.merge_tolerance);
+            summary.deviation.extend_from_slice(&m.deviation);
+        }
+        self.last = samples.last().copied();
+        let blocks = merged.as_ref().map(|m| m.blocks.as_slice());
+        Ok(sink(&PlanWindow { samples: &samples, carried, moves, blocks }))
+    }
+
+    fn finish(self) -> PlanSummary {
+        PlanSummary {
+            out_of_reach: with_lines(self.out_of_reach, &self.moves),
+            moves: self.moves,
+            rapids: self.rapids,
+            limits: self.limits.finish(),
+            not_planned: self.not_planned,
+            samples_out_of_reach: self.samples_out_of_reach,
+            sample_count: self.sample_count,
+            duration_s: self.last.map_or(0.0, |(t, _)| t),
+            blocks: self.merged.map(|b| {
+                // No window at all: nothing was merged below what was asked.
+                let none = b.lowest > b.highest;
+                BlockSummary {
+                    lowest: if none { b.asked } else { b.lowest },
+                    highest: if none { b.asked } else { b.highest },
+                    ..b
+                }
+            }),
+        }
+    }
 }
 
 /// Every CAM point of the program within reach (or exactly singular, which the correction
@@ -492,24 +717,34 @@ fn reject_unreachable<R: Robot + Sync>(
     }
 }
 
-/// The samples outside the stroke or not finite: the first [`LISTED_SAMPLES`], and the count.
+/// The samples outside the stroke or not finite: added to `found` up to [`LISTED_SAMPLES`]
+/// in all, and counted.
 fn check_reach<R: Robot>(
     robot: &R,
     samples: &[(f64, Joints)],
-    moves: &[PlannedMove],
-) -> (Vec<SampleFinding>, usize) {
-    let mut found = Vec::new();
+    found: &mut Vec<(f64, KinematicsError)>,
+) -> usize {
     let mut count = 0;
-    for (t, problem) in outside_reach(robot, samples.iter().copied()) {
+    for finding in outside_reach(robot, samples.iter().copied()) {
         count += 1;
         if found.len() < LISTED_SAMPLES {
-            // The stretch under way at t, or the one the rapid under way leads to.
-            let m = moves.iter().find(|m| t <= m.end_t).or(moves.last());
-            let lines = m.map_or((0, 0), |m| (m.first_line, m.last_line));
-            found.push(SampleFinding { t, lines, problem });
+            found.push(finding);
         }
     }
-    (found, count)
+    count
+}
+
+/// Samples out of reach with their lines: those of the stretch under way at the time, or of
+/// the one the rapid under way leads to.
+fn with_lines(found: Vec<(f64, KinematicsError)>, moves: &[PlannedMove]) -> Vec<SampleFinding> {
+    found
+        .into_iter()
+        .map(|(t, problem)| {
+            let m = moves.iter().find(|m| t <= m.end_t).or(moves.last());
+            let lines = m.map_or((0, 0), |m| (m.first_line, m.last_line));
+            SampleFinding { t, lines, problem }
+        })
+        .collect()
 }
 
 /// Moves the C and A axes of `joints` by whole turns so that they start on the branch nearest
@@ -782,15 +1017,17 @@ mod tests {
             max_axis_following_rad: 0.0,
         };
         let moves = [planned(7, 20, 0.0, 0.12), planned(30, 40, 0.2, 0.29)];
-        let (found, count) = check_reach(&robot, &samples, &moves);
-        assert_eq!(count, 16);
+        let mut found = Vec::new();
+        assert_eq!(check_reach(&robot, &samples, &mut found), 16);
+        let found = with_lines(found, &moves);
         assert_eq!(found.len(), LISTED_SAMPLES);
         assert_eq!(found[0].lines, (7, 20));
         assert!((found[0].t - 0.1).abs() < 1e-12);
         assert!(matches!(found[0].problem, KinematicsError::StrokeExceeded { leg: 2, .. }));
         // Samples of the rapid between the moves belong to the move it leads to.
         assert_eq!(found[5].lines, (30, 40));
-        let (found, _) = check_reach(&robot, &samples[26..], &moves);
+        let mut found = Vec::new();
+        check_reach(&robot, &samples[26..], &mut found);
         assert!(matches!(found[0].problem, KinematicsError::NonFinite { .. }));
     }
 }

@@ -493,3 +493,32 @@ pub(crate) fn map_segments<S: Sync, T: Send>(
         segments.iter().map(run).collect()
     }
 }
+
+/// The threads [`map_segments`] works on: the rayon pool's, or one without the `parallel`
+/// feature.
+pub(crate) fn worker_threads() -> usize {
+    #[cfg(feature = "parallel")]
+    {
+        rayon::current_num_threads().max(1)
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        1
+    }
+}
+
+/// `a` and `b` side by side (rayon's `join`), or one after the other without the `parallel`
+/// feature.
+pub(crate) fn side_by_side<A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    #[cfg(feature = "parallel")]
+    {
+        rayon::join(a, b)
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        (a(), b())
+    }
+}

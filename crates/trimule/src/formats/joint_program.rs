@@ -115,7 +115,36 @@ pub fn write_joint_program_blocks(
     settings: &ProgramSettings,
 ) -> String {
     let mut out = String::with_capacity(72 * (samples.len() + settings.header.len() + 6));
-    out.push_str("%\n");
+    out.push_str(&program_start(settings));
+    push_program_blocks(&mut out, samples, blocks, settings, &mut settings.block_numbers.clone());
+    out.push_str(PROGRAM_END);
+    out
+}
+
+/// What a joint program ([`write_joint_program`]) starts with: `%`, the header as comments,
+/// `G21 G90 G64 G93`. A program written in pieces is this, then [`push_program_blocks`] of
+/// each piece, then [`PROGRAM_END`].
+///
+/// ```
+/// use trimule::formats::{PROGRAM_END, ProgramSettings, program_blocks, program_start, push_program_blocks, write_joint_program};
+/// use trimule::robot::Joints;
+/// let j = |q1| Joints { q1, q2: 690.5, q3: 690.5, theta4: 0.0, theta5: -0.1 };
+/// let samples: Vec<_> = (0..9).map(|k| (0.01 * f64::from(k), j(700.0 + f64::from(k * k)))).collect();
+/// let settings = ProgramSettings { header: vec!["a part".into()], ..ProgramSettings::default() };
+/// // Two pieces that share their joining sample, each merged on its own.
+/// let mut text = program_start(&settings);
+/// let mut numbers = settings.block_numbers;
+/// for piece in [&samples[..5], &samples[4..]] {
+///     push_program_blocks(&mut text, piece, &program_blocks(piece, &settings), &settings, &mut numbers);
+/// }
+/// text.push_str(PROGRAM_END);
+/// // The legs accelerate far beyond the merge tolerance: one block per step, so a block
+/// // ends at sample 4 either way.
+/// assert_eq!(text, write_joint_program(&samples, &settings));
+/// ```
+#[must_use]
+pub fn program_start(settings: &ProgramSettings) -> String {
+    let mut out = String::from("%\n");
     for line in &settings.header {
         let clean: String = line
             .chars()
@@ -131,17 +160,31 @@ pub fn write_joint_program_blocks(
         }
     }
     out.push_str("G21 G90 G64 G93\n");
+    out
+}
+
+/// What a joint program ends with: `G94`, `M30`, `%`.
+pub const PROGRAM_END: &str = "G94\nM30\n%\n";
+
+/// Appends the blocks of `samples` ((first, last) indices into them) as a joint program
+/// writes them ([`write_joint_program`]), numbered on from `numbers` (the next number and
+/// the step, or none), which is left at the next number.
+pub fn push_program_blocks(
+    out: &mut String,
+    samples: &[(f64, Joints)],
+    blocks: &[(usize, usize)],
+    settings: &ProgramSettings,
+    numbers: &mut Option<(u64, u64)>,
+) {
     let w = &settings.words;
     let (ld, ad) = (settings.leg_decimals, settings.angle_decimals);
     let values: Vec<[f64; 5]> = samples.iter().map(|(_, j)| rounded(j, ld, ad)).collect();
-    let times: Vec<f64> = samples.iter().map(|(t, _)| *t).collect();
-    let mut number = settings.block_numbers;
     for &(start, end) in blocks {
-        if let Some((n, step)) = number.as_mut() {
+        if let Some((n, step)) = numbers.as_mut() {
             let _ = write!(out, "N{n} ");
             *n += *step;
         }
-        let seconds = times[end] - times[start];
+        let seconds = samples[end].0 - samples[start].0;
         let q = &values[end];
         if values[start] == *q {
             let _ = writeln!(out, "G04 P{seconds:.6}");
@@ -163,8 +206,6 @@ pub fn write_joint_program_blocks(
             );
         }
     }
-    out.push_str("G94\nM30\n%\n");
-    out
 }
 
 /// The blocks [`write_joint_program`] writes for `samples`, as (first, last) sample indices:
@@ -354,9 +395,28 @@ pub fn parse_joint_program(
 /// ```
 #[must_use]
 pub fn write_trajectory_csv(samples: &[(f64, Joints)]) -> String {
-    let mut out = String::from("t,q1,q2,q3,theta4,theta5\n");
+    let mut out = String::from(TRAJECTORY_HEADER);
+    push_trajectory_rows(&mut out, samples);
+    out
+}
+
+/// The header line of a trajectory CSV ([`write_trajectory_csv`]).
+pub const TRAJECTORY_HEADER: &str = "t,q1,q2,q3,theta4,theta5\n";
+
+/// Appends the rows of `samples` as [`write_trajectory_csv`] writes them: a trajectory
+/// written in pieces is [`TRAJECTORY_HEADER`], then the rows of each piece.
+///
+/// ```
+/// use trimule::formats::{TRAJECTORY_HEADER, push_trajectory_rows, write_trajectory_csv};
+/// use trimule::robot::Joints;
+/// let samples = [(0.0, Joints::default()), (0.01, Joints { q1: 0.5, ..Joints::default() })];
+/// let mut text = TRAJECTORY_HEADER.to_owned();
+/// push_trajectory_rows(&mut text, &samples[..1]);
+/// push_trajectory_rows(&mut text, &samples[1..]);
+/// assert_eq!(text, write_trajectory_csv(&samples));
+/// ```
+pub fn push_trajectory_rows(out: &mut String, samples: &[(f64, Joints)]) {
     for (t, j) in samples {
         let _ = writeln!(out, "{t},{},{},{},{},{}", j.q1, j.q2, j.q3, j.theta4, j.theta5);
     }
-    out
 }

@@ -26,7 +26,8 @@ pub use clsf::{
 };
 pub use error::ParseError;
 pub use joint_program::{
-    ProgramSettings, parse_joint_program, program_blocks, write_joint_program,
+    PROGRAM_END, ProgramSettings, TRAJECTORY_HEADER, parse_joint_program, program_blocks,
+    program_start, push_program_blocks, push_trajectory_rows, write_joint_program,
     write_joint_program_blocks, write_trajectory_csv,
 };
 pub use linuxcnc::{LinuxcncConfig, LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};

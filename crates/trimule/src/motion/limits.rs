@@ -159,6 +159,91 @@ pub(crate) fn check_joint_limits_of(
     LimitReport { violations, peaks, samples_in_violation }
 }
 
+/// [`check_joint_limits`] of a motion handed over in pieces, in order, so that it need never
+/// be held whole: each sample is checked once the next one is known, across the joins (the
+/// last at [`LimitChecker::finish`], with rest after it). Indices and times run on from the
+/// first piece; the report keeps the first `listed` violations (its count and peaks cover
+/// every sample).
+///
+/// ```
+/// use trimule::motion::{LimitChecker, check_joint_limits};
+/// use trimule::robot::Joints;
+/// use trimule::robot::trimule::LimitsConfig;
+/// let limits = LimitsConfig::default().to_joint_limits();
+/// let joints: Vec<Joints> = (0..50).map(|k| Joints { q1: 0.001 * f64::from(k * k), ..Joints::default() }).collect();
+/// let mut checker = LimitChecker::new(0.01, &limits, usize::MAX);
+/// for piece in joints.chunks(7) {
+///     checker.push(piece);
+/// }
+/// assert_eq!(checker.finish(), check_joint_limits(&joints, 0.01, &limits));
+/// ```
+#[derive(Debug, Clone)]
+pub struct LimitChecker<'a> {
+    period: f64,
+    limits: &'a JointLimits,
+    listed: usize,
+    /// The last two samples handed over; the last is not checked yet.
+    tail: Vec<Joints>,
+    /// How many samples were handed over.
+    handed: usize,
+    report: LimitReport,
+}
+
+impl<'a> LimitChecker<'a> {
+    /// A checker of a motion sampled every `period` seconds, at rest before its first sample.
+    #[must_use]
+    pub fn new(period: f64, limits: &'a JointLimits, listed: usize) -> Self {
+        let report = LimitReport {
+            violations: Vec::new(),
+            peaks: JointPeak::at_rest(limits),
+            samples_in_violation: 0,
+        };
+        Self { period, limits, listed, tail: Vec::new(), handed: 0, report }
+    }
+
+    /// Checks every sample of the motion so far but its last, which waits for the next.
+    pub fn push(&mut self, joints: &[Joints]) {
+        if joints.is_empty() {
+            return;
+        }
+        let mut buffer = std::mem::take(&mut self.tail);
+        let before = buffer.len();
+        buffer.extend_from_slice(joints);
+        // The first sample not checked yet (the last of the pieces before, if any) up to the
+        // last but one: the sample before each is in `buffer`, or the motion starts there.
+        self.check(&buffer, before.saturating_sub(1)..buffer.len() - 1, self.handed - before);
+        self.handed += joints.len();
+        self.tail = buffer.split_off(buffer.len().saturating_sub(2));
+    }
+
+    /// Checks the last sample, the motion at rest after it, and gives the report.
+    #[must_use]
+    pub fn finish(mut self) -> LimitReport {
+        let tail = std::mem::take(&mut self.tail);
+        if !tail.is_empty() {
+            self.check(&tail, tail.len() - 1..tail.len(), self.handed - tail.len());
+        }
+        self.report
+    }
+
+    /// Checks `buffer[checked]`, `buffer[0]` being sample `first` of the motion.
+    fn check(&mut self, buffer: &[Joints], checked: std::ops::Range<usize>, first: usize) {
+        let piece = check_joint_limits_of(buffer, self.period, self.limits, checked);
+        for (peak, p) in self.report.peaks.iter_mut().zip(&piece.peaks) {
+            peak.speed = peak.speed.max(p.speed);
+            peak.accel = peak.accel.max(p.accel);
+        }
+        let room = self.listed.saturating_sub(self.report.violations.len());
+        self.report.violations.extend(piece.violations.into_iter().take(room).map(|v| {
+            let index = first + v.index;
+            #[allow(clippy::cast_precision_loss)]
+            let t = index as f64 * self.period;
+            LimitViolation { index, t, ..v }
+        }));
+        self.report.samples_in_violation += piece.samples_in_violation;
+    }
+}
+
 /// The samples a robot cannot take, in order: legs outside their stroke, or joints that are
 /// not finite, with what is wrong at each.
 ///

@@ -21,7 +21,7 @@ use super::cam::Rotation;
 use super::words::violation;
 use crate::exit;
 use crate::global::Global;
-use crate::io::{MotionArgs, Outputs, json_text, robot_config, stage_motion, write_stdout};
+use crate::io::{MotionArgs, MotionWriter, Outputs, json_text, robot_config, write_stdout};
 use crate::options;
 use crate::progress::Steps;
 
@@ -209,7 +209,10 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     // A motion the robot cannot follow is not written: exit 0 means what was written is safe.
     let unsafe_motion = args.motion.written().next().and_then(|_| unsafe_report(&robot, written));
     if unsafe_motion.is_none() {
-        stage_motion(&mut outputs, &args.motion, &samples, None, about, &config, args.period)?;
+        let mut writer = MotionWriter::new(&args.motion)?;
+        writer.write(&samples, 0, None)?;
+        let merged_within = args.motion.program_tolerance.to_string();
+        writer.stage(&mut outputs, about, &merged_within, &config, args.period)?;
     }
     outputs.commit()?;
     let text = match args.format {
