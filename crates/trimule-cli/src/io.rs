@@ -637,6 +637,68 @@ mod tests {
         assert_eq!(read_text(&npy[..], None, 1 << 20).unwrap(), npy);
     }
 
+    /// A motion written in pieces reaches its files only when staged and committed: dropped
+    /// before, it leaves the files already there as they were and nothing beside them;
+    /// committed, the files are what the whole motion written at once gives.
+    #[test]
+    fn a_motion_written_in_pieces_reaches_its_files_only_at_the_commit() {
+        use trimule::formats::{parse_joint_program, write_joint_program, write_trajectory_csv};
+        let dir = tempfile::tempdir().unwrap();
+        let args = MotionArgs {
+            program: Some(dir.path().join("p.ngc")),
+            program_tolerance: 0.001,
+            trajectory: Some(dir.path().join("t.csv")),
+            linuxcnc: None,
+        };
+        let j = |k: u32| Joints {
+            q1: 700.0 + 0.01 * f64::from(k * k),
+            q2: 690.0,
+            q3: 690.0 + 0.5 * f64::from(k),
+            theta4: 0.001 * f64::from(k),
+            theta5: -0.1,
+        };
+        let samples: Vec<(f64, Joints)> = (0..40).map(|k| (0.01 * f64::from(k), j(k))).collect();
+        let write = |writer: &mut MotionWriter<'_>| {
+            // Pieces that share their joining sample, as a streamed plan hands them on.
+            for (first, end) in [(0, 13), (12, 30), (29, 40)] {
+                writer.write(&samples[first..end], usize::from(first > 0), None).unwrap();
+            }
+        };
+        for path in args.written() {
+            fs::write(path, "old").unwrap();
+        }
+        let mut writer = MotionWriter::new(&args).unwrap();
+        write(&mut writer);
+        drop(writer);
+        for path in args.written() {
+            assert_eq!(fs::read_to_string(path).unwrap(), "old");
+        }
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2, "nothing left beside them");
+        let mut writer = MotionWriter::new(&args).unwrap();
+        write(&mut writer);
+        let mut outputs = Outputs::default();
+        let config = RobotConfig::default();
+        writer.stage(&mut outputs, vec!["a test".to_owned()], "0.001", &config, 0.01).unwrap();
+        outputs.commit().unwrap();
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2);
+        let trajectory = fs::read_to_string(dir.path().join("t.csv")).unwrap();
+        assert_eq!(trajectory, write_trajectory_csv(&samples));
+        let program = fs::read_to_string(dir.path().join("p.ngc")).unwrap();
+        assert!(program.starts_with("%\n(trimule ") && program.ends_with("G94\nM30\n%\n"));
+        assert!(program.contains("samples merged within 0.001 mm or degrees)"), "{program}");
+        // Merged piece by piece (a block ends where two pieces join), the program still ends
+        // where the motion does, when it does.
+        let words = ProgramSettings::default().words;
+        let ends = parse_joint_program(&program, &words).unwrap();
+        let whole = parse_joint_program(
+            &write_joint_program(&samples, &ProgramSettings::default()),
+            &words,
+        )
+        .unwrap();
+        assert_eq!(ends.last().map(|e| e.1), whole.last().map(|e| e.1));
+        assert!((ends.last().unwrap().0 - 0.39).abs() < 1e-6);
+    }
+
     /// The size reserves the buffer, and a wrong one changes nothing that is read.
     #[test]
     fn a_size_hint_sizes_the_buffer_only() {

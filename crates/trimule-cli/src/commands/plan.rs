@@ -17,7 +17,9 @@ use super::fix::domain_json;
 use super::words::{feed_range, joint_label, limit_label, line_list, mm_min, violation};
 use crate::exit;
 use crate::global::Global;
-use crate::io::{MotionArgs, MotionWriter, Outputs, json_text, robot_config, thousands, write_stdout};
+use crate::io::{
+    MotionArgs, MotionWriter, Outputs, json_text, robot_config, thousands, write_stdout,
+};
 use crate::progress::Stretches;
 
 /// Plan the joint motion of a cutter-location file: every singular domain corrected (Sec. 3),
@@ -83,13 +85,13 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let bar = Stretches::new(global.quiet, "planning");
     let planned = CamJob::new(&job.robot, &program, &placement.frame, &job.settings)
         .with_progress(&bar)
-        .plan_streamed(args.simulate, blocks.as_ref(), &mut |window: &PlanWindow<'_>| {
-            match writer.write(window.samples, window.carried, window.blocks) {
-                Ok(()) => ControlFlow::Continue(()),
-                Err(e) => {
-                    failed = Some(e);
-                    ControlFlow::Break(())
-                }
+        .plan_streamed(args.simulate, blocks.as_ref(), &mut |window: &PlanWindow<'_>| match writer
+            .write(window.samples, window.carried, window.blocks)
+        {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                failed = Some(e);
+                ControlFlow::Break(())
             }
         });
     drop(bar);

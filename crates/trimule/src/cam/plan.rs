@@ -12,8 +12,8 @@ use crate::motion::{
     ScheduleSettings, Trajectory, Trapezoid, outside_reach, programmed_deviation, sample_times,
     schedule_feed_checked, simulate_machining,
 };
-use crate::progress::Progress;
 use crate::path::{FitDeviation, FitTolerance};
+use crate::progress::Progress;
 use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 
 use super::budget::too_much;
@@ -363,12 +363,26 @@ pub fn merge_blocks<R: Robot>(
     moves: &[PlannedMove],
     settings: &ProgramSettings,
 ) -> Result<MergedBlocks, CamError> {
+    merge_blocks_seeded(robot, samples, moves, settings, &mut (robot.home(), robot.home()))
+}
+
+/// [`merge_blocks`] with forward kinematics seeded at `seeds` (on the samples, on the
+/// blocks), left where the chosen blocks' measure ended: a motion merged in pieces is
+/// measured as if whole.
+fn merge_blocks_seeded<R: Robot>(
+    robot: &R,
+    samples: &[(f64, Joints)],
+    moves: &[PlannedMove],
+    settings: &ProgramSettings,
+    seeds: &mut (R::Passive, R::Passive),
+) -> Result<MergedBlocks, CamError> {
     let mut merge_tolerance = settings.merge_tolerance;
     let mut round = 0;
     loop {
         let settings = ProgramSettings { merge_tolerance, ..settings.clone() };
         let blocks = program_blocks(samples, &settings);
-        let deviation = block_deviation(robot, samples, moves, &blocks)?;
+        let mut ended = *seeds;
+        let deviation = block_deviation_seeded(robot, samples, moves, &blocks, &mut ended)?;
         // The share of each move's remaining tolerance its blocks take.
         let worst = moves
             .iter()
@@ -377,6 +391,7 @@ pub fn merge_blocks<R: Robot>(
             .map(|(m, &d)| d / (m.tolerance.tip_mm - m.max_deviation_mm))
             .fold(0.0, f64::max);
         if worst <= 1.0 || round == MERGE_ROUNDS || merge_tolerance == 0.0 {
+            *seeds = ended;
             return Ok(MergedBlocks { merge_tolerance, blocks, deviation });
         }
         // The blocks' deviation grows with the merge tolerance about linearly.
@@ -403,8 +418,19 @@ pub fn block_deviation<R: Robot>(
     moves: &[PlannedMove],
     blocks: &[(usize, usize)],
 ) -> Result<Vec<f64>, CamError> {
+    block_deviation_seeded(robot, samples, moves, blocks, &mut (robot.home(), robot.home()))
+}
+
+/// [`block_deviation`] with forward kinematics seeded at `seeds`, left where it ended.
+fn block_deviation_seeded<R: Robot>(
+    robot: &R,
+    samples: &[(f64, Joints)],
+    moves: &[PlannedMove],
+    blocks: &[(usize, usize)],
+    seeds: &mut (R::Passive, R::Passive),
+) -> Result<Vec<f64>, CamError> {
     let mut worst = vec![0.0f64; moves.len()];
-    let (mut on_samples, mut on_blocks) = (robot.home(), robot.home());
+    let (on_samples, on_blocks) = seeds;
     let mut m = 0;
     for &(first, last) in blocks {
         let ((t0, a), (t1, b)) = (samples[first], samples[last]);
@@ -425,14 +451,15 @@ pub fn block_deviation<R: Robot>(
                     source: MotionError::Kinematics { t, source },
                 })
             };
-            let sample = fk(&joints, &on_samples)?;
-            let run = fk(&line, &on_blocks)?;
-            (on_samples, on_blocks) = (sample.passive, run.passive);
+            let sample = fk(&joints, on_samples)?;
+            let run = fk(&line, on_blocks)?;
+            (*on_samples, *on_blocks) = (sample.passive, run.passive);
             worst[m] = worst[m].max((sample.pose.tip() - run.pose.tip()).norm());
         }
     }
     Ok(worst)
 }
+
 /// A rapid in joint space from rest to rest: every joint moves along the same normalised
 /// trapezoid, whose speed and acceleration are the largest that keep each joint within its
 /// limits. Samples at `period` after `from`, ending at `to`.
@@ -472,7 +499,7 @@ pub fn joint_rapid(from: &Joints, to: &Joints, limits: &JointLimits, period: f64
 /// stretches per thread, planned together, then joined in order, checked and handed to the
 /// sink while the next window is planned ([`CamJob::plan_streamed`]). The samples held at
 /// once are those of two windows.
-pub const STRETCHES_PER_THREAD: usize = 4;
+pub const STRETCHES_PER_THREAD: usize = 16;
 
 /// One window of a streamed plan ([`CamJob::plan_streamed`]): the stretches of a window of
 /// the program, joined to the motion before by rapids, every sample checked for reach and
@@ -558,7 +585,7 @@ pub(super) fn plan_program<R: Robot + Sync>(
 
 /// The motion joined so far, window by window: what a plan keeps of it, and the last sample,
 /// where the next window starts.
-struct Joined<'a, R> {
+struct Joined<'a, R: Robot> {
     robot: &'a R,
     period: f64,
     blocks: Option<&'a ProgramSettings>,
@@ -572,6 +599,8 @@ struct Joined<'a, R> {
     samples_out_of_reach: usize,
     sample_count: usize,
     merged: Option<BlockSummary>,
+    /// Where forward kinematics of the blocks' measure left off.
+    seeds: (R::Passive, R::Passive),
 }
 
 impl<'a, R: Robot> Joined<'a, R> {
@@ -595,6 +624,7 @@ impl<'a, R: Robot> Joined<'a, R> {
                 highest: f64::NEG_INFINITY,
                 deviation: Vec::new(),
             }),
+            seeds: (robot.home(), robot.home()),
         }
     }
 
@@ -649,7 +679,9 @@ impl<'a, R: Robot> Joined<'a, R> {
         self.sample_count += new.len();
         let moves = &self.moves[first_move..];
         let merged = match self.blocks {
-            Some(settings) => Some(merge_blocks(robot, &samples, moves, settings)?),
+            Some(settings) => {
+                Some(merge_blocks_seeded(robot, &samples, moves, settings, &mut self.seeds)?)
+            }
             None => None,
         };
         if let (Some(m), Some(summary)) = (&merged, &mut self.merged) {

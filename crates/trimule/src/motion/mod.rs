@@ -20,7 +20,8 @@ pub use arclength::ArcLength;
 pub use error::MotionError;
 pub use feeds::FeedSteps;
 pub use limits::{
-    JointPeak, LimitChecker, LimitKind, LimitReport, LimitViolation, check_joint_limits, outside_reach,
+    JointPeak, LimitChecker, LimitKind, LimitReport, LimitViolation, check_joint_limits,
+    outside_reach,
 };
 pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
 pub use run::{

@@ -54,8 +54,9 @@ pub struct ForwardSolution<P> {
 /// Tricept-like one, say) only has to provide these methods; nothing in the path or motion
 /// code looks beyond them.
 pub trait Robot {
-    /// Passive joint state: the output of inverse kinematics that seeds forward kinematics.
-    type Passive: Copy + std::fmt::Debug + PartialEq;
+    /// Passive joint state: the output of inverse kinematics that seeds forward kinematics
+    /// (plain data, handed between the threads that plan a program).
+    type Passive: Copy + std::fmt::Debug + PartialEq + Send + Sync;
 
     /// Inverse kinematics: pose to joints.
     ///

@@ -23,6 +23,7 @@ mod programmed;
 mod safety;
 mod schedule;
 mod spline;
+mod streaming;
 
 use std::path::PathBuf;
 

@@ -110,7 +110,7 @@ fn every_shared_reference_file_is_planned_within_every_limit() {
     }
 }
 
-fn generated_frame() -> WorkpieceFrame {
+pub(crate) fn generated_frame() -> WorkpieceFrame {
     WorkpieceFrame {
         rotation: Rotation3::from_matrix_unchecked(Matrix3::from_fn(|r, c| {
             PLACEMENT_ROTATION[r][c]
