@@ -345,8 +345,10 @@ impl MotionArgs {
 pub(crate) struct MotionWriter<'a> {
     args: &'a MotionArgs,
     trajectory: Option<(Staged, io::BufWriter<fs::File>)>,
-    /// The program's blocks so far, and the next block number.
-    program: Option<(io::BufWriter<fs::File>, Option<(u64, u64)>)>,
+    /// The program's blocks so far.
+    program: Option<io::BufWriter<fs::File>>,
+    /// The next block number and the step.
+    numbers: Option<(u64, u64)>,
     /// Where the motion starts.
     start: Option<Joints>,
     /// The text of a piece, reused.
@@ -370,11 +372,12 @@ impl<'a> MotionWriter<'a> {
             Some(path) => {
                 let target = fs::canonicalize(path).unwrap_or_else(|_| path.clone());
                 let body = tempfile::tempfile_in(dir_of(&target)).map_err(write_error(path))?;
-                Some((io::BufWriter::new(body), ProgramSettings::default().block_numbers))
+                Some(io::BufWriter::new(body))
             }
             None => None,
         };
-        Ok(Self { args, trajectory, program, start: None, text: String::new() })
+        let numbers = ProgramSettings::default().block_numbers;
+        Ok(Self { args, trajectory, program, numbers, start: None, text: String::new() })
     }
 
     /// Writes the samples of a piece of the motion after its first `carried` (written with
@@ -395,7 +398,7 @@ impl<'a> MotionWriter<'a> {
             push_trajectory_rows(&mut self.text, &samples[carried..]);
             out.write_all(self.text.as_bytes()).map_err(write_error(path))?;
         }
-        if let (Some((out, numbers)), Some(path)) = (&mut self.program, &self.args.program) {
+        if let (Some(out), Some(path)) = (&mut self.program, &self.args.program) {
             let settings = ProgramSettings {
                 merge_tolerance: self.args.program_tolerance,
                 ..ProgramSettings::default()
@@ -409,7 +412,7 @@ impl<'a> MotionWriter<'a> {
                 }
             };
             self.text.clear();
-            push_program_blocks(&mut self.text, samples, blocks, &settings, numbers);
+            push_program_blocks(&mut self.text, samples, blocks, &settings, &mut self.numbers);
             out.write_all(self.text.as_bytes()).map_err(write_error(path))?;
         }
         Ok(())
@@ -436,7 +439,7 @@ impl<'a> MotionWriter<'a> {
         let title = about.next().unwrap_or_default();
         let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
         header.extend(about);
-        if let (Some((out, _)), Some(path)) = (self.program, &self.args.program) {
+        if let (Some(out), Some(path)) = (self.program, &self.args.program) {
             let fail = write_error(path);
             let mut body = out.into_inner().map_err(|e| fail(e.into_error()))?;
             body.seek(io::SeekFrom::Start(0)).map_err(fail)?;

@@ -39,8 +39,15 @@ use crate::progress::Stretches;
 /// Every planned sample is checked before anything is written: legs within their stroke,
 /// joints finite, every joint within its speed and acceleration limits (the model's C and A
 /// axes turn freely, so they have no range to check). The outputs are written together,
-/// each to a temporary file renamed into place once all are complete; a run that writes
-/// nothing leaves the files already there as they were.
+/// each to a temporary file renamed into place once all are complete and every sample has
+/// passed; a run that writes nothing leaves the files already there as they were.
+///
+/// The motion is planned and written a window at a time, 16 stretches per thread (--threads):
+/// while one window is planned, the one before is joined, checked and written to the
+/// temporary files and dropped, so memory is bounded by two windows' samples, not by the
+/// program's length. The joint program's blocks are merged window by window, each window
+/// within --program-tolerance or less where one of its moves needs less to keep its
+/// tolerance; no block spans two windows.
 ///
 /// Exit status: 0 when the motion is safe to run, complete and written. 3 when the robot
 /// cannot run the program as planned: (a) a singular domain left or a stretch left out, every

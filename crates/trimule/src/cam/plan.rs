@@ -124,7 +124,7 @@ impl PlannedMove {
 
     /// Whether the tip keeps its tolerance: the fit within its share
     /// ([`crate::cam::FIT_SHARE`]), and the planned tip, `extra_mm` farther (what a joint
-    /// program's blocks add, [`ProgramPlan::block_deviation`]), within the chord tolerance.
+    /// program's blocks add, [`block_deviation`]), within the chord tolerance.
     ///
     /// ```
     /// # use trimule::cam::{CamJob, CamSettings, auto_placement};
@@ -1060,6 +1060,6 @@ mod tests {
         assert_eq!(found[5].lines, (30, 40));
         let mut found = Vec::new();
         check_reach(&robot, &samples[26..], &mut found);
-        assert!(matches!(found[0].problem, KinematicsError::NonFinite { .. }));
+        assert!(matches!(found[0].1, KinematicsError::NonFinite { .. }));
     }
 }

@@ -96,7 +96,7 @@ pub fn write_joint_program(samples: &[(f64, Joints)], settings: &ProgramSettings
 }
 
 /// [`write_joint_program`] with its blocks given ([`program_blocks`] of the same samples and
-/// settings, or blocks chosen for them as `cam::ProgramPlan::merged_blocks` does), so that
+/// settings, or blocks chosen for them as `cam::merge_blocks` does), so that
 /// samples are not merged twice.
 ///
 /// ```
