@@ -34,101 +34,105 @@ fn bits(samples: &[(f64, Joints)]) -> Vec<[u64; 6]> {
         .collect()
 }
 
+/// `work` on the job of planning a generated hard program at its placement, and a pool of one
+/// thread, in which a window is [`STRETCHES_PER_THREAD`] stretches.
+fn on_generated<T>(
+    shape: &HardProgram,
+    work: impl FnOnce(&CamJob<'_, TriMule>, &rayon::ThreadPool) -> T,
+) -> T {
+    let text = hard_program(shape);
+    let program = parse_clsf(text.as_bytes()).unwrap().program(&ProgramOptions::default()).unwrap();
+    let (robot, settings, frame) = (TriMule::default(), CamSettings::default(), generated_frame());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    work(&CamJob::new(&robot, &program, &frame, &settings), &pool)
+}
+
 #[test]
 fn a_streamed_plan_hands_on_bounded_windows_that_make_up_the_collected_plan() {
     let shape = HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 };
-    let program = parse_clsf(hard_program(&shape).as_bytes())
-        .unwrap()
-        .program(&ProgramOptions::default())
-        .unwrap();
-    let (robot, settings, frame) = (TriMule::default(), CamSettings::default(), generated_frame());
-    let job = CamJob::new(&robot, &program, &frame, &settings);
-    // One thread: a window is STRETCHES_PER_THREAD stretches.
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let collected = pool.install(|| job.plan(false)).unwrap();
-    let words = ProgramSettings::default();
-    let mut numbers = words.block_numbers;
-    let mut text = program_start(&words);
-    let (mut samples, mut windows, mut largest) = (Vec::new(), 0, 0);
-    let summary = pool
-        .install(|| {
-            job.plan_streamed(false, Some(&words), &mut |window| {
-                // Each window starts where the one before ended.
-                assert_eq!(window.carried, usize::from(!samples.is_empty()));
-                if window.carried == 1 {
-                    assert_eq!(bits(&window.samples[..1]), bits(&samples[samples.len() - 1..]));
-                }
-                // Its blocks run over its samples end to end, each from where the last ended.
-                let blocks = window.blocks.unwrap();
-                if let (Some(first), Some(last)) = (blocks.first(), blocks.last()) {
-                    assert_eq!((first.0, last.1), (0, window.samples.len() - 1));
-                }
-                assert!(blocks.windows(2).all(|pair| pair[0].1 == pair[1].0));
-                push_program_blocks(&mut text, window.samples, blocks, &words, &mut numbers);
-                largest = largest.max(window.moves.len());
-                windows += 1;
-                samples.extend_from_slice(window.new_samples());
-                ControlFlow::Continue(())
+    on_generated(&shape, |job, pool| {
+        let (robot, settings) = (TriMule::default(), CamSettings::default());
+        let collected = pool.install(|| job.plan(false)).unwrap();
+        let words = ProgramSettings::default();
+        let mut numbers = words.block_numbers;
+        let mut text = program_start(&words);
+        let (mut samples, mut windows, mut largest) = (Vec::new(), 0, 0);
+        let summary = pool
+            .install(|| {
+                job.plan_streamed(false, Some(&words), &mut |window| {
+                    // Each window starts where the one before ended.
+                    assert_eq!(window.carried, usize::from(!samples.is_empty()));
+                    if window.carried == 1 {
+                        assert_eq!(bits(&window.samples[..1]), bits(&samples[samples.len() - 1..]));
+                    }
+                    // Its blocks run over its samples end to end, each from where the last ended.
+                    let blocks = window.blocks.unwrap();
+                    if let (Some(first), Some(last)) = (blocks.first(), blocks.last()) {
+                        assert_eq!((first.0, last.1), (0, window.samples.len() - 1));
+                    }
+                    assert!(blocks.windows(2).all(|pair| pair[0].1 == pair[1].0));
+                    push_program_blocks(&mut text, window.samples, blocks, &words, &mut numbers);
+                    largest = largest.max(window.moves.len());
+                    windows += 1;
+                    samples.extend_from_slice(window.new_samples());
+                    ControlFlow::Continue(())
+                })
             })
-        })
-        .unwrap();
-    // Several windows, none of more stretches than a window holds.
-    assert!(summary.moves.len() > 2 * STRETCHES_PER_THREAD, "{}", summary.moves.len());
-    assert!(windows >= 3 && largest <= STRETCHES_PER_THREAD, "{windows} windows, {largest}");
-    // Together the windows are the collected plan, bit for bit, and so is what was found.
-    assert_eq!(bits(&samples), bits(&collected.samples));
-    let blocks = summary.blocks.clone().unwrap();
-    let mut found = summary.clone();
-    found.blocks = None;
-    assert_eq!(found, collected.summary);
-    assert_eq!(
-        (summary.sample_count, summary.duration_s),
-        (samples.len(), samples.last().unwrap().0)
-    );
-    // The limits checked window by window, across the joins, are those of the whole motion.
-    let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
-    let whole = check_joint_limits(&joints, settings.periods.control, robot.limits());
-    assert_eq!(summary.limits.peaks, whole.peaks);
-    assert_eq!(summary.limits.samples_in_violation, whole.samples_in_violation);
-    assert_eq!(summary.limits.samples_in_violation, 0);
-    // Every move keeps its tip tolerance with the blocks' deviation added.
-    assert_eq!(blocks.deviation.len(), summary.moves.len());
-    for (m, d) in summary.moves.iter().zip(&blocks.deviation) {
-        assert!(!m.within_tolerance() || m.max_deviation_mm + d <= m.tolerance.tip_mm, "{m:?}");
-    }
-    assert!(blocks.deviation.iter().any(|&d| d > 0.0), "the samples were merged");
-    // The program written window by window reads back: one block line per block, the last
-    // block ending where the motion ends.
-    text.push_str(PROGRAM_END);
-    let block_lines = text.lines().filter(|l| l.contains(" G01 ") || l.contains(" G04 ")).count();
-    assert_eq!(block_lines, blocks.count);
-    let ends = parse_joint_program(&text, &words.words).unwrap();
-    let (end, last) = (ends.last().unwrap(), samples.last().unwrap());
-    assert!((end.1.q1 - last.1.q1).abs() < 1e-6 && (end.1.theta4 - last.1.theta4).abs() < 1e-8);
-    assert!(blocks.count < samples.len() / 2, "{} blocks", blocks.count);
+            .unwrap();
+        // Several windows, none of more stretches than a window holds.
+        assert!(summary.moves.len() > 2 * STRETCHES_PER_THREAD, "{}", summary.moves.len());
+        assert!(windows >= 3 && largest <= STRETCHES_PER_THREAD, "{windows} windows, {largest}");
+        // Together the windows are the collected plan, bit for bit, and so is what was found.
+        assert_eq!(bits(&samples), bits(&collected.samples));
+        let blocks = summary.blocks.clone().unwrap();
+        let mut found = summary.clone();
+        found.blocks = None;
+        assert_eq!(found, collected.summary);
+        assert_eq!(
+            (summary.sample_count, summary.duration_s),
+            (samples.len(), samples.last().unwrap().0)
+        );
+        // The limits checked window by window, across the joins, are those of the whole motion.
+        let joints: Vec<Joints> = samples.iter().map(|(_, j)| *j).collect();
+        let whole = check_joint_limits(&joints, settings.periods.control, robot.limits());
+        assert_eq!(summary.limits.peaks, whole.peaks);
+        assert_eq!(summary.limits.samples_in_violation, whole.samples_in_violation);
+        assert_eq!(summary.limits.samples_in_violation, 0);
+        // Every move keeps its tip tolerance with the blocks' deviation added.
+        assert_eq!(blocks.deviation.len(), summary.moves.len());
+        for (m, d) in summary.moves.iter().zip(&blocks.deviation) {
+            assert!(!m.within_tolerance() || m.max_deviation_mm + d <= m.tolerance.tip_mm, "{m:?}");
+        }
+        assert!(blocks.deviation.iter().any(|&d| d > 0.0), "the samples were merged");
+        // The program written window by window reads back: one block line per block, the last
+        // block ending where the motion ends.
+        text.push_str(PROGRAM_END);
+        let block_lines =
+            text.lines().filter(|l| l.contains(" G01 ") || l.contains(" G04 ")).count();
+        assert_eq!(block_lines, blocks.count);
+        let ends = parse_joint_program(&text, &words.words).unwrap();
+        let (end, last) = (ends.last().unwrap(), samples.last().unwrap());
+        assert!((end.1.q1 - last.1.q1).abs() < 1e-6 && (end.1.theta4 - last.1.theta4).abs() < 1e-8);
+        assert!(blocks.count < samples.len() / 2, "{} blocks", blocks.count);
+    });
 }
 
 #[test]
 fn a_sink_that_breaks_stops_the_plan_after_its_window() {
     let shape = HardProgram { gotos: 600, moves: 6, crossings: 0, corners_per_move: 3 };
-    let program = parse_clsf(hard_program(&shape).as_bytes())
-        .unwrap()
-        .program(&ProgramOptions::default())
-        .unwrap();
-    let (robot, settings, frame) = (TriMule::default(), CamSettings::default(), generated_frame());
-    let job = CamJob::new(&robot, &program, &frame, &settings);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let mut windows = 0;
-    let summary = pool
-        .install(|| {
-            job.plan_streamed(false, None, &mut |window| {
-                assert!(window.blocks.is_none());
-                windows += 1;
-                ControlFlow::Break(())
+    on_generated(&shape, |job, pool| {
+        let mut windows = 0;
+        let summary = pool
+            .install(|| {
+                job.plan_streamed(false, None, &mut |window| {
+                    assert!(window.blocks.is_none());
+                    windows += 1;
+                    ControlFlow::Break(())
+                })
             })
-        })
-        .unwrap();
-    assert_eq!(windows, 1);
-    assert!(summary.moves.len() <= STRETCHES_PER_THREAD && !summary.moves.is_empty());
-    assert!(summary.blocks.is_none());
+            .unwrap();
+        assert_eq!(windows, 1);
+        assert!(summary.moves.len() <= STRETCHES_PER_THREAD && !summary.moves.is_empty());
+        assert!(summary.blocks.is_none());
+    });
 }
