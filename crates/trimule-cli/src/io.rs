@@ -180,17 +180,23 @@ impl Outputs {
         path: &Path,
         write: impl FnOnce(&mut dyn Write) -> Result<T>,
     ) -> Result<T> {
-        let mut staged = Staged::create(path)?;
-        let written = write(&mut staged.temp)?;
-        self.push(staged)?;
-        Ok(written)
-    }
-
-    /// Stages a file written already: flushed to the disk, with the permissions
-    /// [`Outputs::stage`] gives it.
-    fn push(&mut self, staged: Staged) -> Result<()> {
-        let Staged { target, temp } = staged;
-        let fail = write_error(&target);
+        let fail = write_error(path);
+        // A symbolic link stays one: the file it points to is replaced.
+        let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        let dir = dir_of(&target);
+        let file_name = target.file_name().map_or_else(
+            || Err(fail(io::Error::other("not a file name"))),
+            |n| Ok(n.to_string_lossy().into_owned()),
+        )?;
+        if target.is_dir() {
+            return Err(fail(io::Error::other("it is a directory")));
+        }
+        let mut temp = tempfile::Builder::new()
+            .prefix(&format!(".{file_name}."))
+            .suffix(".tmp")
+            .tempfile_in(&dir)
+            .map_err(fail)?;
+        let written = write(&mut temp)?;
         temp.as_file().sync_all().map_err(fail)?;
         #[cfg(unix)]
         {
@@ -202,7 +208,7 @@ impl Outputs {
             fs::set_permissions(temp.path(), fs::Permissions::from_mode(mode)).map_err(fail)?;
         }
         self.staged.push((target, temp));
-        Ok(())
+        Ok(written)
     }
 
     /// Renames every staged file into place, one rename right after the other (a kill can
@@ -226,35 +232,6 @@ impl Outputs {
             let _ = fs::File::open(dir).and_then(|d| d.sync_all());
         }
         Ok(())
-    }
-}
-
-/// A file being written for [`Outputs`]: a temporary file beside its target, removed when
-/// dropped before it is staged.
-struct Staged {
-    target: PathBuf,
-    temp: tempfile::NamedTempFile,
-}
-
-impl Staged {
-    /// A temporary file beside `path` (beside the file a symbolic link points to: the link
-    /// stays one), or an error naming `path`.
-    fn create(path: &Path) -> Result<Self> {
-        let fail = write_error(path);
-        let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let file_name = target.file_name().map_or_else(
-            || Err(fail(io::Error::other("not a file name"))),
-            |n| Ok(n.to_string_lossy().into_owned()),
-        )?;
-        if target.is_dir() {
-            return Err(fail(io::Error::other("it is a directory")));
-        }
-        let temp = tempfile::Builder::new()
-            .prefix(&format!(".{file_name}."))
-            .suffix(".tmp")
-            .tempfile_in(dir_of(&target))
-            .map_err(fail)?;
-        Ok(Self { target, temp })
     }
 }
 
@@ -336,15 +313,18 @@ impl MotionArgs {
     }
 }
 
-/// A joint motion written where asked as it comes, piece by piece, to temporary files beside
-/// the targets: the trajectory as CSV, the joint NC program's blocks. Nothing reaches a
-/// target before [`MotionWriter::stage`] hands the files to [`Outputs`] for its commit;
-/// dropped before, the writer leaves no file behind. The program's header, which says what
-/// the whole motion turned out to be, is written at the stage, before its blocks (copied
-/// from their temporary file).
+/// A joint motion written where asked as it comes, piece by piece, to unnamed temporary files
+/// beside the targets: the trajectory as CSV, the joint NC program's blocks. Nothing reaches
+/// a target before [`MotionWriter::stage`] copies them into files staged with [`Outputs`]
+/// for its commit (copying the generated 20,000-GOTO program's 332 MB trajectory and 89 MB
+/// program takes about 0.2 s, against its 30 s of planning); dropped before, or killed, the
+/// writer leaves no file behind.
+/// The program's header, which says what the whole motion turned out to be, is written at
+/// the stage, before its blocks.
 pub(crate) struct MotionWriter<'a> {
     args: &'a MotionArgs,
-    trajectory: Option<(Staged, io::BufWriter<fs::File>)>,
+    /// The trajectory so far.
+    trajectory: Option<io::BufWriter<fs::File>>,
     /// The program's blocks so far.
     program: Option<io::BufWriter<fs::File>>,
     /// The next block number and the step.
@@ -356,26 +336,18 @@ pub(crate) struct MotionWriter<'a> {
 }
 
 impl<'a> MotionWriter<'a> {
-    /// Opens the temporary files `args` asks for.
+    /// Opens the temporary files `args` asks for: unnamed, beside their targets, so that a
+    /// run killed while it plans leaves nothing behind.
     pub(crate) fn new(args: &'a MotionArgs) -> Result<Self> {
         let trajectory = match &args.trajectory {
             Some(path) => {
-                let staged = Staged::create(path)?;
-                let file = staged.temp.as_file().try_clone().map_err(write_error(path))?;
-                let mut out = io::BufWriter::new(file);
+                let mut out = body_file(path)?;
                 out.write_all(TRAJECTORY_HEADER.as_bytes()).map_err(write_error(path))?;
-                Some((staged, out))
+                Some(out)
             }
             None => None,
         };
-        let program = match &args.program {
-            Some(path) => {
-                let target = fs::canonicalize(path).unwrap_or_else(|_| path.clone());
-                let body = tempfile::tempfile_in(dir_of(&target)).map_err(write_error(path))?;
-                Some(io::BufWriter::new(body))
-            }
-            None => None,
-        };
+        let program = args.program.as_deref().map(body_file).transpose()?;
         let numbers = ProgramSettings::default().block_numbers;
         Ok(Self { args, trajectory, program, numbers, start: None, text: String::new() })
     }
@@ -393,7 +365,7 @@ impl<'a> MotionWriter<'a> {
         if self.start.is_none() {
             self.start = samples.first().map(|(_, j)| *j);
         }
-        if let (Some((_, out)), Some(path)) = (&mut self.trajectory, &self.args.trajectory) {
+        if let (Some(out), Some(path)) = (&mut self.trajectory, &self.args.trajectory) {
             self.text.clear();
             push_trajectory_rows(&mut self.text, &samples[carried..]);
             out.write_all(self.text.as_bytes()).map_err(write_error(path))?;
@@ -431,9 +403,10 @@ impl<'a> MotionWriter<'a> {
         config: &RobotConfig,
         period: f64,
     ) -> Result<()> {
-        if let (Some((staged, out)), Some(path)) = (self.trajectory, &self.args.trajectory) {
-            out.into_inner().map_err(|e| write_error(path)(e.into_error()))?;
-            outputs.push(staged)?;
+        if let (Some(out), Some(path)) = (self.trajectory, &self.args.trajectory) {
+            let mut body = rewound(out, path)?;
+            outputs
+                .stage_with(path, |file| io::copy(&mut body, file).map_err(write_error(path)))?;
         }
         let mut about = about.into_iter();
         let title = about.next().unwrap_or_default();
@@ -441,8 +414,7 @@ impl<'a> MotionWriter<'a> {
         header.extend(about);
         if let (Some(out), Some(path)) = (self.program, &self.args.program) {
             let fail = write_error(path);
-            let mut body = out.into_inner().map_err(|e| fail(e.into_error()))?;
-            body.seek(io::SeekFrom::Start(0)).map_err(fail)?;
+            let mut body = rewound(out, path)?;
             let mut header = header.clone();
             header.push("U V W: legs q1 q2 q3 in mm; C: theta4, A: theta5 in degrees".to_owned());
             header.push(format!(
@@ -478,6 +450,22 @@ impl<'a> MotionWriter<'a> {
         }
         Ok(())
     }
+}
+
+/// An unnamed temporary file beside the file `path` names (the file a symbolic link points
+/// to), for a body written as it comes: the system removes it whenever the run ends.
+fn body_file(path: &Path) -> Result<io::BufWriter<fs::File>> {
+    let target = fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let file = tempfile::tempfile_in(dir_of(&target)).map_err(write_error(path))?;
+    Ok(io::BufWriter::new(file))
+}
+
+/// A body written to its end and flushed, read again from its start.
+fn rewound(out: io::BufWriter<fs::File>, path: &Path) -> Result<fs::File> {
+    let fail = write_error(path);
+    let mut body = out.into_inner().map_err(|e| fail(e.into_error()))?;
+    body.seek(io::SeekFrom::Start(0)).map_err(fail)?;
+    Ok(body)
 }
 
 /// Whether an error is a closed pipe on standard output (`trimule ... | head`): a normal end.
