@@ -66,32 +66,31 @@ fn read_text(
     if bytes.try_reserve_exact(reserve).is_err() {
         bytes = Vec::new();
     }
-    // Each block is read straight into the buffer, which `read_to_end` grows by checked
-    // steps where the hint did not size it (and, sized, probes for the end without growing).
-    const BLOCK: u64 = 1 << 20;
+    let mut block = vec![0u8; 1 << 16];
     loop {
-        let start = bytes.len();
-        match (&mut reader).take(BLOCK).read_to_end(&mut bytes) {
+        let n = match reader.read(&mut block) {
             Ok(0) => return Ok(bytes),
-            Ok(_) => {}
-            Err(e) if e.kind() == io::ErrorKind::OutOfMemory => {
-                return Err(format!("cannot hold more than {} MiB of it in memory", start >> 20));
-            }
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
             Err(e) => return Err(format!("cannot read: {e}")),
-        }
+        };
         // NumPy's `.npy` (for `ik` and `fk`) is binary by design, recognised by its magic.
-        let binary = bytes.starts_with(b"\x93NUMPY");
-        if let Some(k) = memchr::memchr(0, &bytes[start..]).filter(|_| !binary) {
-            bytes.truncate(start + k);
-            let line = memchr::memchr_iter(b'\n', &bytes).count() + 1;
+        let binary = bytes.starts_with(b"\x93NUMPY") || block[..n].starts_with(b"\x93NUMPY");
+        if let Some(k) = memchr::memchr(0, &block[..n]).filter(|_| !binary) {
+            bytes.extend_from_slice(&block[..k]);
+            let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
             return Err(format!(
                 "line {line}: a NUL byte (offset {}): not a text file",
                 bytes.len()
             ));
         }
-        if bytes.len() as u64 > max_bytes {
+        if (bytes.len() + n) as u64 > max_bytes {
             return Err(format!("larger than {} MiB (--max-input-mib)", max_bytes >> 20));
         }
+        bytes.try_reserve(n).map_err(|_| {
+            format!("cannot hold more than {} MiB of it in memory", bytes.len() >> 20)
+        })?;
+        bytes.extend_from_slice(&block[..n]);
     }
 }
 
