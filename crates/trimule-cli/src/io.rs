@@ -523,35 +523,35 @@ impl Table<'_> {
                 "--format npy writes binary data: redirect it to a file (> joints.npy)"
             ));
         }
-        let mut out = stdout.lock();
+        let write = |bytes: &[u8]| stdout_result(stdout.lock().write_all(bytes));
         match format {
-            Format::Json => stdout_result(out.write_all(self.json().as_bytes()))?,
+            Format::Json => write(self.json().as_bytes())?,
             Format::Csv => {
                 let mut header = Vec::new();
                 push_csv_header(&mut header, self.columns);
-                stdout_result(out.write_all(&header))?;
-                self.write_pieces(&mut out, |buf, rows| push_csv_rows(buf, &self.values, rows))?;
+                write(&header)?;
+                self.write_pieces(write, |buf, rows| push_csv_rows(buf, &self.values, rows))?;
             }
             Format::Npy => {
-                stdout_result(out.write_all(&npy_header(self.columns, self.rows())))?;
-                self.write_pieces(&mut out, |buf, rows| push_npy_rows(buf, &self.values, rows))?;
+                write(&npy_header(self.columns, self.rows()))?;
+                self.write_pieces(write, |buf, rows| push_npy_rows(buf, &self.values, rows))?;
             }
         }
-        stdout_result(out.flush())
+        stdout_result(stdout.lock().flush())
     }
 
     /// Formats the rows piece by piece, a batch of pieces side by side, and writes each
-    /// batch in order; the buffers are reused from batch to batch.
+    /// batch in order while the next is formatted: the write is a thread's task among the
+    /// formatting's, so that neither waits for the other. Two sets of buffers take turns.
     fn write_pieces(
         &self,
-        out: &mut impl Write,
+        write: impl Fn(&[u8]) -> Result<()> + Sync,
         fill: impl Fn(&mut Vec<u8>, std::ops::Range<usize>) + Sync,
     ) -> Result<()> {
         let rows = self.rows();
         let batch = rayon::current_num_threads().max(1) * 2;
-        let mut buffers: Vec<Vec<u8>> = vec![Vec::new(); batch];
-        let mut start = 0;
-        while start < rows {
+        let step = batch * ROWS_PER_PIECE;
+        let fill_batch = |buffers: &mut [Vec<u8>], start: usize| {
             buffers.par_iter_mut().enumerate().for_each(|(i, buf)| {
                 // Filled through a vector of the thread's own: the buffers' headers share
                 // cache lines, and a length written on every push from two cores made each
@@ -563,10 +563,18 @@ impl Table<'_> {
                 fill(&mut own, a..b);
                 *buf = own;
             });
-            for buf in &buffers {
-                stdout_result(out.write_all(buf))?;
-            }
-            start += batch * ROWS_PER_PIECE;
+        };
+        let (mut ready, mut next) = (vec![Vec::new(); batch], vec![Vec::new(); batch]);
+        fill_batch(&mut ready, 0);
+        let mut start = 0;
+        while start < rows {
+            let (written, ()) = rayon::join(
+                || ready.iter().try_for_each(|buf| write(buf)),
+                || fill_batch(&mut next, start + step),
+            );
+            written?;
+            std::mem::swap(&mut ready, &mut next);
+            start += step;
         }
         Ok(())
     }
