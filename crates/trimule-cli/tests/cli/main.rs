@@ -7,6 +7,9 @@ mod cam_programs;
 /// The library's generated crossings, shared with its tests.
 #[path = "../../../trimule/tests/library/crossings.rs"]
 mod crossings;
+/// The library's generator of hard real-like programs, shared with its tests.
+#[path = "../../../trimule/tests/library/hard_programs.rs"]
+mod hard_programs;
 mod kinematics;
 mod linuxcnc;
 mod paper;

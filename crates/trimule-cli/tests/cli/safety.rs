@@ -621,3 +621,67 @@ fn the_coarsest_period_writes_no_turn_of_the_c_axis() {
         other => panic!("{other:?}: {}", String::from_utf8_lossy(&out.stderr)),
     }
 }
+
+/// A plan stopped after it began writing (windows of its motion already in the outputs'
+/// temporary files) writes nothing and leaves the files already there as they were. The
+/// generated program at 20 mm/min asks for more control samples than path samples; the cap
+/// is set one over the estimate made before any work, which the schedules, slower than the
+/// programmed feed at the axis corners, then pass during the plan. With one thread the
+/// windows are 16 stretches and the program has 36.
+#[test]
+fn a_plan_stopped_after_it_began_writing_leaves_the_outputs_as_they_were() {
+    use crate::hard_programs::{HardProgram, PLACEMENT_OFFSET, PLACEMENT_ROTATION, hard_program};
+    let dir = tempfile::tempdir().unwrap();
+    let cls = dir.path().join("slow.cls");
+    let shape = HardProgram { gotos: 600, moves: 10, crossings: 0, corners_per_move: 2 };
+    let text = hard_program(&shape).replace("FEDRAT/MMPM,250.0000", "FEDRAT/MMPM,20.0000");
+    assert!(text.contains("FEDRAT/MMPM,20.0000"));
+    let lines = text.lines().count();
+    std::fs::write(&cls, text).unwrap();
+    let rotation: Vec<String> = PLACEMENT_ROTATION.iter().flatten().map(f64::to_string).collect();
+    let offset: Vec<String> = PLACEMENT_OFFSET.iter().map(f64::to_string).collect();
+    let (trajectory, program) = (dir.path().join("t.csv"), dir.path().join("p.ngc"));
+    let plan = |cap: usize| {
+        let out = trimule()
+            .env("RAYON_NUM_THREADS", "1")
+            .arg("plan")
+            .arg(&cls)
+            .arg(format!("--workpiece-rotation={}", rotation.join(",")))
+            .arg(format!("--workpiece-offset={}", offset.join(",")))
+            .args(["--max-samples", &cap.to_string(), "--trajectory"])
+            .arg(&trajectory)
+            .arg("--program")
+            .arg(&program)
+            .timeout(Duration::from_secs(60))
+            .output()
+            .unwrap();
+        (out.status.code(), String::from_utf8(out.stderr).unwrap())
+    };
+    // The estimates before any work: the path samples' first, then the control samples'.
+    let estimate = |stderr: &str, what: &str| -> usize {
+        let at =
+            stderr.find(&format!(" {what}, over the cap")).unwrap_or_else(|| panic!("{stderr}"));
+        let number = stderr[..at].rsplit(' ').next().unwrap();
+        number.parse::<f64>().unwrap() as usize
+    };
+    let (code, stderr) = plan(1);
+    assert_eq!(code, Some(1), "{stderr}");
+    let (code, stderr) = plan(estimate(&stderr, "path samples"));
+    assert_eq!(code, Some(1), "{stderr}");
+    let cap = estimate(&stderr, "control samples") + 1;
+    std::fs::write(&trajectory, "the trajectory there before\n").unwrap();
+    std::fs::write(&program, "(the program there before)\n").unwrap();
+    let (code, stderr) = plan(cap);
+    assert_eq!(code, Some(1), "{stderr}");
+    // Found by the plan itself, at a stretch in the second half of the file.
+    assert!(stderr.contains("the feed schedule within the joint limits takes"), "{stderr}");
+    let first: usize =
+        stderr.split("lines ").nth(1).and_then(|s| s.split('-').next()).unwrap().parse().unwrap();
+    assert!(first > lines / 2, "stopped at line {first} of {lines}: {stderr}");
+    assert_eq!(std::fs::read_to_string(&trajectory).unwrap(), "the trajectory there before\n");
+    assert_eq!(std::fs::read_to_string(&program).unwrap(), "(the program there before)\n");
+    let mut names: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    names.sort();
+    assert_eq!(names, ["p.ngc", "slow.cls", "t.csv"], "nothing left beside the outputs");
+}
