@@ -386,20 +386,42 @@ fn split_long_segments<R: Robot>(
 ) -> Result<Vec<GridPoint>, MotionError> {
     let (t, feed) = (schedule.grid_t(), schedule.feeds());
     let held = |i: usize| feed[i] < CRUISING * feeds.at(grid[i].s).min(settings.feed);
-    let mut new_grid = Vec::with_capacity(grid.len());
-    for (i, pair) in grid.windows(2).enumerate() {
+    let parts: Vec<usize> = grid
+        .windows(2)
+        .enumerate()
+        .map(|(i, pair)| {
+            let (dt, ds) = (t[i + 1] - t[i], pair[1].s - pair[0].s);
+            if dt <= longest || !(held(i) || held(i + 1)) {
+                return 1;
+            }
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let parts = ((dt / longest).ceil().min(MAX_CUTS as f64) as usize)
+                .min((ds / MIN_REFINED_STEP) as usize)
+                .max(1);
+            parts
+        })
+        .collect();
+    cut_segments(robot, path, arc_length, settings, grid, &parts)
+}
+
+/// The grid with segment `i` cut into `parts[i]` equal parts, the joint derivatives taken at
+/// every new point.
+fn cut_segments<R: Robot>(
+    robot: &R,
+    path: &ToolPath,
+    arc_length: &ArcLength,
+    settings: &ScheduleSettings,
+    grid: &[GridPoint],
+    parts: &[usize],
+) -> Result<Vec<GridPoint>, MotionError> {
+    let added: usize = parts.iter().map(|n| n.saturating_sub(1)).sum();
+    let mut new_grid = Vec::with_capacity(grid.len() + added);
+    for (pair, &n) in grid.windows(2).zip(parts) {
         new_grid.push(pair[0]);
-        let (dt, ds) = (t[i + 1] - t[i], pair[1].s - pair[0].s);
-        if dt <= longest || !(held(i) || held(i + 1)) {
-            continue;
-        }
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let cuts = ((dt / longest).ceil().min(MAX_CUTS as f64) as usize)
-            .min((ds / MIN_REFINED_STEP) as usize)
-            .max(1);
-        for k in 1..cuts {
+        let ds = pair[1].s - pair[0].s;
+        for k in 1..n {
             #[allow(clippy::cast_precision_loss)]
-            let s = pair[0].s + ds * k as f64 / cuts as f64;
+            let s = pair[0].s + ds * k as f64 / n as f64;
             new_grid.push(joint_derivatives(
                 robot,
                 path,
@@ -409,7 +431,7 @@ fn split_long_segments<R: Robot>(
             )?);
         }
     }
-    new_grid.push(grid[grid.len() - 1]);
+    new_grid.extend(grid.last());
     Ok(new_grid)
 }
 
@@ -491,30 +513,22 @@ fn refine_grid<R: Robot>(
     scale: &[f64],
     zones: &[(f64, f64, f64)],
 ) -> Result<(Vec<GridPoint>, Vec<f64>), MotionError> {
-    let mut split = vec![false; grid.len()];
+    let mut parts = vec![1; grid.len().saturating_sub(1)];
     for zone in zones {
         let (first, last) = zone_points(grid, zone);
         for i in first..last {
-            split[i] = grid[i + 1].s - grid[i].s > MIN_REFINED_STEP;
+            parts[i] = if grid[i + 1].s - grid[i].s > MIN_REFINED_STEP { 2 } else { 1 };
         }
     }
-    let mut new_grid = Vec::with_capacity(grid.len() + split.iter().filter(|&&b| b).count());
-    let mut new_scale = Vec::with_capacity(new_grid.capacity());
-    for i in 0..grid.len() {
-        new_grid.push(grid[i]);
+    let new_grid = cut_segments(robot, path, arc_length, settings, grid, &parts)?;
+    let mut new_scale = Vec::with_capacity(new_grid.len());
+    for (i, &n) in parts.iter().enumerate() {
         new_scale.push(scale[i]);
-        if split[i] {
-            let mid = 0.5 * (grid[i].s + grid[i + 1].s);
-            new_grid.push(joint_derivatives(
-                robot,
-                path,
-                arc_length,
-                mid,
-                settings.derivative_step_mm,
-            )?);
+        if n == 2 {
             new_scale.push(scale[i].min(scale[i + 1]));
         }
     }
+    new_scale.extend(scale.last());
     Ok((new_grid, new_scale))
 }
 
