@@ -104,8 +104,8 @@ impl Stage {
     /// points, at the zero of `q'_j` linear between them): `x` is linear in `s` on a segment,
     /// so both ends within `a_j / |q''_j|` at the zero keep it there. Not the neighbour's: at
     /// a tool-axis corner `q''_j` changes many times over within a segment, and the
-    /// neighbour's held the point beside it far below what its joint needs (2 % of the cycle
-    /// time on a generated stretch).
+    /// neighbour's held the point beside it far below what its joint needs (2.4 % of the
+    /// cycle time of a generated stretch, measured once; docs/conventions.md).
     fn hold_dynamic_singularities(
         &mut self,
         point: &GridPoint,
