@@ -678,11 +678,14 @@ impl<'a, R: Robot> Joined<'a, R> {
         self.samples_out_of_reach += check_reach(robot, new, &mut self.out_of_reach);
         self.sample_count += new.len();
         let moves = &self.moves[first_move..];
+        // A plan found unsafe writes no program: its blocks would say nothing, and forward
+        // kinematics of samples beyond reach need not converge.
+        let unsafe_so_far = self.samples_out_of_reach > 0 || self.limits.samples_in_violation() > 0;
         let merged = match self.blocks {
-            Some(settings) => {
+            Some(settings) if !unsafe_so_far => {
                 Some(merge_blocks_seeded(robot, &samples, moves, settings, &mut self.seeds)?)
             }
-            None => None,
+            _ => None,
         };
         if let (Some(m), Some(summary)) = (&merged, &mut self.merged) {
             summary.count += m.blocks.len();

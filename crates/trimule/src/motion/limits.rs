@@ -216,6 +216,27 @@ impl<'a> LimitChecker<'a> {
         self.tail = buffer.split_off(buffer.len().saturating_sub(2));
     }
 
+    /// How many of the samples checked so far are over a limit (the last sample handed over
+    /// waits for the next).
+    ///
+    /// ```
+    /// use trimule::motion::LimitChecker;
+    /// use trimule::robot::Joints;
+    /// use trimule::robot::trimule::LimitsConfig;
+    /// let limits = LimitsConfig::default().to_joint_limits();
+    /// let mut checker = LimitChecker::new(0.01, &limits, 10);
+    /// let at = |q1| Joints { q1, ..Joints::default() };
+    /// checker.push(&[at(700.0), at(700.0)]);
+    /// assert_eq!(checker.samples_in_violation(), 0);
+    /// // 50 mm in one control period: far over the leg's speed limit.
+    /// checker.push(&[at(750.0), at(750.0)]);
+    /// assert!(checker.samples_in_violation() > 0);
+    /// ```
+    #[must_use]
+    pub fn samples_in_violation(&self) -> usize {
+        self.report.samples_in_violation
+    }
+
     /// Checks the last sample, the motion at rest after it, and gives the report.
     #[must_use]
     pub fn finish(mut self) -> LimitReport {

@@ -119,7 +119,8 @@ fn a_streamed_plan_hands_on_bounded_windows_that_make_up_the_collected_plan() {
 
 #[test]
 fn a_sink_that_breaks_stops_the_plan_after_its_window() {
-    let shape = HardProgram { gotos: 600, moves: 6, crossings: 0, corners_per_move: 3 };
+    // 36 stretches: more than one window, so that the stop leaves some unplanned.
+    let shape = HardProgram { gotos: 600, moves: 10, crossings: 0, corners_per_move: 2 };
     on_generated(&shape, |job, pool| {
         let mut windows = 0;
         let summary = pool
@@ -133,6 +134,8 @@ fn a_sink_that_breaks_stops_the_plan_after_its_window() {
             .unwrap();
         assert_eq!(windows, 1);
         assert!(summary.moves.len() <= STRETCHES_PER_THREAD && !summary.moves.is_empty());
+        let whole = pool.install(|| job.plan(false)).unwrap();
+        assert!(whole.moves.len() > summary.moves.len(), "{} moves in all", whole.moves.len());
         assert!(summary.blocks.is_none());
     });
 }
