@@ -291,63 +291,6 @@ impl PlanSummary {
     }
 }
 
-impl ProgramPlan {
-    /// [`merge_blocks`] of the whole motion: one merge tolerance for every block.
-    ///
-    /// # Errors
-    /// As [`ProgramPlan::block_deviation`].
-    ///
-    /// ```
-    /// use trimule::cam::{CamJob, auto_placement};
-    /// use trimule::formats::{ProgramSettings, read_cl_csv};
-    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
-    /// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
-    /// let frame = auto_placement(&robot, &program);
-    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
-    /// let loose = ProgramSettings { merge_tolerance: 0.05, ..ProgramSettings::default() };
-    /// let merged = plan.merged_blocks(&robot, &loose).unwrap();
-    /// assert!(merged.merge_tolerance < 0.05);
-    /// let m = &plan.moves[0];
-    /// assert!(m.max_deviation_mm + merged.deviation[0] <= m.tolerance.tip_mm);
-    /// # Ok::<(), trimule::formats::ParseError>(())
-    /// ```
-    pub fn merged_blocks<R: Robot>(
-        &self,
-        robot: &R,
-        settings: &ProgramSettings,
-    ) -> Result<MergedBlocks, CamError> {
-        merge_blocks(robot, &self.samples, &self.moves, settings)
-    }
-
-    /// [`block_deviation`] of the whole motion.
-    ///
-    /// # Errors
-    /// As [`block_deviation`].
-    ///
-    /// ```
-    /// use trimule::cam::{CamJob, auto_placement};
-    /// use trimule::formats::{ProgramSettings, program_blocks, read_cl_csv};
-    /// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
-    /// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
-    /// let frame = auto_placement(&robot, &program);
-    /// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
-    /// let each = |tolerance| {
-    ///     let blocks = program_blocks(&plan.samples, &ProgramSettings { merge_tolerance: tolerance, ..ProgramSettings::default() });
-    ///     plan.block_deviation(&robot, &blocks).unwrap()[0]
-    /// };
-    /// assert_eq!(each(0.0), 0.0); // one block per sample
-    /// assert!(each(0.03) > each(0.01) && each(0.01) > 0.0); // wider blocks, farther off
-    /// # Ok::<(), trimule::formats::ParseError>(())
-    /// ```
-    pub fn block_deviation<R: Robot>(
-        &self,
-        robot: &R,
-        blocks: &[(usize, usize)],
-    ) -> Result<Vec<f64>, CamError> {
-        block_deviation(robot, &self.samples, &self.moves, blocks)
-    }
-}
-
 /// The blocks of the joint program `settings` asks for over `samples` (of the stretches
 /// `moves`, in order), with the merge tolerance lowered where needed (at most
 /// [`MERGE_ROUNDS`] times, in proportion to what each move has left of its tolerance) so
@@ -357,6 +300,21 @@ impl ProgramPlan {
 ///
 /// # Errors
 /// As [`block_deviation`].
+///
+/// ```
+/// use trimule::cam::{CamJob, auto_placement, merge_blocks};
+/// use trimule::formats::{ProgramSettings, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
+/// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
+/// let frame = auto_placement(&robot, &program);
+/// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
+/// let loose = ProgramSettings { merge_tolerance: 0.05, ..ProgramSettings::default() };
+/// let merged = merge_blocks(&robot, &plan.samples, &plan.moves, &loose).unwrap();
+/// assert!(merged.merge_tolerance < 0.05);
+/// let m = &plan.moves[0];
+/// assert!(m.max_deviation_mm + merged.deviation[0] <= m.tolerance.tip_mm);
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
 pub fn merge_blocks<R: Robot>(
     robot: &R,
     samples: &[(f64, Joints)],
@@ -412,6 +370,22 @@ fn merge_blocks_seeded<R: Robot>(
 /// # Errors
 /// [`CamError::Motion`] where forward kinematics fails (a block's joints the robot cannot
 /// take).
+///
+/// ```
+/// use trimule::cam::{CamJob, auto_placement, block_deviation};
+/// use trimule::formats::{ProgramSettings, program_blocks, read_cl_csv};
+/// let program = read_cl_csv(b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n20,0,0,0.1,0.2,1\n")?;
+/// let (robot, settings) = (trimule::TriMule::default(), trimule::CamSettings::default());
+/// let frame = auto_placement(&robot, &program);
+/// let plan = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap();
+/// let each = |tolerance| {
+///     let blocks = program_blocks(&plan.samples, &ProgramSettings { merge_tolerance: tolerance, ..ProgramSettings::default() });
+///     block_deviation(&robot, &plan.samples, &plan.moves, &blocks).unwrap()[0]
+/// };
+/// assert_eq!(each(0.0), 0.0); // one block per sample
+/// assert!(each(0.03) > each(0.01) && each(0.01) > 0.0); // wider blocks, farther off
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
 pub fn block_deviation<R: Robot>(
     robot: &R,
     samples: &[(f64, Joints)],
