@@ -52,7 +52,10 @@ fn a_streamed_plan_hands_on_bounded_windows_that_make_up_the_collected_plan() {
     let shape = HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 };
     on_generated(&shape, |job, pool| {
         let (robot, settings) = (TriMule::default(), CamSettings::default());
-        let collected = pool.install(|| job.plan(false)).unwrap();
+        // The reference is planned on four threads: windows four times as wide, so that the
+        // joins of the one-thread stream fall inside its windows (the whole program, here).
+        let wide = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+        let collected = wide.install(|| job.plan(false)).unwrap();
         let words = ProgramSettings::default();
         let mut numbers = words.block_numbers;
         let mut text = program_start(&words);
@@ -81,8 +84,10 @@ fn a_streamed_plan_hands_on_bounded_windows_that_make_up_the_collected_plan() {
             .unwrap();
         // Several windows, none of more stretches than a window holds.
         assert!(summary.moves.len() > 2 * STRETCHES_PER_THREAD, "{}", summary.moves.len());
+        assert!(summary.moves.len() <= 4 * STRETCHES_PER_THREAD, "the reference in one window");
         assert!(windows >= 3 && largest <= STRETCHES_PER_THREAD, "{windows} windows, {largest}");
-        // Together the windows are the collected plan, bit for bit, and so is what was found.
+        // Together the windows are the plan collected in one window, bit for bit, and so is
+        // what was found.
         assert_eq!(bits(&samples), bits(&collected.samples));
         let blocks = summary.blocks.clone().unwrap();
         let mut found = summary.clone();
