@@ -497,6 +497,14 @@ pub struct PlanWindow<'a> {
 impl PlanWindow<'_> {
     /// The samples not handed over before: the whole motion is these of every window, in
     /// order.
+    ///
+    /// ```
+    /// use trimule::cam::PlanWindow;
+    /// use trimule::robot::Joints;
+    /// let samples = [(0.5, Joints::default()), (0.51, Joints::default())];
+    /// let window = PlanWindow { samples: &samples, carried: 1, moves: &[], blocks: None };
+    /// assert_eq!(window.new_samples(), &samples[1..]);
+    /// ```
     #[must_use]
     pub fn new_samples(&self) -> &[(f64, Joints)] {
         &self.samples[self.carried..]

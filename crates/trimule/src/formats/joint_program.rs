@@ -169,6 +169,18 @@ pub const PROGRAM_END: &str = "G94\nM30\n%\n";
 /// Appends the blocks of `samples` ((first, last) indices into them) as a joint program
 /// writes them ([`write_joint_program`]), numbered on from `numbers` (the next number and
 /// the step, or none), which is left at the next number.
+///
+/// ```
+/// use trimule::formats::{ProgramSettings, push_program_blocks};
+/// use trimule::robot::Joints;
+/// let j = |q1| Joints { q1, q2: 690.5, q3: 690.5, theta4: 0.0, theta5: -0.1 };
+/// let samples = [(0.0, j(700.0)), (0.01, j(700.5)), (0.02, j(701.0))];
+/// let (mut out, mut numbers) = (String::new(), Some((10, 10)));
+/// push_program_blocks(&mut out, &samples, &[(0, 1), (1, 2)], &ProgramSettings::default(), &mut numbers);
+/// assert_eq!(out.lines().count(), 2);
+/// assert!(out.starts_with("N10 ") && out.contains("\nN20 "));
+/// assert_eq!(numbers, Some((30, 10)));
+/// ```
 pub fn push_program_blocks(
     out: &mut String,
     samples: &[(f64, Joints)],
