@@ -391,14 +391,15 @@ impl<'a> MotionWriter<'a> {
 
     /// Stages what was written: the trajectory, the joint NC program, whose header comments
     /// carry `about` (what the program is), how to read its words (`merged_within`: the
-    /// merge tolerance its blocks keep, as text) and the robot configuration, and a LinuxCNC
+    /// merge tolerance its blocks keep, as text; `None` for the one asked for) and the robot
+    /// configuration, and a LinuxCNC
     /// configuration homed at the first sample for blocks of at least `period` seconds (its
     /// directory is created now, its files staged with the others).
     pub(crate) fn stage(
         self,
         outputs: &mut Outputs,
         about: Vec<String>,
-        merged_within: &str,
+        merged_within: Option<&str>,
         config: &RobotConfig,
         period: f64,
     ) -> Result<()> {
@@ -411,6 +412,8 @@ impl<'a> MotionWriter<'a> {
         let title = about.next().unwrap_or_default();
         let mut header = vec![format!("trimule {}: {title}", env!("CARGO_PKG_VERSION"))];
         header.extend(about);
+        let asked = self.args.program_tolerance.to_string();
+        let merged_within = merged_within.unwrap_or(&asked);
         if let (Some(out), Some(path)) = (self.program, &self.args.program) {
             let fail = write_error(path);
             let mut body = rewound(out, path)?;
@@ -673,7 +676,9 @@ mod tests {
         write(&mut writer);
         let mut outputs = Outputs::default();
         let config = RobotConfig::default();
-        writer.stage(&mut outputs, vec!["a test".to_owned()], "0.001", &config, 0.01).unwrap();
+        writer
+            .stage(&mut outputs, vec!["a test".to_owned()], Some("0.001"), &config, 0.01)
+            .unwrap();
         outputs.commit().unwrap();
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2);
         let trajectory = fs::read_to_string(dir.path().join("t.csv")).unwrap();

@@ -137,8 +137,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     ];
     about.extend(incomplete_lines(&plan));
     let mut outputs = Outputs::default();
-    let merged_within = merged_within.unwrap_or_else(|| args.motion.program_tolerance.to_string());
-    writer.stage(&mut outputs, about, &merged_within, &job.config, args.cam.period)?;
+    writer.stage(&mut outputs, about, merged_within.as_deref(), &job.config, args.cam.period)?;
     outputs.commit()?;
     for path in args.motion.written() {
         eprintln!("wrote {}", path.display());

@@ -211,8 +211,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     if unsafe_motion.is_none() {
         let mut writer = MotionWriter::new(&args.motion)?;
         writer.write(&samples, 0, None)?;
-        let merged_within = args.motion.program_tolerance.to_string();
-        writer.stage(&mut outputs, about, &merged_within, &config, args.period)?;
+        writer.stage(&mut outputs, about, None, &config, args.period)?;
     }
     outputs.commit()?;
     let text = match args.format {
