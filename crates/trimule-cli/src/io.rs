@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use rayon::prelude::*;
 use trimule::formats::{
-    Columns, LinuxcncSettings, PROGRAM_END, ProgramSettings, TRAJECTORY_HEADER, npy_header,
-    program_blocks, program_start, push_csv_header, push_csv_rows, push_npy_rows,
-    push_program_blocks, push_trajectory_rows, read_columns, read_npy, write_linuxcnc_config,
+    LinuxcncSettings, PROGRAM_END, ProgramSettings, TRAJECTORY_HEADER, npy_header, program_blocks,
+    program_start, push_csv_header, push_csv_rows, push_npy_rows, push_program_blocks,
+    push_trajectory_rows, write_linuxcnc_config,
 };
 use trimule::robot::{Joints, Robot as _};
 use trimule::{RobotConfig, TriMule};
@@ -24,8 +24,8 @@ pub(crate) struct Input {
 }
 
 /// Reads a whole input: `None` or `-` is standard input. It stops at the first line that
-/// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip; a NumPy `.npy`
-/// file, binary by design, excepted) and at `max_bytes`, before the rest is read.
+/// cannot be text (one holding a NUL byte: `/dev/zero`, an image, a zip) and at `max_bytes`,
+/// before the rest is read.
 pub(crate) fn read_input(path: Option<&Path>, max_bytes: u64) -> Result<Input> {
     match path {
         None => read_stdin(max_bytes),
@@ -74,9 +74,7 @@ fn read_text(
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
             Err(e) => return Err(format!("cannot read: {e}")),
         };
-        // NumPy's `.npy` (for `ik` and `fk`) is binary by design, recognised by its magic.
-        let binary = bytes.starts_with(b"\x93NUMPY") || block[..n].starts_with(b"\x93NUMPY");
-        if let Some(k) = memchr::memchr(0, &block[..n]).filter(|_| !binary) {
+        if let Some(k) = memchr::memchr(0, &block[..n]) {
             bytes.extend_from_slice(&block[..k]);
             let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
             return Err(format!(
@@ -598,17 +596,6 @@ impl Table<'_> {
     }
 }
 
-/// Reads a numeric table: `.npy` when the bytes start with NumPy's magic string, else CSV with
-/// the header `columns`. Errors name the input and the line (the row, for `.npy`).
-pub(crate) fn read_table<const N: usize>(input: &Input, columns: [&str; N]) -> Result<Columns<N>> {
-    let table = if input.bytes.starts_with(b"\x93NUMPY") {
-        read_npy(&input.bytes, columns)
-    } else {
-        read_columns(&input.bytes, columns)
-    };
-    table.map_err(|e| miette!("{}: {e}", input.name))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -631,8 +618,9 @@ mod tests {
         let e = read_text(std::io::repeat(b'x'), Some(10), 1 << 20).unwrap_err();
         assert!(e.contains("larger than 1 MiB"), "{e}");
         assert_eq!(read_text(&b"a\nb\n"[..], None, 4).unwrap(), b"a\nb\n");
+        // Binary is binary, a NumPy file too (only `ik` and `fk` read those, as tables).
         let npy = b"\x93NUMPY\x01\x00v\x00{'descr'";
-        assert_eq!(read_text(&npy[..], None, 1 << 20).unwrap(), npy);
+        assert!(read_text(&npy[..], None, 1 << 20).unwrap_err().contains("a NUL byte"));
     }
 
     /// A motion written in pieces reaches its files only when staged and committed: dropped

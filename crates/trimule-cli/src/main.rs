@@ -8,6 +8,7 @@ mod io;
 mod options;
 mod plots;
 mod progress;
+mod tables;
 #[cfg(test)]
 mod test_fixture;
 

@@ -3,12 +3,13 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use miette::{Result, miette};
+use miette::Result;
 use trimule::Robot;
 use trimule::robot::Joints;
 
 use crate::global::Global;
-use crate::io::{Format, Table, read_input, read_table, robot};
+use crate::io::{Format, robot};
+use crate::tables::{Results, RowError, TableJob};
 
 /// Forward kinematics: joint values to tool poses, by Newton's method.
 ///
@@ -19,7 +20,8 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 /// `wx,wy,wz` (tool axis, spindle to tip), `theta1,theta2,q4` (passive limb) and the Newton
 /// `iterations`. The tolerance and iteration limit come from the robot configuration's
 /// `[forward_kinematics]` table; a row with a leg outside its stroke, or that does not
-/// converge, is an error naming its line, and nothing is written then.
+/// converge, is an error naming its line, and standard output is then as it was (see
+/// `trimule ik`).
 ///
 /// Inverse kinematics gives back the same joints for `theta4` in (-pi, pi] and `theta5` in
 /// [0, pi]; other wrist angles are the other branch's (see `trimule ik`).
@@ -37,25 +39,42 @@ const COLUMNS: &[&str] = &["x", "y", "z", "wx", "wy", "wz", "theta1", "theta2", 
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
-    let input = read_input(args.input.as_deref(), global.max_input_bytes())?;
-    let joints = read_table(&input, ["q1", "q2", "q3", "theta4", "theta5"])?;
-    let mut out: [Vec<f64>; 10] = std::array::from_fn(|_| Vec::with_capacity(joints.len()));
+    let job = TableJob {
+        input: args.input.as_deref(),
+        max_bytes: global.max_input_bytes(),
+        columns: ["q1", "q2", "q3", "theta4", "theta5"],
+        output: COLUMNS,
+        format: args.format,
+    };
+    // Each row is seeded with the passive joints of the row before, across blocks too.
     let mut seed = robot.home();
-    for k in 0..joints.len() {
-        let q = Joints::from_array(std::array::from_fn(|c| joints.values[c][k]));
-        let fk = robot
-            .forward_within_stroke(&q, &seed)
-            .map_err(|e| miette!("{}: line {}: {e}", input.name, joints.lines[k]))?;
-        seed = fk.passive;
-        let (r, w, p) = (fk.pose.tip(), fk.pose.axis(), fk.passive);
-        #[allow(clippy::cast_precision_loss)]
-        let iterations = fk.iterations as f64;
-        let row = [r.x, r.y, r.z, w.x, w.y, w.z, p.theta1, p.theta2, p.q4, iterations];
-        for (column, v) in out.iter_mut().zip(row) {
-            column.push(v);
+    job.run(|joints, out: &mut Poses| {
+        out.0.iter_mut().for_each(Vec::clear);
+        for row in 0..joints.len() {
+            let q = Joints::from_array(std::array::from_fn(|c| joints.values[c][row]));
+            let fk = robot
+                .forward_within_stroke(&q, &seed)
+                .map_err(|e| RowError { row, message: e.to_string() })?;
+            seed = fk.passive;
+            let (r, w, p) = (fk.pose.tip(), fk.pose.axis(), fk.passive);
+            #[allow(clippy::cast_precision_loss)]
+            let iterations = fk.iterations as f64;
+            let values = [r.x, r.y, r.z, w.x, w.y, w.z, p.theta1, p.theta2, p.q4, iterations];
+            for (column, v) in out.0.iter_mut().zip(values) {
+                column.push(v);
+            }
         }
-    }
-    let values = out.iter().map(Vec::as_slice).collect();
-    Table { columns: COLUMNS, values }.write_stdout(args.format)?;
+        Ok(())
+    })?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A block's poses and passive joints, in the columns of [`COLUMNS`].
+#[derive(Default)]
+struct Poses([Vec<f64>; 10]);
+
+impl Results for Poses {
+    fn columns(&self) -> Vec<&[f64]> {
+        self.0.iter().map(Vec::as_slice).collect()
+    }
 }

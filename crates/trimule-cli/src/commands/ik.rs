@@ -3,15 +3,16 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use miette::{Result, miette};
+use miette::Result;
 use nalgebra::Vector3;
 use trimule::Robot;
 use trimule::math::normalise;
 use trimule::robot::Joints;
-use trimule::robot::trimule::PoseSlices;
+use trimule::robot::trimule::{InverseBatch, PoseSlices};
 
 use crate::global::Global;
-use crate::io::{Format, Table, read_input, read_table, robot};
+use crate::io::{Format, robot};
+use crate::tables::{Results, RowError, TableJob};
 
 /// Inverse kinematics: tool poses to joint values (Eqs. 4-15).
 ///
@@ -24,7 +25,9 @@ use crate::io::{Format, Table, read_input, read_table, robot};
 /// `mu = d_w/|r_Q|`.
 ///
 /// A pose on the singular axis, out of reach or with a leg beyond its stroke is an error that
-/// names its line; nothing is written then.
+/// names its line; standard output is then as it was. The table streams: to a file, rows are
+/// written block by block (a failure cuts the file back to where it stood); to a pipe, once
+/// every pose has passed.
 ///
 /// The wrist's branch is Eq. 6's (the wrist centre nearer B4): `theta4` comes out in
 /// (-pi, pi] and `theta5` with `sin theta5 > -d_v / |r_P|`; over `theta5` in [0, pi],
@@ -47,39 +50,52 @@ pub(crate) const COLUMNS: &[&str] =
 
 pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
     let robot = robot(global)?;
-    let input = read_input(args.input.as_deref(), global.max_input_bytes())?;
-    let mut poses = read_table(&input, ["x", "y", "z", "wx", "wy", "wz"])?;
-    normalise_extreme_axes(&mut poses.values);
-    let at = |k: usize, e: &trimule::robot::KinematicsError| {
-        miette!("{}: line {}: {e}", input.name, poses.lines[k])
+    let job = TableJob {
+        input: args.input.as_deref(),
+        max_bytes: global.max_input_bytes(),
+        columns: ["x", "y", "z", "wx", "wy", "wz"],
+        output: COLUMNS,
+        format: args.format,
     };
-    // The batch inverse runs on every thread; every pose is checked before anything is written.
-    let columns = PoseSlices::from_columns(std::array::from_fn(|c| poses.values[c].as_slice()));
-    let b = robot.inverse_batch_parallel(columns).map_err(|e| at(e.index, &e.source))?;
-    for k in 0..poses.len() {
-        let joints = Joints {
-            q1: b.q1[k],
-            q2: b.q2[k],
-            q3: b.q3[k],
-            theta4: b.theta4[k],
-            theta5: b.theta5[k],
-        };
-        robot.check_stroke(&joints).map_err(|e| at(k, &e))?;
-    }
-    let values = vec![
-        &b.q1[..],
-        &b.q2[..],
-        &b.q3[..],
-        &b.q4[..],
-        &b.theta1[..],
-        &b.theta2[..],
-        &b.theta4[..],
-        &b.theta5[..],
-        &b.eps[..],
-        &b.mu[..],
-    ];
-    Table { columns: COLUMNS, values }.write_stdout(args.format)?;
+    // Each block's batch inverse runs on every thread; its poses are checked before any of
+    // its rows is written.
+    job.run(|poses, joints: &mut InverseBatch| {
+        normalise_extreme_axes(&mut poses.values);
+        let columns = PoseSlices::from_columns(std::array::from_fn(|c| poses.values[c].as_slice()));
+        robot
+            .inverse_batch_parallel_into(columns, joints)
+            .map_err(|e| RowError { row: e.index, message: e.source.to_string() })?;
+        for row in 0..poses.len() {
+            let b = &*joints;
+            let q = Joints {
+                q1: b.q1[row],
+                q2: b.q2[row],
+                q3: b.q3[row],
+                theta4: b.theta4[row],
+                theta5: b.theta5[row],
+            };
+            robot.check_stroke(&q).map_err(|e| RowError { row, message: e.to_string() })?;
+        }
+        Ok(())
+    })?;
     Ok(ExitCode::SUCCESS)
+}
+
+impl Results for InverseBatch {
+    fn columns(&self) -> Vec<&[f64]> {
+        vec![
+            &self.q1,
+            &self.q2,
+            &self.q3,
+            &self.q4,
+            &self.theta1,
+            &self.theta2,
+            &self.theta4,
+            &self.theta5,
+            &self.eps,
+            &self.mu,
+        ]
+    }
 }
 
 /// Normalises, without overflow or underflow, the axes whose squared length the batch

@@ -283,3 +283,135 @@ fn bad_npy_input_names_the_problem() {
         .stdout("")
         .stderr(predicate::str::contains("not a readable .npy file"));
 }
+
+/// Runs `trimule ARGS` with `input` on standard input and standard output on `out`, a file
+/// opened as the shell's `>` (or `>>`, `append`) would; returns the exit code and stderr.
+fn run_to_file(args: &[&str], input: &[u8], out: &std::path::Path, append: bool) -> (i32, String) {
+    use std::io::Write as _;
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .append(append)
+        .truncate(!append)
+        .open(out)
+        .unwrap();
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("trimule"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(file)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    // Written from a thread: the child may stop reading at an error before the end.
+    let feeder = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let output = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    (output.status.code().unwrap_or(-1), String::from_utf8_lossy(&output.stderr).into_owned())
+}
+
+/// Poses enough for several of the streamed tables' blocks (2 MiB of input each).
+const STREAMED_POSES: usize = 60_000;
+
+#[test]
+fn a_table_streamed_to_a_file_is_the_table_held_for_a_pipe() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let poses = many_poses(STREAMED_POSES);
+    assert!(poses.len() > 3 * (2 << 20), "{} bytes: fewer than four blocks", poses.len());
+    // CSV: a pipe holds the table and writes it at the end; a file gets it block by block.
+    let held = run_ok(&["ik"], poses.clone());
+    assert_eq!(run_to_file(&["ik"], poses.as_bytes(), &out, false).0, 0);
+    assert_eq!(std::fs::read(&out).unwrap(), held);
+    // .npy in, .npy out: the header's row count is known from the start.
+    let (_, rows) = parse_csv(&poses);
+    let columns: Vec<Vec<f64>> = (0..6).map(|c| rows.iter().map(|r| r[c]).collect()).collect();
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let npy = trimule::formats::write_npy(&["x", "y", "z", "wx", "wy", "wz"], &slices);
+    let held_npy = run_ok(&["ik", "--format", "npy"], npy.clone());
+    assert_eq!(run_to_file(&["ik", "--format", "npy"], &npy, &out, false).0, 0);
+    assert_eq!(std::fs::read(&out).unwrap(), held_npy);
+    // CSV in, .npy out: held, as the row count is known only at the end; the same bytes.
+    assert_eq!(run_to_file(&["ik", "--format", "npy"], poses.as_bytes(), &out, false).0, 0);
+    assert_eq!(std::fs::read(&out).unwrap(), held_npy);
+    // fk, whose rows are seeded by the row before, across the blocks too.
+    let joints = String::from_utf8(held).unwrap();
+    let joints: String = std::iter::once("q1,q2,q3,theta4,theta5\n".to_owned())
+        .chain(joints.lines().skip(1).map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            format!("{},{},{},{},{}\n", f[0], f[1], f[2], f[6], f[7])
+        }))
+        .collect();
+    let held_fk = run_ok(&["fk"], joints.clone());
+    assert_eq!(run_to_file(&["fk"], joints.as_bytes(), &out, false).0, 0);
+    assert_eq!(std::fs::read(&out).unwrap(), held_fk);
+    let (_, tips) = parse_csv(std::str::from_utf8(&held_fk).unwrap());
+    for (a, b) in rows.iter().zip(&tips) {
+        assert!((a[0] - b[0]).abs() < 1e-8 && (a[2] - b[2]).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn a_failure_in_a_late_block_leaves_standard_output_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let poses = many_poses(STREAMED_POSES);
+    let last = STREAMED_POSES as u64 + 2;
+    let nul = {
+        let mut bytes = poses.clone().into_bytes();
+        let at = bytes.len() - 30;
+        bytes[at] = 0;
+        bytes
+    };
+    let cases: [(Vec<u8>, String); 4] = [
+        (format!("{poses}0,0,1350,0,0,1\n").into_bytes(), format!("line {last}: singular pose")),
+        (
+            format!("{poses}0,1,1350,0,abc,1\n").into_bytes(),
+            format!("line {last}, column wy: expected a number"),
+        ),
+        (nul, format!("line {}: a NUL byte", last - 1)),
+        (format!("{poses}0,1\n").into_bytes(), format!("line {last}: expected 6 fields")),
+    ];
+    for (input, message) in &cases {
+        for append in [false, true] {
+            std::fs::write(&out, "kept\n").unwrap();
+            let (code, stderr) = run_to_file(&["ik"], input, &out, append);
+            assert_eq!(code, 1, "{stderr}");
+            assert!(stderr.contains(message.as_str()) && stderr.contains("<stdin>"), "{stderr}");
+            let left = if append { "kept\n" } else { "" };
+            assert_eq!(std::fs::read_to_string(&out).unwrap(), left, "{message}");
+        }
+    }
+    // An input over the cap, found part way.
+    std::fs::write(&out, "kept\n").unwrap();
+    let (code, stderr) = run_to_file(&["--max-input-mib", "5", "ik"], poses.as_bytes(), &out, true);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("larger than 5 MiB (--max-input-mib)"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "kept\n");
+    // A .npy file cut short, found only at its end.
+    let (_, rows) = parse_csv(&poses);
+    let columns: Vec<Vec<f64>> = (0..6).map(|c| rows.iter().map(|r| r[c]).collect()).collect();
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let npy = trimule::formats::write_npy(&["x", "y", "z", "wx", "wy", "wz"], &slices);
+    std::fs::write(&out, "kept\n").unwrap();
+    let (code, stderr) = run_to_file(&["ik", "--format", "npy"], &npy[..npy.len() - 8], &out, true);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains(&format!("shorter than {STREAMED_POSES} rows")), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "kept\n");
+}
+
+#[test]
+fn a_line_longer_than_a_block_is_read_whole() {
+    let padding = " ".repeat(5 << 20);
+    let input =
+        format!("x,y,z,wx,wy,wz\n0,10,1350,0,0,{padding}1\n0,-17.45,1350.15,0,0.01745,0.99985\n");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    assert_eq!(run_to_file(&["ik"], input.as_bytes(), &out, false).0, 0);
+    let plain =
+        run_ok(&["ik"], "x,y,z,wx,wy,wz\n0,10,1350,0,0,1\n0,-17.45,1350.15,0,0.01745,0.99985\n");
+    assert_eq!(std::fs::read(&out).unwrap(), plain);
+}

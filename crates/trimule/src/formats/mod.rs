@@ -31,9 +31,9 @@ pub use joint_program::{
     write_joint_program_blocks, write_trajectory_csv,
 };
 pub use linuxcnc::{LinuxcncConfig, LinuxcncSettings, planner_accel_factor, write_linuxcnc_config};
-pub use npy::{npy_header, push_npy_rows, read_npy, write_npy};
+pub use npy::{NpyLayout, npy_header, npy_header_len, push_npy_rows, read_npy, write_npy};
 pub use numeric_csv::{
-    Columns, NumericRow, push_csv_header, push_csv_rows, push_number, read_columns,
+    ColumnReader, Columns, NumericRow, push_csv_header, push_csv_rows, push_number, read_columns,
     read_numeric_csv,
 };
 pub use nurbs::{NURBS_DEGREE, Nurbs, NurbsError};

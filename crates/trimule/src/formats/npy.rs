@@ -80,7 +80,8 @@ pub fn push_npy_rows(out: &mut Vec<u8>, values: &[&[f64]], rows: std::ops::Range
 /// # Errors
 /// [`ParseError`] (line 1 for the header, the row number for a value) for bytes that are not
 /// `.npy`, a dtype other than little-endian `float64`, missing fields, a wrong column count,
-/// truncated data, or a value that is NaN or infinite.
+/// truncated data, or a value that is NaN or infinite (the first such row, and in it the first
+/// column asked for).
 ///
 /// ```
 /// let bytes = trimule::formats::write_npy(&["x"], &[&[f64::NAN]]);
@@ -91,106 +92,233 @@ pub fn read_npy<const N: usize>(
     bytes: &[u8],
     columns: [&str; N],
 ) -> Result<Columns<N>, ParseError> {
-    let header_error = |m: &str| ParseError::at_line(1, format!("not a readable .npy file: {m}"));
+    let layout = NpyLayout::read(bytes, columns)?;
+    let data = &bytes[layout.data_start()..];
+    if data.len() < layout.data_bytes() {
+        return Err(layout.cut_short());
+    }
+    let mut table = Columns::default();
+    layout.read_rows(&data[..layout.data_bytes()], 0, &mut table)?;
+    Ok(table)
+}
+
+/// Where the columns asked for stand in a `.npy` file, read from its header: the data then
+/// streams in blocks of whole records ([`NpyLayout::record_bytes`]), or, for a Fortran-order
+/// array, in one block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NpyLayout<'a, const N: usize> {
+    columns: [&'a str; N],
+    /// The byte offset of the data.
+    data_start: usize,
+    rows: usize,
+    /// For each column asked for: the element's offset within a record and the step between
+    /// records, in f64 units.
+    place: [(usize, usize); N],
+}
+
+impl<'a, const N: usize> NpyLayout<'a, N> {
+    /// Reads the header at the start of `bytes`, which must hold all of it (its length is in
+    /// the first 12 bytes: [`NpyLayout::header_bytes`]).
+    ///
+    /// # Errors
+    /// As [`read_npy`], for the header.
+    ///
+    /// ```
+    /// use trimule::formats::{NpyLayout, write_npy};
+    /// let bytes = write_npy(&["a", "b"], &[&[1.0, 2.0], &[3.0, 4.0]]);
+    /// let layout = NpyLayout::read(&bytes, ["b"])?;
+    /// assert_eq!((layout.rows(), layout.record_bytes()), (2, Some(16)));
+    /// assert_eq!(layout.data_start() % 64, 0); // the header is padded to 64 bytes
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn read(bytes: &[u8], columns: [&'a str; N]) -> Result<Self, ParseError> {
+        let (start, length) = header_span(bytes)?;
+        let header = bytes
+            .get(start..start + length)
+            .and_then(|h| std::str::from_utf8(h).ok())
+            .ok_or_else(|| header_error("the header is cut short or not text"))?;
+        let fortran = dict_value(header, "fortran_order")
+            .ok_or_else(|| header_error("no 'fortran_order'"))?
+            .starts_with("True");
+        let shape =
+            parse_shape(dict_value(header, "shape").ok_or_else(|| header_error("no 'shape'"))?)
+                .ok_or_else(|| header_error("the shape is not a tuple of integers"))?;
+        let descr = dict_value(header, "descr").ok_or_else(|| header_error("no 'descr'"))?;
+        let (rows, place): (usize, [(usize, usize); N]) = if descr.starts_with('[') {
+            let fields = parse_fields(descr).ok_or_else(|| header_error("cannot read 'descr'"))?;
+            if let Some((name, dtype)) = fields.iter().find(|(_, t)| t != "<f8") {
+                return Err(header_error(&format!("field '{name}' is '{dtype}', not '<f8'")));
+            }
+            let [rows] = shape[..] else {
+                return Err(header_error("a structured array must be one-dimensional"));
+            };
+            let stride = fields.len();
+            let mut place = [(0, stride); N];
+            for (k, c) in columns.iter().enumerate() {
+                let offset = fields.iter().position(|(n, _)| n == c).ok_or_else(|| {
+                    header_error(&format!("no field '{c}': it needs {}", columns.join(",")))
+                })?;
+                place[k] = (offset, stride);
+            }
+            (rows, place)
+        } else {
+            let quote = descr.chars().next().filter(|c| *c == '\'' || *c == '"');
+            let dtype = quote.and_then(|q| descr[1..].split(q).next()).unwrap_or(descr);
+            if dtype != "<f8" {
+                return Err(header_error(&format!("the dtype is '{dtype}', not '<f8'")));
+            }
+            let [rows, cols] = shape[..] else {
+                return Err(header_error(&format!(
+                    "a plain array must be two-dimensional, rows by the {N} columns {}",
+                    columns.join(",")
+                )));
+            };
+            if cols != N {
+                return Err(header_error(&format!(
+                    "{cols} columns, expected {N} ({})",
+                    columns.join(",")
+                )));
+            }
+            // C order: element (k, c) at k N + c; Fortran order: at c rows + k.
+            (rows, std::array::from_fn(|c| if fortran { (c * rows, 1) } else { (c, N) }))
+        };
+        let layout = Self { columns, data_start: start + length, rows, place };
+        if rows.checked_mul(N.max(place[0].1)).and_then(|n| n.checked_mul(8)).is_none() {
+            return Err(layout.cut_short());
+        }
+        Ok(layout)
+    }
+
+    /// The byte offset of the data.
+    #[must_use]
+    pub fn data_start(&self) -> usize {
+        self.data_start
+    }
+
+    /// The number of rows the header declares.
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The length of the data the header declares, in bytes.
+    #[must_use]
+    pub fn data_bytes(&self) -> usize {
+        8 * self.rows * N.max(self.place[0].1)
+    }
+
+    /// The bytes of one record when records lie one after the other (a structured or a
+    /// C-order array), so that whole records can be read block by block; `None` for a
+    /// Fortran-order array, whose data is read in one block.
+    #[must_use]
+    pub fn record_bytes(&self) -> Option<usize> {
+        let stride = self.place[0].1;
+        (stride > 1 && self.place.iter().all(|&(_, step)| step == stride)).then_some(8 * stride)
+    }
+
+    /// The error for data shorter than the header declares.
+    #[must_use]
+    pub fn cut_short(&self) -> ParseError {
+        header_error(&format!("the data is shorter than {} rows", self.rows))
+    }
+
+    /// Reads whole records `data`, the first of them row `first_row` (counted from 0), into
+    /// `table`, whose rows it replaces, keeping its memory; for a Fortran-order array `data`
+    /// is the whole data and `first_row` 0.
+    ///
+    /// # Errors
+    /// The first row holding a value that is NaN or infinite, and in it the first column
+    /// asked for.
+    ///
+    /// ```
+    /// use trimule::formats::{Columns, NpyLayout, write_npy};
+    /// let bytes = write_npy(&["a", "b"], &[&[1.0, 2.0], &[3.0, f64::INFINITY]]);
+    /// let layout = NpyLayout::read(&bytes, ["b", "a"])?;
+    /// let mut table = Columns::default();
+    /// let data = &bytes[layout.data_start()..];
+    /// layout.read_rows(&data[..16], 0, &mut table)?;
+    /// assert_eq!(table.values, [vec![3.0], vec![1.0]]);
+    /// let err = layout.read_rows(&data[16..], 1, &mut table).unwrap_err();
+    /// assert_eq!(err.to_string(), "line 2, column b: inf is not a finite number");
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn read_rows(
+        &self,
+        data: &[u8],
+        first_row: usize,
+        table: &mut Columns<N>,
+    ) -> Result<(), ParseError> {
+        let value = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("eight bytes"));
+        let rows = match self.record_bytes() {
+            Some(record) => data.len() / record,
+            None => self.rows,
+        };
+        table.lines.clear();
+        table.lines.extend(first_row as u64 + 1..=(first_row + rows) as u64);
+        for column in &mut table.values {
+            column.clear();
+            column.reserve(rows);
+        }
+        if let Some(record) = self.record_bytes() {
+            // One pass over the records, each record's fields to their columns.
+            for record in data[..rows * record].chunks_exact(record) {
+                for (column, &(offset, _)) in table.values.iter_mut().zip(&self.place) {
+                    column.push(value(&record[8 * offset..8 * offset + 8]));
+                }
+            }
+        } else {
+            for (column, &(offset, step)) in table.values.iter_mut().zip(&self.place) {
+                column.extend((0..rows).map(|k| {
+                    let at = 8 * (offset + k * step);
+                    value(&data[at..at + 8])
+                }));
+            }
+        }
+        let bad = |k: usize| table.values.iter().position(|column| !column[k].is_finite());
+        if let Some((k, c)) = (0..rows).find_map(|k| bad(k).map(|c| (k, c))) {
+            return Err(ParseError::at(
+                table.lines[k],
+                self.columns[c],
+                format!("{} is not a finite number", table.values[c][k]),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// How many bytes a `.npy` header takes, from the first 12 bytes of the file (fewer when
+/// they already tell): what [`NpyLayout::read`] needs to be given.
+///
+/// # Errors
+/// As [`read_npy`], for bytes that are not `.npy`.
+///
+/// ```
+/// use trimule::formats::{npy_header, npy_header_len};
+/// let header = npy_header(&["a"], 1);
+/// assert_eq!(npy_header_len(&header[..12])?, header.len());
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+pub fn npy_header_len(first: &[u8]) -> Result<usize, ParseError> {
+    header_span(first).map(|(start, length)| start + length)
+}
+
+fn header_error(m: &str) -> ParseError {
+    ParseError::at_line(1, format!("not a readable .npy file: {m}"))
+}
+
+/// Where the header dict starts and how long it is, from the file's first bytes.
+fn header_span(bytes: &[u8]) -> Result<(usize, usize), ParseError> {
     if !bytes.starts_with(MAGIC) || bytes.len() < 10 {
         return Err(header_error("it does not start with \\x93NUMPY"));
     }
-    let (length, start) = match bytes[6] {
-        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
+    match bytes[6] {
+        1 => Ok((10, usize::from(u16::from_le_bytes([bytes[8], bytes[9]])))),
         2 | 3 if bytes.len() >= 12 => {
             let n = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-            (usize::try_from(n).map_err(|_| header_error("header too long"))?, 12)
+            Ok((12, usize::try_from(n).map_err(|_| header_error("header too long"))?))
         }
-        v => return Err(header_error(&format!("version {v} is not 1, 2 or 3"))),
-    };
-    let header = bytes
-        .get(start..start + length)
-        .and_then(|h| std::str::from_utf8(h).ok())
-        .ok_or_else(|| header_error("the header is cut short or not text"))?;
-    let data = &bytes[start + length..];
-    let fortran = dict_value(header, "fortran_order")
-        .ok_or_else(|| header_error("no 'fortran_order'"))?
-        .starts_with("True");
-    let shape = parse_shape(dict_value(header, "shape").ok_or_else(|| header_error("no 'shape'"))?)
-        .ok_or_else(|| header_error("the shape is not a tuple of integers"))?;
-    let descr = dict_value(header, "descr").ok_or_else(|| header_error("no 'descr'"))?;
-    // For each column asked for: (the element's offset within a record, the record stride,
-    // the step between records), all in f64 units.
-    let (rows, place): (usize, [(usize, usize); N]) = if descr.starts_with('[') {
-        let fields = parse_fields(descr).ok_or_else(|| header_error("cannot read 'descr'"))?;
-        if let Some((name, dtype)) = fields.iter().find(|(_, t)| t != "<f8") {
-            return Err(header_error(&format!("field '{name}' is '{dtype}', not '<f8'")));
-        }
-        let [rows] = shape[..] else {
-            return Err(header_error("a structured array must be one-dimensional"));
-        };
-        let stride = fields.len();
-        let mut place = [(0, stride); N];
-        for (k, c) in columns.iter().enumerate() {
-            let offset = fields.iter().position(|(n, _)| n == c).ok_or_else(|| {
-                header_error(&format!("no field '{c}': it needs {}", columns.join(",")))
-            })?;
-            place[k] = (offset, stride);
-        }
-        (rows, place)
-    } else {
-        let quote = descr.chars().next().filter(|c| *c == '\'' || *c == '"');
-        let dtype = quote.and_then(|q| descr[1..].split(q).next()).unwrap_or(descr);
-        if dtype != "<f8" {
-            return Err(header_error(&format!("the dtype is '{dtype}', not '<f8'")));
-        }
-        let [rows, cols] = shape[..] else {
-            return Err(header_error(&format!(
-                "a plain array must be two-dimensional, rows by the {N} columns {}",
-                columns.join(",")
-            )));
-        };
-        if cols != N {
-            return Err(header_error(&format!(
-                "{cols} columns, expected {N} ({})",
-                columns.join(",")
-            )));
-        }
-        // C order: element (k, c) at k N + c; Fortran order: at c rows + k.
-        (rows, std::array::from_fn(|c| if fortran { (c * rows, 1) } else { (c, N) }))
-    };
-    let needed = rows.checked_mul(N.max(place[0].1)).and_then(|n| n.checked_mul(8));
-    if needed.is_none_or(|n| data.len() < n) {
-        return Err(header_error(&format!("the data is shorter than {rows} rows")));
+        v => Err(header_error(&format!("version {v} is not 1, 2 or 3"))),
     }
-    let value = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("eight bytes"));
-    let mut table = Columns::<N> {
-        lines: (1..=rows as u64).collect(),
-        values: std::array::from_fn(|_| Vec::with_capacity(rows)),
-    };
-    let stride = place[0].1;
-    if stride > 1 && place.iter().all(|&(_, step)| step == stride) {
-        // Records one after the other (a structured or a C-order array): one pass over the
-        // data, each record's fields to their columns.
-        for record in data[..8 * rows * stride].chunks_exact(8 * stride) {
-            for (column, &(offset, _)) in table.values.iter_mut().zip(&place) {
-                column.push(value(&record[8 * offset..8 * offset + 8]));
-            }
-        }
-    } else {
-        for (column, &(offset, step)) in table.values.iter_mut().zip(&place) {
-            column.extend((0..rows).map(|k| {
-                let at = 8 * (offset + k * step);
-                value(&data[at..at + 8])
-            }));
-        }
-    }
-    // The first value that is not finite, column by column as they are asked for.
-    for (c, column) in table.values.iter().enumerate() {
-        if let Some(k) = column.iter().position(|v| !v.is_finite()) {
-            return Err(ParseError::at(
-                k as u64 + 1,
-                columns[c],
-                format!("{} is not a finite number", column[k]),
-            ));
-        }
-    }
-    Ok(table)
 }
 
 /// The text after `'key':` in a header dict, up to the end of the dict.
@@ -270,7 +398,7 @@ mod tests {
     /// The first value that is not finite is named column by column as they are asked for,
     /// however the array lays its values out.
     #[test]
-    fn the_first_non_finite_value_is_named_by_column_then_row() {
+    fn the_first_non_finite_value_is_named_by_row_then_column() {
         let data = [1.0, 2.0, 3.0, f64::INFINITY, f64::NAN, 6.0];
         let structured =
             write_npy(&["a", "b"], &[&[1.0, 3.0, f64::NAN], &[2.0, f64::INFINITY, 6.0]]);
@@ -280,11 +408,35 @@ mod tests {
             structured.clone(),
         ] {
             let e = read_npy(&bytes, ["a", "b"]).unwrap_err().to_string();
-            assert!(e.contains("line 3, column a: NaN is not a finite number"), "{e}");
+            assert!(e.contains("line 2, column b: inf is not a finite number"), "{e}");
         }
-        // A structured array's fields by name: asked in the other order, b's comes first.
-        let e = read_npy(&structured, ["b", "a"]).unwrap_err().to_string();
+        // In one row, the columns in the order asked for.
+        let both = write_npy(&["a", "b"], &[&[1.0, f64::NAN], &[2.0, f64::INFINITY]]);
+        let e = read_npy(&both, ["b", "a"]).unwrap_err().to_string();
         assert!(e.contains("line 2, column b: inf is not a finite number"), "{e}");
+        let e = read_npy(&both, ["a", "b"]).unwrap_err().to_string();
+        assert!(e.contains("line 2, column a: NaN is not a finite number"), "{e}");
+    }
+
+    #[test]
+    fn records_read_in_blocks_are_the_records_read_whole() {
+        let a: Vec<f64> = (0..1000).map(|k| f64::from(k) * 0.5).collect();
+        let b: Vec<f64> = (0..1000).map(|k| -f64::from(k)).collect();
+        let bytes = write_npy(&["a", "b", "c"], &[&a, &b, &a]);
+        let whole = read_npy(&bytes, ["b", "a"]).unwrap();
+        let layout = NpyLayout::read(&bytes, ["b", "a"]).unwrap();
+        let record = layout.record_bytes().unwrap();
+        let data = &bytes[layout.data_start()..];
+        let mut joined = Columns::<2>::default();
+        let mut part = Columns::default();
+        for (i, block) in data.chunks(37 * record).enumerate() {
+            layout.read_rows(block, 37 * i, &mut part).unwrap();
+            joined.lines.extend_from_slice(&part.lines);
+            for (all, some) in joined.values.iter_mut().zip(&part.values) {
+                all.extend_from_slice(some);
+            }
+        }
+        assert_eq!(joined, whole);
     }
 
     #[test]

@@ -113,80 +113,209 @@ pub fn read_columns<const N: usize>(
     bytes: &[u8],
     columns: [&str; N],
 ) -> Result<Columns<N>, ParseError> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let expected = columns.join(",");
-    // The header: the first line that is not blank.
-    let mut start = 0;
-    let mut line = 1u64;
-    let header = loop {
-        if start >= bytes.len() {
-            return Err(ParseError::at_line(
-                1,
-                format!("empty input: expected the header {expected}"),
-            ));
-        }
-        let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |i| start + i);
-        let text = trim(&bytes[start..end]);
-        start = (end + 1).min(bytes.len());
-        if !text.is_empty() {
-            break utf8(text, line)?;
-        }
-        line += 1;
-    };
-    let header_line = line;
-    let fields: Vec<&str> = header.split(',').map(|f| unquote_str(f.trim())).collect();
-    let mut position = [usize::MAX; N];
-    for (index, name) in fields.iter().enumerate() {
-        let Some(k) = columns.iter().position(|c| c == name) else {
-            return Err(ParseError::at(
-                header_line,
-                (index + 1).to_string(),
-                format!("unknown column \"{name}\": the header must be {expected}"),
-            ));
+    let mut reader = ColumnReader::new(columns);
+    let mut table = Columns::default();
+    reader.read_block(bytes, &mut table)?;
+    reader.finish()?;
+    Ok(table)
+}
+
+impl<const N: usize> Default for Columns<N> {
+    fn default() -> Self {
+        Self { lines: Vec::new(), values: std::array::from_fn(|_| Vec::new()) }
+    }
+}
+
+/// A numeric CSV table read block by block, so that an input of any size streams through a
+/// bounded buffer: the rules and errors of [`read_columns`], which reads the whole text as
+/// one block.
+///
+/// ```
+/// use trimule::formats::{ColumnReader, Columns};
+/// let mut reader = ColumnReader::new(["x", "y"]);
+/// let mut table = Columns::default();
+/// reader.read_block(b"\ny,x\n2,1\n", &mut table)?;
+/// assert_eq!((table.values[0][0], table.lines[0]), (1.0, 3));
+/// reader.read_block(b"\n4,3\n", &mut table)?; // the rows of this block only
+/// assert_eq!((table.values, table.lines), ([vec![3.0], vec![4.0]], vec![5]));
+/// reader.finish()?;
+/// # Ok::<(), trimule::formats::ParseError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct ColumnReader<'a, const N: usize> {
+    columns: [&'a str; N],
+    /// The header as it must read, for the errors.
+    expected: String,
+    /// Which field holds which column, once the header is read.
+    position: Option<[usize; N]>,
+    /// The line the next block starts on.
+    line: u64,
+}
+
+impl<'a, const N: usize> ColumnReader<'a, N> {
+    /// A reader of a table whose header names exactly `columns`, in any order.
+    ///
+    /// ```
+    /// let reader = trimule::formats::ColumnReader::new(["a"]);
+    /// assert!(reader.finish().is_err()); // no header yet
+    /// ```
+    #[must_use]
+    pub fn new(columns: [&'a str; N]) -> Self {
+        Self { columns, expected: columns.join(","), position: None, line: 1 }
+    }
+
+    /// Reads the next block of whole lines (it ends in a line feed, or the input ends with it)
+    /// into `table`, whose rows it replaces, keeping its memory; while no header has been
+    /// read, the first line that is not blank is the header.
+    ///
+    /// # Errors
+    /// [`ParseError`] at the first problem of the block, naming its line in the whole input.
+    ///
+    /// ```
+    /// use trimule::formats::{ColumnReader, Columns};
+    /// let mut reader = ColumnReader::new(["x"]);
+    /// let mut table = Columns::default();
+    /// reader.read_block(b"x\n1\n", &mut table)?;
+    /// let err = reader.read_block(b"2\nz\n", &mut table).unwrap_err();
+    /// assert_eq!(err.to_string(), "line 4, column x: expected a number, found \"z\"");
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn read_block(&mut self, block: &[u8], table: &mut Columns<N>) -> Result<(), ParseError> {
+        table.lines.clear();
+        table.values.iter_mut().for_each(Vec::clear);
+        let mut start = 0;
+        let position = match self.position {
+            Some(position) => position,
+            None => {
+                let block = if self.line == 1 { strip_bom(block) } else { block };
+                let (header, after) = loop {
+                    if start >= block.len() {
+                        return Ok(());
+                    }
+                    let end =
+                        memchr::memchr(b'\n', &block[start..]).map_or(block.len(), |i| start + i);
+                    let text = trim(&block[start..end]);
+                    start = (end + 1).min(block.len());
+                    if !text.is_empty() {
+                        break (utf8(text, self.line)?, start);
+                    }
+                    self.line += 1;
+                };
+                let position = self.header(header)?;
+                self.line += 1;
+                self.position = Some(position);
+                return self.read_body(&block[after..], position, table);
+            }
         };
-        if position[k] != usize::MAX {
-            return Err(ParseError::at(header_line, *name, "column named twice in the header"));
+        self.read_body(&block[start..], position, table)
+    }
+
+    /// The line the next block starts on.
+    ///
+    /// ```
+    /// let mut reader = trimule::formats::ColumnReader::new(["a"]);
+    /// reader.read_block(b"\na\n1\n", &mut Default::default())?;
+    /// assert_eq!(reader.line(), 4);
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    #[must_use]
+    pub fn line(&self) -> u64 {
+        self.line
+    }
+
+    /// Ends the input: an error if it held no header.
+    ///
+    /// # Errors
+    /// [`ParseError`] at line 1 for an input of blank lines or none.
+    ///
+    /// ```
+    /// let mut reader = trimule::formats::ColumnReader::new(["a"]);
+    /// reader.read_block(b"a\n", &mut Default::default())?;
+    /// assert!(reader.finish().is_ok());
+    /// # Ok::<(), trimule::formats::ParseError>(())
+    /// ```
+    pub fn finish(&self) -> Result<(), ParseError> {
+        match self.position {
+            Some(_) => Ok(()),
+            None => Err(ParseError::at_line(
+                1,
+                format!("empty input: expected the header {}", self.expected),
+            )),
         }
-        position[k] = index;
     }
-    if let Some(k) = position.iter().position(|&p| p == usize::MAX) {
-        return Err(ParseError::at_line(
-            header_line,
-            format!("the header lacks column \"{}\": it must be {expected}", columns[k]),
-        ));
+
+    /// Which field holds which column, from the header line's text.
+    fn header(&self, header: &str) -> Result<[usize; N], ParseError> {
+        let (line, columns, expected) = (self.line, self.columns, &self.expected);
+        let fields: Vec<&str> = header.split(',').map(|f| unquote_str(f.trim())).collect();
+        let mut position = [usize::MAX; N];
+        for (index, name) in fields.iter().enumerate() {
+            let Some(k) = columns.iter().position(|c| c == name) else {
+                return Err(ParseError::at(
+                    line,
+                    (index + 1).to_string(),
+                    format!("unknown column \"{name}\": the header must be {expected}"),
+                ));
+            };
+            if position[k] != usize::MAX {
+                return Err(ParseError::at(line, *name, "column named twice in the header"));
+            }
+            position[k] = index;
+        }
+        if let Some(k) = position.iter().position(|&p| p == usize::MAX) {
+            return Err(ParseError::at_line(
+                line,
+                format!("the header lacks column \"{}\": it must be {expected}", columns[k]),
+            ));
+        }
+        Ok(position)
     }
-    let layout = Layout { columns, position, expected: &expected };
-    let body = &bytes[start..];
-    let chunks = chunks(body);
-    let newlines =
-        map_chunks(&chunks, |i| memchr::memchr_iter(b'\n', &body[chunks[i].clone()]).count());
-    let first_lines: Vec<u64> = newlines
-        .iter()
-        .scan(header_line + 1, |line, &n| {
-            let at = *line;
-            *line += n as u64;
-            Some(at)
-        })
-        .collect();
-    let parsed = map_chunks(&chunks, |i| {
-        layout.parse(&body[chunks[i].clone()], first_lines[i], newlines[i] + 1)
-    });
-    let mut table = Columns::<N> {
-        lines: Vec::with_capacity(parsed.iter().map(|p| p.as_ref().map_or(0, Columns::len)).sum()),
-        values: std::array::from_fn(|_| Vec::new()),
-    };
-    for part in parsed {
-        let part = part?;
-        table.lines.extend_from_slice(&part.lines);
-        for (all, some) in table.values.iter_mut().zip(part.values) {
-            if all.is_empty() {
-                *all = some;
-            } else {
-                all.extend_from_slice(&some);
+
+    /// The data rows of `body`, parsed in chunks side by side, their line numbers counted
+    /// first so that every error names its line.
+    fn read_body(
+        &mut self,
+        body: &[u8],
+        position: [usize; N],
+        table: &mut Columns<N>,
+    ) -> Result<(), ParseError> {
+        let first_line = self.line;
+        let layout = Layout { columns: self.columns, position, expected: &self.expected };
+        let chunks = chunks(body);
+        let newlines =
+            map_chunks(&chunks, |i| memchr::memchr_iter(b'\n', &body[chunks[i].clone()]).count());
+        let first_lines: Vec<u64> = newlines
+            .iter()
+            .scan(first_line, |line, &n| {
+                let at = *line;
+                *line += n as u64;
+                Some(at)
+            })
+            .collect();
+        let parsed = map_chunks(&chunks, |i| {
+            layout.parse(&body[chunks[i].clone()], first_lines[i], newlines[i] + 1)
+        });
+        let rows = parsed.iter().map(|p| p.as_ref().map_or(0, Columns::len)).sum();
+        table.lines.reserve(rows);
+        for part in parsed {
+            let part = part?;
+            table.lines.extend_from_slice(&part.lines);
+            for (all, some) in table.values.iter_mut().zip(part.values) {
+                // A fresh table takes the first chunk's column as it is.
+                if all.capacity() == 0 {
+                    *all = some;
+                } else {
+                    all.extend_from_slice(&some);
+                }
             }
         }
+        self.line = first_line + newlines.iter().sum::<usize>() as u64;
+        Ok(())
     }
-    Ok(table)
+}
+
+fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
 }
 
 /// What the header said: which field holds which column.
@@ -465,6 +594,61 @@ mod tests {
             read_columns(broken.as_bytes(), ["x", "y"]).unwrap_err().to_string(),
             format!("line {line}, column y: expected a number, found \"y{}\"", 500 % 7)
         );
+    }
+
+    /// Reads `text` in blocks that end after the lines whose indices `cuts` lists.
+    fn read_in_blocks(text: &str, cuts: &[usize]) -> Result<Columns<2>, ParseError> {
+        let ends: Vec<usize> = text.match_indices('\n').map(|(i, _)| i + 1).collect();
+        let mut bounds: Vec<usize> = cuts.iter().filter_map(|&c| ends.get(c).copied()).collect();
+        bounds.push(text.len());
+        let mut reader = ColumnReader::new(["x", "y"]);
+        let (mut joined, mut part, mut from) = (Columns::default(), Columns::default(), 0);
+        for to in bounds {
+            reader.read_block(&text.as_bytes()[from..to], &mut part)?;
+            joined.lines.extend_from_slice(&part.lines);
+            for (all, some) in joined.values.iter_mut().zip(&part.values) {
+                all.extend_from_slice(some);
+            }
+            from = to;
+        }
+        reader.finish()?;
+        Ok(joined)
+    }
+
+    #[test]
+    fn blocks_of_whole_lines_read_as_the_whole_text() {
+        let texts = [
+            "\u{feff}\n\n y , x \r\n1,2\n\n3,4\r\n5,6",
+            "\n\nx,y\n1,2\n3,oops\n5,6\n",
+            "\n\n\n",
+            "x,y\n1,2\n3\n",
+            "x,y\n",
+        ];
+        for text in texts {
+            let whole = read_columns(text.as_bytes(), ["x", "y"]);
+            let lines = text.matches('\n').count();
+            // Every cut, and every pair of cuts, between lines.
+            for a in 0..=lines {
+                for b in a..=lines {
+                    let blocks = read_in_blocks(text, &[a, b]);
+                    assert_eq!(
+                        blocks.as_ref().map_err(ToString::to_string),
+                        whole.as_ref().map_err(ToString::to_string),
+                        "{text:?} cut after lines {a} and {b}"
+                    );
+                }
+            }
+        }
+        // A text of several chunks, cut into blocks of several chunks and of a few lines.
+        let mut text = String::from("x,y\n");
+        for k in 0..3 * CHUNK_BYTES / 12 {
+            text.push_str(&format!("{k}.5,{}\n", k % 3));
+        }
+        let whole = read_columns(text.as_bytes(), ["x", "y"]).unwrap();
+        let cuts: Vec<usize> = (0..text.len() / 9).step_by(200_000).chain([7, 8, 9]).collect();
+        let mut sorted = cuts.clone();
+        sorted.sort_unstable();
+        assert_eq!(read_in_blocks(&text, &sorted).unwrap(), whole);
     }
 
     #[test]

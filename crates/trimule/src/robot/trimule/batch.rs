@@ -75,8 +75,8 @@ pub struct InverseBatch {
 
 impl InverseBatch {
     fn resize(&mut self, n: usize) {
+        // Every element is written by the solve: the old values need not be cleared.
         for v in self.columns_mut() {
-            v.clear();
             v.resize(n, 0.0);
         }
     }
@@ -363,12 +363,40 @@ impl TriMule {
         &self,
         poses: PoseSlices<'_>,
     ) -> Result<InverseBatch, BatchError> {
+        let mut out = InverseBatch::default();
+        self.inverse_batch_parallel_into(poses, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`TriMule::inverse_batch_parallel`] into an existing result, reusing its memory: a
+    /// stream of batches then touches no new memory.
+    ///
+    /// # Errors
+    /// As [`TriMule::inverse_batch_parallel`].
+    ///
+    /// ```
+    /// use trimule::TriMule;
+    /// use trimule::robot::trimule::{InverseBatch, PoseSlices};
+    /// let robot = TriMule::default();
+    /// let mut out = InverseBatch::default();
+    /// for y in [10.0, 20.0] {
+    ///     let p = PoseSlices { x: &[0.0], y: &[y], z: &[1350.0], wx: &[0.0], wy: &[0.0], wz: &[1.0] };
+    ///     robot.inverse_batch_parallel_into(p, &mut out)?;
+    ///     assert_eq!(out, robot.inverse_batch(p)?);
+    /// }
+    /// # Ok::<(), trimule::robot::trimule::BatchError>(())
+    /// ```
+    #[cfg(feature = "parallel")]
+    pub fn inverse_batch_parallel_into(
+        &self,
+        poses: PoseSlices<'_>,
+        out: &mut InverseBatch,
+    ) -> Result<(), BatchError> {
         use rayon::prelude::*;
         const CHUNK: usize = 4096;
         let Some(n) = poses.len() else {
-            return self.inverse_batch(poses);
+            return self.inverse_batch_into(poses, out);
         };
-        let mut out = InverseBatch::default();
         out.resize(n);
         let mut columns = out.columns_mut().map(|c| c.chunks_mut(CHUNK));
         let chunks: Vec<[&mut [f64]; 10]> = (0..n.div_ceil(CHUNK))
@@ -381,7 +409,7 @@ impl TriMule {
             .filter_map(|(c, chunk)| solve_lanes_fastest(&g, poses, c * CHUNK, chunk))
             .min();
         match first_bad {
-            None => Ok(out),
+            None => Ok(()),
             Some(index) => Err(BatchError { index, source: self.scalar_error(poses, index) }),
         }
     }

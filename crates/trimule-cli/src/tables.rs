@@ -1,0 +1,417 @@
+//! Tables of numbers (`ik`, `fk`) streamed from their input to standard output in blocks.
+//!
+//! The input goes through one buffer of about [`BLOCK_BYTES`], a block of whole lines (CSV)
+//! or whole records (`.npy`) at a time; each block is parsed, solved and formatted on every
+//! thread while the block before is written. So a table of any length runs in the same
+//! memory, and touches no new memory after its first blocks (page faults were most of the
+//! system time of `ik` on a million `.npy` poses).
+//!
+//! When standard output is a file, the results go out block by block, and a failure part way
+//! cuts the file back to where it stood: nothing that looks like a result is left. Otherwise
+//! (a pipe, a terminal, JSON, or `.npy` out of a CSV, whose length is known only at the end)
+//! the results are held and written once every row has passed.
+
+use std::fs;
+use std::io::{self, Read, Seek as _, Write as _};
+use std::path::Path;
+
+use miette::{IntoDiagnostic, Result, WrapErr, miette};
+use rayon::prelude::*;
+use trimule::formats::{
+    ColumnReader, Columns, NpyLayout, npy_header, npy_header_len, push_csv_header, push_csv_rows,
+    push_npy_rows,
+};
+
+use crate::io::{Format, Table};
+
+/// Input bytes per block: large enough that the hand-over between threads is amortised, small
+/// enough that two blocks' buffers stay a few tens of megabytes.
+const BLOCK_BYTES: usize = 1 << 21;
+
+/// The results of a block's rows: columns in the order of the output's header.
+pub(crate) trait Results: Default + Send {
+    /// The columns, each as long as the block.
+    fn columns(&self) -> Vec<&[f64]>;
+}
+
+/// A row of a block (counted from 0 in the block) that has no result, and why.
+pub(crate) struct RowError {
+    pub(crate) row: usize,
+    pub(crate) message: String,
+}
+
+/// A table job: where the rows come from, what they are called, what comes out.
+pub(crate) struct TableJob<'a, const N: usize> {
+    /// The input file, `None` or `-` for standard input.
+    pub(crate) input: Option<&'a Path>,
+    /// `--max-input-mib`, in bytes.
+    pub(crate) max_bytes: u64,
+    /// The input's columns, in the order `solve` gets them.
+    pub(crate) columns: [&'static str; N],
+    /// The output's header.
+    pub(crate) output: &'static [&'static str],
+    pub(crate) format: Format,
+}
+
+impl<const N: usize> TableJob<'_, N> {
+    /// Reads the input block by block, `solve`s each block in input order and writes the
+    /// results to standard output. An error names the input and the line (the row, for
+    /// `.npy`); standard output is then as it was.
+    pub(crate) fn run<R: Results>(
+        &self,
+        mut solve: impl FnMut(&mut Columns<N>, &mut R) -> std::result::Result<(), RowError> + Send,
+    ) -> Result<()> {
+        let mut source = Source::open(self.input, self.max_bytes)?;
+        let mut reader = source.table_reader(self.columns)?;
+        let name = source.name.clone();
+        let mut sink = Sink::new(self.format, self.output, reader.rows())?;
+        let mut next_block = |block: &mut Block<N, R>| -> Result<bool> {
+            if !reader.read(&mut source, &mut block.rows)? {
+                return Ok(false);
+            }
+            if !block.rows.is_empty() {
+                solve(&mut block.rows, &mut block.results).map_err(|e| {
+                    miette!("{name}: line {}: {}", block.rows.lines[e.row], e.message)
+                })?;
+            }
+            Ok(true)
+        };
+        let result = sink.run(&mut next_block);
+        if result.is_err() {
+            sink.undo();
+        }
+        result
+    }
+}
+
+/// One block in flight: its rows, their results, and the results' bytes.
+struct Block<const N: usize, R> {
+    rows: Columns<N>,
+    results: R,
+    pieces: Vec<Vec<u8>>,
+}
+
+impl<const N: usize, R: Default> Default for Block<N, R> {
+    fn default() -> Self {
+        Self { rows: Columns::default(), results: R::default(), pieces: Vec::new() }
+    }
+}
+
+/// The input, read through a bounded buffer.
+struct Source {
+    name: String,
+    reader: Box<dyn Read + Send>,
+    buf: Vec<u8>,
+    /// The bytes at the front of `buf` already handed out.
+    used: usize,
+    /// The bytes of the input before `buf`'s first.
+    offset: u64,
+    max_bytes: u64,
+    eof: bool,
+}
+
+const NPY_MAGIC: &[u8] = b"\x93NUMPY";
+
+impl Source {
+    fn open(path: Option<&Path>, max_bytes: u64) -> Result<Self> {
+        let (name, reader): (String, Box<dyn Read + Send>) = match path {
+            Some(p) if p.as_os_str() != "-" => {
+                let name = p.display().to_string();
+                let file = fs::File::open(p)
+                    .into_diagnostic()
+                    .wrap_err_with(|| format!("cannot read {name}"))?;
+                (name, Box::new(file))
+            }
+            _ => ("<stdin>".to_owned(), Box::new(io::stdin())),
+        };
+        Ok(Self { name, reader, buf: Vec::new(), used: 0, offset: 0, max_bytes, eof: false })
+    }
+
+    /// The bytes not yet handed out.
+    fn rest(&self) -> &[u8] {
+        &self.buf[self.used..]
+    }
+
+    /// Reads until at least `want` bytes are not yet handed out, or the input ends; `text`
+    /// refuses a NUL byte in what is read, naming its line as `line` of the first byte not
+    /// yet handed out.
+    fn fill(&mut self, want: usize, text: Option<u64>) -> Result<()> {
+        if self.used > 0 {
+            self.buf.drain(..self.used);
+            self.offset += self.used as u64;
+            self.used = 0;
+        }
+        let before = self.buf.len();
+        while self.buf.len() < want && !self.eof {
+            let room = (want - self.buf.len()).max(1 << 16);
+            // One byte past the cap tells an input over it from one that ends there.
+            let cap = (self.max_bytes + 1).saturating_sub(self.offset + self.buf.len() as u64);
+            let room = (room as u64).min(cap);
+            self.buf.try_reserve(room as usize).map_err(|_| {
+                miette!("{}: cannot hold {} MiB of it in memory", self.name, room >> 20)
+            })?;
+            let n = (&mut self.reader)
+                .take(room)
+                .read_to_end(&mut self.buf)
+                .map_err(|e| miette!("{}: cannot read: {e}", self.name))?;
+            if self.offset + self.buf.len() as u64 > self.max_bytes {
+                return Err(miette!(
+                    "{}: larger than {} MiB (--max-input-mib)",
+                    self.name,
+                    self.max_bytes >> 20
+                ));
+            }
+            self.eof = (n as u64) < room;
+        }
+        if let Some(line) = text
+            && let Some(k) = memchr::memchr(0, &self.buf[before..])
+        {
+            let at = before + k;
+            let line = line + memchr::memchr_iter(b'\n', &self.buf[..at]).count() as u64;
+            return Err(miette!(
+                "{}: line {line}: a NUL byte (offset {}): not a text file",
+                self.name,
+                self.offset + at as u64
+            ));
+        }
+        Ok(())
+    }
+
+    /// The reader of the table's rows: `.npy` when the input starts with NumPy's magic
+    /// string, else CSV.
+    fn table_reader<const N: usize>(&mut self, columns: [&'static str; N]) -> Result<Rows<N>> {
+        self.fill(BLOCK_BYTES, None)?;
+        if !self.rest().starts_with(NPY_MAGIC) {
+            if let Some(k) = memchr::memchr(0, self.rest()) {
+                let line = memchr::memchr_iter(b'\n', &self.rest()[..k]).count() + 1;
+                return Err(miette!(
+                    "{}: line {line}: a NUL byte (offset {k}): not a text file",
+                    self.name
+                ));
+            }
+            return Ok(Rows::Csv(ColumnReader::new(columns)));
+        }
+        let name = self.name.clone();
+        let fail = |e: trimule::formats::ParseError| miette!("{name}: {e}");
+        let header = npy_header_len(self.rest()).map_err(fail)?;
+        self.fill(header, None)?;
+        let layout = NpyLayout::read(self.rest(), columns).map_err(fail)?;
+        self.used = layout.data_start();
+        Ok(Rows::Npy { layout, next: 0 })
+    }
+}
+
+/// How the rows are read from the input.
+enum Rows<const N: usize> {
+    Csv(ColumnReader<'static, N>),
+    /// `next`: the row the next block starts on.
+    Npy {
+        layout: NpyLayout<'static, N>,
+        next: usize,
+    },
+}
+
+impl<const N: usize> Rows<N> {
+    /// The number of rows, where the input's header tells it.
+    fn rows(&self) -> Option<usize> {
+        match self {
+            Rows::Csv(_) => None,
+            Rows::Npy { layout, .. } => Some(layout.rows()),
+        }
+    }
+
+    /// Reads the next block of rows into `rows`; `false` at the end of the input.
+    fn read(&mut self, source: &mut Source, rows: &mut Columns<N>) -> Result<bool> {
+        let name = source.name.clone();
+        let fail = |e: trimule::formats::ParseError| miette!("{name}: {e}");
+        match self {
+            Rows::Csv(reader) => {
+                if source.rest().is_empty() && source.eof {
+                    reader.finish().map_err(fail)?;
+                    return Ok(false);
+                }
+                let mut want = BLOCK_BYTES;
+                // Whole lines: up to the last line feed, or the end of the input.
+                let end = loop {
+                    source.fill(want, Some(reader.line()))?;
+                    let rest = source.rest();
+                    match memchr::memrchr(b'\n', rest) {
+                        _ if source.eof => break rest.len(),
+                        Some(k) => break k + 1,
+                        // A line longer than a block.
+                        None => want = rest.len() * 2,
+                    }
+                };
+                let block = &source.buf[source.used..source.used + end];
+                reader.read_block(block, rows).map_err(fail)?;
+                source.used += end;
+                Ok(true)
+            }
+            Rows::Npy { layout, next } => {
+                let left = layout.rows() - *next;
+                if left == 0 {
+                    return Ok(false);
+                }
+                // Whole records, or for a Fortran-order array all the data at once.
+                let (want, count) = match layout.record_bytes() {
+                    Some(record) => {
+                        let count = (BLOCK_BYTES / record).clamp(1, left);
+                        (count * record, count)
+                    }
+                    None => (layout.data_bytes(), left),
+                };
+                source.fill(want, None)?;
+                if source.rest().len() < want {
+                    return Err(fail(layout.cut_short()));
+                }
+                let block = &source.buf[source.used..source.used + want];
+                layout.read_rows(block, *next, rows).map_err(fail)?;
+                source.used += want;
+                *next += count;
+                Ok(true)
+            }
+        }
+    }
+}
+
+/// Where the results go.
+enum Sink {
+    /// Standard output is a file: each block is written as it is done; `start` is where the
+    /// file stood, for [`Sink::undo`].
+    Stream { file: fs::File, start: u64, format: Format },
+    /// Held whole, then written as one [`Table`].
+    Held { columns: Vec<Vec<f64>>, format: Format, header: &'static [&'static str] },
+}
+
+impl Sink {
+    fn new(format: Format, header: &'static [&'static str], rows: Option<usize>) -> Result<Self> {
+        let streams = match format {
+            Format::Json => false,
+            Format::Csv => true,
+            Format::Npy => rows.is_some(),
+        };
+        if streams && let Some(mut file) = stdout_file() {
+            let head = match format {
+                Format::Npy => npy_header(header, rows.unwrap_or(0)),
+                _ => {
+                    let mut text = Vec::new();
+                    push_csv_header(&mut text, header);
+                    text
+                }
+            };
+            // Where the file stood: where the header went, which is the end for a file opened
+            // to append (`>>`), whatever its offset said before the first write.
+            let before = file.stream_position().into_diagnostic()?;
+            let length = file.metadata().into_diagnostic()?.len();
+            let written = file.write_all(&head).and_then(|()| file.stream_position());
+            let start = match &written {
+                Ok(end) => end - head.len() as u64,
+                Err(_) => before.max(length),
+            };
+            let sink = Self::Stream { file, start, format };
+            if let Err(e) = written {
+                sink.undo();
+                return Err(stdout_error(e));
+            }
+            return Ok(sink);
+        }
+        Ok(Self::Held { columns: vec![Vec::new(); header.len()], format, header })
+    }
+
+    /// Runs the blocks `next` fills to the end, each block's bytes written while the next is
+    /// read, solved and formatted.
+    fn run<const N: usize, R: Results>(
+        &mut self,
+        next: &mut (impl FnMut(&mut Block<N, R>) -> Result<bool> + Send),
+    ) -> Result<()> {
+        match self {
+            Sink::Held { columns, format, header } => {
+                let mut block = Block::<N, R>::default();
+                while next(&mut block)? {
+                    for (all, some) in columns.iter_mut().zip(block.results.columns()) {
+                        all.extend_from_slice(&some[..block.rows.len()]);
+                    }
+                }
+                let values = columns.iter().map(Vec::as_slice).collect();
+                Table { columns: header, values }.write_stdout(*format)
+            }
+            Sink::Stream { file, format, .. } => {
+                let format = *format;
+                let (mut ready, mut spare) = (Block::<N, R>::default(), Block::<N, R>::default());
+                let mut more = prepare(&mut ready, next, format)?;
+                while more {
+                    let (written, prepared) = rayon::join(
+                        || ready.pieces.iter().try_for_each(|p| file.write_all(p)),
+                        || prepare(&mut spare, next, format),
+                    );
+                    written.map_err(stdout_error)?;
+                    more = prepared?;
+                    std::mem::swap(&mut ready, &mut spare);
+                }
+                file.flush().map_err(stdout_error)
+            }
+        }
+    }
+
+    /// Cuts standard output back to where it stood before the table.
+    fn undo(&self) {
+        if let Sink::Stream { file, start, .. } = self {
+            let _ = file.set_len(*start);
+            let _ = (&*file).seek(io::SeekFrom::Start(*start));
+        }
+    }
+}
+
+/// Fills the next block and formats its results; `false` at the end of the input.
+fn prepare<const N: usize, R: Results>(
+    block: &mut Block<N, R>,
+    next: &mut impl FnMut(&mut Block<N, R>) -> Result<bool>,
+    format: Format,
+) -> Result<bool> {
+    if !next(block)? {
+        return Ok(false);
+    }
+    format_pieces(block, format);
+    Ok(true)
+}
+
+/// Formats a block's results into its pieces, side by side.
+fn format_pieces<const N: usize, R: Results>(block: &mut Block<N, R>, format: Format) {
+    let rows = block.rows.len();
+    let columns = block.results.columns();
+    let columns: Vec<&[f64]> = columns.iter().map(|c| &c[..rows]).collect();
+    let pieces = rayon::current_num_threads().max(1) * 4;
+    let per_piece = rows.div_ceil(pieces).max(1);
+    block.pieces.resize_with(pieces, Vec::new);
+    block.pieces.par_iter_mut().enumerate().for_each(|(i, piece)| {
+        // Filled through a vector of the thread's own: the pieces' headers share cache lines
+        // (see `Table::write_pieces`).
+        let mut own = std::mem::take(piece);
+        own.clear();
+        let a = (i * per_piece).min(rows);
+        let b = (a + per_piece).min(rows);
+        match format {
+            Format::Npy => push_npy_rows(&mut own, &columns, a..b),
+            _ => push_csv_rows(&mut own, &columns, a..b),
+        }
+        *piece = own;
+    });
+}
+
+/// Standard output as a file, when it is a regular file.
+#[cfg(unix)]
+fn stdout_file() -> Option<fs::File> {
+    use std::os::fd::AsFd as _;
+    let fd = io::stdout().as_fd().try_clone_to_owned().ok()?;
+    let file = fs::File::from(fd);
+    file.metadata().ok()?.is_file().then_some(file)
+}
+
+#[cfg(not(unix))]
+fn stdout_file() -> Option<fs::File> {
+    None
+}
+
+fn stdout_error(e: io::Error) -> miette::Report {
+    miette::Report::from_err(e).wrap_err("cannot write standard output")
+}
