@@ -85,14 +85,16 @@ impl BandedLu {
     /// Solves `L U x = b` for a right-hand side of points.
     pub(crate) fn solve(&self, b: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
         assert_eq!(b.len(), self.n, "right-hand side length");
-        let mut x = b.to_vec();
         match self.bandwidth {
-            1 => solve_band::<1>(&self.band, &mut x),
-            2 => solve_band::<2>(&self.band, &mut x),
-            3 => solve_band::<3>(&self.band, &mut x),
-            _ => self.solve_any(&mut x),
+            1 => solve_band::<1>(&self.band, b),
+            2 => solve_band::<2>(&self.band, b),
+            3 => solve_band::<3>(&self.band, b),
+            _ => {
+                let mut x = b.to_vec();
+                self.solve_any(&mut x);
+                x
+            }
         }
-        x
     }
 
     fn solve_any(&self, x: &mut [Vector3<f64>]) {
@@ -144,18 +146,19 @@ fn rows_band<const W: usize>(
     Ok(())
 }
 
-/// [`BandedLu::solve`] for a bandwidth known at compile time.
-fn solve_band<const W: usize>(band: &[f64], x: &mut [Vector3<f64>]) {
+/// [`BandedLu::solve`] for a bandwidth known at compile time, the forward substitution
+/// written straight from `b` into the solution (no copy of `b` first).
+fn solve_band<const W: usize>(band: &[f64], b: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
     let stride = 2 * W + 1;
-    let n = x.len();
-    for i in 1..n {
-        let row = &band[i * stride..(i + 1) * stride];
-        let mut xi = x[i];
+    let n = b.len();
+    let mut x: Vec<Vector3<f64>> = Vec::with_capacity(n);
+    for (i, (row, &bi)) in band.chunks_exact(stride).zip(b).enumerate() {
+        let mut xi = bi;
         // From the farthest column in, the order of the general loop: the same bits.
         for d in (1..=W.min(i)).rev() {
             xi -= row[W - d] * x[i - d];
         }
-        x[i] = xi;
+        x.push(xi);
     }
     for i in (0..n).rev() {
         let row = &band[i * stride..(i + 1) * stride];
@@ -165,6 +168,7 @@ fn solve_band<const W: usize>(band: &[f64], x: &mut [Vector3<f64>]) {
         }
         x[i] = xi / row[W];
     }
+    x
 }
 
 #[cfg(test)]

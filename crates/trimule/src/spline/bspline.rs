@@ -248,6 +248,7 @@ impl BSpline {
 
 /// The `p + 1` non-zero basis functions of degree `p` on `knots` in `span` at `u` (Eq. 18),
 /// without a curve: what interpolation needs before it has control points.
+#[inline]
 pub(crate) fn basis_functions(
     knots: &[f64],
     p: usize,

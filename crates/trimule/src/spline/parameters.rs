@@ -49,14 +49,19 @@ pub fn centripetal_parameters(points: &[Vector3<f64>]) -> Result<Vec<f64>, Splin
 /// `p + 1` zeros, `u_i = (1/p) sum_{k=i-p}^{i-1} u_bar_k` for `i = p+1 ..= n`, `p + 1` ones.
 ///
 /// # Errors
-/// [`SplineError::TooFewPoints`] for fewer than `p + 1` parameters.
+/// [`SplineError::TooFewPoints`] for fewer than `p + 1` parameters,
+/// [`SplineError::InvalidKnots`] for degree 0 (interpolation has no average to take).
 ///
 /// ```
 /// let knots = trimule::spline::averaged_knots(&[0.0, 0.25, 0.5, 0.75, 1.0], 3)?;
 /// assert_eq!(knots, vec![0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0]);
+/// assert!(trimule::spline::averaged_knots(&[0.0, 1.0], 0).is_err());
 /// # Ok::<(), trimule::spline::SplineError>(())
 /// ```
 pub fn averaged_knots(params: &[f64], degree: usize) -> Result<Vec<f64>, SplineError> {
+    if degree == 0 {
+        return Err(SplineError::InvalidKnots { reason: "the degree must be at least 1".into() });
+    }
     if params.len() < degree + 1 {
         return Err(SplineError::TooFewPoints { count: params.len(), needed: degree + 1 });
     }
@@ -65,13 +70,9 @@ pub fn averaged_knots(params: &[f64], degree: usize) -> Result<Vec<f64>, SplineE
     let p = degree as f64;
     let mut knots = Vec::with_capacity(n + degree + 2);
     knots.resize(degree + 1, 0.0);
-    // A running sum keeps this O(n) for any degree.
-    let mut window: f64 = params[1..degree].iter().sum();
-    for i in degree + 1..=n {
-        window += params[i - 1];
-        knots.push(window / p);
-        window -= params[i - degree];
-    }
+    // Each knot summed from its own `p` parameters, not by a running sum: no rounding carried
+    // along 10^6 knots, and no chain from one knot to the next.
+    knots.extend(params[1..n].windows(degree).map(|w| w.iter().sum::<f64>() / p));
     knots.resize(n + degree + 2, 1.0);
     Ok(knots)
 }

@@ -123,6 +123,20 @@ fn equal_chords_give_the_papers_knots() {
     assert!((knots[51] - 0.49).abs() < 1e-12 && (knots[53] - 0.51).abs() < 1e-12);
 }
 
+/// Eq. 19 knot by knot: on 2 x 10^5 equally spaced parameters `k / n` every averaged knot
+/// is `(i - 2) / n` to within an ulp (a running sum drifts to 1.6e-12 by the end).
+#[test]
+fn averaged_knots_do_not_drift_along_long_paths() {
+    let n = 200_000_u32;
+    let u: Vec<f64> = (0..=n).map(|k| f64::from(k) / f64::from(n)).collect();
+    let knots = averaged_knots(&u, 3).unwrap();
+    for (i, &knot) in knots.iter().enumerate().take(n as usize + 1).skip(4) {
+        #[allow(clippy::cast_precision_loss)]
+        let exact = (i - 2) as f64 / f64::from(n);
+        assert!((knot - exact).abs() <= 2.3e-16, "knot {i}: {knot} for {exact}");
+    }
+}
+
 #[test]
 fn bad_data_gets_typed_errors() {
     let p = |x: f64| Vector3::new(x, 0.0, 0.0);
