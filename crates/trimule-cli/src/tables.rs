@@ -6,10 +6,11 @@
 //! memory, and touches no new memory after its first blocks (page faults were most of the
 //! system time of `ik` on a million `.npy` poses).
 //!
-//! When standard output is a file, the results go out block by block, and a failure part way
-//! cuts the file back to where it stood: nothing that looks like a result is left. Otherwise
-//! (a pipe, a terminal, JSON, or `.npy` out of a CSV, whose length is known only at the end)
-//! the results are held and written once every row has passed.
+//! When standard output is a file written at its end (`>`, `>>`), the results go out block by
+//! block, and a failure part way cuts the file back to where it stood: nothing that looks like
+//! a result is left. Otherwise (a pipe, a terminal, JSON, `.npy` out of a CSV, whose length is
+//! known only at the end, or a file written in place, `1<>`) the results are held and written
+//! once every row has passed; a held table's failed write to a file is cut back too.
 
 use std::fs;
 use std::io::{self, Read, Seek as _, Write as _};
@@ -276,11 +277,16 @@ impl<const N: usize> Rows<N> {
 
 /// Where the results go.
 enum Sink {
-    /// Standard output is a file: each block is written as it is done; `start` is where the
-    /// file stood, for [`Sink::undo`].
-    Stream { file: fs::File, start: u64, format: Format },
-    /// Held whole, then written as one [`Table`].
-    Held { columns: Vec<Vec<f64>>, format: Format, header: &'static [&'static str] },
+    /// Standard output is a file written at its end: each block is written as it is done.
+    Stream { out: StdoutFile, format: Format },
+    /// Held whole, then written as one [`Table`]; `out`, when standard output is a file
+    /// written at its end, is cut back if that write fails.
+    Held {
+        columns: Vec<Vec<f64>>,
+        format: Format,
+        header: &'static [&'static str],
+        out: Option<StdoutFile>,
+    },
 }
 
 impl Sink {
@@ -290,32 +296,26 @@ impl Sink {
             Format::Csv => true,
             Format::Npy => rows.is_some(),
         };
-        if streams && let Some(mut file) = stdout_file() {
-            let head = match format {
-                Format::Npy => npy_header(header, rows.unwrap_or(0)),
-                _ => {
-                    let mut text = Vec::new();
-                    push_csv_header(&mut text, header);
-                    text
-                }
-            };
-            // Where the file stood: where the header went, which is the end for a file opened
-            // to append (`>>`), whatever its offset said before the first write.
-            let before = file.stream_position().into_diagnostic()?;
-            let length = file.metadata().into_diagnostic()?.len();
-            let written = file.write_all(&head).and_then(|()| file.stream_position());
-            let start = match &written {
-                Ok(end) => end - head.len() as u64,
-                Err(_) => before.max(length),
-            };
-            let sink = Self::Stream { file, start, format };
-            if let Err(e) = written {
-                sink.undo();
-                return Err(stdout_error(e));
+        let mut out = match StdoutFile::at_end()? {
+            Some(out) if streams => out,
+            out => {
+                let columns = vec![Vec::new(); header.len()];
+                return Ok(Self::Held { columns, format, header, out });
             }
-            return Ok(sink);
+        };
+        let head = match format {
+            Format::Npy => npy_header(header, rows.unwrap_or(0)),
+            _ => {
+                let mut text = Vec::new();
+                push_csv_header(&mut text, header);
+                text
+            }
+        };
+        if let Err(e) = out.file.write_all(&head) {
+            out.undo();
+            return Err(stdout_error(e));
         }
-        Ok(Self::Held { columns: vec![Vec::new(); header.len()], format, header })
+        Ok(Self::Stream { out, format })
     }
 
     /// Runs the blocks `next` fills to the end, each block's bytes written while the next is
@@ -325,7 +325,7 @@ impl Sink {
         next: &mut (impl FnMut(&mut Block<N, R>) -> Result<bool> + Send),
     ) -> Result<()> {
         match self {
-            Sink::Held { columns, format, header } => {
+            Sink::Held { columns, format, header, .. } => {
                 let mut block = Block::<N, R>::default();
                 while next(&mut block)? {
                     for (all, some) in columns.iter_mut().zip(block.results.columns()) {
@@ -335,8 +335,8 @@ impl Sink {
                 let values = columns.iter().map(Vec::as_slice).collect();
                 Table { columns: header, values }.write_stdout(*format)
             }
-            Sink::Stream { file, format, .. } => {
-                let format = *format;
+            Sink::Stream { out, format } => {
+                let (file, format) = (&mut out.file, *format);
                 let (mut ready, mut spare) = (Block::<N, R>::default(), Block::<N, R>::default());
                 let mut more = prepare(&mut ready, next, format)?;
                 while more {
@@ -353,12 +353,38 @@ impl Sink {
         }
     }
 
-    /// Cuts standard output back to where it stood before the table.
+    /// Cuts standard output back to where it stood before the table, where it is a file
+    /// written at its end.
     fn undo(&self) {
-        if let Sink::Stream { file, start, .. } = self {
-            let _ = file.set_len(*start);
-            let _ = (&*file).seek(io::SeekFrom::Start(*start));
+        match self {
+            Sink::Stream { out, .. } | Sink::Held { out: Some(out), .. } => out.undo(),
+            Sink::Held { out: None, .. } => {}
         }
+    }
+}
+
+/// Standard output as a regular file that this run's bytes go to the end of, and that end.
+struct StdoutFile {
+    file: fs::File,
+    start: u64,
+}
+
+impl StdoutFile {
+    /// Standard output if it is a regular file written at its end (`>`, `>>`): a failure can
+    /// then cut it back to `start`. `None` for anything else, also for a file open for reading
+    /// and writing at an offset inside it (`1<>`), whose bytes a write would replace: the table
+    /// is then held, and nothing is written unless every row passes.
+    fn at_end() -> Result<Option<Self>> {
+        let Some(mut file) = stdout_file() else { return Ok(None) };
+        let position = file.stream_position().into_diagnostic()?;
+        let start = file.metadata().into_diagnostic()?.len();
+        // A file opened to append is written at its end whatever its offset says.
+        Ok((position == start || appends(&file)).then_some(Self { file, start }))
+    }
+
+    fn undo(&self) {
+        let _ = self.file.set_len(self.start);
+        let _ = (&self.file).seek(io::SeekFrom::Start(self.start));
     }
 }
 
@@ -410,6 +436,17 @@ fn stdout_file() -> Option<fs::File> {
 #[cfg(not(unix))]
 fn stdout_file() -> Option<fs::File> {
     None
+}
+
+/// Whether `file` was opened to append (`>>`).
+#[cfg(unix)]
+fn appends(file: &fs::File) -> bool {
+    rustix::fs::fcntl_getfl(file).is_ok_and(|flags| flags.contains(rustix::fs::OFlags::APPEND))
+}
+
+#[cfg(not(unix))]
+fn appends(_: &fs::File) -> bool {
+    false
 }
 
 fn stdout_error(e: io::Error) -> miette::Report {

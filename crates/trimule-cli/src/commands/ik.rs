@@ -25,9 +25,10 @@ use crate::tables::{Results, RowError, TableJob};
 /// `mu = d_w/|r_Q|`.
 ///
 /// A pose on the singular axis, out of reach or with a leg beyond its stroke is an error that
-/// names its line; standard output is then as it was. The table streams: to a file, rows are
-/// written block by block (a failure cuts the file back to where it stood); to a pipe, once
-/// every pose has passed.
+/// names its line; standard output is then as it was. The table streams: to a file (`>` or
+/// `>>`), rows are written block by block, and a failure, also of the write itself, cuts the
+/// file back to where it stood; to a pipe, once every pose has passed. A run that is killed
+/// can leave part of a table in a file.
 ///
 /// The wrist's branch is Eq. 6's (the wrist centre nearer B4): `theta4` comes out in
 /// (-pi, pi] and `theta5` with `sin theta5 > -d_v / |r_P|`; over `theta5` in [0, pi],

@@ -284,18 +284,51 @@ fn bad_npy_input_names_the_problem() {
         .stderr(predicate::str::contains("not a readable .npy file"));
 }
 
-/// Runs `trimule ARGS` with `input` on standard input and standard output on `out`, a file
-/// opened as the shell's `>` (or `>>`, `append`) would; returns the exit code and stderr.
-fn run_to_file(args: &[&str], input: &[u8], out: &std::path::Path, append: bool) -> (i32, String) {
+/// How standard output's file is opened: as the shell's `>`, `>>` and `1<>` open it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Open {
+    Truncate,
+    Append,
+    /// Read and write, at offset 0, neither truncated nor appending.
+    InPlace,
+}
+
+/// Runs `trimule ARGS` with `input` on standard input and standard output on `out`, opened as
+/// `open` says; returns the exit code and stderr.
+fn run_to_file(args: &[&str], input: &[u8], out: &std::path::Path, open: Open) -> (i32, String) {
+    run_to_file_limited(args, input, out, open, None)
+}
+
+/// [`run_to_file`] with the files the command writes held to `limit` bytes (`ulimit -f`, in
+/// blocks of 512 bytes), past which a write fails.
+fn run_to_file_limited(
+    args: &[&str],
+    input: &[u8],
+    out: &std::path::Path,
+    open: Open,
+    limit: Option<u64>,
+) -> (i32, String) {
     use std::io::Write as _;
     let file = std::fs::OpenOptions::new()
         .create(true)
+        .read(open == Open::InPlace)
         .write(true)
-        .append(append)
-        .truncate(!append)
+        .append(open == Open::Append)
+        .truncate(open == Open::Truncate)
         .open(out)
         .unwrap();
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("trimule"))
+    let trimule = assert_cmd::cargo::cargo_bin("trimule");
+    let mut command = match limit {
+        None => std::process::Command::new(trimule),
+        Some(bytes) => {
+            // The signal a write past the limit raises is ignored, so that the write fails.
+            let mut sh = std::process::Command::new("sh");
+            let script = format!("trap '' XFSZ; ulimit -f {}; exec \"$0\" \"$@\"", bytes / 512);
+            sh.arg("-c").arg(script).arg(trimule);
+            sh
+        }
+    };
+    let mut child = command
         .args(args)
         .stdin(std::process::Stdio::piped())
         .stdout(file)
@@ -324,7 +357,7 @@ fn a_table_streamed_to_a_file_is_the_table_held_for_a_pipe() {
     assert!(poses.len() > 3 * (2 << 20), "{} bytes: fewer than four blocks", poses.len());
     // CSV: a pipe holds the table and writes it at the end; a file gets it block by block.
     let held = run_ok(&["ik"], poses.clone());
-    assert_eq!(run_to_file(&["ik"], poses.as_bytes(), &out, false).0, 0);
+    assert_eq!(run_to_file(&["ik"], poses.as_bytes(), &out, Open::Truncate).0, 0);
     assert_eq!(std::fs::read(&out).unwrap(), held);
     // .npy in, .npy out: the header's row count is known from the start.
     let (_, rows) = parse_csv(&poses);
@@ -332,10 +365,13 @@ fn a_table_streamed_to_a_file_is_the_table_held_for_a_pipe() {
     let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
     let npy = trimule::formats::write_npy(&["x", "y", "z", "wx", "wy", "wz"], &slices);
     let held_npy = run_ok(&["ik", "--format", "npy"], npy.clone());
-    assert_eq!(run_to_file(&["ik", "--format", "npy"], &npy, &out, false).0, 0);
+    assert_eq!(run_to_file(&["ik", "--format", "npy"], &npy, &out, Open::Truncate).0, 0);
     assert_eq!(std::fs::read(&out).unwrap(), held_npy);
     // CSV in, .npy out: held, as the row count is known only at the end; the same bytes.
-    assert_eq!(run_to_file(&["ik", "--format", "npy"], poses.as_bytes(), &out, false).0, 0);
+    assert_eq!(
+        run_to_file(&["ik", "--format", "npy"], poses.as_bytes(), &out, Open::Truncate).0,
+        0
+    );
     assert_eq!(std::fs::read(&out).unwrap(), held_npy);
     // fk, whose rows are seeded by the row before, across the blocks too.
     let joints = String::from_utf8(held).unwrap();
@@ -346,7 +382,7 @@ fn a_table_streamed_to_a_file_is_the_table_held_for_a_pipe() {
         }))
         .collect();
     let held_fk = run_ok(&["fk"], joints.clone());
-    assert_eq!(run_to_file(&["fk"], joints.as_bytes(), &out, false).0, 0);
+    assert_eq!(run_to_file(&["fk"], joints.as_bytes(), &out, Open::Truncate).0, 0);
     assert_eq!(std::fs::read(&out).unwrap(), held_fk);
     let (_, tips) = parse_csv(std::str::from_utf8(&held_fk).unwrap());
     for (a, b) in rows.iter().zip(&tips) {
@@ -376,18 +412,20 @@ fn a_failure_in_a_late_block_leaves_standard_output_as_it_was() {
         (format!("{poses}0,1\n").into_bytes(), format!("line {last}: expected 6 fields")),
     ];
     for (input, message) in &cases {
-        for append in [false, true] {
+        for open in [Open::Truncate, Open::Append, Open::InPlace] {
             std::fs::write(&out, "kept\n").unwrap();
-            let (code, stderr) = run_to_file(&["ik"], input, &out, append);
+            let (code, stderr) = run_to_file(&["ik"], input, &out, open);
             assert_eq!(code, 1, "{stderr}");
             assert!(stderr.contains(message.as_str()) && stderr.contains("<stdin>"), "{stderr}");
-            let left = if append { "kept\n" } else { "" };
+            // In place (`1<>`), the writes would replace the file's bytes: the table is held.
+            let left = if open == Open::Truncate { "" } else { "kept\n" };
             assert_eq!(std::fs::read_to_string(&out).unwrap(), left, "{message}");
         }
     }
     // An input over the cap, found part way.
     std::fs::write(&out, "kept\n").unwrap();
-    let (code, stderr) = run_to_file(&["--max-input-mib", "5", "ik"], poses.as_bytes(), &out, true);
+    let (code, stderr) =
+        run_to_file(&["--max-input-mib", "5", "ik"], poses.as_bytes(), &out, Open::Append);
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("larger than 5 MiB (--max-input-mib)"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "kept\n");
@@ -397,7 +435,8 @@ fn a_failure_in_a_late_block_leaves_standard_output_as_it_was() {
     let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
     let npy = trimule::formats::write_npy(&["x", "y", "z", "wx", "wy", "wz"], &slices);
     std::fs::write(&out, "kept\n").unwrap();
-    let (code, stderr) = run_to_file(&["ik", "--format", "npy"], &npy[..npy.len() - 8], &out, true);
+    let (code, stderr) =
+        run_to_file(&["ik", "--format", "npy"], &npy[..npy.len() - 8], &out, Open::Append);
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains(&format!("shorter than {STREAMED_POSES} rows")), "{stderr}");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "kept\n");
@@ -410,8 +449,30 @@ fn a_line_longer_than_a_block_is_read_whole() {
         format!("x,y,z,wx,wy,wz\n0,10,1350,0,0,{padding}1\n0,-17.45,1350.15,0,0.01745,0.99985\n");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    assert_eq!(run_to_file(&["ik"], input.as_bytes(), &out, false).0, 0);
+    assert_eq!(run_to_file(&["ik"], input.as_bytes(), &out, Open::Truncate).0, 0);
     let plain =
         run_ok(&["ik"], "x,y,z,wx,wy,wz\n0,10,1350,0,0,1\n0,-17.45,1350.15,0,0.01745,0.99985\n");
     assert_eq!(std::fs::read(&out).unwrap(), plain);
+}
+
+/// A write that fails part way (the file size limit) leaves standard output as it stood,
+/// whether the table was streamed (CSV) or held and written at the end (JSON, `.npy` out of
+/// a CSV).
+#[test]
+fn a_write_that_fails_leaves_standard_output_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let poses = many_poses(STREAMED_POSES);
+    for format in ["csv", "json", "npy"] {
+        for open in [Open::Truncate, Open::Append] {
+            std::fs::write(&out, "kept\n").unwrap();
+            let args = ["ik", "--format", format];
+            let limit = Some(1 << 20);
+            let (code, stderr) = run_to_file_limited(&args, poses.as_bytes(), &out, open, limit);
+            assert_eq!(code, 1, "{format} {open:?}: {stderr}");
+            assert!(stderr.contains("cannot write standard output"), "{stderr}");
+            let left = if open == Open::Append { "kept\n" } else { "" };
+            assert_eq!(std::fs::read_to_string(&out).unwrap(), left, "{format} {open:?}");
+        }
+    }
 }

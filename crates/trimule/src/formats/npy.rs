@@ -145,7 +145,7 @@ impl<'a, const N: usize> NpyLayout<'a, N> {
                 .ok_or_else(|| header_error("the shape is not a tuple of integers"))?;
         let descr = dict_value(header, "descr").ok_or_else(|| header_error("no 'descr'"))?;
         let (rows, place): (usize, [(usize, usize); N]) = if descr.starts_with('[') {
-            let fields = parse_fields(descr).ok_or_else(|| header_error("cannot read 'descr'"))?;
+            let fields = parse_fields(descr).map_err(header_error)?;
             if let Some((name, dtype)) = fields.iter().find(|(_, t)| t != "<f8") {
                 return Err(header_error(&format!("field '{name}' is '{dtype}', not '<f8'")));
             }
@@ -179,8 +179,12 @@ impl<'a, const N: usize> NpyLayout<'a, N> {
                     columns.join(",")
                 )));
             }
-            // C order: element (k, c) at k N + c; Fortran order: at c rows + k.
-            (rows, std::array::from_fn(|c| if fortran { (c * rows, 1) } else { (c, N) }))
+            // C order: element (k, c) at k N + c; Fortran order: at c rows + k (saturated: a
+            // shape that large is refused just below).
+            (
+                rows,
+                std::array::from_fn(|c| if fortran { (c.saturating_mul(rows), 1) } else { (c, N) }),
+            )
         };
         let layout = Self { columns, data_start: start + length, rows, place };
         if rows.checked_mul(N.max(place[0].1)).and_then(|n| n.checked_mul(8)).is_none() {
@@ -323,9 +327,11 @@ fn header_span(bytes: &[u8]) -> Result<(usize, usize), ParseError> {
 
 /// The text after `'key':` in a header dict, up to the end of the dict.
 fn dict_value<'a>(header: &'a str, key: &str) -> Option<&'a str> {
-    let at = header.find(&format!("'{key}'"))?;
-    let rest = header[at + key.len() + 2..].trim_start();
-    Some(rest.strip_prefix(':')?.trim_start())
+    // The first `'key'` followed by a colon: a field of that name inside 'descr' is not it.
+    let quoted = format!("'{key}'");
+    header.match_indices(&quoted).find_map(|(at, _)| {
+        header[at + quoted.len()..].trim_start().strip_prefix(':').map(str::trim_start)
+    })
 }
 
 /// `(3,)`, `(10, 6)`, `()`.
@@ -334,19 +340,41 @@ fn parse_shape(text: &str) -> Option<Vec<usize>> {
     inner.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse().ok()).collect()
 }
 
-/// `[('q1', '<f8'), ('q2', '<f8')]` into names and dtypes.
-fn parse_fields(text: &str) -> Option<Vec<(String, String)>> {
-    let inner = text.strip_prefix('[')?.split(']').next()?;
+/// `[('q1', '<f8'), ('q2', '<f8')]...`, the header from its 'descr' on, into names and
+/// dtypes. Only flat fields of a name and a
+/// dtype: a field with a shape of its own (`('p', '<f8', (3,))`) or with fields inside it
+/// would change the record's layout, and is refused, not misread.
+fn parse_fields(text: &str) -> Result<Vec<(String, String)>, &'static str> {
+    const UNREAD: &str = "cannot read 'descr'";
+    let mut rest = text.strip_prefix('[').ok_or(UNREAD)?;
     let mut fields = Vec::new();
-    for tuple in inner.split(')') {
-        let tuple = tuple.trim_start_matches([',', ' ']).trim();
-        if tuple.is_empty() {
-            continue;
+    loop {
+        rest = rest.trim_start_matches([' ', ',']);
+        // The rest of the header follows the list.
+        if rest.starts_with(']') {
+            return Ok(fields);
         }
-        let mut parts = tuple.strip_prefix('(')?.split(',').map(|p| p.trim().trim_matches('\''));
-        fields.push((parts.next()?.to_owned(), parts.next()?.to_owned()));
+        rest = rest.strip_prefix('(').ok_or(UNREAD)?;
+        let (name, after) = quoted(rest).ok_or(UNREAD)?;
+        rest = after.trim_start().strip_prefix(',').ok_or(UNREAD)?.trim_start();
+        if rest.starts_with('[') {
+            return Err("a field with fields inside it is not supported");
+        }
+        let (dtype, after) = quoted(rest).ok_or(UNREAD)?;
+        rest = after.trim_start();
+        if rest.starts_with(',') {
+            return Err("a field with a shape of its own is not supported");
+        }
+        rest = rest.strip_prefix(')').ok_or(UNREAD)?;
+        fields.push((name.to_owned(), dtype.to_owned()));
     }
-    Some(fields)
+}
+
+/// A string in single or double quotes at the start of `text`, and what follows it.
+fn quoted(text: &str) -> Option<(&str, &str)> {
+    let quote = text.chars().next().filter(|q| matches!(q, '\'' | '"'))?;
+    let end = text[1..].find(quote)? + 1;
+    Some((&text[1..end], &text[end + 1..]))
 }
 
 #[cfg(test)]
@@ -356,9 +384,21 @@ mod tests {
     /// A plain two-dimensional array as NumPy writes one.
     fn plain(rows: usize, cols: usize, fortran: bool, data: &[f64]) -> Vec<u8> {
         let order = if fortran { "True" } else { "False" };
-        let mut dict =
-            format!("{{'descr': '<f8', 'fortran_order': {order}, 'shape': ({rows}, {cols}), }}");
-        while (10 + dict.len() + 1) % 64 != 0 {
+        file(
+            &format!("{{'descr': '<f8', 'fortran_order': {order}, 'shape': ({rows}, {cols}), }}"),
+            data,
+        )
+    }
+
+    /// A one-dimensional structured array of `descr` with `rows` records of `data`.
+    fn structured(descr: &str, rows: usize, data: &[f64]) -> Vec<u8> {
+        file(&format!("{{'descr': {descr}, 'fortran_order': False, 'shape': ({rows},), }}"), data)
+    }
+
+    /// A version 1 file of the header `dict` (padded as NumPy pads it) and `data`.
+    fn file(dict: &str, data: &[f64]) -> Vec<u8> {
+        let mut dict = dict.to_owned();
+        while !(10 + dict.len() + 1).is_multiple_of(64) {
             dict.push(' ');
         }
         dict.push('\n');
@@ -370,6 +410,25 @@ mod tests {
             out.extend_from_slice(&v.to_le_bytes());
         }
         out
+    }
+
+    /// Fields whose layout is not one `<f8` each are refused, not read with the wrong stride;
+    /// a field named after a header key is only a field.
+    #[test]
+    fn fields_are_read_as_numpy_lays_them_out() {
+        let err = |b: &[u8]| read_npy(b, ["a", "b"]).unwrap_err().to_string();
+        let data = [1.0, 7.0, 7.0, 7.0, 2.0];
+        let shaped = structured("[('a', '<f8'), ('note', '<f8', (3,)), ('b', '<f8')]", 1, &data);
+        assert!(err(&shaped).contains("a field with a shape of its own"), "{}", err(&shaped));
+        let nested = structured("[('a', '<f8'), ('p', [('x', '<f8')]), ('b', '<f8')]", 1, &data);
+        assert!(err(&nested).contains("a field with fields inside it"), "{}", err(&nested));
+        let named = structured(
+            "[('shape', '<f8'), ('a', '<f8'), (\"b\", '<f8')]",
+            2,
+            &[9.0, 1.0, 2.0, 9.0, 3.0, 4.0],
+        );
+        let table = read_npy(&named, ["a", "b"]).unwrap();
+        assert_eq!(table.values, [vec![1.0, 3.0], vec![2.0, 4.0]]);
     }
 
     #[test]
