@@ -115,16 +115,23 @@ const NPY_MAGIC: &[u8] = b"\x93NUMPY";
 
 impl Source {
     fn open(path: Option<&Path>, max_bytes: u64) -> Result<Self> {
-        let (name, reader): (String, Box<dyn Read + Send>) = match path {
+        let (name, reader, input): (String, Box<dyn Read + Send>, _) = match path {
             Some(p) if p.as_os_str() != "-" => {
                 let name = p.display().to_string();
                 let file = fs::File::open(p)
                     .into_diagnostic()
                     .wrap_err_with(|| format!("cannot read {name}"))?;
-                (name, Box::new(file))
+                let input = file.metadata().ok();
+                (name, Box::new(file), input)
             }
-            _ => ("<stdin>".to_owned(), Box::new(io::stdin())),
+            _ => ("<stdin>".to_owned(), Box::new(io::stdin()), stdin_metadata()),
         };
+        if input.is_some_and(|input| is_stdout(&input)) {
+            return Err(miette!(
+                "{name} is also standard output: the table would read back the rows it writes \
+                 (or find its input emptied by the shell's >); write to another file"
+            ));
+        }
         Ok(Self { name, reader, buf: Vec::new(), used: 0, offset: 0, max_bytes, eof: false })
     }
 
@@ -428,14 +435,45 @@ fn format_pieces<const N: usize, R: Results>(block: &mut Block<N, R>, format: Fo
 #[cfg(unix)]
 fn stdout_file() -> Option<fs::File> {
     use std::os::fd::AsFd as _;
-    let fd = io::stdout().as_fd().try_clone_to_owned().ok()?;
-    let file = fs::File::from(fd);
+    let file = file_of(io::stdout().as_fd())?;
     file.metadata().ok()?.is_file().then_some(file)
+}
+
+/// A file of its own for the open file `fd` refers to.
+#[cfg(unix)]
+fn file_of(fd: std::os::fd::BorrowedFd<'_>) -> Option<fs::File> {
+    fd.try_clone_to_owned().ok().map(fs::File::from)
 }
 
 #[cfg(not(unix))]
 fn stdout_file() -> Option<fs::File> {
     None
+}
+
+/// The file standard input reads, if it is one.
+#[cfg(unix)]
+fn stdin_metadata() -> Option<fs::Metadata> {
+    use std::os::fd::AsFd as _;
+    file_of(io::stdin().as_fd())?.metadata().ok()
+}
+
+#[cfg(not(unix))]
+fn stdin_metadata() -> Option<fs::Metadata> {
+    None
+}
+
+/// Whether `input` is the regular file standard output goes to.
+#[cfg(unix)]
+fn is_stdout(input: &fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt as _;
+    let output = stdout_file().and_then(|file| file.metadata().ok());
+    input.is_file()
+        && output.is_some_and(|out| (out.dev(), out.ino()) == (input.dev(), input.ino()))
+}
+
+#[cfg(not(unix))]
+fn is_stdout(_: &fs::Metadata) -> bool {
+    false
 }
 
 /// Whether `file` was opened to append (`>>`).

@@ -476,3 +476,28 @@ fn a_write_that_fails_leaves_standard_output_as_it_was() {
         }
     }
 }
+
+/// A table whose input is also its standard output (`ik s.csv >> s.csv`, `ik < s.csv >>
+/// s.csv`) would read back the rows it writes: refused, the file left as it was.
+#[test]
+fn an_input_that_is_also_standard_output_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.csv");
+    let poses = many_poses(100);
+    std::fs::write(&path, &poses).unwrap();
+    let name = path.to_str().unwrap();
+    let (code, stderr) = run_to_file(&["ik", name], b"", &path, Open::Append);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("is also standard output"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), poses);
+    let output = std::process::Command::new(assert_cmd::cargo::cargo_bin("trimule"))
+        .arg("ik")
+        .stdin(std::fs::File::open(&path).unwrap())
+        .stdout(std::fs::OpenOptions::new().append(true).open(&path).unwrap())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("<stdin> is also standard output"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), poses);
+}

@@ -312,15 +312,17 @@ fn header_error(m: &str) -> ParseError {
 
 /// Where the header dict starts and how long it is, from the file's first bytes.
 fn header_span(bytes: &[u8]) -> Result<(usize, usize), ParseError> {
-    if !bytes.starts_with(MAGIC) || bytes.len() < 10 {
+    if !bytes.starts_with(MAGIC) {
         return Err(header_error("it does not start with \\x93NUMPY"));
     }
-    match bytes[6] {
-        1 => Ok((10, usize::from(u16::from_le_bytes([bytes[8], bytes[9]])))),
+    let cut = || header_error("the file ends inside its header");
+    match bytes.get(6).copied().ok_or_else(cut)? {
+        1 if bytes.len() >= 10 => Ok((10, usize::from(u16::from_le_bytes([bytes[8], bytes[9]])))),
         2 | 3 if bytes.len() >= 12 => {
             let n = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
             Ok((12, usize::try_from(n).map_err(|_| header_error("header too long"))?))
         }
+        1..=3 => Err(cut()),
         v => Err(header_error(&format!("version {v} is not 1, 2 or 3"))),
     }
 }
@@ -444,6 +446,15 @@ mod tests {
     fn bad_files_are_errors_that_say_why() {
         let err = |b: &[u8]| read_npy(b, ["a", "b"]).unwrap_err().to_string();
         assert!(err(b"x,y\n1,2\n").contains("does not start with"));
+        let whole = plain(1, 2, false, &[1.0, 2.0]);
+        assert!(
+            err(&whole[..8]).contains("the file ends inside its header"),
+            "{}",
+            err(&whole[..8])
+        );
+        let mut v2 = whole[..11].to_vec();
+        v2[6] = 2;
+        assert!(err(&v2).contains("the file ends inside its header"), "{}", err(&v2));
         assert!(err(&plain(2, 3, false, &[0.0; 6])).contains("3 columns, expected 2"));
         assert!(err(&plain(2, 2, false, &[0.0; 3])).contains("shorter than 2 rows"));
         let written = write_npy(&["a", "c"], &[&[1.0], &[2.0]]);
