@@ -553,17 +553,7 @@ impl Table<'_> {
         let batch = rayon::current_num_threads().max(1) * 2;
         let step = batch * ROWS_PER_PIECE;
         let fill_batch = |buffers: &mut [Vec<u8>], start: usize| {
-            buffers.par_iter_mut().enumerate().for_each(|(i, buf)| {
-                // Filled through a vector of the thread's own: the buffers' headers share
-                // cache lines, and a length written on every push from two cores made each
-                // push a cache miss (1.4x the CPU of `ik`'s CSV output, by how it compiled).
-                let mut own = std::mem::take(buf);
-                own.clear();
-                let a = (start + i * ROWS_PER_PIECE).min(rows);
-                let b = (a + ROWS_PER_PIECE).min(rows);
-                fill(&mut own, a..b);
-                *buf = own;
-            });
+            fill_pieces(buffers, start..rows, ROWS_PER_PIECE, &fill);
         };
         let (mut ready, mut next) = (vec![Vec::new(); batch], vec![Vec::new(); batch]);
         fill_batch(&mut ready, 0);
@@ -594,6 +584,27 @@ impl Table<'_> {
         text.push('\n');
         text
     }
+}
+
+/// Fills `pieces` side by side, piece `i` with `fill` of the rows from `rows.start + i
+/// per_piece`, at most `per_piece` of them and none from `rows.end` on. Each piece is filled
+/// through a vector of its thread's own: the pieces' headers share cache lines, and a length
+/// written on every push from two cores made each push a cache miss (1.4x the CPU of `ik`'s
+/// CSV output, by how it compiled).
+pub(crate) fn fill_pieces(
+    pieces: &mut [Vec<u8>],
+    rows: std::ops::Range<usize>,
+    per_piece: usize,
+    fill: &(impl Fn(&mut Vec<u8>, std::ops::Range<usize>) + Sync),
+) {
+    pieces.par_iter_mut().enumerate().for_each(|(i, piece)| {
+        let mut own = std::mem::take(piece);
+        own.clear();
+        let a = (rows.start + i * per_piece).min(rows.end);
+        let b = (a + per_piece).min(rows.end);
+        fill(&mut own, a..b);
+        *piece = own;
+    });
 }
 
 #[cfg(test)]

@@ -17,13 +17,12 @@ use std::io::{self, Read, Seek as _, Write as _};
 use std::path::Path;
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
-use rayon::prelude::*;
 use trimule::formats::{
     ColumnReader, Columns, NpyLayout, npy_header, npy_header_len, push_csv_header, push_csv_rows,
     push_npy_rows,
 };
 
-use crate::io::{Format, Table};
+use crate::io::{Format, Table, fill_pieces};
 
 /// Input bytes per block: large enough that the hand-over between threads is amortised, small
 /// enough that two blocks' buffers stay a few tens of megabytes.
@@ -171,18 +170,23 @@ impl Source {
             }
             self.eof = (n as u64) < room;
         }
-        if let Some(line) = text
-            && let Some(k) = memchr::memchr(0, &self.buf[before..])
-        {
-            let at = before + k;
-            let line = line + memchr::memchr_iter(b'\n', &self.buf[..at]).count() as u64;
-            return Err(miette!(
-                "{}: line {line}: a NUL byte (offset {}): not a text file",
-                self.name,
-                self.offset + at as u64
-            ));
+        match text {
+            Some(line) => self.refuse_nul(before, line),
+            None => Ok(()),
         }
-        Ok(())
+    }
+
+    /// An error at the first NUL byte from `buf[from]` on, naming its line from `line`, the
+    /// line of the first byte not yet handed out.
+    fn refuse_nul(&self, from: usize, line: u64) -> Result<()> {
+        let Some(k) = memchr::memchr(0, &self.buf[from..]) else { return Ok(()) };
+        let at = from + k;
+        let line = line + memchr::memchr_iter(b'\n', &self.buf[self.used..at]).count() as u64;
+        Err(miette!(
+            "{}: line {line}: a NUL byte (offset {}): not a text file",
+            self.name,
+            self.offset + at as u64
+        ))
     }
 
     /// The reader of the table's rows: `.npy` when the input starts with NumPy's magic
@@ -190,13 +194,7 @@ impl Source {
     fn table_reader<const N: usize>(&mut self, columns: [&'static str; N]) -> Result<Rows<N>> {
         self.fill(BLOCK_BYTES, None)?;
         if !self.rest().starts_with(NPY_MAGIC) {
-            if let Some(k) = memchr::memchr(0, self.rest()) {
-                let line = memchr::memchr_iter(b'\n', &self.rest()[..k]).count() + 1;
-                return Err(miette!(
-                    "{}: line {line}: a NUL byte (offset {k}): not a text file",
-                    self.name
-                ));
-            }
+            self.refuse_nul(0, 1)?;
             return Ok(Rows::Csv(ColumnReader::new(columns)));
         }
         let name = self.name.clone();
@@ -416,18 +414,9 @@ fn format_pieces<const N: usize, R: Results>(block: &mut Block<N, R>, format: Fo
     let pieces = rayon::current_num_threads().max(1) * 4;
     let per_piece = rows.div_ceil(pieces).max(1);
     block.pieces.resize_with(pieces, Vec::new);
-    block.pieces.par_iter_mut().enumerate().for_each(|(i, piece)| {
-        // Filled through a vector of the thread's own: the pieces' headers share cache lines
-        // (see `Table::write_pieces`).
-        let mut own = std::mem::take(piece);
-        own.clear();
-        let a = (i * per_piece).min(rows);
-        let b = (a + per_piece).min(rows);
-        match format {
-            Format::Npy => push_npy_rows(&mut own, &columns, a..b),
-            _ => push_csv_rows(&mut own, &columns, a..b),
-        }
-        *piece = own;
+    fill_pieces(&mut block.pieces, 0..rows, per_piece, &|piece, rows| match format {
+        Format::Npy => push_npy_rows(piece, &columns, rows),
+        _ => push_csv_rows(piece, &columns, rows),
     });
 }
 

@@ -66,8 +66,8 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
         robot
             .inverse_batch_parallel_into(columns, joints)
             .map_err(|e| RowError { row: e.index, message: e.source.to_string() })?;
+        let b = &*joints;
         for row in 0..poses.len() {
-            let b = &*joints;
             let q = Joints {
                 q1: b.q1[row],
                 q2: b.q2[row],
@@ -84,18 +84,7 @@ pub(crate) fn run(global: &Global, args: &Args) -> Result<ExitCode> {
 
 impl Results for InverseBatch {
     fn columns(&self) -> Vec<&[f64]> {
-        vec![
-            &self.q1,
-            &self.q2,
-            &self.q3,
-            &self.q4,
-            &self.theta1,
-            &self.theta2,
-            &self.theta4,
-            &self.theta5,
-            &self.eps,
-            &self.mu,
-        ]
+        InverseBatch::columns(self).to_vec()
     }
 }
 

@@ -118,7 +118,7 @@ pub struct NpyLayout<'a, const N: usize> {
 
 impl<'a, const N: usize> NpyLayout<'a, N> {
     /// Reads the header at the start of `bytes`, which must hold all of it (its length is in
-    /// the first 12 bytes: [`NpyLayout::header_bytes`]).
+    /// the first 12 bytes: [`npy_header_len`]).
     ///
     /// # Errors
     /// As [`read_npy`], for the header.
@@ -162,8 +162,7 @@ impl<'a, const N: usize> NpyLayout<'a, N> {
             }
             (rows, place)
         } else {
-            let quote = descr.chars().next().filter(|c| *c == '\'' || *c == '"');
-            let dtype = quote.and_then(|q| descr[1..].split(q).next()).unwrap_or(descr);
+            let dtype = quoted(descr).map_or(descr, |(dtype, _)| dtype);
             if dtype != "<f8" {
                 return Err(header_error(&format!("the dtype is '{dtype}', not '<f8'")));
             }
@@ -253,17 +252,15 @@ impl<'a, const N: usize> NpyLayout<'a, N> {
         table: &mut Columns<N>,
     ) -> Result<(), ParseError> {
         let value = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("eight bytes"));
-        let rows = match self.record_bytes() {
-            Some(record) => data.len() / record,
-            None => self.rows,
-        };
+        let record = self.record_bytes();
+        let rows = record.map_or(self.rows, |record| data.len() / record);
         table.lines.clear();
         table.lines.extend(first_row as u64 + 1..=(first_row + rows) as u64);
         for column in &mut table.values {
             column.clear();
             column.reserve(rows);
         }
-        if let Some(record) = self.record_bytes() {
+        if let Some(record) = record {
             // One pass over the records, each record's fields to their columns.
             for record in data[..rows * record].chunks_exact(record) {
                 for (column, &(offset, _)) in table.values.iter_mut().zip(&self.place) {
@@ -343,9 +340,9 @@ fn parse_shape(text: &str) -> Option<Vec<usize>> {
 }
 
 /// `[('q1', '<f8'), ('q2', '<f8')]...`, the header from its 'descr' on, into names and
-/// dtypes. Only flat fields of a name and a
-/// dtype: a field with a shape of its own (`('p', '<f8', (3,))`) or with fields inside it
-/// would change the record's layout, and is refused, not misread.
+/// dtypes. Only flat fields of a name and a dtype: a field with a shape of its own
+/// (`('p', '<f8', (3,))`) or with fields inside it would change the record's layout, and is
+/// refused, not misread.
 fn parse_fields(text: &str) -> Result<Vec<(String, String)>, &'static str> {
     const UNREAD: &str = "cannot read 'descr'";
     let mut rest = text.strip_prefix('[').ok_or(UNREAD)?;
@@ -501,10 +498,7 @@ mod tests {
         let mut part = Columns::default();
         for (i, block) in data.chunks(37 * record).enumerate() {
             layout.read_rows(block, 37 * i, &mut part).unwrap();
-            joined.lines.extend_from_slice(&part.lines);
-            for (all, some) in joined.values.iter_mut().zip(&part.values) {
-                all.extend_from_slice(some);
-            }
+            joined.append(&part);
         }
         assert_eq!(joined, whole);
     }

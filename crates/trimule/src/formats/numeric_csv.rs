@@ -120,6 +120,17 @@ pub fn read_columns<const N: usize>(
     Ok(table)
 }
 
+#[cfg(test)]
+impl<const N: usize> Columns<N> {
+    /// Appends the rows of `more`.
+    pub(crate) fn append(&mut self, more: &Self) {
+        self.lines.extend_from_slice(&more.lines);
+        for (all, some) in self.values.iter_mut().zip(&more.values) {
+            all.extend_from_slice(some);
+        }
+    }
+}
+
 impl<const N: usize> Default for Columns<N> {
     fn default() -> Self {
         Self { lines: Vec::new(), values: std::array::from_fn(|_| Vec::new()) }
@@ -183,12 +194,13 @@ impl<'a, const N: usize> ColumnReader<'a, N> {
     pub fn read_block(&mut self, block: &[u8], table: &mut Columns<N>) -> Result<(), ParseError> {
         table.lines.clear();
         table.values.iter_mut().for_each(Vec::clear);
+        let block =
+            if self.position.is_none() && self.line == 1 { strip_bom(block) } else { block };
         let mut start = 0;
         let position = match self.position {
             Some(position) => position,
             None => {
-                let block = if self.line == 1 { strip_bom(block) } else { block };
-                let (header, after) = loop {
+                let header = loop {
                     if start >= block.len() {
                         return Ok(());
                     }
@@ -197,14 +209,14 @@ impl<'a, const N: usize> ColumnReader<'a, N> {
                     let text = trim(&block[start..end]);
                     start = (end + 1).min(block.len());
                     if !text.is_empty() {
-                        break (utf8(text, self.line)?, start);
+                        break utf8(text, self.line)?;
                     }
                     self.line += 1;
                 };
                 let position = self.header(header)?;
                 self.line += 1;
                 self.position = Some(position);
-                return self.read_body(&block[after..], position, table);
+                position
             }
         };
         self.read_body(&block[start..], position, table)
@@ -605,10 +617,7 @@ mod tests {
         let (mut joined, mut part, mut from) = (Columns::default(), Columns::default(), 0);
         for to in bounds {
             reader.read_block(&text.as_bytes()[from..to], &mut part)?;
-            joined.lines.extend_from_slice(&part.lines);
-            for (all, some) in joined.values.iter_mut().zip(&part.values) {
-                all.extend_from_slice(some);
-            }
+            joined.append(&part);
             from = to;
         }
         reader.finish()?;

@@ -1,4 +1,4 @@
-//! Centripetal parameters (Eq. 20) and averaged knots (Eq. 21) for interpolation.
+//! Centripetal parameters (Eq. 20) and averaged knots (Eq. 19) for interpolation (Eq. 21).
 
 use nalgebra::Vector3;
 

@@ -81,6 +81,34 @@ impl InverseBatch {
         }
     }
 
+    /// The ten columns in the order of `trimule ik`'s table: `q1, q2, q3, q4, theta1, theta2,
+    /// theta4, theta5, eps, mu`.
+    ///
+    /// ```
+    /// use trimule::TriMule;
+    /// use trimule::robot::trimule::PoseSlices;
+    /// let p = PoseSlices { x: &[0.0], y: &[10.0], z: &[1350.0], wx: &[0.0], wy: &[0.0], wz: &[1.0] };
+    /// let batch = TriMule::default().inverse_batch(p)?;
+    /// assert_eq!(batch.columns()[7], &batch.theta5[..]);
+    /// # Ok::<(), trimule::robot::trimule::BatchError>(())
+    /// ```
+    #[must_use]
+    pub fn columns(&self) -> [&[f64]; 10] {
+        [
+            &self.q1,
+            &self.q2,
+            &self.q3,
+            &self.q4,
+            &self.theta1,
+            &self.theta2,
+            &self.theta4,
+            &self.theta5,
+            &self.eps,
+            &self.mu,
+        ]
+    }
+
+    /// [`InverseBatch::columns`], to be written.
     fn columns_mut(&mut self) -> [&mut Vec<f64>; 10] {
         [
             &mut self.q1,
