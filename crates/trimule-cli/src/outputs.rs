@@ -220,7 +220,9 @@ struct Staged {
 ///
 /// A run that fails, or is killed, before the commit leaves every target as it was and no
 /// file beside it (where the file system has no unnamed files, SIGKILL can leave a hidden
-/// `.NAME.*.tmp`); directories created for outputs are removed again. Reading a file and
+/// `.NAME.*.tmp`; during the commit, only in the instant between linking and renaming over
+/// an existing target, and the next commit to it removes it); directories created for
+/// outputs are removed again. Reading a file and
 /// writing it back (`fix X -o X`) is safe: the input is read whole first.
 #[derive(Default)]
 pub(crate) struct Outputs {
@@ -375,9 +377,8 @@ fn staged_body(target: &Path) -> io::Result<Body> {
             Err(_) => {}
         }
     }
-    let name = target.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy());
     let temp =
-        tempfile::Builder::new().prefix(&format!(".{name}.")).suffix(".tmp").tempfile_in(&dir)?;
+        tempfile::Builder::new().prefix(&hidden_prefix(target)).suffix(".tmp").tempfile_in(&dir)?;
     if let Ok(mut named) = NAMED.lock() {
         named.push(temp.path().to_path_buf());
     }
@@ -424,15 +425,65 @@ fn umask() -> u32 {
         .unwrap_or(0o022)
 }
 
-/// Links the unnamed `file` to a hidden name beside `target`, then renames it over `target`.
+/// Links the unnamed `file` in as `target`: straight to its name when there is no file of
+/// that name yet (so that no other name ever exists), else to a hidden name beside it, then
+/// renamed over it. A SIGKILL between that link and the rename can leave the hidden name:
+/// [`remove_stale_temporaries`] clears it on the next run to the same target.
 fn link_into_place(file: &fs::File, target: &Path) -> io::Result<()> {
-    let name = target.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy());
+    if fs::symlink_metadata(target).is_err_and(|e| e.kind() == io::ErrorKind::NotFound) {
+        match link_unnamed(file, target) {
+            // Created meanwhile by someone else: replaced by the rename, as an existing one is.
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {}
+            linked => return linked,
+        }
+    }
+    remove_stale_temporaries(target, file);
     let temp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
+        .prefix(&hidden_prefix(target))
         .suffix(".tmp")
         .make_in(dir_of(target), |path| link_unnamed(file, path))?;
     temp.persist(target).map(|_| ()).map_err(|e| e.error)
 }
+
+/// The start of the hidden names staged beside `target`: `.NAME.`.
+fn hidden_prefix(target: &Path) -> String {
+    let name = target.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy());
+    format!(".{name}.")
+}
+
+/// Removes what a run killed between [`link_into_place`]'s link and rename left beside
+/// `target`: regular files of the owner of `ours` (the staged file) with one link, named as it names them (`.NAME.` and six
+/// characters, `.tmp`). Where unnamed files work, such a name lives for the microseconds of
+/// one rename, so a file of that pattern is a leftover (or another run's, whose rename then
+/// fails with an error and replaces nothing).
+#[cfg(unix)]
+fn remove_stale_temporaries(target: &Path, ours: &fs::File) {
+    use std::os::unix::fs::MetadataExt as _;
+    let prefix = hidden_prefix(target);
+    let (Ok(entries), Ok(me)) = (fs::read_dir(dir_of(target)), ours.metadata().map(|m| m.uid()))
+    else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let patterned = name
+            .strip_prefix(prefix.as_str())
+            .and_then(|rest| rest.strip_suffix(".tmp"))
+            .is_some_and(|random| {
+                random.len() == 6 && random.bytes().all(|b| b.is_ascii_alphanumeric())
+            });
+        let lone_file = entry
+            .metadata()
+            .is_ok_and(|m| m.file_type().is_file() && m.uid() == me && m.nlink() == 1);
+        if patterned && lone_file {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+}
+
+#[cfg(not(unix))]
+fn remove_stale_temporaries(_: &Path, _: &fs::File) {}
 
 /// Gives the unnamed `file` the name `path`: through `/proc/self/fd`, or the descriptor
 /// itself where `/proc` is not mounted.
@@ -617,6 +668,31 @@ mod tests {
         assert_eq!(fs::read_to_string(&target).unwrap(), "old\n");
         outputs.commit().unwrap();
         assert_eq!(names(dir.path()), ["other.csv", "out.csv"]);
+        assert_eq!(fs::read_to_string(&target).unwrap(), "new\n");
+    }
+
+    /// What a SIGKILL between the link and the rename leaves (`.NAME.XXXXXX.tmp`) is removed
+    /// by the next run to that target; names outside the pattern, and files with other links,
+    /// are not ours to remove.
+    #[test]
+    fn a_leftover_of_a_killed_commit_is_removed_by_the_next_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out.csv");
+        fs::write(&target, "old\n").unwrap();
+        let keep = ["out.csv", ".out.csv.notes", ".out.csv.abc.tmp", ".other.Ab12Cd.tmp"];
+        for name in &keep[1..] {
+            fs::write(dir.path().join(name), "keep\n").unwrap();
+        }
+        fs::write(dir.path().join(".out.csv.Xy7Q2z.tmp"), "left by a kill\n").unwrap();
+        fs::write(dir.path().join("linked"), "kept\n").unwrap();
+        fs::hard_link(dir.path().join("linked"), dir.path().join(".out.csv.Lk9Lk9.tmp")).unwrap();
+        let mut outputs = Outputs::default();
+        outputs.stage(&target, b"new\n").unwrap();
+        outputs.commit().unwrap();
+        let mut expected: Vec<&str> = keep.to_vec();
+        expected.extend([".out.csv.Lk9Lk9.tmp", "linked"]);
+        expected.sort_unstable();
+        assert_eq!(names(dir.path()), expected);
         assert_eq!(fs::read_to_string(&target).unwrap(), "new\n");
     }
 
