@@ -2,15 +2,19 @@
 
 On N random poses within the TriMule's reach (default 10^5): the package's
 ``Machine.ik`` in the process (best of 7), ``trimule ik poses.npy --format npy`` as a
-whole process with its .npy read and write (best of 7), and NumPy's vectorised IK of
-bench/baseline (best of 3). Prints each time and the ratios; checks the package's columns
-against the command line's bit for bit first.
+whole process with its .npy read and write (best of 7), the Rust batch in its own process
+(``baseline_timings``: ``inverse_batch_parallel``, the same SIMD lanes on every core, best
+of 5), NumPy's vectorised IK of bench/baseline (best of 3), and a floor no implementation
+that returns fresh arrays can beat: NumPy filling ten new ``(n,)`` arrays (best of 7).
+Prints each time and the ratios; checks the package's columns against the command line's
+bit for bit first.
 
-    python bench.py TRIMULE [N]
+    python bench.py TRIMULE BASELINE_TIMINGS [N]
 """
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tempfile
@@ -37,8 +41,8 @@ def poses(n: int) -> np.ndarray:
 
 
 def main() -> None:
-    cli = sys.argv[1]
-    n = int(float(sys.argv[2])) if len(sys.argv) > 2 else 100_000
+    cli, timings = sys.argv[1], sys.argv[2]
+    n = int(float(sys.argv[3])) if len(sys.argv) > 3 else 100_000
     p = poses(n)
     machine = trimule.Machine.default()
     with tempfile.TemporaryDirectory() as d:
@@ -56,13 +60,34 @@ def main() -> None:
             assert ours[name].tobytes() == np.ascontiguousarray(theirs[name]).tobytes(), name
         t_py = best(7, lambda: machine.ik(p))
         t_cli = best(7, run_cli)
+        # The Rust side reads columns one after the other (little-endian f64), tips first 3.
+        cols_file, tips_file = Path(d) / "poses.f64", Path(d) / "tips.f64"
+        np.ascontiguousarray(p.T).astype("<f8").tofile(cols_file)
+        np.ascontiguousarray(p[:2000, :3].T).astype("<f8").tofile(tips_file)
+        rust = json.loads(
+            subprocess.run(
+                [timings, str(cols_file), str(tips_file)], capture_output=True, check=True, text=True
+            ).stdout
+        )
+    t_rust = rust["ik_batch_all_threads_s"]
     cols = [p[:, k].copy() for k in range(6)]
     t_np = best(3, lambda: inverse(*cols))
+
+    def fill_ten() -> list:
+        out = [np.empty(n) for _ in range(10)]
+        for a in out:
+            a.fill(1.0)
+        return out
+
+    t_floor = best(7, fill_ten)
     print(f"ik on {n} poses (bit-identical to the CLI's .npy)")
     print(f"  Python package Machine.ik      {t_py * 1e3:9.2f} ms  ({t_py / n * 1e9:.0f} ns/pose)")
     print(f"  trimule ik --format npy (proc) {t_cli * 1e3:9.2f} ms")
+    print(f"  Rust batch, all threads (proc) {t_rust * 1e3:9.2f} ms  ({rust['threads']} threads)")
     print(f"  NumPy vectorised IK            {t_np * 1e3:9.2f} ms")
-    print(f"  CLI / package {t_cli / t_py:.2f}x; NumPy / package {t_np / t_py:.1f}x")
+    print(f"  floor: ten fresh (n,) arrays   {t_floor * 1e3:9.2f} ms")
+    print(f"  package / Rust batch {t_py / t_rust:.2f}x; CLI / package {t_cli / t_py:.2f}x")
+    print(f"  NumPy / package {t_np / t_py:.1f}x (NumPy / floor {t_np / t_floor:.1f}x at most)")
 
 
 if __name__ == "__main__":

@@ -11,4 +11,6 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 MATURIN_NO_INSTALL_RUST=1 "$venv/bin/pip" install --quiet "$root/crates/trimule-py"
 cargo build --quiet --release -p trimule-cli --manifest-path "$root/Cargo.toml"
-"$venv/bin/python" "$here/bench.py" "$root/target/release/trimule" "$@"
+cargo build --quiet --release -p trimule --example baseline_timings --manifest-path "$root/Cargo.toml"
+"$venv/bin/python" "$here/bench.py" "$root/target/release/trimule" \
+  "$root/target/release/examples/baseline_timings" "$@"

@@ -383,7 +383,13 @@ impl TriMule {
 /// be cleared.
 fn resize(columns: &mut [&mut Vec<f64>; 10], n: usize) {
     for v in columns.iter_mut() {
-        v.resize(n, 0.0);
+        if v.capacity() < n {
+            // Zeroed memory from the allocator (fresh pages are zero already), not a memset
+            // the solve would overwrite: the first touch of a new page is then the solve's.
+            **v = vec![0.0; n];
+        } else {
+            v.resize(n, 0.0);
+        }
     }
 }
 
