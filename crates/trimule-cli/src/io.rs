@@ -1,15 +1,14 @@
 //! Files, standard streams and the robot configuration: the command line's edge.
 
 use std::fs;
-use std::io::{self, IsTerminal as _, Read, Seek as _, Write};
+use std::io::{self, Read, Seek as _, Write};
 use std::path::{Path, PathBuf};
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
 use rayon::prelude::*;
 use trimule::formats::{
     Body, BodyError, JointProgram, LinuxcncRoute, LinuxcncSettings, MotionBodies, PLAYBACK_PROGRAM,
-    ProgramSettings, STREAM_FILE, npy_header, push_csv_header, push_csv_rows, push_npy_rows,
-    write_linuxcnc_config, write_playback_files, written_by,
+    ProgramSettings, STREAM_FILE, write_linuxcnc_config, write_playback_files, written_by,
 };
 use trimule::robot::Joints;
 use trimule::{Machine, Robot as _};
@@ -425,85 +424,6 @@ pub(crate) enum Format {
     /// NumPy `.npy`: a one-dimensional structured array with one `float64` field per column,
     /// named as the CSV header names them (`numpy.load(f)["q1"]`).
     Npy,
-}
-
-/// A table of named numeric columns, written as CSV, JSON or `.npy`.
-pub(crate) struct Table<'a> {
-    pub(crate) columns: &'a [&'static str],
-    /// One slice per column, all of one length.
-    pub(crate) values: Vec<&'a [f64]>,
-}
-
-/// Rows formatted per piece of work: large enough to amortise the hand-over between threads,
-/// small enough that a batch of them stays in the cache.
-const ROWS_PER_PIECE: usize = 16_384;
-
-impl Table<'_> {
-    fn rows(&self) -> usize {
-        self.values.first().map_or(0, |c| c.len())
-    }
-
-    /// Writes the table to standard output, formatted in pieces on every thread and written in
-    /// order as each batch is done, so the whole text is never held (JSON as serde_json's
-    /// pretty printer writes an array of objects); `.npy` is refused on a terminal.
-    pub(crate) fn write_stdout(&self, format: Format) -> Result<()> {
-        let stdout = io::stdout();
-        if format == Format::Npy && stdout.is_terminal() {
-            return Err(miette!(
-                "--format npy writes binary data: redirect it to a file (> joints.npy)"
-            ));
-        }
-        let write = |bytes: &[u8]| stdout_result(stdout.lock().write_all(bytes));
-        match format {
-            Format::Json => {
-                write(b"[")?;
-                self.write_pieces(write, |buf, rows| {
-                    push_json_rows(buf, self.columns, &self.values, rows, 0);
-                })?;
-                write(json_end(self.rows()))?;
-            }
-            Format::Csv => {
-                let mut header = Vec::new();
-                push_csv_header(&mut header, self.columns);
-                write(&header)?;
-                self.write_pieces(write, |buf, rows| push_csv_rows(buf, &self.values, rows))?;
-            }
-            Format::Npy => {
-                write(&npy_header(self.columns, self.rows()))?;
-                self.write_pieces(write, |buf, rows| push_npy_rows(buf, &self.values, rows))?;
-            }
-        }
-        stdout_result(stdout.lock().flush())
-    }
-
-    /// Formats the rows piece by piece, a batch of pieces side by side, and writes each
-    /// batch in order while the next is formatted: the write is a thread's task among the
-    /// formatting's, so that neither waits for the other. Two sets of buffers take turns.
-    fn write_pieces(
-        &self,
-        write: impl Fn(&[u8]) -> Result<()> + Sync,
-        fill: impl Fn(&mut Vec<u8>, std::ops::Range<usize>) + Sync,
-    ) -> Result<()> {
-        let rows = self.rows();
-        let batch = rayon::current_num_threads().max(1) * 2;
-        let step = batch * ROWS_PER_PIECE;
-        let fill_batch = |buffers: &mut [Vec<u8>], start: usize| {
-            fill_pieces(buffers, start..rows, ROWS_PER_PIECE, &fill);
-        };
-        let (mut ready, mut next) = (vec![Vec::new(); batch], vec![Vec::new(); batch]);
-        fill_batch(&mut ready, 0);
-        let mut start = 0;
-        while start < rows {
-            let (written, ()) = rayon::join(
-                || ready.iter().try_for_each(|buf| write(buf)),
-                || fill_batch(&mut next, start + step),
-            );
-            written?;
-            std::mem::swap(&mut ready, &mut next);
-            start += step;
-        }
-        Ok(())
-    }
 }
 
 /// Appends rows `rows` of `columns` (named `names`) as serde_json's pretty printer writes the

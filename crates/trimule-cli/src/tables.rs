@@ -10,11 +10,12 @@
 //! block, and a failure part way cuts the file back to where it stood: nothing that looks like
 //! a result is left; JSON too, as serde_json's pretty printer writes an array of objects.
 //! Otherwise (a pipe, a terminal, `.npy` out of a CSV, whose length is known only at the end,
-//! or a file written in place, `1<>`) the results are held, as numbers, and written once every
-//! row has passed; a held table's failed write to a file is cut back too.
+//! or a file written in place, `1<>`) the formatted blocks are spooled to an unnamed temporary
+//! file, in the same memory as a stream, and copied out once every row has passed; a spooled
+//! table's failed copy to a file is cut back too.
 
 use std::fs;
-use std::io::{self, Read, Seek as _, Write as _};
+use std::io::{self, IsTerminal as _, Read, Seek as _, Write as _};
 use std::path::Path;
 
 use miette::{IntoDiagnostic, Result, WrapErr, miette};
@@ -23,7 +24,8 @@ use trimule::formats::{
     push_npy_rows,
 };
 
-use crate::io::{Format, Table, UTF16, fill_pieces, json_end, looks_utf16, push_json_rows};
+use crate::io::{Format, UTF16, fill_pieces, json_end, looks_utf16, push_json_rows};
+use crate::outputs::stdout_result;
 
 /// Input bytes per block: large enough that the hand-over between threads is amortised, small
 /// enough that two blocks' buffers stay a few tens of megabytes.
@@ -288,14 +290,25 @@ impl<const N: usize> Rows<N> {
 enum Sink {
     /// Standard output is a file written at its end: each block is written as it is done.
     Stream { out: StdoutFile, format: Format, header: Vec<&'static str> },
-    /// Held whole, then written as one [`Table`]; `out`, when standard output is a file
-    /// written at its end, is cut back if that write fails.
-    Held {
-        columns: Vec<Vec<f64>>,
-        format: Format,
-        header: Vec<&'static str>,
-        out: Option<StdoutFile>,
-    },
+    /// Spooled: each block's bytes go to an unnamed file of the system's temporary directory
+    /// as it is done (memory stays a block's, whatever the table's length), copied to
+    /// standard output after the head (which for `.npy` needs the row count) once every row
+    /// has passed; `out`, when standard output is a file written at its end, is cut back if
+    /// that copy fails.
+    Spooled { spool: fs::File, format: Format, header: Vec<&'static str>, out: Option<StdoutFile> },
+}
+
+/// What opens a table of `rows` rows named `header` in `format`.
+fn head(format: Format, header: &[&'static str], rows: usize) -> Vec<u8> {
+    match format {
+        Format::Npy => npy_header(header, rows),
+        Format::Json => b"[".to_vec(),
+        Format::Csv => {
+            let mut text = Vec::new();
+            push_csv_header(&mut text, header);
+            text
+        }
+    }
 }
 
 impl Sink {
@@ -307,20 +320,18 @@ impl Sink {
         let mut out = match StdoutFile::at_end()? {
             Some(out) if streams => out,
             out => {
-                let columns = vec![Vec::new(); header.len()];
-                return Ok(Self::Held { columns, format, header: header.to_vec(), out });
+                if format == Format::Npy && io::stdout().is_terminal() {
+                    return Err(miette!(
+                        "--format npy writes binary data: redirect it to a file (> joints.npy)"
+                    ));
+                }
+                let spool = tempfile::tempfile()
+                    .into_diagnostic()
+                    .wrap_err("cannot make a temporary file to hold the table in")?;
+                return Ok(Self::Spooled { spool, format, header: header.to_vec(), out });
             }
         };
-        let head = match format {
-            Format::Npy => npy_header(header, rows.unwrap_or(0)),
-            Format::Json => b"[".to_vec(),
-            Format::Csv => {
-                let mut text = Vec::new();
-                push_csv_header(&mut text, header);
-                text
-            }
-        };
-        if let Err(e) = out.file.write_all(&head) {
+        if let Err(e) = out.file.write_all(&head(format, header, rows.unwrap_or(0))) {
             out.undo();
             return Err(stdout_error(e));
         }
@@ -334,34 +345,31 @@ impl Sink {
         next: &mut (impl FnMut(&mut Block<N, R>) -> Result<bool> + Send),
     ) -> Result<()> {
         match self {
-            Sink::Held { columns, format, header, .. } => {
-                let mut block = Block::<N, R>::default();
-                while next(&mut block)? {
-                    for (all, some) in columns.iter_mut().zip(block.results.columns()) {
-                        all.extend_from_slice(&some[..block.rows.len()]);
-                    }
-                }
-                let values = columns.iter().map(Vec::as_slice).collect();
-                Table { columns: header, values }.write_stdout(*format)
-            }
             Sink::Stream { out, format, header } => {
-                let (file, format) = (&mut out.file, Formatting { format, header, rows: 0 });
-                let mut format = format;
-                let (mut ready, mut spare) = (Block::<N, R>::default(), Block::<N, R>::default());
-                let mut more = prepare(&mut ready, next, &mut format)?;
-                while more {
-                    let (written, prepared) = rayon::join(
-                        || ready.pieces.iter().try_for_each(|p| file.write_all(p)),
-                        || prepare(&mut spare, next, &mut format),
-                    );
-                    written.map_err(stdout_error)?;
-                    more = prepared?;
-                    std::mem::swap(&mut ready, &mut spare);
+                let rows = write_blocks(&mut out.file, format, header, next, stdout_error)?;
+                if *format == Format::Json {
+                    out.file.write_all(json_end(rows)).map_err(stdout_error)?;
                 }
-                if *format.format == Format::Json {
-                    file.write_all(json_end(format.rows)).map_err(stdout_error)?;
+                out.file.flush().map_err(stdout_error)
+            }
+            Sink::Spooled { spool, format, header, .. } => {
+                let rows = write_blocks(spool, format, header, next, spool_error)?;
+                spool.seek(io::SeekFrom::Start(0)).map_err(spool_error)?;
+                let mut stdout = io::stdout().lock();
+                let mut write = |bytes: &[u8]| stdout_result(stdout.write_all(bytes));
+                write(&head(*format, header, rows))?;
+                let mut buf = vec![0; BLOCK_BYTES];
+                loop {
+                    let n = spool.read(&mut buf).map_err(spool_error)?;
+                    if n == 0 {
+                        break;
+                    }
+                    write(&buf[..n])?;
                 }
-                file.flush().map_err(stdout_error)
+                if *format == Format::Json {
+                    write(json_end(rows))?;
+                }
+                stdout_result(stdout.flush())
             }
         }
     }
@@ -370,10 +378,40 @@ impl Sink {
     /// written at its end.
     fn undo(&self) {
         match self {
-            Sink::Stream { out, .. } | Sink::Held { out: Some(out), .. } => out.undo(),
-            Sink::Held { out: None, .. } => {}
+            Sink::Stream { out, .. } | Sink::Spooled { out: Some(out), .. } => out.undo(),
+            Sink::Spooled { out: None, .. } => {}
         }
     }
+}
+
+/// Writes the blocks `next` fills to `file` as they are formatted, each block written while
+/// the next is read, solved and formatted; returns the rows written. `fail` names a failed
+/// write.
+fn write_blocks<const N: usize, R: Results>(
+    file: &mut fs::File,
+    format: &Format,
+    header: &[&'static str],
+    next: &mut (impl FnMut(&mut Block<N, R>) -> Result<bool> + Send),
+    fail: fn(io::Error) -> miette::Report,
+) -> Result<usize> {
+    let mut format = Formatting { format, header, rows: 0 };
+    let (mut ready, mut spare) = (Block::<N, R>::default(), Block::<N, R>::default());
+    let mut more = prepare(&mut ready, next, &mut format)?;
+    while more {
+        let (written, prepared) = rayon::join(
+            || ready.pieces.iter().try_for_each(|p| file.write_all(p)),
+            || prepare(&mut spare, next, &mut format),
+        );
+        written.map_err(fail)?;
+        more = prepared?;
+        std::mem::swap(&mut ready, &mut spare);
+    }
+    Ok(format.rows)
+}
+
+/// A failed read or write of the spooled table.
+fn spool_error(e: io::Error) -> miette::Report {
+    miette::Report::from_err(e).wrap_err("cannot hold the table in a temporary file")
 }
 
 /// Standard output as a regular file that this run's bytes go to the end of, and that end.

@@ -365,6 +365,34 @@ fn a_short_period_and_a_count_in_exponent_form_work() {
         .stderr(predicate::str::contains("not a whole number"));
 }
 
+/// A table to a pipe (or out of a CSV into `.npy`, whose header needs the row count) is
+/// spooled to a temporary file, not held: two million rows of `.npy` through a pipe run in an
+/// address space that holding their 160 MB of results did not fit (it failed at 500 MB), and
+/// the bytes are the streamed file's.
+#[test]
+fn a_table_to_a_pipe_runs_in_the_memory_of_a_stream() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("poses.csv");
+    let mut text = String::from("x,y,z,wx,wy,wz\n");
+    for k in 0..2_000_000 {
+        text.push_str(&format!("{},10,1350,0,0.{},1\n", k % 7, k % 10));
+    }
+    fs::write(&csv, text).unwrap();
+    let (piped, file) = (dir.path().join("piped.npy"), dir.path().join("file.npy"));
+    let bin = env!("CARGO_BIN_EXE_trimule");
+    let (csv, piped_, file_) = (csv.display(), piped.display(), file.display());
+    let script = format!(
+        "set -o pipefail; ulimit -v 400000; '{bin}' ik '{csv}' --format npy | cat > '{piped_}' \
+         && '{bin}' ik '{csv}' --format npy > '{file_}'"
+    );
+    let status =
+        Process::new("bash").args(["-c", &script]).env("RAYON_NUM_THREADS", "2").status().unwrap();
+    assert!(status.success(), "{status:?}");
+    let bytes = fs::read(&piped).unwrap();
+    assert_eq!(bytes.len(), 160_000_256, "a header of 256 bytes, ten f64 columns of 2e6 rows");
+    assert!(bytes == fs::read(&file).unwrap(), "the pipe's bytes are the file's");
+}
+
 /// `ik --format json` streams to a file as CSV does: a million rows under an address space
 /// limit that the table held as JSON values (about 2 KB a row) could not live in, the bytes
 /// those serde_json would write.

@@ -456,8 +456,8 @@ fn a_line_longer_than_a_block_is_read_whole() {
 }
 
 /// A write that fails part way (the file size limit) leaves standard output as it stood,
-/// whether the table was streamed (CSV) or held and written at the end (JSON, `.npy` out of
-/// a CSV).
+/// whether the table was streamed (CSV, JSON) or spooled and copied at the end (`.npy` out
+/// of a CSV: the limit, which is every file's, then stops the spool first).
 #[test]
 fn a_write_that_fails_leaves_standard_output_as_it_was() {
     let dir = tempfile::tempdir().unwrap();
@@ -470,7 +470,12 @@ fn a_write_that_fails_leaves_standard_output_as_it_was() {
             let limit = Some(1 << 20);
             let (code, stderr) = run_to_file_limited(&args, poses.as_bytes(), &out, open, limit);
             assert_eq!(code, 1, "{format} {open:?}: {stderr}");
-            assert!(stderr.contains("cannot write standard output"), "{stderr}");
+            let said = if format == "npy" {
+                "cannot hold the table in a temporary file"
+            } else {
+                "cannot write standard output"
+            };
+            assert!(stderr.contains(said), "{stderr}");
             let left = if open == Open::Append { "kept\n" } else { "" };
             assert_eq!(std::fs::read_to_string(&out).unwrap(), left, "{format} {open:?}");
         }
