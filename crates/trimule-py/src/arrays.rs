@@ -11,6 +11,7 @@ use numpy::{
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rayon::prelude::*;
 
 /// `array` as a read-only `(n, width)` table of `float64`; `name` names it in the errors.
 pub(crate) fn table<'py>(
@@ -50,18 +51,33 @@ pub(crate) fn table<'py>(
     typed.try_readonly().map_err(|e| PyValueError::new_err(format!("{name}: {e}")))
 }
 
-/// The columns of a table, each its own vector: rows of a C-ordered array are split in one
-/// pass, any other layout is read column by column.
+/// The columns of a table, each its own vector: rows of a C-ordered array are split in
+/// chunks of rows side by side on every thread (into zeroed memory from the allocator, so
+/// that each new page is first touched by the thread that fills it: one thread splitting a
+/// million poses took as long as the batch that solves them), any other layout is read
+/// column by column.
 pub(crate) fn columns(view: ArrayView2<'_, f64>) -> Vec<Vec<f64>> {
+    const CHUNK: usize = 1 << 14;
     let (rows, width) = view.dim();
     match view.as_slice() {
         Some(flat) if width > 0 => {
-            let mut columns = vec![Vec::with_capacity(rows); width];
-            for row in flat.chunks_exact(width) {
-                for (column, &v) in columns.iter_mut().zip(row) {
-                    column.push(v);
+            let mut columns = vec![vec![0.0; rows]; width];
+            let mut chunks: Vec<Vec<&mut [f64]>> =
+                (0..rows.div_ceil(CHUNK)).map(|_| Vec::with_capacity(width)).collect();
+            for column in &mut columns {
+                for (chunk, piece) in chunks.iter_mut().zip(column.chunks_mut(CHUNK)) {
+                    chunk.push(piece);
                 }
             }
+            chunks.into_par_iter().zip(flat.par_chunks(CHUNK * width)).for_each(
+                |(mut pieces, flat)| {
+                    for (i, row) in flat.chunks_exact(width).enumerate() {
+                        for (piece, &v) in pieces.iter_mut().zip(row) {
+                            piece[i] = v;
+                        }
+                    }
+                },
+            );
             columns
         }
         _ => (0..width).map(|c| view.column(c).to_vec()).collect(),
