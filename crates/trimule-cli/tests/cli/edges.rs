@@ -282,6 +282,56 @@ fn every_output_is_the_same_for_any_number_of_threads() {
     }
 }
 
+/// `check`'s JSON, `fix`'s corrected file and `report`'s page are the same bytes for any
+/// `--threads` too, on a program long enough to be split among the threads.
+#[test]
+fn check_fix_and_report_are_the_same_for_any_number_of_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let cls = dir.path().join("g.cls");
+    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 3, corners_per_move: 4 };
+    fs::write(&cls, hard_program(&shape)).unwrap();
+    let rotation: Vec<String> = PLACEMENT_ROTATION.iter().flatten().map(f64::to_string).collect();
+    let offset: Vec<String> = PLACEMENT_OFFSET.iter().map(f64::to_string).collect();
+    let placement = [
+        format!("--workpiece-rotation={}", rotation.join(",")),
+        format!("--workpiece-offset={}", offset.join(",")),
+    ];
+    let run = |threads: usize| {
+        let threads = threads.to_string();
+        let command = |args: &[&str]| {
+            let out = trimule()
+                .args(["-q", "--threads", &threads])
+                .args(args)
+                .arg(&cls)
+                .args(&placement)
+                .timeout(Duration::from_secs(300))
+                .output()
+                .unwrap();
+            // check's exit 3 says it found singular domains, which the crossings are.
+            let code = out.status.code();
+            assert!(
+                matches!(code, Some(0 | 3)),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            (code, out.stdout)
+        };
+        let (fixed, page) = (dir.path().join("f.cls"), dir.path().join("r.html"));
+        let check = command(&["check", "--format", "json"]);
+        command(&["fix", "-o", fixed.to_str().unwrap()]);
+        command(&["report", "-o", page.to_str().unwrap()]);
+        (check, fs::read(fixed).unwrap(), fs::read(page).unwrap())
+    };
+    let one = run(1);
+    assert_eq!(one.0.0, Some(3), "the crossings are singular domains: check says so");
+    for threads in [2, 3] {
+        let other = run(threads);
+        assert!(other.0 == one.0, "check's JSON differs on {threads} threads");
+        assert!(other.1 == one.1, "the corrected file differs on {threads} threads");
+        assert!(other.2 == one.2, "the report differs on {threads} threads");
+    }
+}
+
 /// A dangling symbolic link given as an output stays a link, the file it names written; a
 /// read-only output is refused, as `cp` refuses one, and left as it was.
 #[test]
