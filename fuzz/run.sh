@@ -10,7 +10,7 @@
 # The long runs (10^7 executions) cap the inputs' length: fuzz/run.sh clsf 7200 10000000
 # -max_len=2048 and fuzz/run.sh settings 7200 10000000 -max_len=1024. A CLSF record is a line
 # and a settings input 64 bytes and at most 64 points, so longer inputs add no new code to
-# reach but cost each execution their length (the seeds go to 12.5 KB: 4x fewer executions).
+# reach but cost each execution their length (the seeds go to 12.5 KB).
 #
 # The corpus (fuzz/corpus/TARGET, not committed) is seeded from the test fixtures; a crash is
 # written to fuzz/artifacts/TARGET/ and fails the run. Needs cargo-fuzz (cargo install
