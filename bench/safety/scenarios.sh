@@ -347,7 +347,17 @@ verdict header "[ $LAST_CODE = 0 ] && grep -q '1e-300' '$E/tiny-header.toml'" "t
 awk 'BEGIN{print "x,y,z,wx,wy,wz"; for(k=0;k<6000000;k++) printf "%d,10,1350,0,0.%d,1\n", k%7, k%10}' >"$E/poses.csv"
 run ik_json_6e6 "ik (6x10^6 rows, $(du -h "$E/poses.csv" | cut -f1)) --format json > file (ulimit -v 1 GiB)" 600 -- bash -c "ulimit -v 1048576; exec '$BIN' ik '$E/poses.csv' --format json >'$E/joints.json'"
 verdict ik_json "[ $LAST_CODE = 0 ] && [ \"\$(tail -n 2 '$E/joints.json' | tr -d '\n')\" = '  }]' ]" "$(du -h "$E/joints.json" | cut -f1) of JSON"
+# The same rows as .npy through a pipe: spooled to a temporary file, not held (480 MB of
+# results: held, they took 504 MB resident), in half that address space on two threads.
+run ik_npy_pipe_6e6 "ik (6x10^6 rows) --format npy | wc -c (ulimit -v 512 MiB)" 600 -- bash -c "set -o pipefail; ulimit -v 524288; RAYON_NUM_THREADS=2 '$BIN' ik '$E/poses.csv' --format npy | wc -c"
+verdict ik_npy_pipe "[ $LAST_CODE = 0 ] && [ \"\$(cat '$D/ik_npy_pipe_6e6.out')\" = 480000256 ]" "$(cat "$D/ik_npy_pipe_6e6.out") bytes through the pipe"
 rm -f "$E/poses.csv" "$E/joints.json"
+
+# What a SIGKILL between the commit's link and rename leaves (.NAME.XXXXXX.tmp) is removed by
+# the next run to that target; a file of another pattern beside it is kept.
+echo old >"$E/st.cls"; echo left >"$E/.st.cls.Ab12Cd.tmp"; echo mine >"$E/.st.cls.notes"
+run stale_temporary "fix x.cls -o st.cls (beside a .st.cls.Ab12Cd.tmp)" 30 -- "$BIN" -q fix "$ARC" "${P[@]}" -o "$E/st.cls"
+verdict stale_temporary "[ $LAST_CODE = 0 ] && [ ! -e '$E/.st.cls.Ab12Cd.tmp' ] && [ -e '$E/.st.cls.notes' ] && grep -q END-OF-PATH '$E/st.cls'" "left beside it: $(cd "$E" && ls -A | grep '^\.st\.' | tr '\n' ' ')"
 
 # Options that could not work.
 run period_0_5_ms "plan --period 5e-4" 60 -- "$BIN" -q plan "$ARC" "${P[@]}" --period 5e-4
