@@ -165,7 +165,8 @@ pub(crate) struct MotionArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) trajectory: Option<PathBuf>,
     /// Write a LinuxCNC 2.9 configuration for the motion into this directory: trimule.ini,
-    /// trimule.hal, trimule.tbl, with homing that puts the joints where the motion starts; by
+    /// trimule.hal, trimule.tbl and trimule-state (the HAL file's component of the program's
+    /// state, which stops a playback), with homing that puts the joints where the motion starts; by
     /// the playback route also trimule.ngc (open it and Run), its M100 and M101 and
     /// trimule.stream (the motion at the servo period: plan with --period 0.001).
     #[arg(long, value_name = "DIR")]
@@ -259,7 +260,7 @@ impl MotionArgs {
 }
 
 /// The files `--linuxcnc DIR` writes into its directory.
-const LINUXCNC_FILES: [&str; 3] = ["trimule.ini", "trimule.hal", "trimule.tbl"];
+const LINUXCNC_FILES: [&str; 4] = ["trimule.ini", "trimule.hal", "trimule.tbl", "trimule-state"];
 
 /// The files the playback route writes there too.
 const PLAYBACK_FILES: [&str; 4] = [PLAYBACK_PROGRAM, "M100", "M101", STREAM_FILE];
@@ -319,7 +320,7 @@ impl<'a> MotionWriter<'a> {
         header: &[String],
         period: f64,
     ) -> Result<()> {
-        let (start, end) = (self.bodies.start(), self.bodies.end());
+        let start = self.bodies.start();
         let stream = self.bodies.take_stream();
         let (trajectory, program) = self.bodies.finish();
         if let (Some(out), Some(path)) = (trajectory, &self.args.trajectory) {
@@ -343,12 +344,13 @@ impl<'a> MotionWriter<'a> {
             let settings = self.args.linuxcnc_settings(period, written_by(about));
             let files = write_linuxcnc_config(self.machine, &start, &settings);
             outputs.create_dir_all(dir)?;
-            let [ini, hal, tbl] = LINUXCNC_FILES;
+            let [ini, hal, tbl, state] = LINUXCNC_FILES;
             outputs.stage(&dir.join(ini), files.ini.as_bytes())?;
             outputs.stage(&dir.join(hal), files.hal.as_bytes())?;
             outputs.stage(&dir.join(tbl), files.tool_table.as_bytes())?;
-            if let (Some(out), Some(end)) = (stream, end) {
-                let playback = write_playback_files(self.machine, &start, &end, &written_by(about));
+            outputs.stage_executable(&dir.join(state), files.state_component.as_bytes())?;
+            if let Some(out) = stream {
+                let playback = write_playback_files(self.machine, &start, &written_by(about));
                 outputs.stage(&dir.join(PLAYBACK_PROGRAM), playback.program.as_bytes())?;
                 for (name, script) in &playback.m_codes {
                     outputs.stage_executable(&dir.join(name), script.as_bytes())?;

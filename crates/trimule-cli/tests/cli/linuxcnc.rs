@@ -450,6 +450,97 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
     }
 }
 
+/// Pauses, and in a second run aborts, the paper's playback 5000 samples in (the C axis near
+/// its speed limit there) and checks the stop from LinuxCNC's commanded joints at the servo
+/// period: no joint beyond 1.05 of its speed or acceleration limit at any sample of the run
+/// (the stop among them), the joints at rest at the end where the stream stopped (a planned
+/// sample), and the program's end as the operator sees it: after Resume, its message that the
+/// playback was stopped; after Abort, the next Run's message that an earlier one was; the
+/// drives back with motion either way.
+#[test]
+fn linuxcnc_stops_the_playback_within_the_joints_limits() {
+    if !Path::new(PYTHON).exists() {
+        eprintln!("linuxcnc skipped: no {PYTHON} (LinuxCNC's Python)");
+        return;
+    }
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("linuxcnc-stop");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
+    trimule()
+        .args(["paper", "-q", "--period", "0.001", "--trajectory"])
+        .arg(&trajectory)
+        .arg("--linuxcnc")
+        .arg(&config)
+        .assert()
+        .success();
+    let machine = Machine::default();
+    // The planned samples in LinuxCNC's units (mm, degrees), and the C axis's speed limit.
+    let planned: Vec<Vec<f64>> = rows(&std::fs::read_to_string(&trajectory).unwrap())
+        .iter()
+        .map(|r| (0..5).map(|j| if j < 3 { r[j + 1] } else { r[j + 1].to_degrees() }).collect())
+        .collect();
+    let (period, c_limit) = (0.001, machine.limits().speed[3].to_degrees());
+    let program = config.join(trimule::formats::PLAYBACK_PROGRAM);
+    let names = trimule::Robot::machine(&machine).names().join(",");
+    for (kind, message) in [
+        ("pause", "the playback was stopped by Pause"),
+        ("abort", "an earlier playback was stopped"),
+    ] {
+        let job = [
+            "--program",
+            program.to_str().unwrap(),
+            "--names",
+            &names,
+            "--stop",
+            kind,
+            "--stop-after",
+            "5000",
+        ];
+        let Some(v) = run(&config, &dir.join(kind), &job, Some(&trajectory)) else {
+            return;
+        };
+        let (speed, accel) = peak_ratios(&machine, &v);
+        assert_eq!(v["ok"], true, "{kind}: {v}");
+        assert_eq!(v["errors"].as_array().map(Vec::len), Some(0), "{kind}: {v}");
+        let messages = v["stop_messages"].as_array().unwrap();
+        assert!(
+            messages.len() == 1 && messages[0].as_str().unwrap().contains(message),
+            "{kind}: {messages:?}"
+        );
+        assert_eq!(v["signals_at_end"]["playback"], "FALSE", "{kind}: {v}");
+        // At rest for the last 0.1 s at least, on a planned sample (halsampler's 1e-6).
+        assert!(v["still_samples_at_end"].as_u64().unwrap() >= 100, "{kind}: {v}");
+        let end = numbers(&v, "final_joints");
+        let distance = |q: &Vec<f64>| (0..5).map(|j| (q[j] - end[j]).abs()).fold(0.0, f64::max);
+        let at = (0..planned.len())
+            .min_by(|&a, &b| distance(&planned[a]).total_cmp(&distance(&planned[b])))
+            .unwrap();
+        assert!(distance(&planned[at]) <= 1e-5, "{kind}: at rest {end:?}, off the plan");
+        let c_speed = (planned[at + 1][3] - planned[at][3]).abs() / period;
+        eprintln!(
+            "{kind} {} samples into the playback: at rest on planned sample {at} (C at {:.3} \
+             of its speed limit there); peak commanded speed / limit {speed:.4?}, acceleration \
+             / limit {accel:.4?}",
+            v["stopped_after_samples"],
+            c_speed / c_limit
+        );
+        assert!(c_speed >= 0.5 * c_limit, "{kind}: stopped where C is slow ({c_speed} deg/s)");
+        for j in 0..5 {
+            assert!(
+                speed[j] <= 1.05,
+                "{kind}: joint {j} commanded at {} times its speed",
+                speed[j]
+            );
+            assert!(
+                accel[j] <= 1.05,
+                "{kind}: joint {j} commanded at {} times its accel",
+                accel[j]
+            );
+        }
+    }
+}
+
 #[test]
 fn the_default_route_writes_the_operators_program_its_m_codes_and_the_stream() {
     let dir = tempfile::tempdir().unwrap();
@@ -473,7 +564,7 @@ fn the_default_route_writes_the_operators_program_its_m_codes_and_the_stream() {
     // The planner's accelerations are the joints' own by this route: 2000 mm/s^2 for a leg.
     assert!(ini.contains("[AXIS_U]\nMAX_VELOCITY = 250.000000\nMAX_ACCELERATION = 2000.000000\n"));
     #[cfg(unix)]
-    for script in ["M100", "M101"] {
+    for script in ["M100", "M101", "trimule-state"] {
         use std::os::unix::fs::PermissionsExt;
         let mode = std::fs::metadata(config.join(script)).unwrap().permissions().mode();
         assert!(mode & 0o100 != 0, "{script} is not executable: {mode:o}");
@@ -490,16 +581,21 @@ fn the_default_route_writes_the_operators_program_its_m_codes_and_the_stream() {
             assert!((line[j] - planned).abs() < 1e-8, "{line:?} against {row:?}");
         }
     }
-    // The program goes to the first sample, plays, goes to the last, hands back.
+    // The program goes to the first sample and plays; then, whether the playback played to
+    // its end or was stopped, motion's command goes where the drives stand (read from HAL) and
+    // the drives go back to motion; a stopped playback ends it with an ABORT message.
     let words =
         |l: &[f64]| format!("U{:.9} V{:.9} W{:.9} C{:.9} A{:.9}", l[0], l[1], l[2], l[3], l[4]);
-    let body = format!(
-        "G0 {}\n(The plan: trimule.stream through streamer.0, in its time.)\nM100\n(Motion's command to where the drives stand, and the drives back to \
-         motion.)\nG0 {}\nM101\nM30\n",
-        words(&lines[0]),
-        words(lines.last().unwrap())
+    let play = format!(
+        "\nG0 {}\n(The plan: trimule.stream through streamer.0, in its time, or until a \
+         stop.)\nM100\n",
+        words(&lines[0])
     );
-    assert!(program.ends_with(&body), "{program}");
+    assert!(program.contains(&play), "{program}");
+    let after = &program[program.find(&play).unwrap() + play.len()..];
+    assert!(after.contains("\nM66 P0 L0\n#<played> = #5399\n"), "{program}");
+    assert!(after.contains("\nG0 U#<j0> V#<j1> W#<j2> C#<j3> A#<j4>\nM101\nM66 P1 L0\n"));
+    assert!(after.ends_with("O101 if [#<played> EQ 0]\n(ABORT, the playback was stopped by Pause, feed hold, Abort or Machine Off: the joints stand where it stopped them. Move clear, then Run again.)\nO101 endif\nM30\n"), "{program}");
     // At another period the playback is refused, saying what to do; the planner route is not.
     trimule()
         .arg("plan")

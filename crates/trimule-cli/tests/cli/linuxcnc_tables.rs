@@ -118,6 +118,13 @@ fn trt_config(dir: &Path, kind: &str, text: &str, home: &Joints, scale: f64) {
     std::fs::write(dir.join("trimule.ini"), ini).unwrap();
     std::fs::write(dir.join("trimule.hal"), files.hal).unwrap();
     std::fs::write(dir.join("trimule.tbl"), files.tool_table).unwrap();
+    let state = dir.join("trimule-state");
+    std::fs::write(&state, files.state_component).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&state, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
 }
 
 /// World poses (X Y Z, tilt, C; mm and degrees) along a random walk that crosses the table's

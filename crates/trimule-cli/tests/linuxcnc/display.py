@@ -8,7 +8,13 @@ everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB
   {"mode": "playback", "stream": PATH, "out": DIR, "deadline": UNIX_TIME}
   {"mode": "poses", "poses": PATH, "feed": MM_PER_MIN, "out": DIR, "deadline": UNIX_TIME}
 
-program:  estop reset, machine on, home all joints, open and run PATH to its end.
+program:  estop reset, machine on, home all joints, open and run PATH to its end. With
+          "stop": {"kind": "pause" or "abort", "after_samples": N, "stream_samples": M}, once
+          the default route's playback (M samples in streamer.0's FIFO) is N samples in: Pause,
+          then Resume once the joints rest (the program then ends with its ABORT message); or
+          Abort, then once they rest Run again (which hands the drives back and ends, saying
+          so). The expected messages go into result.json's "stop_messages", the HAL signals
+          `playback` and `playing` at the end into "signals_at_end".
 playback: the same up to homing, then halstreamer feeds PATH (one line of five joint values
           per servo period) to streamer.0 and the HAL mux hands the drives to it.
 poses:    the same up to homing, then in MDI one G1 to each line of PATH (the axis words of a
@@ -159,14 +165,64 @@ class Job:
         self.command.auto(linuxcnc.AUTO_RUN, 0)
         self.wait("starting the program", lambda s: s.interp_state != linuxcnc.INTERP_IDLE)
         self.step("running")
-        self.wait(
-            "running the program",
-            lambda s: s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos,
-        )
+        if "stop" in self.spec:
+            self.stop_playback(self.spec["stop"])
+        else:
+            self.wait(
+                "running the program",
+                lambda s: s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos,
+            )
         self.result["wall_s"] = round(time.time() - t0, 3)
         self.step("program end")
         time.sleep(0.05)
         self.stop_sampling()
+
+    def stop_playback(self, stop):
+        """Pause or Abort the running program `after_samples` into its playback, and see it
+        through to the program's end (module docstring)."""
+        played = lambda: stop["stream_samples"] - int(self.halcmd("getp", "streamer.0.curr-depth"))
+        self.wait("starting the playback", lambda s: self.halcmd("gets", "playing") == "TRUE")
+        while played() < stop["after_samples"]:
+            self.check_deadline("playing up to the stop")
+            time.sleep(POLL_S)
+        if stop["kind"] == "pause":
+            self.command.auto(linuxcnc.AUTO_PAUSE)
+        else:
+            self.command.abort()
+        self.result["stopped_after_samples"] = played()
+        self.step(stop["kind"])
+        self.wait("stopping the playback", lambda s: self.halcmd("gets", "playing") == "FALSE")
+        rest = 0
+        while rest < 3:
+            self.check_deadline("the joints coming to rest")
+            rest = rest + 1 if self.halcmd("gets", "playback-rest") == "TRUE" else 0
+            time.sleep(0.02)
+        self.step("at rest")
+        time.sleep(0.5)
+        if stop["kind"] == "pause":
+            self.command.auto(linuxcnc.AUTO_RESUME)
+        else:
+            self.wait("aborting", lambda s: s.interp_state == linuxcnc.INTERP_IDLE)
+            self.command.mode(linuxcnc.MODE_AUTO)
+            self.command.wait_complete()
+            self.command.auto(linuxcnc.AUTO_RUN, 0)
+        self.step("resumed" if stop["kind"] == "pause" else "run again")
+        # The program ends with its ABORT message: expected, unlike any other error.
+        expected = []
+        while True:
+            self.stat.poll()
+            self.drain()
+            expected += self.result["errors"]
+            self.result["errors"] = []
+            s = self.stat
+            if expected and s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos:
+                break
+            self.check_deadline("ending the stopped program")
+            time.sleep(POLL_S)
+        self.result["stop_messages"] = [e["text"] for e in expected]
+        self.result["signals_at_end"] = {
+            name: self.halcmd("gets", name) for name in ("playback", "playing")
+        }
 
     def run_playback(self):
         streamer = self.start(["halstreamer", self.spec["stream"]], stderr=subprocess.PIPE)

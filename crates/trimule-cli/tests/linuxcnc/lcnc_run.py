@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Run one joint program (or one playback stream) in LinuxCNC 2.9's headless simulation.
 
-  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--timeout S]
+  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--stop pause|abort
+              --stop-after N] [--timeout S]
   lcnc_run.py CONFIG_DIR OUT_DIR --playback STREAM.txt|T.csv [--trajectory T.csv] [--timeout S]
   lcnc_run.py CONFIG_DIR OUT_DIR --poses POSES.txt [--feed MM_PER_MIN] [--timeout S]
 
@@ -12,7 +13,9 @@ number, the five drive commands, the program line), joints.csv (the commanded jo
 the sample before the first move to the one after the last, as `trimule fk` reads them) and
 result.json, which is also printed:
 the error channel's messages, the run time measured on the samples and, with --trajectory,
-the comparison with the planned samples. With --poses (one "x y z a c" line each, world
+the comparison with the planned samples. With --stop (the default route's program, whose M100
+plays CONFIG_DIR/trimule.stream), the display program pauses or aborts it N samples into the
+playback and sees it to its end (display.py). With --poses (one "x y z a c" line each, world
 coordinates), the configuration's own kinematics (its [KINS] KINEMATICS) moves to each pose in
 turn and poses.json receives LinuxCNC's commanded world position and joints there.
 
@@ -325,6 +328,8 @@ def main():
     ap.add_argument("--names", default="q1,q2,q3,theta4,theta5",
                     help="the header of joints.csv: the machine's joint names, as `trimule fk` reads them")
     ap.add_argument("--trajectory")
+    ap.add_argument("--stop", choices=("pause", "abort"), help="stop the playback of --program")
+    ap.add_argument("--stop-after", type=int, default=0, help="samples into the playback")
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds for the whole run")
     a = ap.parse_args()
 
@@ -370,6 +375,10 @@ def main():
     job = {"mode": mode, "out": out, "deadline": started + max(a.timeout - 30.0, 0.8 * a.timeout)}
     if a.program:
         job["program"] = os.path.abspath(a.program)
+        if a.stop:
+            with open(os.path.join(a.config_dir, "trimule.stream")) as f:
+                samples = sum(1 for _ in f)
+            job["stop"] = {"kind": a.stop, "after_samples": a.stop_after, "stream_samples": samples}
     elif a.playback:
         job["stream"] = stream_file(a.playback, period, out)
     else:
@@ -462,6 +471,9 @@ def main():
                 write_joints(os.path.join(out, "joints.csv"), rows[max(first - 1, 0) : last + 2], a.names)
                 result["peak_speed"] = vmax
                 result["peak_accel"] = amax
+                # At rest at the end: how many samples after the last change, and where.
+                result["still_samples_at_end"] = len(rows) - 1 - last
+                result["final_joints"] = rows[-1]
                 if a.trajectory:
                     times, planned = read_trajectory(a.trajectory)
                     result["planned_time_s"] = round(times[-1] - times[0], 6)

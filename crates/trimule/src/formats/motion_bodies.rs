@@ -61,7 +61,6 @@ pub struct MotionBodies<'a, W> {
     stream: Option<W>,
     numbers: Option<(u64, u64)>,
     start: Option<Joints>,
-    end: Option<Joints>,
     /// The text of a piece, reused.
     text: String,
 }
@@ -90,7 +89,6 @@ impl<'a, W: Write> MotionBodies<'a, W> {
             stream: None,
             numbers,
             start: None,
-            end: None,
             text: String::new(),
         })
     }
@@ -107,7 +105,7 @@ impl<'a, W: Write> MotionBodies<'a, W> {
     /// let mut bodies = MotionBodies::new(JointProgram::new(machine.machine(), &settings), None, None)?.with_stream(Vec::new());
     /// bodies.write(&samples[..3], 0, None)?;
     /// bodies.write(&samples[2..], 1, None)?;
-    /// assert_eq!((bodies.start(), bodies.end()), (Some(samples[0].1), Some(samples[4].1)));
+    /// assert_eq!(bodies.start(), Some(samples[0].1));
     /// let mut expected = String::new();
     /// push_stream_rows(&mut expected, &samples);
     /// assert_eq!(bodies.take_stream().unwrap(), expected.into_bytes());
@@ -132,9 +130,6 @@ impl<'a, W: Write> MotionBodies<'a, W> {
     ) -> Result<(), BodyError> {
         if self.start.is_none() {
             self.start = samples.first().map(|(_, j)| *j);
-        }
-        if let Some((_, last)) = samples.last() {
-            self.end = Some(*last);
         }
         if let Some(out) = &mut self.stream {
             self.text.clear();
@@ -169,12 +164,6 @@ impl<'a, W: Write> MotionBodies<'a, W> {
     #[must_use]
     pub fn start(&self) -> Option<Joints> {
         self.start
-    }
-
-    /// Where the motion ends: its last sample written.
-    #[must_use]
-    pub fn end(&self) -> Option<Joints> {
-        self.end
     }
 
     /// The playback's stream as written, taken out ([`Self::with_stream`]).

@@ -81,6 +81,17 @@ fn the_ini_carries_the_limits_ranges_start_and_planner_factor() {
             playback_ini[&(axis.clone(), "MAX_ACCELERATION".to_owned())].parse().unwrap();
         assert!(close(playback_accel, unit(limits.accel[j])), "{axis}");
         assert!(close(get(&joint, "HOME"), unit(start[j])), "{joint}");
+        // The playback's limit3 keeps each command within the joint's own limits.
+        let (lo, hi) = machine.machine().joints[j].range;
+        for (pin, value) in [
+            ("min", unit(lo)),
+            ("max", unit(hi)),
+            ("maxv", unit(limits.speed[j])),
+            ("maxa", unit(limits.accel[j])),
+        ] {
+            let line = format!("setp j{j}-limit.{pin} {value:.6}\n");
+            assert!(config.hal.contains(&line), "{line}");
+        }
         assert!(close(get(&joint, "HOME_OFFSET"), unit(start[j])), "{joint}");
         let (lo, hi) = machine.machine().joints[j].range;
         assert!(
@@ -98,6 +109,7 @@ fn the_ini_carries_the_limits_ranges_start_and_planner_factor() {
     for j in 0..5 {
         for line in [
             format!("net j{j}-stream streamer.0.pin.{j} => j{j}-mux.in1\n"),
+            format!("net j{j}-sel j{j}-mux.out => j{j}-limit.in j{j}-rest.in1\n"),
             format!("net j{j}-drive j{j}-motor.out => j{j}-fb.in0\n"),
             format!("net j{j}-motor-cmd joint.{j}.motor-pos-cmd => j{j}-fb.in1\n"),
             format!("net j{j}-fb j{j}-fb.out => joint.{j}.motor-pos-fb\n"),
@@ -124,7 +136,7 @@ fn long_header_lines_are_wrapped_within_linuxcnc_line_length() {
         &start,
         &LinuxcncSettings { header: header.clone(), ..LinuxcncSettings::default() },
     );
-    let playback = write_playback_files(&machine, &start, &samples[1].1, &header);
+    let playback = write_playback_files(&machine, &start, &header);
     for text in [&program, &config.ini, &playback.program] {
         assert!(text.lines().all(|l| l.len() < 254), "{text}");
     }
