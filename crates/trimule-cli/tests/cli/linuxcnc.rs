@@ -4,8 +4,10 @@
 //! servo period), LinuxCNC must run each motion without an error, in the cycle time trimule
 //! reports within 3 %, within 0.01 mm and 0.01 degree of the planned joints at the same
 //! instant, and command no joint more than 5 % beyond its speed or acceleration limit at the
-//! 1 ms servo period. By the planner route (`--linuxcnc-route planner`), each program runs in
-//! the cycle time within 3 %, on the planned joint path within 0.01 mm and 0.01 degree, with
+//! 1 ms servo period; paused or aborted half-way, it must bring every joint to rest on a
+//! planned sample within 5 % of its limits and end the program saying so. By the planner
+//! route (`--linuxcnc-route planner`), each program runs in the cycle time within 3 %, on the
+//! planned joint path within 0.01 mm and 0.01 degree, with
 //! its tool tip (forward kinematics of LinuxCNC's commanded joints) within the plan's own
 //! simulated deviation of the path; its peak commanded speeds and accelerations are printed
 //! (they exceed the limits at junctions). Skipped, saying why, where LinuxCNC (Debian's
@@ -368,24 +370,30 @@ pub(crate) fn check_playback(
     for (k, d) in numbers(&v, "largest_joint_difference").iter().enumerate() {
         assert!(*d <= 0.01, "{name}: joint {k} is {d} off the plan at the same time");
     }
+    assert_within_limits(name, &speed, &accel);
+    Some(v)
+}
+
+/// Every joint's peak commanded speed and acceleration over its limit (`peak_ratios`) within
+/// 1.05.
+fn assert_within_limits(name: &str, speed: &[f64; 5], accel: &[f64; 5]) {
     for j in 0..5 {
         assert!(speed[j] <= 1.05, "{name}: joint {j} commanded at {} times its speed", speed[j]);
         assert!(accel[j] <= 1.05, "{name}: joint {j} commanded at {} times its accel", accel[j]);
     }
-    Some(v)
 }
 
-#[test]
-fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
+/// A fresh directory `name` in the tests' target directory with the paper's schedule at the
+/// servo period and its default-route configuration, as (directory, trajectory,
+/// configuration); `None`, saying why, without LinuxCNC's Python.
+fn paper_at_servo_period(name: &str) -> Option<(PathBuf, PathBuf, PathBuf)> {
     if !Path::new(PYTHON).exists() {
         eprintln!("linuxcnc skipped: no {PYTHON} (LinuxCNC's Python)");
-        return;
+        return None;
     }
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("linuxcnc");
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    // The paper's schedule at the servo period: for the default route, and as a check of
-    // the reference path the tip deviation is measured against.
     let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
     trimule()
         .args(["paper", "-q", "--period", "0.001", "--trajectory"])
@@ -394,6 +402,14 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
         .arg(&config)
         .assert()
         .success();
+    Some((dir, trajectory, config))
+}
+
+#[test]
+fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
+    // The paper's schedule at the servo period: for the default route, and as a check of
+    // the reference path the tip deviation is measured against.
+    let Some((dir, trajectory, config)) = paper_at_servo_period("linuxcnc") else { return };
     let paper_1ms = std::fs::read_to_string(&trajectory).unwrap();
     let trimule_machine = Machine::default();
     // The default route first: the operator's program plays the plan.
@@ -459,21 +475,9 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
 /// drives back with motion either way.
 #[test]
 fn linuxcnc_stops_the_playback_within_the_joints_limits() {
-    if !Path::new(PYTHON).exists() {
-        eprintln!("linuxcnc skipped: no {PYTHON} (LinuxCNC's Python)");
+    let Some((dir, trajectory, config)) = paper_at_servo_period("linuxcnc-stop") else {
         return;
-    }
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("linuxcnc-stop");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let (trajectory, config) = (dir.join("paper-1ms.csv"), dir.join("paper-1ms"));
-    trimule()
-        .args(["paper", "-q", "--period", "0.001", "--trajectory"])
-        .arg(&trajectory)
-        .arg("--linuxcnc")
-        .arg(&config)
-        .assert()
-        .success();
+    };
     let machine = Machine::default();
     // The planned samples in LinuxCNC's units (mm, degrees), and the C axis's speed limit.
     let planned: Vec<Vec<f64>> = rows(&std::fs::read_to_string(&trajectory).unwrap())
@@ -526,18 +530,7 @@ fn linuxcnc_stops_the_playback_within_the_joints_limits() {
             c_speed / c_limit
         );
         assert!(c_speed >= 0.5 * c_limit, "{kind}: stopped where C is slow ({c_speed} deg/s)");
-        for j in 0..5 {
-            assert!(
-                speed[j] <= 1.05,
-                "{kind}: joint {j} commanded at {} times its speed",
-                speed[j]
-            );
-            assert!(
-                accel[j] <= 1.05,
-                "{kind}: joint {j} commanded at {} times its accel",
-                accel[j]
-            );
-        }
+        assert_within_limits(kind, &speed, &accel);
     }
 }
 

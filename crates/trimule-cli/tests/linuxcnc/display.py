@@ -5,7 +5,6 @@
 everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB:
 
   {"mode": "program", "program": PATH, "out": DIR, "deadline": UNIX_TIME}
-  {"mode": "playback", "stream": PATH, "out": DIR, "deadline": UNIX_TIME}
   {"mode": "poses", "poses": PATH, "feed": MM_PER_MIN, "out": DIR, "deadline": UNIX_TIME}
 
 program:  estop reset, machine on, home all joints, open and run PATH to its end. With
@@ -15,13 +14,11 @@ program:  estop reset, machine on, home all joints, open and run PATH to its end
           Abort, then once they rest Run again (which hands the drives back and ends, saying
           so). The expected messages go into result.json's "stop_messages", the HAL signals
           `playback` and `playing` at the end into "signals_at_end".
-playback: the same up to homing, then halstreamer feeds PATH (one line of five joint values
-          per servo period) to streamer.0 and the HAL mux hands the drives to it.
 poses:    the same up to homing, then in MDI one G1 to each line of PATH (the axis words of a
           pose in world coordinates, "X10 Y5 Z20 A-3.5 C40") at the feed; once it stands
           there, LinuxCNC's commanded world position (X Y Z A B C) and joints go, at full
           precision, into DIR/poses.json.
-For program and playback, halsampler records every servo period's drive commands into DIR/samples.txt, and
+For a program, halsampler records every servo period's drive commands into DIR/samples.txt, and
 every message of LinuxCNC's error channel goes into result.json.
 
 Run by Debian's /usr/bin/python3: the `linuxcnc` module is built for it.
@@ -224,46 +221,6 @@ class Job:
             name: self.halcmd("gets", name) for name in ("playback", "playing")
         }
 
-    def run_playback(self):
-        streamer = self.start(["halstreamer", self.spec["stream"]], stderr=subprocess.PIPE)
-
-        def depth():
-            return int(self.halcmd("getp", "streamer.0.curr-depth"))
-
-        # Fill the FIFO before the drives switch over: all of the stream if it fits (then
-        # halstreamer has exited), else until it is full (halstreamer refills it as it plays).
-        last, since = -1, time.time()
-        while streamer.poll() is None:
-            d = depth()
-            if d != last:
-                last, since = d, time.time()
-            elif d > 0 and time.time() - since > 0.5:
-                break
-            self.check_deadline("filling the streamer FIFO")
-            time.sleep(0.05)
-        if streamer.poll() not in (None, 0):
-            raise Failed(f"halstreamer failed: {streamer.stderr.read().decode().strip()}")
-        self.start_sampling()
-        underruns_before = int(float(self.halcmd("getp", "streamer.0.underruns")))
-        t0 = time.time()
-        self.halcmd("sets", "playback", "1")
-        self.step("playing")
-        while True:
-            self.drain()
-            if streamer.poll() is not None and depth() == 0:
-                break
-            self.check_deadline("playing the stream")
-            time.sleep(0.05)
-        self.result["wall_s"] = round(time.time() - t0, 3)
-        time.sleep(0.05)
-        self.halcmd("sets", "sampling", "0")
-        # Underruns while the FIFO was empty after the last sample are expected; the samples
-        # file shows whether any happened mid-stream (a repeated line).
-        self.result["streamer_underruns_at_end"] = int(float(self.halcmd("getp", "streamer.0.underruns"))) - underruns_before
-        self.stop_sampling()
-        self.halcmd("sets", "playback", "0")
-        self.step("playback end")
-
     def run_poses(self):
         self.command.mode(linuxcnc.MODE_MDI)
         self.command.wait_complete()
@@ -312,8 +269,6 @@ class Job:
             self.machine_ready()
             if self.spec["mode"] == "program":
                 self.run_program()
-            elif self.spec["mode"] == "playback":
-                self.run_playback()
             elif self.spec["mode"] == "poses":
                 self.run_poses()
             else:

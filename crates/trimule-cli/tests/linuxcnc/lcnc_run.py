@@ -1,9 +1,8 @@
 #!/usr/bin/python3
-"""Run one joint program (or one playback stream) in LinuxCNC 2.9's headless simulation.
+"""Run one joint program in LinuxCNC 2.9's headless simulation.
 
   lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--stop pause|abort
               --stop-after N] [--timeout S]
-  lcnc_run.py CONFIG_DIR OUT_DIR --playback STREAM.txt|T.csv [--trajectory T.csv] [--timeout S]
   lcnc_run.py CONFIG_DIR OUT_DIR --poses POSES.txt [--feed MM_PER_MIN] [--timeout S]
 
 CONFIG_DIR holds trimule.ini and the files it names (as `trimule linuxcnc-config` writes
@@ -298,23 +297,6 @@ def write_joints(path, rows, names):
             f.write(f"{r[0]!r},{r[1]!r},{r[2]!r},{math.radians(r[3])!r},{math.radians(r[4])!r}\n")
 
 
-def stream_file(path, period, out):
-    """The halstreamer input for a playback: the file itself, or, for a trajectory CSV
-    (t,q1,...; s, mm, rad) sampled at the servo period, its joints in mm and degrees."""
-    with open(path) as f:
-        if not f.readline().startswith("t,"):
-            return os.path.abspath(path)
-    times, rows = read_trajectory(path)
-    for t0, t1 in zip(times, times[1:]):
-        if abs((t1 - t0) - period) > 1e-9:
-            raise SystemExit(f"{path}: samples {t1 - t0} s apart, the servo period is {period} s")
-    stream = os.path.join(out, "stream.txt")
-    with open(stream, "w") as f:
-        for r in rows:
-            f.write(" ".join(f"{x:.6f}" for x in r) + "\n")
-    return stream
-
-
 # -- the run ----------------------------------------------------------------------------------
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -322,7 +304,6 @@ def main():
     ap.add_argument("out_dir")
     what = ap.add_mutually_exclusive_group(required=True)
     what.add_argument("--program")
-    what.add_argument("--playback")
     what.add_argument("--poses")
     ap.add_argument("--feed", type=float, default=3000.0, help="mm/min of the moves to --poses")
     ap.add_argument("--names", default="q1,q2,q3,theta4,theta5",
@@ -371,7 +352,7 @@ def main():
     period = int(ini["EMCMOT"]["SERVO_PERIOD"]) * 1e-9
     token = uuid.uuid4().hex
     deadline = started + a.timeout
-    mode = "program" if a.program else "playback" if a.playback else "poses"
+    mode = "program" if a.program else "poses"
     job = {"mode": mode, "out": out, "deadline": started + max(a.timeout - 30.0, 0.8 * a.timeout)}
     if a.program:
         job["program"] = os.path.abspath(a.program)
@@ -379,8 +360,6 @@ def main():
             with open(os.path.join(a.config_dir, "trimule.stream")) as f:
                 samples = sum(1 for _ in f)
             job["stop"] = {"kind": a.stop, "after_samples": a.stop_after, "stream_samples": samples}
-    elif a.playback:
-        job["stream"] = stream_file(a.playback, period, out)
     else:
         job["poses"], job["feed"] = os.path.abspath(a.poses), a.feed
     with open(os.path.join(out, "job.json"), "w") as f:

@@ -237,7 +237,8 @@ const HAL_MOTION: &str = "loadrt [KINS]KINEMATICS\n\
      # (trimule-state.program-running false), the signal `feed-hold` (motion.feed-hold: wire\n\
      # a feed-hold button to it). streamer.0 plays while `playing` is true and then holds its\n\
      # sample; each joint's limit3 brings its command from its speed to rest there within\n\
-     # the joint's acceleration (each joint on its own: off the path, by up to v^2 / 2a).\n\
+     # the joint's acceleration (each joint on its own, time-optimally: past the sample by\n\
+     # up to v^2 / 2a and back, off the path on the way).\n\
      # Only a new `playback` starts it again, never a Resume: the operator's program says\n\
      # that the playback stopped. `streamed` (the drives take the stream) latches true with\n\
      # `playing` and false with `playback`: a stop before the first sample leaves the drives\n\
@@ -344,7 +345,14 @@ fn ini<R: Robot + ?Sized>(robot: &R, start: &Joints, settings: &LinuxcncSettings
              # line per servo period, to the drives (the signal `playback` switches trimule.hal's\n\
              # muxes) and waits for its end; LinuxCNC's planner moves only to the start and,\n\
              # with the drives standing, to the end (M101 hands the drives back). [AXIS_*] are\n\
-             # the joints' own limits."
+             # the joints' own limits. Pause, Abort, Machine Off, E-stop and the HAL signal\n\
+             # `feed-hold` stop the playback: each joint, on its own, comes to rest within its\n\
+             # speed and acceleration (trimule.hal's limit3) at the planned sample where the\n\
+             # stream stopped, overshooting it and coming back (the tool leaves the path on\n\
+             # the way), and the program ends saying so (after a Pause at Resume, after an\n\
+             # Abort at the next Run). No Resume of the plan. On a machine wire the drives'\n\
+             # enables from joint.N.amp-enable-out and a feed-hold button to `feed-hold`\n\
+             # (trimule.hal)."
         );
     } else {
         let _ = writeln!(
