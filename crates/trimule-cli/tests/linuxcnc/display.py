@@ -8,11 +8,11 @@ everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB
   {"mode": "poses", "poses": PATH, "feed": MM_PER_MIN, "out": DIR, "deadline": UNIX_TIME}
 
 program:  estop reset, machine on, home all joints, open and run PATH to its end. With
-          "stop": {"kind": "pause" or "abort", "after_samples": N, "stream_samples": M}, once
+          "stop": {"kind": "pause", "abort" or "off", "after_samples": N, "stream_samples": M}, once
           the default route's playback (M samples in streamer.0's FIFO) is N samples in: Pause,
           then Resume once the joints rest (the program then ends with its ABORT message); or
-          Abort, then once they rest Run again (which hands the drives back and ends, saying
-          so). The expected messages go into result.json's "stop_messages", the HAL signals
+          Abort (or Machine Off, then Machine On), then once they rest Run again (which hands
+          the drives back and ends, saying so). The expected messages go into result.json's "stop_messages", the HAL signals
           `playback` and `playing` at the end into "signals_at_end".
 poses:    the same up to homing, then in MDI one G1 to each line of PATH (the axis words of a
           pose in world coordinates, "X10 Y5 Z20 A-3.5 C40") at the feed; once it stands
@@ -184,6 +184,8 @@ class Job:
             time.sleep(POLL_S)
         if stop["kind"] == "pause":
             self.command.auto(linuxcnc.AUTO_PAUSE)
+        elif stop["kind"] == "off":
+            self.command.state(linuxcnc.STATE_OFF)
         else:
             self.command.abort()
         self.result["stopped_after_samples"] = played()
@@ -200,6 +202,9 @@ class Job:
             self.command.auto(linuxcnc.AUTO_RESUME)
         else:
             self.wait("aborting", lambda s: s.interp_state == linuxcnc.INTERP_IDLE)
+            if stop["kind"] == "off":
+                self.command.state(linuxcnc.STATE_ON)
+                self.wait("switching the machine on", lambda s: s.task_state == linuxcnc.STATE_ON)
             self.command.mode(linuxcnc.MODE_AUTO)
             self.command.wait_complete()
             self.command.auto(linuxcnc.AUTO_RUN, 0)
