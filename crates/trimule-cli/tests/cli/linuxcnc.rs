@@ -466,14 +466,15 @@ fn linuxcnc_runs_the_programs_in_their_time_and_on_their_path() {
     }
 }
 
-/// Pauses, in a second run aborts, in a third switches the machine off during the paper's
-/// playback 5000 samples in (the C axis near its speed limit there) and checks the stop from
+/// Pauses, in a second run holds the feed (the HAL signal `feed-hold`), in a third aborts, in a
+/// fourth switches the machine off during the paper's playback 5000 samples in (the C axis
+/// near its speed limit there) and checks the stop from
 /// LinuxCNC's commanded joints at the servo period: no joint beyond 1.05 of its speed or
 /// acceleration limit at any sample of the run (the stop among them), the joints at rest at
 /// the end where the stream stopped (a planned sample), and the program's end as the operator
-/// sees it: after Resume, its message that the playback was stopped; after Abort (or Machine
-/// Off and On), the next Run's message that an earlier one was; the drives back with motion
-/// each time.
+/// sees it: after Resume (or the hold's release), its message that the playback was stopped;
+/// after Abort (or Machine Off and On), the next Run's message that an earlier one was; the
+/// drives back with motion each time.
 #[test]
 fn linuxcnc_stops_the_playback_within_the_joints_limits() {
     let Some((dir, trajectory, config)) = paper_at_servo_period("linuxcnc-stop") else {
@@ -490,6 +491,7 @@ fn linuxcnc_stops_the_playback_within_the_joints_limits() {
     let names = trimule::Robot::machine(&machine).names().join(",");
     for (kind, message) in [
         ("pause", "the playback was stopped by Pause"),
+        ("hold", "the playback was stopped by Pause"),
         ("abort", "an earlier playback was stopped"),
         ("off", "an earlier playback was stopped"),
     ] {

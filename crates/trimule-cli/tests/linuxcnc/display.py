@@ -8,12 +8,14 @@ everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB
   {"mode": "poses", "poses": PATH, "feed": MM_PER_MIN, "out": DIR, "deadline": UNIX_TIME}
 
 program:  estop reset, machine on, home all joints, open and run PATH to its end. With
-          "stop": {"kind": "pause", "abort" or "off", "after_samples": N, "stream_samples": M}, once
-          the default route's playback (M samples in streamer.0's FIFO) is N samples in: Pause,
-          then Resume once the joints rest (the program then ends with its ABORT message); or
-          Abort (or Machine Off, then Machine On), then once they rest Run again (which hands
-          the drives back and ends, saying so). The expected messages go into result.json's "stop_messages", the HAL signals
-          `playback` and `playing` at the end into "signals_at_end".
+          "stop": {"kind": K, "after_samples": N, "stream_samples": M}, once the default
+          route's playback (M samples in streamer.0's FIFO) is N samples in: K "pause": Pause,
+          then Resume once the joints rest (the program then ends with its ABORT message);
+          "hold": the HAL signal `feed-hold` true, then false once they rest (the program ends
+          the same); "abort": Abort, and "off": Machine Off then On, then once they rest Run
+          again (which hands the drives back and ends, saying so). The expected messages go
+          into result.json's "stop_messages", the HAL signals `playback` and `playing` at the
+          end into "signals_at_end".
 poses:    the same up to homing, then in MDI one G1 to each line of PATH (the axis words of a
           pose in world coordinates, "X10 Y5 Z20 A-3.5 C40") at the feed; once it stands
           there, LinuxCNC's commanded world position (X Y Z A B C) and joints go, at full
@@ -186,6 +188,8 @@ class Job:
             self.command.auto(linuxcnc.AUTO_PAUSE)
         elif stop["kind"] == "off":
             self.command.state(linuxcnc.STATE_OFF)
+        elif stop["kind"] == "hold":
+            self.halcmd("sets", "feed-hold", "1")
         else:
             self.command.abort()
         self.result["stopped_after_samples"] = played()
@@ -200,6 +204,8 @@ class Job:
         time.sleep(0.5)
         if stop["kind"] == "pause":
             self.command.auto(linuxcnc.AUTO_RESUME)
+        elif stop["kind"] == "hold":
+            self.halcmd("sets", "feed-hold", "0")
         else:
             self.wait("aborting", lambda s: s.interp_state == linuxcnc.INTERP_IDLE)
             if stop["kind"] == "off":

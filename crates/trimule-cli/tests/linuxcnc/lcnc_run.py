@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Run one joint program in LinuxCNC 2.9's headless simulation.
 
-  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--stop pause|abort|off
+  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--stop pause|hold|abort|off
               --stop-after N] [--timeout S]
   lcnc_run.py CONFIG_DIR OUT_DIR --poses POSES.txt [--feed MM_PER_MIN] [--timeout S]
 
@@ -309,7 +309,8 @@ def main():
     ap.add_argument("--names", default="q1,q2,q3,theta4,theta5",
                     help="the header of joints.csv: the machine's joint names, as `trimule fk` reads them")
     ap.add_argument("--trajectory")
-    ap.add_argument("--stop", choices=("pause", "abort", "off"), help="stop the playback of --program (off: Machine Off)")
+    ap.add_argument("--stop", choices=("pause", "hold", "abort", "off"),
+                    help="stop the playback of --program (hold: the signal feed-hold; off: Machine Off)")
     ap.add_argument("--stop-after", type=int, default=0, help="samples into the playback")
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds for the whole run")
     a = ap.parse_args()
