@@ -1,5 +1,5 @@
-//! LinuxCNC 2.9 configurations for a machine's five joints: the INI file, the HAL file and a
-//! tool table, and for the playback route the operator's G-code program, its user M-codes
+//! LinuxCNC 2.9 configurations for a machine's five joints: the INI file, the HAL file, a
+//! tool table and the HAL file's component of the program's state, and for the playback route the operator's G-code program, its user M-codes
 //! and the stream of planned samples they play, written as text (docs/linuxcnc.md says why
 //! each value is what it is).
 
@@ -140,8 +140,11 @@ pub fn planner_accel_factor(limits: &JointLimits, shortest_block: f64) -> f64 {
 /// limits and their ranges ([`crate::robot::JointSpec::range`]) as soft limits; `[AXIS_*]` with the speed limits and [`planner_accel_factor`] times the
 /// acceleration limits; homing without switches that puts every joint at `start` (the
 /// program's first sample); a HAL file whose simulated drives follow their commands exactly
-/// and which hands the drives to `streamer.0` while the signal `playback` is true (one line
-/// of five joint values per servo period, fed by `halstreamer`).
+/// and which hands the drives to `streamer.0` once the signal `playback` rises (one line of
+/// five joint values per servo period, fed by `halstreamer`), stops the stream at the first
+/// Machine Off, E-stop, Pause, Abort or `feed-hold` (`motion.motion-enabled`, the state
+/// component's `program-running`), and passes every drive command through a `limit3` at the
+/// joint's range, speed and acceleration, which brings a stopped stream to rest within them.
 ///
 /// ```
 /// use trimule::formats::{LinuxcncRoute, LinuxcncSettings, write_linuxcnc_config};
