@@ -187,15 +187,19 @@ pub fn write_linuxcnc_config<R: Robot + ?Sized>(
              # Motion's feedback is the drive's (here its command), and its own command while\n\
              # the stream drives: motion's command stands still then, and no following error.\n\
              addf j{j}-mux servo-thread\naddf j{j}-limit servo-thread\naddf j{j}-rest servo-thread\n\
+             addf j{j}-handback servo-thread\n\
              addf j{j}-motor servo-thread\naddf j{j}-fb servo-thread\n\
              net streamed => j{j}-mux.sel\n\
-             net j{j}-pos-cmd joint.{j}.pos-cmd => j{j}-mux.in0\n\
+             net j{j}-pos-cmd joint.{j}.pos-cmd => j{j}-mux.in0 j{j}-handback.in1\n\
              net j{j}-stream streamer.0.pin.{j} => j{j}-mux.in1\n\
              net j{j}-sel j{j}-mux.out => j{j}-limit.in j{j}-rest.in1\n\
              net streamed-off => j{j}-limit.load\n\
              setp j{j}-limit.min {lo:.6}\nsetp j{j}-limit.max {hi:.6}\n\
              setp j{j}-limit.maxv {v:.6}\nsetp j{j}-limit.maxa {a:.6}\n\
-             net j{j}-cmd j{j}-limit.out => j{j}-motor.in0 j{j}-rest.in2 motion.analog-in-0{j}\n\
+             net j{j}-cmd j{j}-limit.out => j{j}-motor.in0 j{j}-rest.in2 j{j}-handback.in2 motion.analog-in-0{j}\n\
+             # Motion's command where the drive stands, within 1e-6 (M101 hands back only then).\n\
+             setp j{j}-handback.difference 1e-6\n\
+             net j{j}-at-handback j{j}-handback.out => handback-ready.in-0{j}\n\
              setp j{j}-rest.difference 1e-9\n\
              net j{j}-at-rest j{j}-rest.out => playback-rest.in-0{j}\n\
              net j{j}-motor-offset joint.{j}.motor-offset => j{j}-motor.in1\n\
@@ -208,6 +212,8 @@ pub fn write_linuxcnc_config<R: Robot + ?Sized>(
     hal.push_str(
         "\n# Every joint's command where its limit3 is sent (jN-rest): once streamer.0 holds its\n\
          # sample after a stop, the joints at rest there (M100 waits for it).\naddf playback-rest servo-thread\nnet playback-rest playback-rest.and\n\
+         # Every joint's motion command where its drive stands (jN-handback).\n\
+         addf handback-ready servo-thread\nnet handback-ready handback-ready.and\n\
          \nnet estop-loop iocontrol.0.user-enable-out => iocontrol.0.emc-enable-in\n\
          net tool-prep-loop iocontrol.0.tool-prepare => iocontrol.0.tool-prepared\n\
          net tool-change-loop iocontrol.0.tool-change => iocontrol.0.tool-changed\n",
@@ -251,12 +257,12 @@ const HAL_MOTION: &str = "loadrt [KINS]KINEMATICS\n\
      # on a machine of U V W axes.)\n\
      loadusr -Wn trimule-state ./trimule-state\n\
      loadrt not names=playback-not,feed-hold-not\n\
-     loadrt logic names=playback-stop,playback-reset,playback-stream,playback-rest personality=0x803,0x202,0x202,0x105\n\
+     loadrt logic names=playback-stop,playback-reset,playback-stream,playback-rest,handback-ready personality=0x803,0x202,0x202,0x105,0x105\n\
      loadrt flipflop names=playback-latch,playback-streamed\n\
      loadrt streamer depth=[TRIMULE]STREAM_DEPTH cfg=fffff\n\
      loadrt mux2 names=j0-mux,j1-mux,j2-mux,j3-mux,j4-mux,j0-fb,j1-fb,j2-fb,j3-fb,j4-fb\n\
      loadrt limit3 names=j0-limit,j1-limit,j2-limit,j3-limit,j4-limit\n\
-     loadrt near names=j0-rest,j1-rest,j2-rest,j3-rest,j4-rest\n\
+     loadrt near names=j0-rest,j1-rest,j2-rest,j3-rest,j4-rest,j0-handback,j1-handback,j2-handback,j3-handback,j4-handback\n\
      loadrt sum2 names=j0-motor,j1-motor,j2-motor,j3-motor,j4-motor\n\
      # In this order in the servo thread: a stop reaches the streamer in the period it happens.\n\
      addf playback-not servo-thread\n\
@@ -591,10 +597,13 @@ const HANDBACK_SCRIPT: &str = "#!/bin/sh\n\
          # M101, written by trimule: hands the drives back to motion (the signal `playback`\n\
          # false) once motion's command stands where they are (the program's G0 before it);\n\
          # refuses otherwise: the drives would jump to motion's command.\n\
-         for j in 0 1 2 3 4; do\n\
-         \x20 motion=$(halcmd getp joint.$j.pos-cmd); drive=$(halcmd gets j$j-cmd)\n\
-         \x20 [ \"$motion\" = \"$drive\" ] || { echo \"M101: joint $j is at $drive, motion's command at $motion\" >&2; exit 1; }\n\
-         done\n\
+         # (trimule.hal's handback-ready: every joint's within 1e-6 mm or degree.)\n\
+         if [ \"$(halcmd gets handback-ready)\" != TRUE ]; then\n\
+         \x20 for j in 0 1 2 3 4; do\n\
+         \x20   echo \"M101: joint $j at $(halcmd gets j$j-cmd), motion's command at $(halcmd getp joint.$j.pos-cmd)\" >&2\n\
+         \x20 done\n\
+         \x20 exit 1\n\
+         fi\n\
          exec halcmd sets playback 0\n";
 
 /// A sample's joints in the stream's and the program's units: mm, degrees.
