@@ -158,7 +158,7 @@ pub fn planner_accel_factor(limits: &JointLimits, shortest_block: f64) -> f64 {
 /// let planner = LinuxcncSettings { route: LinuxcncRoute::PlannerScaled, ..LinuxcncSettings::default() };
 /// let c = write_linuxcnc_config(&robot, &start, &planner);
 /// assert!(c.ini.contains("[AXIS_U]\nMAX_VELOCITY = 250.000000\nMAX_ACCELERATION = 120000.000000\n"));
-/// assert!(c.hal.contains("net j0-pos-cmd joint.0.pos-cmd => j0-mux.in0\n"));
+/// assert!(c.hal.contains("net j0-pos-cmd joint.0.pos-cmd => j0-mux.in0 j0-handback.in1\n"));
 /// ```
 #[must_use]
 pub fn write_linuxcnc_config<R: Robot + ?Sized>(
