@@ -5,17 +5,22 @@
 everything down when it exits. The job is a JSON file named by $TRIMULE_LCNC_JOB:
 
   {"mode": "program", "program": PATH, "out": DIR, "deadline": UNIX_TIME}
-  {"mode": "playback", "stream": PATH, "out": DIR, "deadline": UNIX_TIME}
   {"mode": "poses", "poses": PATH, "feed": MM_PER_MIN, "out": DIR, "deadline": UNIX_TIME}
 
-program:  estop reset, machine on, home all joints, open and run PATH to its end.
-playback: the same up to homing, then halstreamer feeds PATH (one line of five joint values
-          per servo period) to streamer.0 and the HAL mux hands the drives to it.
+program:  estop reset, machine on, home all joints, open and run PATH to its end. With
+          "stop": {"kind": K, "after_samples": N, "stream_samples": M}, once the default
+          route's playback (M samples in streamer.0's FIFO) is N samples in: K "pause": Pause,
+          then Resume once the joints rest (the program then ends with its ABORT message);
+          "hold": the HAL signal `feed-hold` true, then false once they rest (the program ends
+          the same); "abort": Abort, and "off": Machine Off then On, then once they rest Run
+          again (which hands the drives back and ends, saying so). The expected messages go
+          into result.json's "stop_messages", the HAL signals `playback` and `playing` at the
+          end into "signals_at_end".
 poses:    the same up to homing, then in MDI one G1 to each line of PATH (the axis words of a
           pose in world coordinates, "X10 Y5 Z20 A-3.5 C40") at the feed; once it stands
           there, LinuxCNC's commanded world position (X Y Z A B C) and joints go, at full
           precision, into DIR/poses.json.
-For program and playback, halsampler records every servo period's drive commands into DIR/samples.txt, and
+For a program, halsampler records every servo period's drive commands into DIR/samples.txt, and
 every message of LinuxCNC's error channel goes into result.json.
 
 Run by Debian's /usr/bin/python3: the `linuxcnc` module is built for it.
@@ -159,54 +164,73 @@ class Job:
         self.command.auto(linuxcnc.AUTO_RUN, 0)
         self.wait("starting the program", lambda s: s.interp_state != linuxcnc.INTERP_IDLE)
         self.step("running")
-        self.wait(
-            "running the program",
-            lambda s: s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos,
-        )
+        if "stop" in self.spec:
+            self.stop_playback(self.spec["stop"])
+        else:
+            self.wait(
+                "running the program",
+                lambda s: s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos,
+            )
         self.result["wall_s"] = round(time.time() - t0, 3)
         self.step("program end")
         time.sleep(0.05)
         self.stop_sampling()
 
-    def run_playback(self):
-        streamer = self.start(["halstreamer", self.spec["stream"]], stderr=subprocess.PIPE)
-
-        def depth():
-            return int(self.halcmd("getp", "streamer.0.curr-depth"))
-
-        # Fill the FIFO before the drives switch over: all of the stream if it fits (then
-        # halstreamer has exited), else until it is full (halstreamer refills it as it plays).
-        last, since = -1, time.time()
-        while streamer.poll() is None:
-            d = depth()
-            if d != last:
-                last, since = d, time.time()
-            elif d > 0 and time.time() - since > 0.5:
-                break
-            self.check_deadline("filling the streamer FIFO")
-            time.sleep(0.05)
-        if streamer.poll() not in (None, 0):
-            raise Failed(f"halstreamer failed: {streamer.stderr.read().decode().strip()}")
-        self.start_sampling()
-        underruns_before = int(float(self.halcmd("getp", "streamer.0.underruns")))
-        t0 = time.time()
-        self.halcmd("sets", "playback", "1")
-        self.step("playing")
+    def stop_playback(self, stop):
+        """Pause or Abort the running program `after_samples` into its playback, and see it
+        through to the program's end (module docstring)."""
+        played = lambda: stop["stream_samples"] - int(self.halcmd("getp", "streamer.0.curr-depth"))
+        self.wait("starting the playback", lambda s: self.halcmd("gets", "playing") == "TRUE")
+        while played() < stop["after_samples"]:
+            self.check_deadline("playing up to the stop")
+            time.sleep(POLL_S)
+        if stop["kind"] == "pause":
+            self.command.auto(linuxcnc.AUTO_PAUSE)
+        elif stop["kind"] == "off":
+            self.command.state(linuxcnc.STATE_OFF)
+        elif stop["kind"] == "hold":
+            self.halcmd("sets", "feed-hold", "1")
+        else:
+            self.command.abort()
+        self.result["stopped_after_samples"] = played()
+        self.step(stop["kind"])
+        self.wait("stopping the playback", lambda s: self.halcmd("gets", "playing") == "FALSE")
+        rest = 0
+        while rest < 3:
+            self.check_deadline("the joints coming to rest")
+            rest = rest + 1 if self.halcmd("gets", "playback-rest") == "TRUE" else 0
+            time.sleep(0.02)
+        self.step("at rest")
+        time.sleep(0.5)
+        if stop["kind"] == "pause":
+            self.command.auto(linuxcnc.AUTO_RESUME)
+        elif stop["kind"] == "hold":
+            self.halcmd("sets", "feed-hold", "0")
+        else:
+            self.wait("aborting", lambda s: s.interp_state == linuxcnc.INTERP_IDLE)
+            if stop["kind"] == "off":
+                self.command.state(linuxcnc.STATE_ON)
+                self.wait("switching the machine on", lambda s: s.task_state == linuxcnc.STATE_ON)
+            self.command.mode(linuxcnc.MODE_AUTO)
+            self.command.wait_complete()
+            self.command.auto(linuxcnc.AUTO_RUN, 0)
+        self.step("resumed" if stop["kind"] == "pause" else "run again")
+        # The program ends with its ABORT message: expected, unlike any other error.
+        expected = []
         while True:
+            self.stat.poll()
             self.drain()
-            if streamer.poll() is not None and depth() == 0:
+            expected += self.result["errors"]
+            self.result["errors"] = []
+            s = self.stat
+            if expected and s.interp_state == linuxcnc.INTERP_IDLE and s.queue == 0 and s.inpos:
                 break
-            self.check_deadline("playing the stream")
-            time.sleep(0.05)
-        self.result["wall_s"] = round(time.time() - t0, 3)
-        time.sleep(0.05)
-        self.halcmd("sets", "sampling", "0")
-        # Underruns while the FIFO was empty after the last sample are expected; the samples
-        # file shows whether any happened mid-stream (a repeated line).
-        self.result["streamer_underruns_at_end"] = int(float(self.halcmd("getp", "streamer.0.underruns"))) - underruns_before
-        self.stop_sampling()
-        self.halcmd("sets", "playback", "0")
-        self.step("playback end")
+            self.check_deadline("ending the stopped program")
+            time.sleep(POLL_S)
+        self.result["stop_messages"] = [e["text"] for e in expected]
+        self.result["signals_at_end"] = {
+            name: self.halcmd("gets", name) for name in ("playback", "playing")
+        }
 
     def run_poses(self):
         self.command.mode(linuxcnc.MODE_MDI)
@@ -256,8 +280,6 @@ class Job:
             self.machine_ready()
             if self.spec["mode"] == "program":
                 self.run_program()
-            elif self.spec["mode"] == "playback":
-                self.run_playback()
             elif self.spec["mode"] == "poses":
                 self.run_poses()
             else:

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
-"""Run one joint program (or one playback stream) in LinuxCNC 2.9's headless simulation.
+"""Run one joint program in LinuxCNC 2.9's headless simulation.
 
-  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--timeout S]
-  lcnc_run.py CONFIG_DIR OUT_DIR --playback STREAM.txt|T.csv [--trajectory T.csv] [--timeout S]
+  lcnc_run.py CONFIG_DIR OUT_DIR --program FILE.ngc [--trajectory T.csv] [--stop pause|hold|abort|off
+              --stop-after N] [--timeout S]
   lcnc_run.py CONFIG_DIR OUT_DIR --poses POSES.txt [--feed MM_PER_MIN] [--timeout S]
 
 CONFIG_DIR holds trimule.ini and the files it names (as `trimule linuxcnc-config` writes
@@ -12,7 +12,9 @@ number, the five drive commands, the program line), joints.csv (the commanded jo
 the sample before the first move to the one after the last, as `trimule fk` reads them) and
 result.json, which is also printed:
 the error channel's messages, the run time measured on the samples and, with --trajectory,
-the comparison with the planned samples. With --poses (one "x y z a c" line each, world
+the comparison with the planned samples. With --stop (the default route's program, whose M100
+plays CONFIG_DIR/trimule.stream), the display program pauses or aborts it N samples into the
+playback and sees it to its end (display.py). With --poses (one "x y z a c" line each, world
 coordinates), the configuration's own kinematics (its [KINS] KINEMATICS) moves to each pose in
 turn and poses.json receives LinuxCNC's commanded world position and joints there.
 
@@ -295,23 +297,6 @@ def write_joints(path, rows, names):
             f.write(f"{r[0]!r},{r[1]!r},{r[2]!r},{math.radians(r[3])!r},{math.radians(r[4])!r}\n")
 
 
-def stream_file(path, period, out):
-    """The halstreamer input for a playback: the file itself, or, for a trajectory CSV
-    (t,q1,...; s, mm, rad) sampled at the servo period, its joints in mm and degrees."""
-    with open(path) as f:
-        if not f.readline().startswith("t,"):
-            return os.path.abspath(path)
-    times, rows = read_trajectory(path)
-    for t0, t1 in zip(times, times[1:]):
-        if abs((t1 - t0) - period) > 1e-9:
-            raise SystemExit(f"{path}: samples {t1 - t0} s apart, the servo period is {period} s")
-    stream = os.path.join(out, "stream.txt")
-    with open(stream, "w") as f:
-        for r in rows:
-            f.write(" ".join(f"{x:.6f}" for x in r) + "\n")
-    return stream
-
-
 # -- the run ----------------------------------------------------------------------------------
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -319,12 +304,14 @@ def main():
     ap.add_argument("out_dir")
     what = ap.add_mutually_exclusive_group(required=True)
     what.add_argument("--program")
-    what.add_argument("--playback")
     what.add_argument("--poses")
     ap.add_argument("--feed", type=float, default=3000.0, help="mm/min of the moves to --poses")
     ap.add_argument("--names", default="q1,q2,q3,theta4,theta5",
                     help="the header of joints.csv: the machine's joint names, as `trimule fk` reads them")
     ap.add_argument("--trajectory")
+    ap.add_argument("--stop", choices=("pause", "hold", "abort", "off"),
+                    help="stop the playback of --program (hold: the signal feed-hold; off: Machine Off)")
+    ap.add_argument("--stop-after", type=int, default=0, help="samples into the playback")
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds for the whole run")
     a = ap.parse_args()
 
@@ -366,12 +353,14 @@ def main():
     period = int(ini["EMCMOT"]["SERVO_PERIOD"]) * 1e-9
     token = uuid.uuid4().hex
     deadline = started + a.timeout
-    mode = "program" if a.program else "playback" if a.playback else "poses"
+    mode = "program" if a.program else "poses"
     job = {"mode": mode, "out": out, "deadline": started + max(a.timeout - 30.0, 0.8 * a.timeout)}
     if a.program:
         job["program"] = os.path.abspath(a.program)
-    elif a.playback:
-        job["stream"] = stream_file(a.playback, period, out)
+        if a.stop:
+            with open(os.path.join(a.config_dir, "trimule.stream")) as f:
+                samples = sum(1 for _ in f)
+            job["stop"] = {"kind": a.stop, "after_samples": a.stop_after, "stream_samples": samples}
     else:
         job["poses"], job["feed"] = os.path.abspath(a.poses), a.feed
     with open(os.path.join(out, "job.json"), "w") as f:
@@ -462,6 +451,9 @@ def main():
                 write_joints(os.path.join(out, "joints.csv"), rows[max(first - 1, 0) : last + 2], a.names)
                 result["peak_speed"] = vmax
                 result["peak_accel"] = amax
+                # At rest at the end: how many samples after the last change, and where.
+                result["still_samples_at_end"] = len(rows) - 1 - last
+                result["final_joints"] = rows[-1]
                 if a.trajectory:
                     times, planned = read_trajectory(a.trajectory)
                     result["planned_time_s"] = round(times[-1] - times[0], 6)
