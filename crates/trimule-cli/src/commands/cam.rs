@@ -83,7 +83,8 @@ pub(crate) struct CamArgs {
     pub(crate) limit_fraction: f64,
     /// Chord tolerance, mm: how far the planned tool tip may stray from the programmed path
     /// (the CL data's straight lines and arcs) where the operation states no INTOL/OUTTOL;
-    /// the fitted spline may use half of it, the motion between control samples the rest.
+    /// the fitted spline aims for half of it, leaving the rest to the motion between control
+    /// samples; `check` and `plan` both judge against the whole.
     /// CIRCLE records are also expanded into points at it for analysis (and never rewritten).
     /// In [1e-6, 10].
     #[arg(long, default_value_t = 0.01, value_name = "MM")]

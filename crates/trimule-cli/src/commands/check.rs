@@ -417,7 +417,7 @@ fn move_report(out: &mut String, m: &MoveCheck, view: View<'_>) {
     if m.points > 1 {
         let _ = writeln!(
             out,
-            "    fit deviation from the programmed path: {} mm, {:.2e} rad (tolerance {} mm, {:.1e} rad, half of it for the fit)",
+            "    fit deviation from the programmed path: {} mm, {:.2e} rad (tolerance {} mm, {:.1e} rad; the fit aims for half)",
             Mm(m.fit_deviation.tip_mm),
             m.fit_deviation.axis_rad,
             Exact(m.tolerance.tip_mm),

@@ -6,7 +6,7 @@ use crate::cam::error::CamError;
 use crate::cam::feeds::StretchFeeds;
 use crate::cam::findings::{DomainFinding, domain_findings, nearest_point};
 use crate::cam::holes::{SpindleCycle, spindle_cycles, spindle_notes};
-use crate::cam::segments::{FIT_SHARE, PathSegment, map_segments, path_segments};
+use crate::cam::segments::{PathSegment, map_segments, path_segments};
 use crate::cam::settings::CamSettings;
 use crate::formats::ClProgram;
 use crate::math::{Against, Sig};
@@ -70,9 +70,10 @@ pub struct MoveCheck {
     pub fit_deviation: FitDeviation,
     /// The tolerance the fit must hold (the chord tolerance and the axis tolerance).
     pub tolerance: FitTolerance,
-    /// Whether every stretch's fit holds its share ([`crate::cam::segments::FIT_SHARE`]) of the
-    /// tolerance; when one does not, even inserted points could not bring the spline close
-    /// enough to the programmed path.
+    /// Whether every stretch's fit is within the tolerance, the threshold `plan`'s verdict
+    /// holds the planned tip to (the fit aims for [`crate::cam::segments::FIT_SHARE`] of it);
+    /// when one is not, even inserted points could not bring the spline close enough to the
+    /// programmed path.
     pub fit_within_tolerance: bool,
     /// The highest programmed feed the motion was checked at, mm/s.
     pub feed_mm_s: f64,
@@ -350,21 +351,18 @@ fn check_points<R: Robot>(
     }
 }
 
-/// What a fit beyond its share of the tolerance says, with its figures.
+/// What a fit beyond the tolerance says, with its figures against that same number.
 fn fit_note(segment: &PathSegment, fit: &Fit) -> String {
-    let share = FitTolerance {
-        tip_mm: segment.tolerance.tip_mm * FIT_SHARE,
-        axis_rad: segment.tolerance.axis_rad * FIT_SHARE,
-    };
+    let tolerance = &segment.tolerance;
     format!(
         "lines {}-{}: the fitted path leaves the programmed path by {} mm and {:.2e} rad, \
          beyond {} mm and {:.2e} rad, even with {} points inserted",
         segment.first_line,
         segment.last_line,
-        Against(fit.deviation.tip_mm, share.tip_mm),
+        Against(fit.deviation.tip_mm, tolerance.tip_mm),
         fit.deviation.axis_rad,
-        Sig(share.tip_mm),
-        share.axis_rad,
+        Sig(tolerance.tip_mm),
+        tolerance.axis_rad,
         fit.points_added
     )
 }
@@ -396,8 +394,10 @@ fn check_segment<R: Robot>(
         Ok(Some(fit)) => {
             check.length_mm = fit.path.programmed().length();
             check.fit_deviation = fit.deviation;
-            check.fit_within_tolerance = fit.within_tolerance;
-            if !fit.within_tolerance {
+            // The one verdict: the fit aims for its share, but condemns the move only beyond
+            // the tolerance `plan`'s verdict holds the planned tip to (issue 27).
+            check.fit_within_tolerance = fit.deviation.within(&segment.tolerance);
+            if !check.fit_within_tolerance {
                 check.notes.push(fit_note(segment, &fit));
             }
             fit.path

@@ -104,3 +104,31 @@ fn plan_keeps_every_joint_within_its_limits() {
         assert!((w[1].0 - w[0].0 - 0.01).abs() < 1e-9, "{} -> {}", w[0].0, w[1].0);
     }
 }
+
+#[test]
+fn check_judges_the_fit_against_the_tolerance_plan_holds() {
+    // A zig-zag of 0.5 mm chords 0.01 mm apart: at micrometre tolerances the fit reaches its
+    // cap of points per piece 1.66e-6 mm from the programmed path. `plan`'s verdict holds the
+    // planned tip to the whole tolerance; check condemned the fit at half of it (issue 27).
+    let mut csv = String::from("x,y,z,i,j,k\n");
+    for n in 0..40 {
+        csv.push_str(&format!("{},{},0,0.1,0,1\n", 0.5 * f64::from(n), 0.01 * f64::from(n % 2)));
+    }
+    let program = trimule::formats::read_cl_csv(csv.as_bytes()).unwrap();
+    let robot = TriMule::default();
+    let frame = trimule::cam::auto_placement(&robot, &program);
+    for (tolerance_mm, beyond) in [(1.8e-6, None), (1e-6, Some("beyond 1e-6 mm and"))] {
+        let within = beyond.is_none();
+        let settings = CamSettings { chord_tolerance_mm: tolerance_mm, ..CamSettings::default() };
+        let check = CamJob::new(&robot, &program, &frame, &settings).check().unwrap();
+        let m = &check.operations[0].moves[0];
+        let fit = m.fit_deviation.tip_mm;
+        assert!(fit > 0.5 * tolerance_mm, "{tolerance_mm}: the fit {fit} is within its share");
+        assert_eq!(m.fit_within_tolerance, within, "{tolerance_mm}: {fit}");
+        assert_eq!(check.is_clean(), within, "{:?}", m.notes);
+        // The note's figure reads against the number it is judged by.
+        let noted = m.notes.iter().find(|n| n.contains("the fitted path leaves"));
+        assert_eq!(noted.is_some(), !within, "{:?}", m.notes);
+        assert!(beyond.is_none_or(|b| noted.is_some_and(|n| n.contains(b))), "{noted:?}");
+    }
+}
