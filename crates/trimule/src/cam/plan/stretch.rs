@@ -208,3 +208,72 @@ fn count_samples(
         ),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Rotation3, Vector3};
+
+    use super::motion_failure;
+    use crate::cam::error::CamError;
+    use crate::cam::segments::path_segments;
+    use crate::cam::settings::CamSettings;
+    use crate::formats::read_cl_csv;
+    use crate::motion::{LimitKind, MotionError};
+    use crate::robot::trimule::TriMule;
+    use crate::robot::{Joint, KinematicsError, WorkpieceFrame};
+
+    /// `motion_failure` of `e` on a 40 mm line written as five CL points, lines 2-6.
+    fn failure(e: MotionError) -> CamError {
+        let csv = b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n10,0,0,0.1,0,1\n20,0,0,0.1,0,1\n30,0,0,0.1,0,1\n40,0,0,0.1,0,1\n";
+        let program = read_cl_csv(&csv[..]).unwrap();
+        let frame =
+            WorkpieceFrame { rotation: Rotation3::identity(), offset: Vector3::new(0.0, 0.0, -1400.0) };
+        let segment = &path_segments(&program, &frame, &CamSettings::default()).unwrap()[0];
+        let path = segment.tool_path().unwrap().unwrap();
+        motion_failure(&TriMule::default(), &program, segment, &path, e)
+    }
+
+    #[test]
+    fn a_joint_no_slowing_keeps_within_its_limit_is_named_by_its_lines_label_and_unit() {
+        let e = MotionError::LimitNotMet {
+            s_mm: 21.0,
+            joint: Joint::ALL[3],
+            name: "c",
+            kind: LimitKind::Accel,
+            value: -19.0,
+            limit: 9.5,
+            min_scale: 0.01,
+        };
+        let error = failure(e);
+        assert!(matches!(error, CamError::JointLimit { line: 4, .. }), "{error:?}");
+        assert_eq!(
+            error.to_string(),
+            "lines 2-6: near line 4 the C axis would need 19 rad/s^2 of acceleration, 200 % of \
+             its limit 9.5 rad/s^2, even with the motion there slowed to 1 % of the joint \
+             limits; the robot cannot follow the path there (check the tool axis and the points \
+             around that line)"
+        );
+        let leg = MotionError::LimitNotMet {
+            s_mm: 39.0,
+            joint: Joint::ALL[0],
+            name: "u",
+            kind: LimitKind::Speed,
+            value: 300.0,
+            limit: 200.0,
+            min_scale: 0.05,
+        };
+        let words = failure(leg).to_string();
+        assert!(words.starts_with("lines 2-6: near line 6 the leg U would need 300 mm/s of speed, 150 % of its limit 200 mm/s"), "{words}");
+    }
+
+    #[test]
+    fn a_pose_between_the_points_the_robot_cannot_take_is_named_by_the_nearest_line() {
+        let source = KinematicsError::Unreachable { reason: "leg V beyond its stroke".into() };
+        let error = failure(MotionError::KinematicsAlongPath { s_mm: 9.0, source: source.clone() });
+        assert_eq!(error, CamError::PoseAlongPath { first_line: 2, last_line: 6, line: 3, source });
+        assert_eq!(
+            error.to_string(),
+            "lines 2-6: near line 3, between the CL points, out of reach: leg V beyond its stroke"
+        );
+    }
+}
