@@ -249,7 +249,10 @@ impl Piece {
                 ((p - start.tip()).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
             }
             Self::Arc { start, end, center, normal, sweep } => {
-                ArcGeometry::new(start, end, center, normal, *sweep).nearest(p)
+                // The geometry and the point's squared distance once: each costs a sine and a
+                // cosine, and `norm` is the square root of `norm_squared`.
+                let (t, squared) = ArcGeometry::new(start, end, center, normal, *sweep).nearest(p);
+                return (t, squared.sqrt());
             }
             Self::Curve { .. } => {
                 // The best of 16 samples, then a golden-section search between its neighbours:
@@ -350,7 +353,8 @@ impl ArcGeometry {
     /// The nearest `t`: exact by the angle for an arc of constant radius and height, refined by
     /// a golden-section search about it for a helix or a spiral (radius or height changing by
     /// more than 1 um: a file's rounding changes the nearest distance by far less than that).
-    fn nearest(&self, p: &Vector3<f64>) -> f64 {
+    /// With its squared distance from `p`.
+    fn nearest(&self, p: &Vector3<f64>) -> (f64, f64) {
         let d = p - self.center;
         let phi = d.dot(&self.e_v).atan2(d.dot(&self.e_u)).rem_euclid(TAU);
         let mut best = if phi <= self.sweep {
@@ -361,16 +365,19 @@ impl ArcGeometry {
             if to_end < TAU - phi { 1.0 } else { 0.0 }
         };
         let dist = |t: f64| (self.point(t) - p).norm_squared();
+        let mut best_squared = dist(best);
         for end in [0.0, 1.0] {
-            if dist(end) < dist(best) {
-                best = end;
+            let squared = dist(end);
+            if squared < best_squared {
+                (best, best_squared) = (end, squared);
             }
         }
         let constant = (self.r1 - self.r0).abs() < 1e-3 && (self.h1 - self.h0).abs() < 1e-3;
         if constant {
-            return best;
+            return (best, best_squared);
         }
-        golden_section(dist, (best - 0.05).max(0.0), (best + 0.05).min(1.0), best)
+        let t = golden_section(dist, (best - 0.05).max(0.0), (best + 0.05).min(1.0), best);
+        (t, dist(t))
     }
 }
 
