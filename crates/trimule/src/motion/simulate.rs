@@ -258,14 +258,24 @@ pub fn programmed_deviation<R: Robot>(
     let last = programmed.pieces().len() - 1;
     let mut worst = PathDeviation { tip_mm: 0.0, axis_rad: 0.0, path_axis_rad: 0.0, t: 0.0 };
     let (mut path_axis, mut programmed_axis) = (WidestAngle::default(), WidestAngle::default());
+    // The pieces around the two control samples, found once for all the instants between
+    // them: two searches of the piece ends per instant were a tenth of this function.
+    let mut pieces: Option<((f64, f64), std::ops::Range<usize>)> = None;
     follow(robot, trajectory, period, |at| {
         // The path parameter interpolated as the joints are: exact at the samples, and off by
         // the square of the step between them, far below an axis tolerance.
         let u = at.a.u + at.alpha * (at.b.u - at.a.u);
         let planned = path.axis_at(u).map_err(|source| MotionError::Path { t: at.t, source })?;
         path_axis.offer(&at.pose.axis(), &planned);
-        let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
-        let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
+        let range = match &pieces {
+            Some((key, range)) if *key == (at.a.u, at.b.u) => range.clone(),
+            _ => {
+                let (ka, kb) = (path.piece_at(at.a.u), path.piece_at(at.b.u));
+                let range = ka.min(kb).saturating_sub(1)..(ka.max(kb) + 2).min(last + 1);
+                pieces = Some(((at.a.u, at.b.u), range.clone()));
+                range
+            }
+        };
         let (near, axis) = programmed.nearest_with_axis(&at.pose.tip(), range);
         if near.distance > worst.tip_mm {
             worst.tip_mm = near.distance;
