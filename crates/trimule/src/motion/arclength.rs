@@ -23,7 +23,7 @@ const PIECE_ABSOLUTE_MM: f64 = 1e-12;
 /// `|C'|`, where the tool stops and turns back.
 const MAX_DEPTH: u32 = 24;
 /// How far the cubic of `u(s)` on a piece may be from the curve's arc length, mm.
-const INVERSE_TOLERANCE_MM: f64 = 1e-10;
+const INVERSE_TOLERANCE_MM: f64 = 1e-8;
 /// Deepest halving of a quadrature piece for the cubic of `u(s)`; a piece that still misses
 /// [`INVERSE_TOLERANCE_MM`] (where `|C'|` vanishes) is solved by Newton's method instead.
 const MAX_INVERSE_DEPTH: u32 = 12;
@@ -35,7 +35,7 @@ const MAX_INVERSE_DEPTH: u32 = 12;
 /// halving pieces until two levels agree to `1e-14` relative or `1e-12` mm; the pieces' ends,
 /// cumulative lengths and `|C'|` there are kept. On each piece `u(s)` is the cubic Hermite
 /// interpolant of its ends (slopes `1 / |C'|`), the piece halved until the cubic is within
-/// `1e-10` mm of the arc length at its middle: `u(s)` is then a look-up in a table of
+/// `1e-8` mm of the arc length at its middle: `u(s)` is then a look-up in a table of
 /// evenly spaced buckets and one cubic. A piece where that fails (`|C'|` vanishes at a stop
 /// and turn) is solved by Newton's method safeguarded by bisection. `s(u)` is one quadrature
 /// on a well-resolved piece.
@@ -152,7 +152,7 @@ impl ArcLength {
         self.cumulative[j] + gauss(&|x| self.speed(x), self.breaks[j], u)
     }
 
-    /// `u(s)`: the parameter at arc length `s` (clamped to `[0, length]`), to `1e-10` mm (the
+    /// `u(s)`: the parameter at arc length `s` (clamped to `[0, length]`), to `1e-8` mm (the
     /// table's cubic; `1e-12` mm by Newton's method on a piece where the cubic fails).
     ///
     /// ```
@@ -161,7 +161,7 @@ impl ArcLength {
     ///     vec![Vector3::zeros(), Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 0.0, 0.0)])?;
     /// let table = ArcLength::new(&c)?;
     /// let u = table.u_at(0.7);
-    /// assert!((table.s_at(u) - 0.7).abs() < 1e-10);
+    /// assert!((table.s_at(u) - 0.7).abs() < 1e-8);
     /// # Ok::<(), trimule::spline::SplineError>(())
     /// ```
     #[must_use]

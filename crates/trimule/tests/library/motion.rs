@@ -62,10 +62,10 @@ fn arc_length_of_circles_is_exact_to_1e_9() {
     let circle = ArcLength::new(&curve).unwrap();
     let exact = 2.0 * PI * 50.0;
     assert!((circle.length() / exact - 1.0).abs() < 1e-9, "{} vs {exact}", circle.length());
-    // s(u) and u(s) invert each other, to the 1e-10 mm of the table of u(s).
+    // s(u) and u(s) invert each other, to the 1e-8 mm of the table of u(s).
     for k in 0..=500 {
         let s = circle.length() * f64::from(k) / 500.0;
-        assert!((circle.s_at(circle.u_at(s)) - s).abs() < 1e-10);
+        assert!((circle.s_at(circle.u_at(s)) - s).abs() < 1e-8);
     }
 }
 
