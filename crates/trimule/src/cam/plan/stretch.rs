@@ -226,8 +226,10 @@ mod tests {
     fn failure(e: MotionError) -> CamError {
         let csv = b"x,y,z,i,j,k\n0,0,0,0.1,0,1\n10,0,0,0.1,0,1\n20,0,0,0.1,0,1\n30,0,0,0.1,0,1\n40,0,0,0.1,0,1\n";
         let program = read_cl_csv(&csv[..]).unwrap();
-        let frame =
-            WorkpieceFrame { rotation: Rotation3::identity(), offset: Vector3::new(0.0, 0.0, -1400.0) };
+        let frame = WorkpieceFrame {
+            rotation: Rotation3::identity(),
+            offset: Vector3::new(0.0, 0.0, -1400.0),
+        };
         let segment = &path_segments(&program, &frame, &CamSettings::default()).unwrap()[0];
         let path = segment.tool_path().unwrap().unwrap();
         motion_failure(&TriMule::default(), &program, segment, &path, e)
