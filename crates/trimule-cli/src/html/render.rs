@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use trimule::motion::LimitKind;
 
-use trimule::cam::{Attention, Concern, ViewJoint};
+use trimule::cam::{Attention, Concern, ProgramView, ViewJoint};
 
 use super::{Overview, Report, Summary};
 use crate::plots::Run;
@@ -158,7 +158,7 @@ fn whole_program(out: &mut String, overview: &Overview<'_>) {
          <p id=\"view-legend\" class=\"more\"></p>\n<p id=\"view-tip\" class=\"tip\"></p>\n</div>\n",
     );
     // JSON inside a script element: `<` written as an escape, so that no `</script>` can end it.
-    let json = serde_json::to_string(view).unwrap_or_else(|_| "{}".into()).replace('<', "\\u003c");
+    let json = view_json(view).replace('<', "\\u003c");
     let _ = writeln!(out, "<script type=\"application/json\" id=\"view-data\">{json}</script>");
     let _ = writeln!(out, "<script>\n{VIEW_JS}</script>");
     attention(out, &view.attention, &view.joints);
@@ -172,6 +172,47 @@ fn whole_program(out: &mut String, overview: &Overview<'_>) {
              the smallest and largest share of its range, speed limit and acceleration limit in \
              each time step, with the corrected and slowed stretches marked above.</figcaption>\n</figure>"
         );
+    }
+}
+
+/// The overview as the script reads it: without the moves that need attention (the page's
+/// table lists them; the script never reads them, and a long program has thousands), every
+/// number to [`DIGITS`] significant digits, a hundredth of a millimetre on a metre-sized
+/// path and far finer than a pixel, which keeps a 20k-GOTO program's data under half its
+/// size at full precision.
+fn view_json(view: &ProgramView) -> String {
+    let mut value = serde_json::to_value(view).unwrap_or_default();
+    if let Some(fields) = value.as_object_mut() {
+        fields.remove("attention");
+    }
+    rounded_json(&value)
+}
+
+/// `value` as compact JSON, its floats rounded ([`Rounded`]).
+fn rounded_json(value: &serde_json::Value) -> String {
+    let mut out = Vec::new();
+    let mut writer = serde_json::Serializer::with_formatter(&mut out, Rounded);
+    if serde::Serialize::serialize(value, &mut writer).is_err() {
+        return "{}".into();
+    }
+    String::from_utf8(out).unwrap_or_else(|_| "{}".into())
+}
+
+/// Significant digits of the numbers the script reads.
+const DIGITS: usize = 6;
+
+/// serde_json's compact output with each float rounded to [`DIGITS`] significant digits and
+/// written in its shortest form (`1353.77`, `-0.0000227268`).
+struct Rounded;
+
+impl serde_json::ser::Formatter for Rounded {
+    fn write_f64<W: ?Sized + std::io::Write>(
+        &mut self,
+        writer: &mut W,
+        value: f64,
+    ) -> std::io::Result<()> {
+        let rounded: f64 = format!("{value:.prec$e}", prec = DIGITS - 1).parse().unwrap_or(value);
+        serde_json::ser::CompactFormatter.write_f64(writer, rounded)
     }
 }
 
@@ -507,6 +548,12 @@ mod tests {
         for external in ["<script", "<link", "src=", "@import", "url("] {
             assert!(!html.contains(external), "{external}");
         }
+    }
+
+    #[test]
+    fn the_views_numbers_keep_six_significant_digits() {
+        let value = serde_json::json!({ "p": [1_353.774_812_3, -0.000_022_726_804_668, 0.0, 7], "eps": null });
+        assert_eq!(rounded_json(&value), r#"{"p":[1353.77,-0.0000227268,0.0,7],"eps":null}"#);
     }
 
     #[test]

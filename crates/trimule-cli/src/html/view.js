@@ -217,11 +217,18 @@
     P.forEach(function (p) {
       if (!p.reachable) { var s = project(p.p); ctx.beginPath(); ctx.arc(s[0], s[1], 3.5, 0, 7); ctx.fill(); }
     });
-    // Marks with their lines.
+    // Marks with their lines; a slowed stretch as a dot (a program can have thousands, whose
+    // labels would cover the path: the table of moves that need attention names them).
     ctx.font = "12px sans-serif";
     var placed = {};
+    ctx.fillStyle = MARK_COLOURS.slowed;
     marks.forEach(function (m) {
-      if (!m.at || m.kind === "out_of_reach") return;
+      if (!m.at || m.kind !== "slowed") return;
+      var s = project(m.at);
+      ctx.fillRect(s[0] - 2, s[1] - 2, 4, 4);
+    });
+    marks.forEach(function (m) {
+      if (!m.at || m.kind === "out_of_reach" || m.kind === "slowed") return;
       var s = project(m.at);
       // Marks at one place: their labels one under the other.
       var key = Math.round(s[0] / 8) + "," + Math.round(s[1] / 8);

@@ -365,14 +365,18 @@ where
         .light_line_style(BLACK.mix(0.05))
         .bold_line_style(BLACK.mix(0.14))
         .draw()?;
+    let x_range = chart.x_range();
+    let columns = chart.plotting_area().dim_in_pixel().0;
     for series in &panel.series {
         let line = series.colour.stroke_width(px(2).unsigned_abs());
         for piece in panel.visible(series) {
             match series.stroke {
                 Stroke::Solid => {
+                    let piece = thinned(piece, (x_range.start, x_range.end), columns);
                     chart.draw_series(LineSeries::new(piece, line))?;
                 }
                 Stroke::Dashed => {
+                    let piece = thinned(piece, (x_range.start, x_range.end), columns);
                     chart.draw_series(DashedLineSeries::new(piece, px(7), px(5), line))?;
                 }
                 Stroke::Points => {
@@ -383,6 +387,46 @@ where
         }
     }
     Ok(())
+}
+
+/// `piece` with what a pixel column cannot show left out: each run of consecutive points in
+/// one of `columns` columns across `x` keeps its first, lowest, highest and last point, in
+/// their order, so the line drawn covers the same pixels (a joint sampled every millisecond
+/// over minutes has thousands of samples a column, and the SVG carried every one).
+fn thinned(piece: Vec<(f64, f64)>, (lo, hi): (f64, f64), columns: u32) -> Vec<(f64, f64)> {
+    let width = hi - lo;
+    if piece.len() <= 4 * columns as usize || !(width > 0.0) {
+        return piece;
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    let column = |x: f64| (f64::from(columns) * (x - lo) / width).floor() as i64;
+    let mut kept = Vec::with_capacity(4 * columns as usize);
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut flush = |run: &mut Vec<(f64, f64)>| {
+        let (Some(&first), Some(&last)) = (run.first(), run.last()) else { return };
+        let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let low = run.iter().min_by(by_y).copied().unwrap_or(first);
+        let high = run.iter().max_by(by_y).copied().unwrap_or(first);
+        let (a, b) = if run.iter().position(|p| *p == low) <= run.iter().position(|p| *p == high) {
+            (low, high)
+        } else {
+            (high, low)
+        };
+        for p in [first, a, b, last] {
+            if kept.last() != Some(&p) {
+                kept.push(p);
+            }
+        }
+        run.clear();
+    };
+    for p in piece {
+        if run.last().is_some_and(|q| column(q.0) != column(p.0)) {
+            flush(&mut run);
+        }
+        run.push(p);
+    }
+    flush(&mut run);
+    kept
 }
 
 /// A tick label: short, without float noise, powers of ten on log axes as `1e-3`.
@@ -427,6 +471,22 @@ mod tests {
         let ((x0, x1), (y0, y1)) = panel.ranges();
         assert_eq!((x0, x1, y0), (0.5, 2.5, 1e-6));
         assert!(y1 > 5.0);
+    }
+
+    #[test]
+    fn thinning_keeps_each_columns_first_extremes_and_last() {
+        let piece: Vec<(f64, f64)> =
+            (0..1000).map(|k| (f64::from(k) / 1000.0, f64::from(k % 7))).collect();
+        let kept = thinned(piece.clone(), (0.0, 1.0), 10);
+        assert!(kept.len() <= 40, "{}", kept.len());
+        assert_eq!((kept[0], kept[kept.len() - 1]), (piece[0], piece[999]));
+        for c in 0..10 {
+            let column: Vec<f64> =
+                kept.iter().filter(|p| (p.0 * 10.0).floor() == f64::from(c)).map(|p| p.1).collect();
+            assert!(column.contains(&0.0) && column.contains(&6.0), "column {c}: {column:?}");
+        }
+        let short = vec![(0.0, 1.0), (0.5, 2.0)];
+        assert_eq!(thinned(short.clone(), (0.0, 1.0), 10), short);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! coloured by `eps` (the figure the page keeps when scripts do not run, and prints), and
 //! each joint's shares of its range and limits over the plan's cycle.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 
 use plotters::style::RGBColor;
@@ -18,9 +19,6 @@ const EPS_SCALE: f64 = 0.35;
 const WIDTH: f64 = 1120.0;
 const HEIGHT: f64 = 560.0;
 
-/// A run of path segments drawn as one polyline: its colour, whether dashed, its points.
-type Polyline = (String, bool, Vec<(f64, f64)>);
-
 /// Blue (far from trouble) to red (at it), as `view.js` draws.
 const STOPS: [[f64; 3]; 5] = [
     [0.0, 114.0, 178.0],
@@ -30,10 +28,19 @@ const STOPS: [[f64; 3]; 5] = [
     [200.0, 0.0, 0.0],
 ];
 
-/// The ramp's colour at `t` in [0, 1], quantised to 32 steps so that neighbouring segments
-/// share a polyline.
+/// The steps the path's colour ramp is quantised to, so that segments share a path element.
+const STEPS: u8 = 32;
+
+/// `t` in [0, 1] as a step of the ramp, 0 to [`STEPS`].
+fn step(t: f64) -> u8 {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let k = (t.clamp(0.0, 1.0) * f64::from(STEPS)).round() as u8;
+    k
+}
+
+/// The ramp's colour at `t` in [0, 1].
 fn ramp(t: f64) -> String {
-    let t = ((t.clamp(0.0, 1.0) * 32.0).round() / 32.0) * 4.0;
+    let t = t.clamp(0.0, 1.0) * 4.0;
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let k = (t.floor() as usize).min(3);
     let f = t - k as f64;
@@ -67,39 +74,49 @@ pub(crate) fn path_svg(view: &ProgramView) -> String {
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} {HEIGHT}\" width=\"{WIDTH}\" height=\"{HEIGHT}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n"
     );
-    // Runs of segments of one colour and dash, one polyline each.
-    let mut run: Option<Polyline> = None;
-    let flush = |svg: &mut String, run: Option<Polyline>| {
-        if let Some((colour, dashed, points)) = run {
-            let points: Vec<String> =
-                points.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-            let dash = if dashed { " stroke-dasharray=\"5 4\"" } else { "" };
-            let _ = writeln!(
-                svg,
-                "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.6\"{dash} points=\"{}\"/>",
-                points.join(" ")
-            );
-        }
-    };
+    // One path element per colour and dash, its runs of segments as subpaths: a path whose
+    // colour changes at every point would otherwise be thousands of elements. The most
+    // singular colours are drawn last, over the others.
+    let mut strokes: BTreeMap<(u8, bool), String> = BTreeMap::new();
+    let mut last: Option<(u8, bool)> = None;
     for pair in view.path.windows(2) {
         let (a, b) = (project(&pair[0].p), project(&pair[1].p));
-        let colour =
-            pair[1].eps.map_or_else(|| "rgb(200,0,0)".to_owned(), |e| ramp(1.0 - e / EPS_SCALE));
-        let dashed = pair[1].rapid;
-        match &mut run {
-            Some((c, d, points)) if *c == colour && *d == dashed => points.push(b),
-            _ => {
-                flush(&mut svg, run.take());
-                run = Some((colour, dashed, vec![a, b]));
-            }
+        let step = pair[1].eps.map_or(STEPS, |e| step(1.0 - e / EPS_SCALE));
+        let key = (step, pair[1].rapid);
+        let d = strokes.entry(key).or_default();
+        if last != Some(key) {
+            let _ = write!(d, "M{:.1} {:.1}", a.0, a.1);
         }
+        let _ = write!(d, "L{:.1} {:.1}", b.0, b.1);
+        last = Some(key);
     }
-    flush(&mut svg, run);
+    for ((step, dashed), d) in &strokes {
+        let dash = if *dashed { " stroke-dasharray=\"5 4\"" } else { "" };
+        let _ = writeln!(
+            svg,
+            "<path fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\" stroke-linejoin=\"round\"{dash} d=\"{d}\"/>",
+            ramp(f64::from(*step) / f64::from(STEPS))
+        );
+    }
     for p in view.path.iter().filter(|p| !p.reachable) {
         let (x, y) = project(&p.p);
         let _ = writeln!(svg, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3.5\" fill=\"#d00\"/>");
     }
-    for m in &view.marks {
+    // A slowed stretch is a dot: a program can have thousands, whose labels would cover the
+    // path (the table of moves that need attention names them, the worst first).
+    // One path of small squares, one a pixel.
+    let mut dots = BTreeSet::new();
+    for m in view.marks.iter().filter(|m| m.kind == MarkKind::Slowed) {
+        let Some(at) = m.at else { continue };
+        let (x, y) = project(&at);
+        #[allow(clippy::cast_possible_truncation)]
+        dots.insert((x.round() as i32, y.round() as i32));
+    }
+    if !dots.is_empty() {
+        let d: String = dots.iter().map(|(x, y)| format!("M{} {}h4v4h-4z", x - 2, y - 2)).collect();
+        let _ = writeln!(svg, "<path fill=\"#e69f00\" d=\"{d}\"/>");
+    }
+    for m in view.marks.iter().filter(|m| m.kind != MarkKind::Slowed) {
         let Some(at) = m.at.filter(|_| m.kind != MarkKind::OutOfReach) else { continue };
         let (x, y) = project(&at);
         let lines = line_span(m.first_line, m.last_line);
@@ -126,6 +143,38 @@ fn mark_words(kind: MarkKind) -> &'static str {
     }
 }
 
+/// The stretches of `kind` as bars at `y` over their times: each at least a 400th of the
+/// cycle wide, so that a short one still shows, and those that meet or nearly meet (closer
+/// than that) as one, so that a program slowed in thousands of moves draws a few bars, not
+/// thousands of markers.
+fn marked_stretches(
+    view: &ProgramView,
+    kind: MarkKind,
+    y: f64,
+    duration: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let least = duration / 400.0;
+    let mut spans: Vec<(f64, f64)> = view
+        .marks
+        .iter()
+        .filter(|m| m.kind == kind)
+        .filter_map(|m| m.t)
+        .map(|(a, b)| {
+            let widen = 0.5 * (least - (b - a)).max(0.0);
+            (a - widen, b + widen)
+        })
+        .collect();
+    spans.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut merged: Vec<(f64, f64)> = Vec::new();
+    for (a, b) in spans {
+        match merged.last_mut() {
+            Some(last) if a <= last.1 + least => last.1 = last.1.max(b),
+            _ => merged.push((a, b)),
+        }
+    }
+    merged.into_iter().map(|(a, b)| vec![(a, y), (b, y)]).collect()
+}
+
 /// Each joint's position, speed and acceleration as shares of its range and limits over the
 /// cycle, each bucket's smallest and largest value drawn, the corrected and slowed stretches
 /// marked above.
@@ -135,13 +184,7 @@ pub(crate) fn timeline_svg(view: &ProgramView, timeline: &Timeline) -> miette::R
         ("speed", "share of the speed limit"),
         ("acceleration", "share of the acceleration limit"),
     ];
-    let marked = |kind: MarkKind, y: f64| -> Vec<(f64, f64)> {
-        view.marks
-            .iter()
-            .filter(|m| m.kind == kind)
-            .filter_map(|m| m.t.map(|(a, b)| (0.5 * (a + b), y)))
-            .collect()
-    };
+    let marked = |kind: MarkKind, y: f64| marked_stretches(view, kind, y, timeline.duration_s);
     let panels = quantities
         .iter()
         .enumerate()
@@ -164,9 +207,9 @@ pub(crate) fn timeline_svg(view: &ProgramView, timeline: &Timeline) -> miette::R
                 ("corrected stretch", RGBColor(123, 44, 191), MarkKind::Corrected, top),
                 ("slowed stretch", RGBColor(230, 159, 0), MarkKind::Slowed, top - 0.05),
             ] {
-                let points = marked(kind, y);
-                if !points.is_empty() {
-                    series.push(Series::points(label, colour, points));
+                let pieces = marked(kind, y);
+                if !pieces.is_empty() {
+                    series.push(Series::pieces(label, colour, pieces));
                 }
             }
             Panel::new(format!("{name} of each joint"), "time t, s", *unit, series)
