@@ -48,10 +48,12 @@
     canvas.height = Math.round(H * dpr);
   }
 
-  // {R0} to the screen: turned about z0 by the yaw, tilted by the pitch, z0 downward (the
-  // TriMule hangs its tool along +z0, so its base is drawn on top).
+  // {R0} to the screen: turned about z0 by the yaw, tilted by the pitch, the library's up
+  // (D.up, along z0 or against it) on top: the TriMule hangs its tool along +z0, so its base
+  // is drawn on top, z0 downward; a table machine's spindle is above its table, z up.
+  var zDown = !(D.up && D.up[2] > 0);
   function project(p) {
-    var x = p[0] - centre[0], y = p[1] - centre[1], z = p[2] - centre[2];
+    var x = p[0] - centre[0], y = p[1] - centre[1], z = zDown ? p[2] - centre[2] : centre[2] - p[2];
     var cy = Math.cos(view.yaw), sy = Math.sin(view.yaw);
     var cp = Math.cos(view.pitch), sp = Math.sin(view.pitch);
     var a = cy * x + sy * y, b = -sy * x + cy * y;
@@ -144,6 +146,8 @@
     for (var g = 0; g <= 10; g++) {
       [[across[0], across[1]], [across[1], across[0]]].forEach(function (d) {
         var a = boxHi.slice(), b = boxHi.slice();
+        // Under the path: z's far end is the bottom only when z is drawn downward.
+        if (normal === 2 && !zDown) a[2] = b[2] = boxLo[2];
         a[d[0]] = b[d[0]] = boxLo[d[0]] + g / 10 * ext[d[0]];
         a[d[1]] = boxLo[d[1]];
         b[d[1]] = boxHi[d[1]];

@@ -66,8 +66,11 @@ pub(crate) fn path_svg(view: &ProgramView) -> String {
     let radius = (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt().max(2.0) * 0.5;
     let scale = 0.45 * HEIGHT / radius;
     let (cy, sy, cp, sp) = (YAW.cos(), YAW.sin(), PITCH.cos(), PITCH.sin());
+    // The library's up on top, as `view.js` draws.
+    let z_down = view.up[2] <= 0.0;
     let project = |p: &[f64; 3]| {
-        let (x, y, z) = (p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]);
+        let z = if z_down { p[2] - centre[2] } else { centre[2] - p[2] };
+        let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
         let (a, b) = (cy * x + sy * y, -sy * x + cy * y);
         (WIDTH / 2.0 + scale * a, HEIGHT / 2.0 + scale * (z * cp - b * sp))
     };

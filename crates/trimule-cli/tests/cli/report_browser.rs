@@ -1,8 +1,9 @@
 //! `trimule paper --report` and `trimule report` in a real browser: headless Chromium driven
 //! by chromedriver over WebDriver (plain HTTP on 127.0.0.1). The pages must load from a local
 //! file with no console error, every plot must have a rendered size, the program's 3-D view
-//! must draw, turn and move its machine, and nothing may be wider than 1280 px; full-page
-//! screenshots are written to `target/tmp/report.png` and `report-program.png`.
+//! must draw, turn and move its machine (a table machine's slider its tilting table), and
+//! nothing may be wider than 1280 px; full-page screenshots are written to
+//! `target/tmp/report.png`, `report-program.png` and `report-table-ac.png`.
 //!
 //! Skipped, with a message, when Chromium or chromedriver is not installed (Debian:
 //! `apt-get install chromium chromium-driver`). `TRIMULE_CHROMIUM` and `TRIMULE_CHROMEDRIVER`
@@ -39,71 +40,105 @@ fn the_report_renders_in_chromium_without_console_errors() {
     });
 }
 
+const PAPER_ARC: &str =
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../trimule/tests/fixtures/clsf/paper_arc.cls");
+
 /// A CAM program's report: the 3-D view draws, turns when dragged and moves the machine with
 /// the slider; the joints over time and every figure are drawn; nothing is wider than the
 /// 1280 px window.
 #[test]
 fn a_programs_report_draws_its_3d_view_and_fits_1280_px() {
-    let fixture =
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../trimule/tests/fixtures/clsf/paper_arc.cls");
     let args = [
         "report",
-        fixture,
+        PAPER_ARC,
         "--workpiece-rotation=-1,0,0,0,1,0,0,0,-1",
         "--workpiece-offset=0,0,1350",
         "-o",
     ];
-    with_page(&args, "report-program.png", |session| {
+    with_page(&args, "report-program.png", |session| program_view(session, 5));
+}
+
+/// The same on an A/C table machine, whose slider moves the tilting table: drawn in the
+/// table's frame, where the part stays, it turns about the part by C (the figure's third
+/// polyline, `TableMachine`'s `figure`).
+#[test]
+fn a_table_machines_report_moves_its_table_with_the_slider() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("table-ac.toml");
+    let status = Command::new(env!("CARGO_BIN_EXE_trimule"))
+        .args(["config", "init", "--kind", "table-ac"])
+        .arg(&config)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let config = config.to_str().unwrap();
+    let args = ["--robot", config, "report", PAPER_ARC, "-o"];
+    with_page(&args, "report-table-ac.png", |session| {
+        // No singular domain, so no Fig. 7.
+        program_view(session, 4);
         let script =
             |body: &str| session.post("execute/sync", &json!({ "script": body, "args": [] }));
-        let points = script(
-            "return JSON.parse(document.getElementById('view-data').textContent).path.length;",
+        let table = script(
+            "const f = JSON.parse(document.getElementById('view-data').textContent).timeline.figures; \
+             return [f[0].lines.length, f[0].lines[2], f[f.length - 1].lines[2], f[0].lines[0], f[f.length - 1].lines[0]];",
         );
-        assert!(points.as_u64().unwrap() > 50, "the view's data: {points}");
-        // Timings are printed, not asserted: a shared machine's are not the page's.
-        let loaded = script(
-            "const n = performance.getEntriesByType('navigation')[0]; \
-             return [n.responseEnd, n.domInteractive, n.loadEventEnd];",
-        );
-        println!("read, parsed (the view drawn), loaded, ms: {loaded}");
-        let sizes = plot_sizes(session);
-        assert!(sizes.len() >= 5, "the path, Figs. 7-9 and the joints over time: {sizes:?}");
-        // The share of the canvas's pixels that are not the white background, and a digest of
-        // the picture.
-        let picture = "const c = document.getElementById('view-canvas'); \
-            const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; \
-            let drawn = 0, sum = 0; \
-            for (let i = 0; i < d.length; i += 4) { \
-              if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) drawn++; \
-              sum = (sum * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) % 1000000007; } \
-            return [drawn / (d.length / 4), sum];";
-        let first = script(picture);
-        let drawn = first[0].as_f64().unwrap();
-        println!("3-D view: {:.2} % of the canvas drawn", 100.0 * drawn);
-        assert!(drawn > 0.01, "the 3-D view draws: {first}");
-        script(
-            "const c = document.getElementById('view-canvas'); const r = c.getBoundingClientRect(); \
-             const at = (type, dx) => c.dispatchEvent(new MouseEvent(type, { bubbles: true, \
-               clientX: r.left + r.width / 2 + dx, clientY: r.top + r.height / 2 })); \
-             at('mousedown', 0); at('mousemove', 80); window.dispatchEvent(new MouseEvent('mouseup'));",
-        );
-        let dragged = script(picture);
-        assert_ne!(first[1], dragged[1], "a drag turns the view");
-        script(
-            "const s = document.getElementById('view-time'); s.value = s.max; \
-             s.dispatchEvent(new Event('input'));",
-        );
-        let moved = script(picture);
-        assert_ne!(dragged[1], moved[1], "the slider moves the machine");
-        let widest = script(
-            "let w = 0; for (const e of document.querySelectorAll('body *')) { \
-               w = Math.max(w, e.getBoundingClientRect().right); } \
-             return [w, document.documentElement.scrollWidth, document.documentElement.clientWidth];",
-        );
-        println!("widest element, scroll width, client width (CSS px): {widest}");
-        let w = |k: usize| widest[k].as_f64().unwrap();
-        assert!(w(0) <= 1280.0 && w(1) <= w(2), "wider than 1280 px: {widest}");
+        assert_eq!(table[0], 8, "rotary table, its mark, tilting table, its axis, X, Y, Z, tool");
+        assert_ne!(table[1], table[2], "the tilting table turns along the plan");
+        assert_eq!(table[3], table[4], "the rotary table carries the part: it stays");
     });
+}
+
+/// The checks of a program's 3-D view, on the page open in `session` with at least `figures`
+/// plots.
+fn program_view(session: &Session<'_>, figures: usize) {
+    let script = |body: &str| session.post("execute/sync", &json!({ "script": body, "args": [] }));
+    let points =
+        script("return JSON.parse(document.getElementById('view-data').textContent).path.length;");
+    assert!(points.as_u64().unwrap() > 50, "the view's data: {points}");
+    // Timings are printed, not asserted: a shared machine's are not the page's.
+    let loaded = script(
+        "const n = performance.getEntriesByType('navigation')[0]; \
+         return [n.responseEnd, n.domInteractive, n.loadEventEnd];",
+    );
+    println!("read, parsed (the view drawn), loaded, ms: {loaded}");
+    let sizes = plot_sizes(session);
+    assert!(sizes.len() >= figures, "the path, Figs. 7-9 and the joints over time: {sizes:?}");
+    // The share of the canvas's pixels that are not the white background, and a digest of
+    // the picture.
+    let picture = "const c = document.getElementById('view-canvas'); \
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; \
+        let drawn = 0, sum = 0; \
+        for (let i = 0; i < d.length; i += 4) { \
+          if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) drawn++; \
+          sum = (sum * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) % 1000000007; } \
+        return [drawn / (d.length / 4), sum];";
+    let first = script(picture);
+    let drawn = first[0].as_f64().unwrap();
+    println!("3-D view: {:.2} % of the canvas drawn", 100.0 * drawn);
+    assert!(drawn > 0.01, "the 3-D view draws: {first}");
+    script(
+        "const c = document.getElementById('view-canvas'); const r = c.getBoundingClientRect(); \
+         const at = (type, dx) => c.dispatchEvent(new MouseEvent(type, { bubbles: true, \
+           clientX: r.left + r.width / 2 + dx, clientY: r.top + r.height / 2 })); \
+         at('mousedown', 0); at('mousemove', 80); window.dispatchEvent(new MouseEvent('mouseup'));",
+    );
+    let dragged = script(picture);
+    assert_ne!(first[1], dragged[1], "a drag turns the view");
+    script(
+        "const s = document.getElementById('view-time'); s.value = s.max; \
+         s.dispatchEvent(new Event('input'));",
+    );
+    let moved = script(picture);
+    assert_ne!(dragged[1], moved[1], "the slider moves the machine");
+    let widest = script(
+        "let w = 0; for (const e of document.querySelectorAll('body *')) { \
+           w = Math.max(w, e.getBoundingClientRect().right); } \
+         return [w, document.documentElement.scrollWidth, document.documentElement.clientWidth];",
+    );
+    println!("widest element, scroll width, client width (CSS px): {widest}");
+    let w = |k: usize| widest[k].as_f64().unwrap();
+    assert!(w(0) <= 1280.0 && w(1) <= w(2), "wider than 1280 px: {widest}");
 }
 
 /// The rendered size of every plot, each more than 100 px each way.

@@ -147,6 +147,10 @@ pub struct ProgramView {
     pub machine: &'static str,
     /// Its joints, in order.
     pub joints: Vec<ViewJoint>,
+    /// The direction a view draws upward, in {R0}: against the tool's usual axis
+    /// ([`Robot::placement_axis`]), so that the spindle is above the part: `-z0` for the
+    /// TriMule, whose tool hangs along `+z0`, `+z` for a table machine.
+    pub up: [f64; 3],
     /// `[eps]`, rad.
     pub eps_threshold: f64,
     /// The program's CL points.
@@ -470,6 +474,7 @@ pub(crate) fn overview<R: Robot + Sync>(job: &Context<'_, R>, check: &ProgramChe
     ProgramView {
         machine: robot.machine().name,
         joints: view_joints(robot),
+        up: to_array(-robot.placement_axis().into_inner()),
         eps_threshold: job.settings.correction.eps_threshold,
         cl_points: job.program.points.len(),
         path,

@@ -14,7 +14,7 @@ pub use config::{
 };
 pub use kinematics::{TableGeometry, Tilt};
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::robot::{
     ForwardSolution, Joint, JointLimits, JointSpec, Joints, KinematicsError, MachineSpec, Pose,
@@ -162,6 +162,85 @@ impl Robot for TableMachine {
     }
 
     fn home(&self) {}
+
+    /// The machine seen from the part, in the table's frame (the path's {R0}, where the part
+    /// stays put and the machine turns about it): the rotary table's rim and its C = 0 mark,
+    /// which the part sits on; the tilting table under it, its axis and its two arms, turned
+    /// about C's axis by C; the X, Y and Z carriage (the X and Y ways through the spindle's
+    /// place over their ranges, the Z ram down to the spindle nose), turned by the tilt and C;
+    /// and the tool, from the nose to the tip (a third of the table's radius long when the
+    /// configured tool length is 0). The table's radius is a quarter of the smaller of X's and
+    /// Y's travels.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use trimule::{Pose, Robot};
+    /// use trimule::robot::table::{DEFAULT_TABLE_AC_TOML, TableConfig, TableMachine};
+    /// let mill = TableMachine::from_config(&TableConfig::from_toml_str(DEFAULT_TABLE_AC_TOML)?);
+    /// let at = |c: f64| {
+    ///     let pose = mill.forward(&trimule::robot::Joints([10.0, 20.0, 30.0, 0.4, c]), &())?.pose;
+    ///     Ok::<_, trimule::robot::KinematicsError>(mill.figure(&pose, &()))
+    /// };
+    /// let (a, b) = (at(0.0)?, at(1.0)?);
+    /// assert_eq!(a.len(), 8);
+    /// assert_eq!(a[0], b[0], "the rotary table carries the part: it stays");
+    /// assert_ne!(a[2], b[2], "the tilting table turns about the part by C");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn figure(&self, pose: &Pose, (): &()) -> Vec<Vec<Vector3<f64>>> {
+        let Ok(solution) = self.inverse(pose) else {
+            return vec![vec![pose.tip() - 100.0 * pose.axis().into_inner(), pose.tip()]];
+        };
+        let [x, y, z, t, c] = solution.joints.0;
+        let g = &self.geometry;
+        let range = |j: usize| self.machine.joints[j].range;
+        let ((x_lo, x_hi), (y_lo, y_hi), (_, z_hi)) = (range(0), range(1), range(2));
+        let radius = 0.25 * (x_hi - x_lo).min(y_hi - y_lo);
+        // A point of the machine's frame, or of the tilting table's at the tilt 0, into the
+        // table's frame; the spindle nose is at (X, Y, Z) in the machine's.
+        let machine =
+            |p: Vector3<f64>| g.tip(self.tilt(), &(p + Vector3::z() * g.tool_offset), t, c);
+        let cradle = |p: Vector3<f64>| {
+            Rotation3::from_axis_angle(&Vector3::z_axis(), -c) * (p - g.rot_point) + g.rot_point
+        };
+        let rim: Vec<Vector3<f64>> = (0..=24)
+            .map(|k| {
+                let angle = std::f64::consts::TAU * f64::from(k) / 24.0;
+                g.rot_point + radius * Vector3::new(angle.cos(), angle.sin(), 0.0)
+            })
+            .collect();
+        let mark = vec![g.rot_point, g.rot_point + radius * Vector3::x()];
+        // The tilting table at the tilt 0, in the table's frame: its axis through the pivot
+        // and its arms down to a floor under the rotary table.
+        let along = match self.tilt() {
+            Tilt::A => Vector3::x(),
+            Tilt::B => Vector3::y(),
+        };
+        let pivot = g.rot_point + g.offset;
+        let floor = (g.rot_point.z - 0.2 * radius).min(pivot.z) - pivot.z;
+        let end = |side: f64| pivot + side * 1.3 * radius * along;
+        let tilting = [
+            end(-1.0),
+            end(-1.0) + floor * Vector3::z(),
+            end(1.0) + floor * Vector3::z(),
+            end(1.0),
+        ]
+        .map(cradle)
+        .to_vec();
+        let axis = vec![cradle(end(-1.6)), cradle(end(1.6))];
+        let top = z_hi + radius;
+        let ways = [
+            vec![Vector3::new(x_lo, y, top), Vector3::new(x_hi, y, top)],
+            vec![Vector3::new(x, y_lo, top), Vector3::new(x, y_hi, top)],
+        ];
+        let length = if g.tool_offset > 0.0 { g.tool_offset } else { radius / 3.0 };
+        let nose = Vector3::new(x, y, z - g.tool_offset + length);
+        let ram = vec![Vector3::new(x, y, top), nose];
+        let mut figure = vec![rim, mark, tilting, axis];
+        figure.extend(ways.into_iter().chain([ram]).map(|l| l.into_iter().map(machine).collect()));
+        figure.push(vec![machine(nose), pose.tip()]);
+        figure
+    }
 
     /// C's axis, fixed in the table: the tool axis (spindle to tip) along it points down.
     fn singular_axis(&self, _pose: &Pose) -> Result<Unit<Vector3<f64>>, KinematicsError> {
