@@ -556,6 +556,102 @@ mod tests {
         assert_eq!(rounded_json(&value), r#"{"p":[1353.77,-0.0000227268,0.0,7],"eps":null}"#);
     }
 
+    /// The whole-program section of a program at every cap of the library's overview (the
+    /// path's points, the time line's buckets, the figures) with thousands of slowed stretches:
+    /// its size does not grow with the program. With the featured stretch's figures (thinned
+    /// to their pixel columns, under 1 MB) the page of a 20k-GOTO program stays under 5 MB.
+    #[test]
+    fn the_whole_program_at_every_cap_is_under_3_mb() {
+        use trimule::cam::{
+            MachineFigure, MarkKind, TimePoint, Timeline, VIEW_FIGURES, VIEW_PATH_POINTS,
+            VIEW_TIME_BUCKETS, ViewMark, ViewPoint,
+        };
+        use trimule::math::EnvelopeBucket;
+
+        let wave = |k: usize, f: f64| (f * k as f64).sin();
+        let path = (0..VIEW_PATH_POINTS)
+            .map(|k| ViewPoint {
+                p: [300.0 * wave(k, 0.001), 200.0 * wave(k, 0.0013), 1300.0 + 50.0 * wave(k, 0.01)],
+                first_line: 4 * k as u64,
+                last_line: 4 * k as u64 + 3,
+                rapid: k % 50 == 0,
+                eps: Some(0.2 + 0.19 * wave(k, 0.03)),
+                range_use: 0.5 + 0.4 * wave(k, 0.007),
+                reachable: true,
+            })
+            .collect();
+        let marks = (0..3000)
+            .map(|k| ViewMark {
+                kind: MarkKind::Slowed,
+                first_line: 8 * k,
+                last_line: 8 * k + 5,
+                at: Some([300.0 * wave(k as usize, 0.002), 0.0, 1300.0]),
+                t: Some((k as f64, k as f64 + 0.4)),
+                value: 0.5 + 0.4 * wave(k as usize, 0.1),
+            })
+            .collect();
+        let buckets = (0..VIEW_TIME_BUCKETS)
+            .map(|k| EnvelopeBucket {
+                t0: 4.0 * k as f64,
+                t1: 4.0 * k as f64 + 3.99,
+                samples: 4000,
+                lo: (0..15).map(|c| wave(k, 0.01 * (c + 1) as f64) - 0.1).collect(),
+                hi: (0..15).map(|c| wave(k, 0.01 * (c + 1) as f64) + 0.1).collect(),
+                first: TimePoint {
+                    joints: [wave(k, 0.01); 5],
+                    tip: Some([wave(k, 0.02), 1.0, 1300.0]),
+                    feed_mm_s: Some(20.0),
+                },
+            })
+            .collect();
+        let figures = (0..VIEW_FIGURES)
+            .map(|k| MachineFigure {
+                t: 16.0 * k as f64,
+                lines: (0..8)
+                    .map(|l| (0..25).map(|i| [wave(k + i, 0.3), l as f64, 1.0]).collect())
+                    .collect(),
+            })
+            .collect();
+        let joints = ["q1", "q2", "q3", "theta4", "theta5"]
+            .map(|symbol| ViewJoint {
+                label: symbol,
+                symbol,
+                unit: "mm",
+                range: Some((-1.0, 1.0)),
+                speed_limit: 1.0,
+                accel_limit: 1.0,
+            })
+            .to_vec();
+        let view = ProgramView {
+            machine: "TriMule",
+            joints,
+            up: [0.0, 0.0, -1.0],
+            eps_threshold: 1e-3,
+            cl_points: 24_000,
+            path,
+            marks,
+            timeline: Some(Timeline {
+                duration_s: 3200.0,
+                period_s: 0.001,
+                samples: 3_200_000,
+                buckets,
+                figures,
+            }),
+            plan_error: None,
+            attention: Vec::new(),
+        };
+        let timeline =
+            view.timeline.as_ref().map(|t| crate::plots::timeline_svg(&view, t).unwrap());
+        let overview = Overview {
+            view: &view,
+            path_svg: crate::plots::path_svg(&view),
+            timeline_svg: timeline,
+        };
+        let mut out = String::new();
+        whole_program(&mut out, &overview);
+        assert!(out.len() < 3_000_000, "{} bytes", out.len());
+    }
+
     #[test]
     fn rounded_zeros_lose_their_sign() {
         assert_eq!(fixed(-1e-17, 4), "0.0000");
