@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use trimule::motion::LimitKind;
 
-use trimule::cam::{Attention, Concern, ViewJoint};
+use trimule::cam::{Attention, Concern, ProgramView, ViewJoint};
 
 use super::{Overview, Report, Summary};
 use crate::plots::Run;
@@ -158,7 +158,7 @@ fn whole_program(out: &mut String, overview: &Overview<'_>) {
          <p id=\"view-legend\" class=\"more\"></p>\n<p id=\"view-tip\" class=\"tip\"></p>\n</div>\n",
     );
     // JSON inside a script element: `<` written as an escape, so that no `</script>` can end it.
-    let json = serde_json::to_string(view).unwrap_or_else(|_| "{}".into()).replace('<', "\\u003c");
+    let json = view_json(view).replace('<', "\\u003c");
     let _ = writeln!(out, "<script type=\"application/json\" id=\"view-data\">{json}</script>");
     let _ = writeln!(out, "<script>\n{VIEW_JS}</script>");
     attention(out, &view.attention, &view.joints);
@@ -172,6 +172,47 @@ fn whole_program(out: &mut String, overview: &Overview<'_>) {
              the smallest and largest share of its range, speed limit and acceleration limit in \
              each time step, with the corrected and slowed stretches marked above.</figcaption>\n</figure>"
         );
+    }
+}
+
+/// The overview as the script reads it: without the moves that need attention (the page's
+/// table lists them; the script never reads them, and a long program has thousands), every
+/// number to [`DIGITS`] significant digits, a hundredth of a millimetre on a metre-sized
+/// path and far finer than a pixel, which keeps a 20k-GOTO program's data under half its
+/// size at full precision.
+fn view_json(view: &ProgramView) -> String {
+    let mut value = serde_json::to_value(view).unwrap_or_default();
+    if let Some(fields) = value.as_object_mut() {
+        fields.remove("attention");
+    }
+    rounded_json(&value)
+}
+
+/// `value` as compact JSON, its floats rounded ([`Rounded`]).
+fn rounded_json(value: &serde_json::Value) -> String {
+    let mut out = Vec::new();
+    let mut writer = serde_json::Serializer::with_formatter(&mut out, Rounded);
+    if serde::Serialize::serialize(value, &mut writer).is_err() {
+        return "{}".into();
+    }
+    String::from_utf8(out).unwrap_or_else(|_| "{}".into())
+}
+
+/// Significant digits of the numbers the script reads.
+const DIGITS: usize = 6;
+
+/// serde_json's compact output with each float rounded to [`DIGITS`] significant digits and
+/// written in its shortest form (`1353.77`, `-0.0000227268`).
+struct Rounded;
+
+impl serde_json::ser::Formatter for Rounded {
+    fn write_f64<W: ?Sized + std::io::Write>(
+        &mut self,
+        writer: &mut W,
+        value: f64,
+    ) -> std::io::Result<()> {
+        let rounded: f64 = format!("{value:.prec$e}", prec = DIGITS - 1).parse().unwrap_or(value);
+        serde_json::ser::CompactFormatter.write_f64(writer, rounded)
     }
 }
 
@@ -507,6 +548,108 @@ mod tests {
         for external in ["<script", "<link", "src=", "@import", "url("] {
             assert!(!html.contains(external), "{external}");
         }
+    }
+
+    #[test]
+    fn the_views_numbers_keep_six_significant_digits() {
+        let value = serde_json::json!({ "p": [1_353.774_812_3, -0.000_022_726_804_668, 0.0, 7], "eps": null });
+        assert_eq!(rounded_json(&value), r#"{"p":[1353.77,-0.0000227268,0.0,7],"eps":null}"#);
+    }
+
+    /// The whole-program section of a program at every cap of the library's overview (the
+    /// path's points, the time line's buckets, the figures) with thousands of slowed stretches:
+    /// its size does not grow with the program. With the featured stretch's figures (thinned
+    /// to their pixel columns, under 1 MB) the page of a 20k-GOTO program stays under 5 MB.
+    #[test]
+    fn the_whole_program_at_every_cap_is_under_3_mb() {
+        use trimule::cam::{
+            MachineFigure, MarkKind, TimePoint, Timeline, VIEW_FIGURES, VIEW_PATH_POINTS,
+            VIEW_TIME_BUCKETS, ViewMark, ViewPoint,
+        };
+        use trimule::math::EnvelopeBucket;
+
+        let wave = |k: usize, f: f64| (f * k as f64).sin();
+        let path = (0..VIEW_PATH_POINTS)
+            .map(|k| ViewPoint {
+                p: [300.0 * wave(k, 0.001), 200.0 * wave(k, 0.0013), 1300.0 + 50.0 * wave(k, 0.01)],
+                first_line: 4 * k as u64,
+                last_line: 4 * k as u64 + 3,
+                rapid: k % 50 == 0,
+                eps: Some(0.2 + 0.19 * wave(k, 0.03)),
+                range_use: 0.5 + 0.4 * wave(k, 0.007),
+                reachable: true,
+            })
+            .collect();
+        let marks = (0..3000)
+            .map(|k| ViewMark {
+                kind: MarkKind::Slowed,
+                first_line: 8 * k,
+                last_line: 8 * k + 5,
+                at: Some([300.0 * wave(k as usize, 0.002), 0.0, 1300.0]),
+                t: Some((k as f64, k as f64 + 0.4)),
+                value: 0.5 + 0.4 * wave(k as usize, 0.1),
+            })
+            .collect();
+        let buckets = (0..VIEW_TIME_BUCKETS)
+            .map(|k| EnvelopeBucket {
+                t0: 4.0 * k as f64,
+                t1: 4.0 * k as f64 + 3.99,
+                samples: 4000,
+                lo: (0..15).map(|c| wave(k, 0.01 * (c + 1) as f64) - 0.1).collect(),
+                hi: (0..15).map(|c| wave(k, 0.01 * (c + 1) as f64) + 0.1).collect(),
+                first: TimePoint {
+                    joints: [wave(k, 0.01); 5],
+                    tip: Some([wave(k, 0.02), 1.0, 1300.0]),
+                    feed_mm_s: Some(20.0),
+                },
+            })
+            .collect();
+        let figures = (0..VIEW_FIGURES)
+            .map(|k| MachineFigure {
+                t: 16.0 * k as f64,
+                lines: (0..8)
+                    .map(|l| (0..25).map(|i| [wave(k + i, 0.3), l as f64, 1.0]).collect())
+                    .collect(),
+            })
+            .collect();
+        let joints = ["q1", "q2", "q3", "theta4", "theta5"]
+            .map(|symbol| ViewJoint {
+                label: symbol,
+                symbol,
+                unit: "mm",
+                range: Some((-1.0, 1.0)),
+                speed_limit: 1.0,
+                accel_limit: 1.0,
+            })
+            .to_vec();
+        let view = ProgramView {
+            machine: "TriMule",
+            joints,
+            up: [0.0, 0.0, -1.0],
+            eps_threshold: 1e-3,
+            cl_points: 24_000,
+            path,
+            marks,
+            timeline: Some(Timeline {
+                duration_s: 3200.0,
+                period_s: 0.001,
+                samples: 3_200_000,
+                buckets,
+                figures,
+            }),
+            plan_error: None,
+            attention: Vec::new(),
+        };
+        let timeline =
+            view.timeline.as_ref().map(|t| crate::plots::timeline_svg(&view, t).unwrap());
+        let overview = Overview {
+            view: &view,
+            path_svg: crate::plots::path_svg(&view),
+            timeline_svg: timeline,
+        };
+        let mut out = String::new();
+        whole_program(&mut out, &overview);
+        assert!(out.len() < 3_000_000, "{} bytes", out.len());
     }
 
     #[test]
