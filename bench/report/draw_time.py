@@ -18,18 +18,14 @@ import sys
 import tempfile
 import time
 import urllib.request
+from pathlib import Path
 
-FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-    "--window-size=1280,1000",
-]
+# The flags the browser test runs Chromium with.
+FLAGS = (
+    (Path(__file__).resolve().parents[2] / "crates/trimule-cli/tests/cli/chromium_flags.txt")
+    .read_text()
+    .split()
+)
 
 # Two animation frames after the load event: the first runs before the frame that shows the
 # loaded page is painted, the second after it.

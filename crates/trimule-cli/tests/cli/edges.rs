@@ -246,23 +246,33 @@ fn a_full_or_closed_standard_error_keeps_the_exit_status() {
     }
 }
 
+/// `g.cls` in `dir`: a generated program of 2000 GOTOs in 20 moves with `crossings` singular
+/// crossings, and the placement arguments it is planned with.
+fn generated_program(dir: &Path, crossings: usize) -> (PathBuf, [String; 2]) {
+    let cls = dir.join("g.cls");
+    let shape = HardProgram { gotos: 2000, moves: 20, crossings, corners_per_move: 4 };
+    fs::write(&cls, hard_program(&shape)).unwrap();
+    let rotation: Vec<String> = PLACEMENT_ROTATION.iter().flatten().map(f64::to_string).collect();
+    let offset: Vec<String> = PLACEMENT_OFFSET.iter().map(f64::to_string).collect();
+    let placement = [
+        format!("--workpiece-rotation={}", rotation.join(",")),
+        format!("--workpiece-offset={}", offset.join(",")),
+    ];
+    (cls, placement)
+}
+
 /// The joint program, the trajectory and the summary are the same bytes for any `--threads`
 /// (the plan's windows were 16 stretches per thread, and the programs differed).
 #[test]
 fn every_output_is_the_same_for_any_number_of_threads() {
     let dir = tempfile::tempdir().unwrap();
-    let cls = dir.path().join("g.cls");
-    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 1, corners_per_move: 4 };
-    fs::write(&cls, hard_program(&shape)).unwrap();
-    let rotation: Vec<String> = PLACEMENT_ROTATION.iter().flatten().map(f64::to_string).collect();
-    let offset: Vec<String> = PLACEMENT_OFFSET.iter().map(f64::to_string).collect();
+    let (cls, placement) = generated_program(dir.path(), 1);
     let run = |threads: usize| {
         let (program, trajectory) = (dir.path().join("p.ngc"), dir.path().join("t.csv"));
         let out = trimule()
             .args(["-q", "--threads", &threads.to_string(), "plan"])
             .arg(&cls)
-            .arg(format!("--workpiece-rotation={}", rotation.join(",")))
-            .arg(format!("--workpiece-offset={}", offset.join(",")))
+            .args(&placement)
             .arg("--program")
             .arg(&program)
             .arg("--trajectory")
@@ -287,15 +297,7 @@ fn every_output_is_the_same_for_any_number_of_threads() {
 #[test]
 fn check_fix_and_report_are_the_same_for_any_number_of_threads() {
     let dir = tempfile::tempdir().unwrap();
-    let cls = dir.path().join("g.cls");
-    let shape = HardProgram { gotos: 2000, moves: 20, crossings: 3, corners_per_move: 4 };
-    fs::write(&cls, hard_program(&shape)).unwrap();
-    let rotation: Vec<String> = PLACEMENT_ROTATION.iter().flatten().map(f64::to_string).collect();
-    let offset: Vec<String> = PLACEMENT_OFFSET.iter().map(f64::to_string).collect();
-    let placement = [
-        format!("--workpiece-rotation={}", rotation.join(",")),
-        format!("--workpiece-offset={}", offset.join(",")),
-    ];
+    let (cls, placement) = generated_program(dir.path(), 3);
     let run = |threads: usize| {
         let threads = threads.to_string();
         let command = |args: &[&str]| {
@@ -415,6 +417,17 @@ fn a_short_period_and_a_count_in_exponent_form_work() {
         .stderr(predicate::str::contains("not a whole number"));
 }
 
+/// `poses.csv` in `dir`: `rows` poses within reach, the tool axis tilting a little.
+fn poses_csv(dir: &Path, rows: usize) -> PathBuf {
+    let csv = dir.join("poses.csv");
+    let mut text = String::from("x,y,z,wx,wy,wz\n");
+    for k in 0..rows {
+        text.push_str(&format!("{},10,1350,0,0.{},1\n", k % 7, k % 10));
+    }
+    fs::write(&csv, text).unwrap();
+    csv
+}
+
 /// A table to a pipe (or out of a CSV into `.npy`, whose header needs the row count) is
 /// spooled to a temporary file, not held: two million rows of `.npy` through a pipe run in an
 /// address space that holding their 160 MB of results did not fit (it failed at 500 MB), and
@@ -422,12 +435,7 @@ fn a_short_period_and_a_count_in_exponent_form_work() {
 #[test]
 fn a_table_to_a_pipe_runs_in_the_memory_of_a_stream() {
     let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("poses.csv");
-    let mut text = String::from("x,y,z,wx,wy,wz\n");
-    for k in 0..2_000_000 {
-        text.push_str(&format!("{},10,1350,0,0.{},1\n", k % 7, k % 10));
-    }
-    fs::write(&csv, text).unwrap();
+    let csv = poses_csv(dir.path(), 2_000_000);
     let (piped, file) = (dir.path().join("piped.npy"), dir.path().join("file.npy"));
     let bin = env!("CARGO_BIN_EXE_trimule");
     let (csv, piped_, file_) = (csv.display(), piped.display(), file.display());
@@ -449,12 +457,7 @@ fn a_table_to_a_pipe_runs_in_the_memory_of_a_stream() {
 #[test]
 fn json_tables_stream() {
     let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("poses.csv");
-    let mut text = String::from("x,y,z,wx,wy,wz\n");
-    for k in 0..1_000_000 {
-        text.push_str(&format!("{},10,1350,0,0.{},1\n", k % 7, k % 10));
-    }
-    fs::write(&csv, text).unwrap();
+    let csv = poses_csv(dir.path(), 1_000_000);
     let json = dir.path().join("joints.json");
     let script = format!(
         "ulimit -v 1500000; exec '{}' ik '{}' --format json > '{}'",

@@ -18,19 +18,9 @@ use std::time::{Duration, Instant};
 use base64::Engine as _;
 use serde_json::{Value, json};
 
-/// The flags the project runs Chromium with: headless, no sandbox (CI runs as root), and
-/// nothing that would reach the network.
-const CHROMIUM_FLAGS: [&str; 9] = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-    "--window-size=1280,1000",
-];
+/// The flags the project runs Chromium with, one a line (bench/report/draw_time.py reads the
+/// same file): headless, no sandbox (CI runs as root), and nothing that would reach the network.
+const CHROMIUM_FLAGS: &str = include_str!("chromium_flags.txt");
 
 #[test]
 fn the_report_renders_in_chromium_without_console_errors() {
@@ -260,7 +250,7 @@ impl Driver {
 
     /// A new browser session with a fresh profile in `profile`.
     fn session(&self, browser: &Path, profile: &Path) -> Session<'_> {
-        let mut args: Vec<String> = CHROMIUM_FLAGS.iter().map(|&f| f.to_owned()).collect();
+        let mut args: Vec<String> = CHROMIUM_FLAGS.lines().map(str::to_owned).collect();
         args.push(format!("--user-data-dir={}", profile.display()));
         let capabilities = json!({ "capabilities": { "alwaysMatch": {
             "browserName": "chrome",
