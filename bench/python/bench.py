@@ -3,8 +3,8 @@
 On N random poses within the TriMule's reach (default 10^5): the package's
 ``Machine.ik`` in the process (best of 7), ``trimule ik poses.npy --format npy`` as a
 whole process with its .npy read and write (best of 7), the Rust batch in its own process
-(``baseline_timings``: ``inverse_batch_parallel``, the same SIMD lanes on every core, best
-of 5), NumPy's vectorised IK of bench/baseline (best of 3), and a floor no implementation
+(``baseline_timings``: ``inverse_batch_parallel``, the same SIMD lanes on every core, and
+``inverse_table``, what the package calls, with the stroke check; best of 5), NumPy's vectorised IK of bench/baseline (best of 3), and a floor no implementation
 that returns fresh arrays can beat: NumPy filling ten new ``(n,)`` arrays (best of 7).
 Prints each time and the ratios; checks the package's columns against the command line's
 bit for bit first.
@@ -69,7 +69,7 @@ def main() -> None:
                 [timings, str(cols_file), str(tips_file)], capture_output=True, check=True, text=True
             ).stdout
         )
-    t_rust = rust["ik_batch_all_threads_s"]
+    t_rust, t_table = rust["ik_batch_all_threads_s"], rust["ik_table_s"]
     cols = [p[:, k].copy() for k in range(6)]
     t_np = best(3, lambda: inverse(*cols))
 
@@ -84,9 +84,11 @@ def main() -> None:
     print(f"  Python package Machine.ik      {t_py * 1e3:9.2f} ms  ({t_py / n * 1e9:.0f} ns/pose)")
     print(f"  trimule ik --format npy (proc) {t_cli * 1e3:9.2f} ms")
     print(f"  Rust batch, all threads (proc) {t_rust * 1e3:9.2f} ms  ({rust['threads']} threads)")
+    print(f"  Rust inverse_table (proc)      {t_table * 1e3:9.2f} ms  (the package's call)")
     print(f"  NumPy vectorised IK            {t_np * 1e3:9.2f} ms")
     print(f"  floor: ten fresh (n,) arrays   {t_floor * 1e3:9.2f} ms")
-    print(f"  package / Rust batch {t_py / t_rust:.2f}x; CLI / package {t_cli / t_py:.2f}x")
+    print(f"  package / Rust batch {t_py / t_rust:.2f}x, / Rust inverse_table {t_py / t_table:.2f}x")
+    print(f"  CLI / package {t_cli / t_py:.2f}x")
     print(f"  NumPy / package {t_np / t_py:.1f}x (NumPy / floor {t_np / t_floor:.1f}x at most)")
 
 

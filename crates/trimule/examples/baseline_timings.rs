@@ -1,6 +1,7 @@
 //! trimule's side of the baseline comparison in `bench/baseline/`: reads poses and tool tips
 //! written by `baseline.py` (little-endian f64), times inverse kinematics (pose by pose, in a
-//! batch on one thread, on all threads) and the B-spline fit (Eqs. 19-21) of the tips, and
+//! batch on one thread, on all threads, and as `inverse_table` of the machine, stroke checked,
+//! which the CLI and the Python package call) and the B-spline fit (Eqs. 19-21) of the tips, and
 //! prints the figures and a few results to check against the baseline, as JSON.
 //!
 //! `cargo run --release -p trimule --example baseline_timings -- POSES.f64 TIPS.f64 [CONTROL.f64]`
@@ -10,9 +11,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use trimule::robot::PoseSlices;
+use trimule::robot::{PoseSlices, inverse_table};
 use trimule::spline::Interpolation;
-use trimule::{Pose, Robot, TriMule};
+use trimule::{Machine, Pose, Robot, TriMule};
 
 fn read(path: &str) -> Vec<f64> {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
@@ -52,6 +53,13 @@ fn main() {
         best(5, || pose_list.iter().map(|p| robot.inverse(p).unwrap().joints[0]).sum::<f64>());
     let one_thread = best(5, || robot.inverse_batch(slices).unwrap());
     let all_threads = best(5, || robot.inverse_batch_parallel(slices).unwrap());
+    // What the CLI and the Python package call: the machine's batch with its stroke check.
+    let machine = Machine::default();
+    let table = best(5, || {
+        let mut out = Vec::new();
+        inverse_table(&machine, slices, &mut out).unwrap();
+        out
+    });
     let batch = robot.inverse_batch(slices).unwrap();
 
     let m = tips.len() / 3;
@@ -68,7 +76,7 @@ fn main() {
         std::fs::write(&path, bytes).unwrap_or_else(|e| panic!("{path}: {e}"));
     }
     println!(
-        "{{\"poses\": {n}, \"ik_scalar_s\": {scalar}, \"ik_batch_one_thread_s\": {one_thread}, \"ik_batch_all_threads_s\": {all_threads}, \
+        "{{\"poses\": {n}, \"ik_scalar_s\": {scalar}, \"ik_batch_one_thread_s\": {one_thread}, \"ik_batch_all_threads_s\": {all_threads}, \"ik_table_s\": {table}, \
          \"threads\": {}, \"q1\": [{}, {}, {}], \"theta4\": [{}, {}, {}], \"points\": {m}, \"fit_s\": {fit}, \
          \"control_point_mid\": [{}, {}, {}]}}",
         rayon_threads(),
