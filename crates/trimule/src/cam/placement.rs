@@ -5,10 +5,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use crate::formats::ClProgram;
 use crate::robot::{Robot, WorkpieceFrame, cone_angle};
 
-/// The farthest a CAM point may lie from the robot, mm (a kilometre): beyond it a point is an
-/// error of its own line, before any length or sample count is estimated from it, and the
-/// automatic placement passes over it.
-pub(crate) const FARTHEST_POINT_MM: f64 = 1e6;
+pub(crate) use crate::formats::FARTHEST_POINT_MM;
 
 /// How far from the singular axis automatic placement tries to keep every CL point: 5 degrees,
 /// five times the cone of the paper's worst crossing and far beyond `[eps]`, so that the

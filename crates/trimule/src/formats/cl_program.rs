@@ -6,6 +6,13 @@ use std::ops::Range;
 
 use nalgebra::Vector3;
 
+/// The farthest a CAM point may lie, mm (a kilometre): a NURBS control point beyond it from
+/// its program's origin is refused as it is read (its curve's sampling would run to the cap
+/// of generated points), and a CAM point beyond it from the robot, once placed, is an error of
+/// its own line before any length or sample count is worked out from it; the automatic
+/// placement passes over such points.
+pub(crate) const FARTHEST_POINT_MM: f64 = 1e6;
+
 /// A tool path as operations of continuous moves over one flat list of CL points.
 ///
 /// The points of all operations lie in `points`, in file order; operations and moves hold

@@ -22,11 +22,11 @@ mod nurbs;
 
 pub use cl_csv::{read_cl_csv, rewrite_cl_csv, written_cl_csv_axes};
 pub use cl_file::{ClFile, ClFormat, RewriteError, WriteBack, read_cl_file};
-pub(crate) use cl_program::along_axis;
 pub use cl_program::{
     AxisSource, CircleArc, ClPoint, ClProgram, ClWarning, Dwell, Feed, HoleMotion, Move,
     NurbsCurve, Operation, PassedThrough, PointSource, ToolStart,
 };
+pub(crate) use cl_program::{FARTHEST_POINT_MM, along_axis};
 pub use cl_table::{is_bare_table, read_cl_table};
 pub use clsf::{
     ArcDirection, AxisChange, Circle, ClsfFile, ClsfText, Cntrl, CycleRecord,

@@ -358,3 +358,24 @@ fn nx_arcs_turn_clockwise_about_their_axis() {
         "{tangent} of {arcs} arcs continue their line"
     );
 }
+
+/// A NURBS control point beyond any machine's reach (what a corrupt number gives) is refused
+/// as it is read, naming its line: its curve was sampled to the cap of 4e6 generated points,
+/// 350 MB and seconds for a file of a few lines (found by the clsf fuzz target's slow units).
+#[test]
+fn a_nurbs_control_point_beyond_any_reach_is_refused_as_it_is_read() {
+    let text =
+        b"FEDRAT/MMPM,600.0000\nGOTO/0.0000,0.0000,0.0000\nNURBS/\nKNOT/0.25,0.5,$\n0.75,1.0\n\
+CNTRL/4.0,3.0,0.0\nCNTRL/12.0,6.0,0.5\nCNTRL/2e132,4.0,0.0\nCNTRL/28.0,-2.0,1.0\n\
+CNTRL/34.0,-1.0,0.5\nCNTRL/38.0,0.0,0.0\nGOTO/38.0,0.0,0.0\nEND-OF-PATH\n";
+    let e = parse_clsf(text).unwrap().program(&ProgramOptions::default()).unwrap_err();
+    let message = e.to_string();
+    assert!(
+        message.contains("line 8") && message.contains("beyond any machine's reach"),
+        "{message}"
+    );
+    // A kilometre is the bound: a curve within it is read.
+    let near = String::from_utf8(text.to_vec()).unwrap().replace("2e132", "20.0");
+    let p = program(near.as_bytes(), &ProgramOptions::default());
+    assert!(p.points.iter().any(|q| q.generated));
+}

@@ -6,13 +6,13 @@ use std::collections::HashMap;
 
 use nalgebra::Vector3;
 
-use crate::formats::ParseError;
 use crate::formats::cl_program::{
     AxisSource, CircleArc, ClPoint, ClProgram, ClWarning, Dwell, Feed, HoleMotion, Move,
     NurbsCurve, Operation, PassedThrough, PointSource, ToolStart, along_axis,
 };
+use crate::formats::{FARTHEST_POINT_MM, ParseError};
 
-use crate::math::Exact;
+use crate::math::{Exact, Sig};
 
 use super::arc::{Arc, ArcError, interior_points};
 use super::cycle::{Cycle, CycleRecord, Reading, State};
@@ -490,6 +490,17 @@ impl Builder {
                 "CNTRL/ outside a NURBS: expected NURBS/ before it",
             ));
         };
+        // A curve lies within its control points' hull: a point beyond any machine's reach
+        // would send the sampling to its cap (4e6 points) for a file of a few lines.
+        if !(p.amax() <= FARTHEST_POINT_MM) {
+            return Err(ParseError::at_line(
+                line,
+                format!(
+                    "CNTRL/ point at {} mm from the origin, beyond any machine's reach (a corrupt number?)",
+                    Sig(p.amax())
+                ),
+            ));
+        }
         open.curve.control_points.push(p);
         open.weights.extend(c.weight);
         open.last_record_line = line;
