@@ -379,3 +379,20 @@ CNTRL/34.0,-1.0,0.5\nCNTRL/38.0,0.0,0.0\nGOTO/38.0,0.0,0.0\nEND-OF-PATH\n";
     let p = program(near.as_bytes(), &ProgramOptions::default());
     assert!(p.points.iter().any(|q| q.generated));
 }
+
+/// A CIRCLE beyond any machine's reach is refused as it is read, naming its line: its arc
+/// would be sampled to the cap of generated points; an arc of 10 mm is read.
+#[test]
+fn a_circle_beyond_any_reach_is_refused_as_it_is_read() {
+    let far = "FEDRAT/MMPM,600.0\nGOTO/1e100,0.0,0.0\n\
+CIRCLE/0.0,0.0,0.0,0.0,0.0,1.0,1e100,0.01,0.5,12.0,0.0\nGOTO/0.0,1e100,0.0\nEND-OF-PATH\n";
+    let e = parse_clsf(far.as_bytes()).unwrap().program(&ProgramOptions::default()).unwrap_err();
+    let message = e.to_string();
+    assert!(
+        message.contains("line 3") && message.contains("beyond any machine's reach"),
+        "{message}"
+    );
+    let near = far.replace("1e100", "10.0");
+    let p = program(near.as_bytes(), &ProgramOptions::default());
+    assert!(p.points.iter().any(|q| q.generated));
+}

@@ -741,6 +741,18 @@ impl Builder {
                 "CIRCLE without a radius: the tool is on the arc's axis, so the arc has no radius",
             ));
         }
+        // An arc lies within its radius of its centre: one beyond any machine's reach would be
+        // sampled to the cap of generated points (4e6) for a file of a few lines.
+        if !(center.amax() + radius <= FARTHEST_POINT_MM) {
+            return Err(ParseError::at_line(
+                line,
+                format!(
+                    "CIRCLE of radius {} mm about a centre {} mm from the origin, beyond any machine's reach (a corrupt number?)",
+                    Sig(radius),
+                    Sig(center.amax())
+                ),
+            ));
+        }
         let arc = Arc { center, axis, radius };
         let budget = MAX_GENERATED_POINTS - self.generated;
         let points = interior_points(&arc, &start, &end.position, self.tolerance, budget)
