@@ -311,6 +311,11 @@ fn head(format: Format, header: &[&'static str], rows: usize) -> Vec<u8> {
     }
 }
 
+/// What closes a table of `rows` rows in `format`: JSON's `]`, nothing for the others.
+fn tail(format: Format, rows: usize) -> &'static [u8] {
+    if format == Format::Json { json_end(rows) } else { b"" }
+}
+
 impl Sink {
     fn new(format: Format, header: &[&'static str], rows: Option<usize>) -> Result<Self> {
         let streams = match format {
@@ -347,9 +352,7 @@ impl Sink {
         match self {
             Sink::Stream { out, format, header } => {
                 let rows = write_blocks(&mut out.file, format, header, next, stdout_error)?;
-                if *format == Format::Json {
-                    out.file.write_all(json_end(rows)).map_err(stdout_error)?;
-                }
+                out.file.write_all(tail(*format, rows)).map_err(stdout_error)?;
                 out.file.flush().map_err(stdout_error)
             }
             Sink::Spooled { spool, format, header, .. } => {
@@ -366,9 +369,7 @@ impl Sink {
                     }
                     write(&buf[..n])?;
                 }
-                if *format == Format::Json {
-                    write(json_end(rows))?;
-                }
+                write(tail(*format, rows))?;
                 stdout_result(stdout.flush())
             }
         }
