@@ -380,6 +380,27 @@ CNTRL/34.0,-1.0,0.5\nCNTRL/38.0,0.0,0.0\nGOTO/38.0,0.0,0.0\nEND-OF-PATH\n";
     assert!(p.points.iter().any(|q| q.generated));
 }
 
+/// A curve that starts beyond any machine's reach (a corrupt GOTO before it) is refused at
+/// its NURBS/ or CIRCLE line: its first control point is the start, and the sampling went to
+/// the cap of 4e6 generated points (8 s a file; the clsf fuzz target's slowest inputs).
+#[test]
+fn a_curve_from_a_point_beyond_any_reach_is_refused_as_it_is_read() {
+    let nurbs = "FEDRAT/MMPM,600.0\nGOTO/8.9e27,0.0,0.0\nNURBS/\nKNOT/0.02\n\
+CNTRL/28.0,-3.0,1.0\nCNTRL/34.0,-1.0,0.5\nCNTRL/38.0,0.0,0.0\nGOTO/38.0,0.0,0.0\nEND-OF-PATH\n";
+    let circle = "FEDRAT/MMPM,600.0\nGOTO/8.9e27,0.0,0.0\n\
+CIRCLE/0.0,0.0,0.0,0.0,0.0,1.0,10.0,0.01,0.5,12.0,0.0\nGOTO/0.0,10.0,0.0\nEND-OF-PATH\n";
+    for (text, word) in [(nurbs, "NURBS/"), (circle, "CIRCLE")] {
+        let e = parse_clsf(text.as_bytes()).unwrap().program(&ProgramOptions::default());
+        let message = e.unwrap_err().to_string();
+        assert!(
+            message.contains("line 3")
+                && message.contains(word)
+                && message.contains("beyond any machine's reach"),
+            "{message}"
+        );
+    }
+}
+
 /// A CIRCLE beyond any machine's reach is refused as it is read, naming its line: its arc
 /// would be sampled to the cap of generated points; an arc of 10 mm is read.
 #[test]

@@ -446,6 +446,17 @@ impl Builder {
         self.no_pending_circle(line)?;
         self.close_curve()?;
         match (self.position, self.in_move()) {
+            // The start is a curve's first control point and an arc's first point: one
+            // beyond any machine's reach sends the sampling to its cap, as a far CNTRL/ does.
+            (Some(start), true) if !(start.amax() <= FARTHEST_POINT_MM) => {
+                Err(ParseError::at_line(
+                    line,
+                    format!(
+                        "{what} starts from a point {} mm from the origin, beyond any machine's reach (a corrupt number in the GOTO before it?)",
+                        Sig(start.amax())
+                    ),
+                ))
+            }
             (Some(start), true) => Ok(start),
             _ => Err(ParseError::at_line(
                 line,
