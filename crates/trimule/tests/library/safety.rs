@@ -194,6 +194,30 @@ fn work_is_estimated_and_capped_before_it_starts() {
     assert!(CamJob::new(&robot, &program, &frame_at(0.0), &settings).fix().is_ok());
 }
 
+/// A joint rapid counts against the cap before it is sampled: at 1 % of the joint limits and
+/// a period of 0.1 ms, turning the tool axis on the spot takes 2.1 million samples, which a
+/// cap of 20,000 refused only after they were taken (the settings fuzz target's slowest
+/// inputs, a second each).
+#[test]
+fn a_joint_rapid_counts_against_the_cap_before_it_is_sampled() {
+    let robot = TriMule::default();
+    let program = read_cl_csv(b"x,y,z,i,j,k\n3,0,0,0,0.2,9\n3,0,0,0,0.6,1\n").unwrap();
+    let frame = trimule::cam::auto_placement(&robot, &program);
+    let mut settings = CamSettings { max_samples: 20_000, ..CamSettings::default() };
+    settings.periods.control = 1e-4;
+    settings.schedule.limit_fraction = 0.01;
+    let start = std::time::Instant::now();
+    let e = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap_err();
+    assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{e:?}");
+    let text = e.to_string();
+    assert!(text.contains("the joint rapid to it takes") && text.contains("lines 3-3"), "{text}");
+    assert!(start.elapsed().as_secs_f64() < 0.5, "refused before the rapid was sampled");
+    // With room for them the rapid is planned, every sample of it counted.
+    let roomy = CamSettings { max_samples: 3_000_000, ..settings };
+    let plan = CamJob::new(&robot, &program, &frame, &roomy).plan(false).unwrap();
+    assert!(plan.samples.len() > 2_000_000 && plan.samples.len() <= roomy.max_samples);
+}
+
 /// A three-axis zig-zag of `passes` passes of 100 mm, 0.5 mm apart, a GOTO every 2 mm: 51
 /// CL points a pass, each pass a stretch of its own (its corners are 90 degrees).
 fn zig_zag(passes: usize) -> ClProgram {

@@ -5,7 +5,9 @@
 
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
+use std::sync::atomic::AtomicUsize;
 
+use crate::cam::budget::count_control_samples;
 use crate::cam::error::CamError;
 use crate::cam::holes::{SpindleCycle, spindle_cycles};
 use crate::cam::plan::blocks::merge_blocks_seeded;
@@ -15,7 +17,9 @@ use crate::cam::plan::{
     BlockSummary, LISTED_SAMPLES, NotPlanned, PlanSink, PlanSummary, PlanWindow, PlannedMove,
 };
 use crate::cam::segments::PathSegment;
+use crate::cam::settings::CamSettings;
 use crate::formats::{ClProgram, ProgramSettings};
+use crate::math::Sig;
 use crate::motion::{CHECK_MARGIN, LimitChecker, joint_rapid, joint_rapid_duration};
 use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 
@@ -24,6 +28,9 @@ use crate::robot::{Joint, JointLimits, Joints, KinematicsError, Robot};
 pub(super) struct Joined<'a, R: Robot> {
     robot: &'a R,
     program: &'a ClProgram,
+    settings: &'a CamSettings,
+    /// The control samples counted against the cap so far, the schedules' with the rapids'.
+    sampled: &'a AtomicUsize,
     period: f64,
     blocks: Option<&'a ProgramSettings>,
     last: Option<(f64, Joints)>,
@@ -55,13 +62,16 @@ impl<'a, R: Robot> Joined<'a, R> {
     pub(super) fn new(
         robot: &'a R,
         program: &'a ClProgram,
-        period: f64,
-        limit_fraction: f64,
+        settings: &'a CamSettings,
+        sampled: &'a AtomicUsize,
         blocks: Option<&'a ProgramSettings>,
     ) -> Self {
+        let (period, limit_fraction) = (settings.periods.control, settings.schedule.limit_fraction);
         Self {
             robot,
             program,
+            settings,
+            sampled,
             period,
             blocks,
             last: None,
@@ -98,7 +108,12 @@ impl<'a, R: Robot> Joined<'a, R> {
     ) -> Result<ControlFlow<()>, CamError> {
         let (robot, period) = (self.robot, self.period);
         let rapid_limits = self.rapid_limits;
-        let rapid = Rapid { limits: &rapid_limits, period, before: self.before_last };
+        let rapid = Rapid {
+            limits: &rapid_limits,
+            period,
+            before: self.before_last,
+            budget: Some((self.settings, self.sampled)),
+        };
         let mut samples: Vec<(f64, Joints)> = self.last.into_iter().collect();
         let carried = samples.len();
         let first_move = self.moves.len();
@@ -110,7 +125,7 @@ impl<'a, R: Robot> Joined<'a, R> {
                         nearest_branch(&previous, &mut to);
                         self.accel_only_s += accel_only_rapid(&previous, &to[0], robot.limits());
                     }
-                    rapid.append(&mut samples, &mut self.rapids, to[0], robot.limits());
+                    rapid.append(&mut samples, &mut self.rapids, to[0], robot.limits(), segment)?;
                     let (before, after) = segment.dwell_samples(period);
                     self.stand(&mut samples, before + after);
                     self.spindle_of(segment);
@@ -126,7 +141,7 @@ impl<'a, R: Robot> Joined<'a, R> {
             if let Some(&(_, previous)) = samples.last() {
                 nearest_branch(&previous, &mut joints);
                 self.accel_only_s += accel_only_rapid(&previous, &joints[0], robot.limits());
-                rapid.append(&mut samples, &mut self.rapids, joints[0], robot.limits());
+                rapid.append(&mut samples, &mut self.rapids, joints[0], robot.limits(), segment)?;
                 if let Some(next) = joints.get(1) {
                     rapid.hold_still(&mut samples, next, robot.limits());
                 }
@@ -247,25 +262,44 @@ struct Rapid<'l> {
     limits: &'l JointLimits,
     period: f64,
     before: Option<Joints>,
+    /// The cap a rapid's samples are counted against before they are taken, and the count
+    /// so far: a rapid at a small limit fraction and a short period can take millions.
+    budget: Option<(&'l CamSettings, &'l AtomicUsize)>,
 }
 
 impl Rapid<'_> {
     /// Appends a joint rapid from the last sample to `to` (or starts the motion at `to`),
     /// planned for the rapids' limits, after the stand of [`Rapid::hold_still`] if it needs
     /// one.
+    ///
+    /// # Errors
+    /// [`CamError::TooMuchWork`] when its samples would pass the cap, naming `segment`, the
+    /// stretch it goes to.
     fn append(
         &self,
         samples: &mut Vec<(f64, Joints)>,
         rapids: &mut usize,
         to: Joints,
         limits: &JointLimits,
-    ) {
+        segment: &PathSegment,
+    ) -> Result<(), CamError> {
         let Some(&(_, from)) = samples.last() else {
             samples.push((0.0, to));
-            return;
+            return Ok(());
         };
+        if let Some((settings, sampled)) = self.budget {
+            let duration = joint_rapid_duration(&from, &to, self.limits);
+            count_control_samples(segment, settings, duration, sampled, |n| {
+                format!(
+                    "the joint rapid to it takes {} s ({n} samples at {} s, at {} of the joint limits)",
+                    Sig(duration),
+                    Sig(self.period),
+                    Sig(settings.schedule.limit_fraction)
+                )
+            })?;
+        }
         let steps = joint_rapid(&from, &to, self.limits, self.period);
-        let Some(first) = steps.first() else { return };
+        let Some(first) = steps.first() else { return Ok(()) };
         self.hold_still(samples, first, limits);
         *rapids += 1;
         let t0 = samples.last().map_or(0.0, |(t, _)| *t);
@@ -273,6 +307,7 @@ impl Rapid<'_> {
         samples.extend(
             steps.into_iter().enumerate().map(|(k, j)| (t0 + (k + 1) as f64 * self.period, j)),
         );
+        Ok(())
     }
 
     /// Where a motion from rest starts at the last sample, at rest (a stretch's end, a
@@ -305,7 +340,7 @@ mod tests {
     #[test]
     fn a_join_where_two_motions_add_their_accelerations_stands_one_period() {
         let limits = JointLimits { speed: [1e3; 5], accel: [100.0; 5], jerk: None };
-        let rapid = Rapid { limits: &limits, period: 0.01, before: None };
+        let rapid = Rapid { limits: &limits, period: 0.01, before: None, budget: None };
         // Braking to rest at 80 % of the limit in the last period: 8e-3 mm.
         let step = 0.8 * 100.0 * 0.01 * 0.01;
         let (q0, q1) = (Joints([0.0; 5]), Joints([step, 0.0, 0.0, 0.0, 0.0]));

@@ -1,9 +1,9 @@
 //! One stretch of a move planned on its own: fitted, corrected (Sec. 3), its feed scheduled
 //! within the joint limits and slowed where the tip would leave the tolerance.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::AtomicUsize;
 
-use crate::cam::budget::too_much;
+use crate::cam::budget::count_control_samples;
 use crate::cam::error::CamError;
 use crate::cam::findings::{DomainFinding, domain_findings, nearest_point};
 use crate::cam::plan::{NotPlanned, PlannedMove, SlowPoint};
@@ -186,27 +186,14 @@ fn count_samples(
     length: f64,
     sampled: &AtomicUsize,
 ) -> Result<(), CamError> {
-    let period = settings.periods.control;
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let samples = (duration / period).ceil().min(1e15) as usize + 1;
-    let total = sampled.fetch_add(samples, Ordering::Relaxed).saturating_add(samples);
-    if total <= settings.max_samples {
-        return Ok(());
-    }
-    #[allow(clippy::cast_precision_loss)]
-    Err(too_much(
-        segment,
-        "control samples",
-        total as f64,
-        settings.max_samples,
+    count_control_samples(segment, settings, duration, sampled, |samples| {
         format!(
-            "the feed schedule within the joint limits takes {} s over {} mm ({} samples at {} s)",
+            "the feed schedule within the joint limits takes {} s over {} mm ({samples} samples at {} s)",
             Sig(duration),
             Sig(length),
-            samples,
-            Sig(period)
-        ),
-    ))
+            Sig(settings.periods.control)
+        )
+    })
 }
 
 #[cfg(test)]
