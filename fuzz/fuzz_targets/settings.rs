@@ -38,10 +38,10 @@ fuzz_target!(|data: &[u8]| {
     settings.samples_per_span = per_span;
     settings.default_feed = within(f[3], 0.01, 2000.0, true);
     settings.path_accel = within(f[4], 1.0, 1e5, true);
-    settings.periods.control = within(f[5], 1e-4, 1.0, true);
+    settings.periods = trimule::motion::Periods::for_control(within(f[5], 1e-4, 1.0, true));
     settings.schedule.limit_fraction = within(f[6], 0.01, 1.0, false);
     // A small cap keeps each run short: the point is that it holds.
-    settings.max_samples = 20_000;
+    settings.max_samples = 2_000;
     let robot = TriMule::default();
     let frame = auto_placement(&robot, &program);
     let job = CamJob::new(&robot, &program, &frame, &settings);

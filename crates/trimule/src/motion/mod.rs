@@ -32,7 +32,8 @@ pub use limits::{
 pub use profile::{FeedProfile, PathState, Trapezoid, sample_times};
 pub use rapid::{joint_rapid, joint_rapid_duration};
 pub use run::{
-    MotionRun, Periods, ScheduledMotion, constant_feed_motion, run_motion, scheduled_motion,
+    MotionRun, Periods, SIMULATION_STEPS, ScheduledMotion, constant_feed_motion, run_motion,
+    scheduled_motion,
 };
 pub use schedule::{
     CHECK_MARGIN, CheckedSchedule, ScheduleSettings, programmed_feed_profile, schedule_feed,
