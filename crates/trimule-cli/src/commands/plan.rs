@@ -265,7 +265,10 @@ fn move_summary(out: &mut String, plan: &PlanSummary, k: usize, words: &Words<'_
         1e3 * m.deviation_period_s
     );
     let slowed = if m.feed_scale < 1.0 {
-        format!(", slowed to {:.3} of the feed to hold the tolerance", m.feed_scale)
+        // Below a thousandth (the slowest is 1e-4) three decimals would read as none.
+        let scale = m.feed_scale;
+        let scale = if scale >= 1e-3 { format!("{scale:.3}") } else { format!("{scale:.1e}") };
+        format!(", slowed to {scale} of the feed to hold the tolerance")
     } else {
         String::new()
     };

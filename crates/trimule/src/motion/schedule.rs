@@ -34,8 +34,9 @@ pub struct ScheduleSettings {
     /// within their (full) limits, less [`CHECK_MARGIN`]. Around each sample still over a limit the grid is first
     /// refined (`max_refinements` times), then the time is scaled locally: the limits planned
     /// for at the grid points there are lowered by the excess, and the schedule computed
-    /// again, until no sample is over (at most 16 rounds, down to 0.1 % of the limits; a sample
-    /// still over is [`MotionError::LimitNotMet`]). `None` skips the check.
+    /// again, until no sample is over (at most 16 rounds, then 4 of the whole stretch, down to
+    /// 0.1 % of the limits; a sample still over is [`MotionError::LimitNotMet`]). `None` skips
+    /// the check.
     pub check_period: Option<f64>,
     /// At most this many halvings of the grid segments around the samples over a limit; each
     /// at most doubles the grid.
@@ -249,8 +250,13 @@ pub fn schedule_feed_checked<R: Robot>(
             scale = refined_scale;
             (true, std::mem::replace(&mut grid, refined))
         } else {
-            let lowered = round < settings.max_refinements + MAX_SCALINGS
-                && scale_zones(&grid, &mut scale, &zones, binding);
+            let local = round < settings.max_refinements + MAX_SCALINGS;
+            let lowered = if local {
+                scale_zones(&grid, &mut scale, &zones, binding)
+            } else {
+                round < settings.max_refinements + MAX_SCALINGS + WHOLE_SCALINGS
+                    && scale_whole(&mut scale, &zones)
+            };
             (lowered, grid.clone())
         };
         if !progress {
@@ -475,6 +481,8 @@ fn cut_segments<R: Robot>(
 
 /// Rounds of local time scaling after the refinements, at most.
 const MAX_SCALINGS: usize = 16;
+/// Rounds of time scaling of the whole stretch after the local ones, at most.
+const WHOLE_SCALINGS: usize = 4;
 /// The zones of the scaling widen by at most this many samples each way.
 const MAX_WIDENING: usize = 8;
 /// The local time scaling keeps at least this share of the planned limits: a sample still
@@ -610,6 +618,23 @@ fn scale_zones(
             let factor = if *s < 1.0 { zone.factor * zone.factor } else { zone.factor };
             lower(s, factor);
         }
+    }
+    lowered
+}
+
+/// Time scaling of the whole stretch, where the local rounds left a sample over: every grid
+/// point keeps its share times the square of the worst zone's factor (and 1 % less), down to
+/// [`MIN_SCALE`]. A time law slowed by `k` has `k^2` the accelerations everywhere, so the
+/// sample the local zones chased from grid point to grid point (a tool axis sweeping back
+/// over a plateau at 1 ms, whose A axis stayed 0.16 % over after 16 rounds) falls under
+/// with the rest. Whether any share was lowered.
+fn scale_whole(scale: &mut [f64], zones: &[Zone]) -> bool {
+    let factor = zones.iter().map(|z| z.factor).fold(1.0, f64::min);
+    let mut lowered = false;
+    for s in scale {
+        let new = (*s * factor * factor * 0.99).max(MIN_SCALE);
+        lowered |= new < *s;
+        *s = new;
     }
     lowered
 }

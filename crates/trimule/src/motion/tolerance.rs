@@ -10,8 +10,12 @@ use crate::motion::{
 use crate::path::{FitDeviation, FitTolerance, ToolPath};
 use crate::robot::Robot;
 
-/// The plan slows a motion at most to this share of its feed to hold the tolerance.
-pub const MIN_FEED_SCALE: f64 = 0.01;
+/// The plan slows a motion at most to this share of its feed to hold the tolerance. A chord
+/// between control samples cuts a corner of the path by a share of the step, so a corner
+/// over micrometre segments at a sub-micrometre tolerance needs a few thousandths of the feed
+/// at 10 ms. The rounds stop at once where the fit alone takes the whole tolerance, and each
+/// schedule's samples are counted against the caller's cap before they are taken.
+pub const MIN_FEED_SCALE: f64 = 1e-4;
 
 /// How [`plan_within_tolerance`] plans.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -165,15 +169,17 @@ fn tolerant_motion<R: Robot, E>(
         ];
         let within =
             d.tip_mm <= tolerance.tip_mm && fit.axis_rad + d.following_rad <= tolerance.axis_rad;
-        let factor = over
+        // How many times what the fit leaves the chord error takes, at worst; infinite where
+        // the fit leaves nothing, which no slowing mends.
+        let worst = over
             .iter()
             .filter(|(left, chord)| chord > left && *chord > 0.0)
-            .map(|(left, chord)| (0.9 * (left.max(0.0) / chord).sqrt()).clamp(0.1, 0.9))
-            .fold(1.0, f64::min);
-        if within || scale <= MIN_FEED_SCALE || factor >= 1.0 {
+            .map(|(left, chord)| chord / left.max(0.0))
+            .fold(0.0, f64::max);
+        if within || scale <= MIN_FEED_SCALE || !worst.is_finite() {
             return Ok(motion);
         }
-        scale = (scale * factor).max(MIN_FEED_SCALE);
+        scale = (scale * (0.9 / worst.sqrt()).clamp(0.1, 0.9)).max(MIN_FEED_SCALE);
     }
 }
 

@@ -174,6 +174,74 @@ fn a_tool_axis_turning_within_microns_is_planned_at_a_millisecond() {
     }
 }
 
+#[test]
+fn a_corner_over_micrometre_segments_is_held_at_a_sub_micrometre_tolerance() {
+    // A chord between 10 ms samples cut a 14 degree turn over a 5 um segment by 3.7e-4 mm
+    // at 1 % of the feed, the slowest plan went, against 3e-4 mm: check passed, plan did not
+    // (the property test's case at tolerances below a micrometre). At 0.8 % it holds.
+    let program = ShapeProgram {
+        features: vec![
+            Feature::Corners {
+                turns_deg: vec![0.0, 14.013_805, 0.0, 0.0],
+                lengths: vec![0.020_211, 0.005_190_6, 1.0, 1.0],
+                tilt_deg: 29.79,
+            },
+            Feature::TinyMoves { count: 1, length: 1.0 },
+        ],
+        gap: 5.0,
+        rapids: false,
+        feed: 8642.7,
+        tilt_deg: 28.39,
+    };
+    let text = shape_program(&program);
+    for tolerance in [3e-4, 1e-4] {
+        let settings = CamSettings { chord_tolerance_mm: tolerance, ..CamSettings::default() };
+        match promise(&text, &settings) {
+            Ok(Outcome::Planned { largest_deviation_mm, .. }) => {
+                assert!(largest_deviation_mm <= tolerance, "{largest_deviation_mm}");
+            }
+            other => panic!("{tolerance}: {other:?}\n{text}"),
+        }
+    }
+}
+
+#[test]
+fn the_joint_program_keeps_a_sub_micrometre_tolerance_on_a_tiny_move() {
+    // Blocks merged within --program-tolerance took the tip 1.4e-4 mm from the planned
+    // samples of a 3 um move after the four rounds of lowering, against 1e-4 mm: the merge
+    // now goes on to a block per sample, which the program runs exactly.
+    let text = "FEDRAT/MMPM,15496.0710\nRAPID\nGOTO/0,0,2,0,0,1\nGOTO/0,0,0\nGOTO/0.000003,0,0\n\
+END-OF-PATH\n";
+    let settings = CamSettings { chord_tolerance_mm: 1e-4, ..CamSettings::default() };
+    match promise(text, &settings) {
+        Ok(Outcome::Planned { largest_deviation_mm, .. }) => {
+            assert!(largest_deviation_mm <= 1e-4, "{largest_deviation_mm}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_tool_axis_sweeping_back_over_a_plateau_is_planned_at_a_millisecond() {
+    // The local time scaling left the A axis 0.16 % over its acceleration after its 16
+    // rounds ("the robot cannot follow the path there"); check had passed. The whole stretch
+    // slowed by the square of the excess holds it (the property test's case at 1 um).
+    let program = ShapeProgram {
+        features: vec![Feature::Sweep { length: 0.5, points: 15, sweep_deg: 37.74 }],
+        gap: 5.0,
+        rapids: false,
+        feed: 31.62,
+        tilt_deg: 17.79,
+    };
+    let mut settings = CamSettings { chord_tolerance_mm: 0.001, ..CamSettings::default() };
+    settings.periods.control = 1e-3;
+    let text = shape_program(&program);
+    match promise(&text, &settings) {
+        Ok(Outcome::Planned { .. }) => {}
+        other => panic!("{other:?}\n{text}"),
+    }
+}
+
 /// One feature of a generated program.
 fn feature() -> impl Strategy<Value = Feature> {
     // Lengths from 1 um to 10 mm, evenly in their logarithm.

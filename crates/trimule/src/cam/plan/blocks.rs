@@ -8,10 +8,10 @@ use crate::motion::MotionError;
 use crate::robot::{Joints, Robot};
 
 /// The blocks of the joint program `settings` asks for over `samples` (of the stretches
-/// `moves`, in order), with the merge tolerance lowered where needed (at most
-/// [`MERGE_ROUNDS`] times, in proportion to what each move has left of its tolerance) so
-/// that every move keeps its tip tolerance as written: the plan's deviation and the
-/// blocks' ([`block_deviation`]) add up to within it. A move already outside its tolerance
+/// `moves`, in order), with the merge tolerance lowered where needed ([`MERGE_ROUNDS`] times
+/// in proportion to what each move has left of its tolerance, then to zero: a block per
+/// sample) so that every move keeps its tip tolerance as written: the plan's deviation and
+/// the blocks' ([`block_deviation`]) add up to within it. A move already outside its tolerance
 /// asks nothing of the merge.
 ///
 /// # Errors
@@ -64,12 +64,14 @@ pub(super) fn merge_blocks_seeded<R: Robot>(
             .filter(|(m, _)| m.within_tolerance())
             .map(|(m, &d)| d / (m.tolerance.tip_mm - m.max_deviation_mm))
             .fold(0.0, f64::max);
-        if worst <= 1.0 || round == MERGE_ROUNDS || merge_tolerance == 0.0 {
+        if worst <= 1.0 || merge_tolerance == 0.0 {
             *seeds = ended;
             return Ok(MergedBlocks { merge_tolerance, blocks, deviation });
         }
-        // The blocks' deviation grows with the merge tolerance about linearly.
-        merge_tolerance *= 0.9 / worst;
+        // The blocks' deviation grows with the merge tolerance about linearly, but in steps of
+        // whole samples: where that does not bring it within the tolerance in as many rounds,
+        // every sample is a block of its own, which the program runs exactly.
+        merge_tolerance = if round == MERGE_ROUNDS { 0.0 } else { merge_tolerance * 0.9 / worst };
         round += 1;
     }
 }

@@ -237,7 +237,8 @@ pub struct MergedBlocks {
     pub deviation: Vec<f64>,
 }
 
-/// [`crate::cam::plan::merge_blocks`] lowers the merge tolerance at most this many times.
+/// [`crate::cam::plan::merge_blocks`] lowers the merge tolerance in proportion this many
+/// times before it merges nothing.
 pub const MERGE_ROUNDS: usize = 4;
 
 /// A stretch left out of a plan, and why.
