@@ -74,6 +74,22 @@ pub enum MotionError {
         /// The share of the limits the schedule slowed to there.
         min_scale: f64,
     },
+    /// Checking a motion would take more samples than allowed
+    /// ([`crate::motion::ScheduleSettings::max_samples`]); none were taken.
+    #[error(
+        "the motion takes {} s, {} samples at {} s, over the cap of {cap}",
+        Sig(*duration_s), Sig(*samples), Sig(*period_s)
+    )]
+    TooManySamples {
+        /// The motion's duration, s.
+        duration_s: f64,
+        /// The sampling period, s.
+        period_s: f64,
+        /// The samples it would take.
+        samples: f64,
+        /// The cap.
+        cap: usize,
+    },
     /// A spline needed for the motion could not be built.
     #[error(transparent)]
     Spline(#[from] SplineError),

@@ -4,7 +4,7 @@
 //! over (docs/conventions.md, "Jerk limits").
 
 use crate::motion::limits::LimitViolation;
-use crate::motion::schedule::{limit_not_met, planned_limits};
+use crate::motion::schedule::{limit_not_met, planned_limits, within_samples};
 use crate::motion::topp::time_optimal_schedule_scaled;
 use crate::motion::trajectory::{find_jumps, sample_profile};
 use crate::motion::{
@@ -227,6 +227,7 @@ impl<R: Robot> Job<'_, R> {
         for round in 0..MAX_ROUNDS {
             let base = time_optimal_schedule_scaled(grid, &planned, feeds, &|i| scale[i], None)?;
             let law = FilteredSchedule::new(base, window)?;
+            within_samples(law.duration(), period, settings.max_samples)?;
             let times = crate::motion::sample_times(&law, period)?;
             let samples = sample_profile(robot, path, arc_length, &law, &times)?;
             let joints: Vec<_> = samples.iter().map(|s| s.solution.joints).collect();

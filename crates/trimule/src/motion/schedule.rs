@@ -41,6 +41,10 @@ pub struct ScheduleSettings {
     /// At most this many halvings of the grid segments around the samples over a limit; each
     /// at most doubles the grid.
     pub max_refinements: usize,
+    /// The most samples one check of a schedule may take ([`MotionError::TooManySamples`]
+    /// beyond, before they are taken): a schedule at a small share of the joint limits can
+    /// take far longer than its programmed feed says (10^7 by default).
+    pub max_samples: usize,
 }
 
 impl Default for ScheduleSettings {
@@ -59,6 +63,7 @@ impl Default for ScheduleSettings {
             limit_fraction: 0.99,
             check_period: Some(0.01),
             max_refinements: 3,
+            max_samples: 10_000_000,
         }
     }
 }
@@ -222,6 +227,7 @@ pub fn schedule_feed_checked<R: Robot>(
             before.as_ref().map(|(grid, scale, schedule)| Solved { grid, scale, schedule });
         let schedule =
             time_optimal_schedule_scaled(&grid, &planned, feeds, &|i| scale[i], solved.as_ref())?;
+        within_samples(schedule.duration(), period, settings.max_samples)?;
         let mut checks = match before.take() {
             Some((_, _, before)) => {
                 check_changes(robot, path, arc_length, &schedule, &before, period, limits)?
@@ -272,6 +278,18 @@ pub fn schedule_feed_checked<R: Robot>(
         }
         before = Some((old_grid, old_scale, schedule));
         round += 1;
+    }
+}
+
+/// [`MotionError::TooManySamples`] when a motion of `duration` s sampled every `period` s would
+/// take more than `cap` samples.
+pub(crate) fn within_samples(duration: f64, period: f64, cap: usize) -> Result<(), MotionError> {
+    let samples = duration / period + 1.0;
+    #[allow(clippy::cast_precision_loss)]
+    if samples <= cap as f64 {
+        Ok(())
+    } else {
+        Err(MotionError::TooManySamples { duration_s: duration, period_s: period, samples, cap })
     }
 }
 

@@ -218,6 +218,33 @@ fn a_joint_rapid_counts_against_the_cap_before_it_is_sampled() {
     assert!(plan.samples.len() > 2_000_000 && plan.samples.len() <= roomy.max_samples);
 }
 
+/// A schedule's own check at the control period is refused before it samples more than the
+/// cap: at 1 % of the joint limits a 5 mm move turning its tool axis takes 324 s, 3.2 million
+/// samples at 0.1 ms, which the check took (1 GB, 5 s) under a cap of 2000 before the count
+/// after it refused them (the settings fuzz target's largest inputs).
+#[test]
+fn a_schedule_is_refused_before_its_check_samples_past_the_cap() {
+    let robot = TriMule::default();
+    let program = read_cl_csv(b"x,y,z,i,j,k\n2,0,0,0,20,9\n3,0,5,0,0,1\n").unwrap();
+    let frame = trimule::cam::auto_placement(&robot, &program);
+    let mut settings =
+        CamSettings { max_samples: 2000, default_feed: 607.0, ..CamSettings::default() };
+    settings.periods = trimule::motion::Periods::for_control(1e-4);
+    settings.path_accel = 2.16e4;
+    settings.schedule.limit_fraction = 0.01;
+    let start = std::time::Instant::now();
+    let e = CamJob::new(&robot, &program, &frame, &settings).plan(false).unwrap_err();
+    assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{e:?}");
+    let text = e.to_string();
+    // Refused by the check itself, not by the count after it.
+    assert!(
+        text.contains("the feed schedule within the joint limits takes")
+            && text.contains("checked every 0.0001 s"),
+        "{text}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 1.0, "refused before the check sampled it");
+}
+
 /// A three-axis zig-zag of `passes` passes of 100 mm, 0.5 mm apart, a GOTO every 2 mm: 51
 /// CL points a pass, each pass a stretch of its own (its corners are 90 degrees).
 fn zig_zag(passes: usize) -> ClProgram {
@@ -329,7 +356,12 @@ fn the_schedule_is_counted_against_the_cap_before_it_is_sampled() {
     let e = CamJob::new(&robot, &program, &frame_at(0.0), &settings).plan(false).unwrap_err();
     let text = e.to_string();
     assert!(matches!(e, CamError::TooMuchWork { what: "control samples", .. }), "{text}");
-    assert!(text.contains("the feed schedule within the joint limits takes"), "{text}");
+    // Refused by the check itself, not by the count after it.
+    assert!(
+        text.contains("the feed schedule within the joint limits takes")
+            && text.contains("checked every 0.0001 s"),
+        "{text}"
+    );
 }
 
 #[test]

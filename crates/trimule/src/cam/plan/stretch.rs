@@ -74,6 +74,9 @@ pub(super) fn plan_segment<R: Robot>(
             feed,
             path_accel: settings.path_accel,
             check_period: Some(period),
+            // A stretch whose check alone would pass the whole program's cap is refused
+            // before it is sampled.
+            max_samples: settings.max_samples,
             ..settings.schedule
         },
         simulate,
@@ -87,6 +90,26 @@ pub(super) fn plan_segment<R: Robot>(
         |duration: f64| count_samples(segment, settings, duration, arc.length(), sampled);
     let motion = match plan_within_tolerance(robot, &path, &arc, &feeds, &within, &mut count) {
         Ok(motion) => motion,
+        Err(ToleranceError::Motion(MotionError::TooManySamples {
+            duration_s,
+            period_s,
+            samples,
+            ..
+        })) => {
+            return Err(CamError::TooMuchWork {
+                first_line: segment.first_line,
+                last_line: segment.last_line,
+                what: "control samples",
+                estimate: samples,
+                cap: settings.max_samples,
+                cause: format!(
+                    "the feed schedule within the joint limits takes {} s over {} mm, checked every {} s",
+                    Sig(duration_s),
+                    Sig(arc.length()),
+                    Sig(period_s)
+                ),
+            });
+        }
         Err(ToleranceError::Motion(e)) => return unplanned(domains_left, e),
         Err(ToleranceError::Refused(e)) => return Err(e),
     };
