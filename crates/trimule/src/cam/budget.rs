@@ -2,8 +2,6 @@
 //! sampling, and checked against [`CamSettings::max_samples`]: an absurd feed or point is an
 //! error naming it, not hours of work or an exhausted memory.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use crate::cam::error::CamError;
 use crate::cam::feeds::StretchFeeds;
 use crate::cam::segments::PathSegment;
@@ -271,29 +269,8 @@ fn largest(items: impl Iterator<Item = f64>) -> (usize, f64) {
         .fold((0, 0.0), |best, (i, x)| if x > best.1 || x.is_nan() { (i, x) } else { best })
 }
 
-/// Counts the control samples of a motion of `duration` s on `segment`'s behalf (its
-/// schedule, or the joint rapid to it) into `sampled`, before they are taken: the estimate
-/// cannot know how slow a joint-limited schedule or a rapid at a small limit fraction will
-/// be. `cause` says what takes them, given their number.
-pub(crate) fn count_control_samples(
-    segment: &PathSegment,
-    settings: &CamSettings,
-    duration: f64,
-    sampled: &AtomicUsize,
-    cause: impl FnOnce(usize) -> String,
-) -> Result<(), CamError> {
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let samples = (duration / settings.periods.control).ceil().min(1e15) as usize + 1;
-    let total = sampled.fetch_add(samples, Ordering::Relaxed).saturating_add(samples);
-    if total <= settings.max_samples {
-        return Ok(());
-    }
-    #[allow(clippy::cast_precision_loss)]
-    Err(too_much(segment, "control samples", total as f64, settings.max_samples, cause(samples)))
-}
-
 /// The error for a stretch whose `what` would exceed the cap, with its cause.
-fn too_much(
+pub(crate) fn too_much(
     segment: &PathSegment,
     what: &'static str,
     estimate: f64,

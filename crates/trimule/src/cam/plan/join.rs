@@ -5,9 +5,8 @@
 
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
-use std::sync::atomic::AtomicUsize;
 
-use crate::cam::budget::count_control_samples;
+use crate::cam::budget::too_much;
 use crate::cam::error::CamError;
 use crate::cam::holes::{SpindleCycle, spindle_cycles};
 use crate::cam::plan::blocks::merge_blocks_seeded;
@@ -29,8 +28,6 @@ pub(super) struct Joined<'a, R: Robot> {
     robot: &'a R,
     program: &'a ClProgram,
     settings: &'a CamSettings,
-    /// The control samples counted against the cap so far, the schedules' with the rapids'.
-    sampled: &'a AtomicUsize,
     period: f64,
     blocks: Option<&'a ProgramSettings>,
     last: Option<(f64, Joints)>,
@@ -63,7 +60,6 @@ impl<'a, R: Robot> Joined<'a, R> {
         robot: &'a R,
         program: &'a ClProgram,
         settings: &'a CamSettings,
-        sampled: &'a AtomicUsize,
         blocks: Option<&'a ProgramSettings>,
     ) -> Self {
         let (period, limit_fraction) = (settings.periods.control, settings.schedule.limit_fraction);
@@ -71,7 +67,6 @@ impl<'a, R: Robot> Joined<'a, R> {
             robot,
             program,
             settings,
-            sampled,
             period,
             blocks,
             last: None,
@@ -112,7 +107,8 @@ impl<'a, R: Robot> Joined<'a, R> {
             limits: &rapid_limits,
             period,
             before: self.before_last,
-            budget: Some((self.settings, self.sampled)),
+            // The samples joined before this window's (the last of them is carried).
+            budget: Some((self.settings, self.sample_count.saturating_sub(1))),
         };
         let mut samples: Vec<(f64, Joints)> = self.last.into_iter().collect();
         let carried = samples.len();
@@ -262,9 +258,10 @@ struct Rapid<'l> {
     limits: &'l JointLimits,
     period: f64,
     before: Option<Joints>,
-    /// The cap a rapid's samples are counted against before they are taken, and the count
-    /// so far: a rapid at a small limit fraction and a short period can take millions.
-    budget: Option<(&'l CamSettings, &'l AtomicUsize)>,
+    /// The cap the joined motion's samples, a rapid's with them, keep within before a rapid
+    /// is sampled (a rapid at a small limit fraction and a short period can take millions),
+    /// and the samples joined before the window's.
+    budget: Option<(&'l CamSettings, usize)>,
 }
 
 impl Rapid<'_> {
@@ -287,16 +284,29 @@ impl Rapid<'_> {
             samples.push((0.0, to));
             return Ok(());
         };
-        if let Some((settings, sampled)) = self.budget {
+        if let Some((settings, before)) = self.budget {
+            // In the order of the motion, whatever the threads planning the stretches ahead.
             let duration = joint_rapid_duration(&from, &to, self.limits);
-            count_control_samples(segment, settings, duration, sampled, |n| {
-                format!(
-                    "the joint rapid to it takes {} s ({n} samples at {} s, at {} of the joint limits)",
+            let n = (duration / self.period).ceil();
+            #[allow(clippy::cast_precision_loss)]
+            let total = (before + samples.len()) as f64 + n;
+            #[allow(clippy::cast_precision_loss)]
+            if !(total <= settings.max_samples as f64) {
+                let cause = format!(
+                    "the joint rapid to it takes {} s ({} samples at {} s, at {} of the joint limits)",
                     Sig(duration),
+                    Sig(n),
                     Sig(self.period),
                     Sig(settings.schedule.limit_fraction)
-                )
-            })?;
+                );
+                return Err(too_much(
+                    segment,
+                    "control samples",
+                    total,
+                    settings.max_samples,
+                    cause,
+                ));
+            }
         }
         let steps = joint_rapid(&from, &to, self.limits, self.period);
         let Some(first) = steps.first() else { return Ok(()) };

@@ -116,7 +116,7 @@ pub(crate) fn plan_program<R: Robot + Sync>(
             plan_segment(robot, program, settings, simulate, segment, &sampled)
         })
     };
-    let mut joined = Joined::new(robot, program, settings, &sampled, blocks);
+    let mut joined = Joined::new(robot, program, settings, blocks);
     let mut first = 0;
     let mut pieces = (total > 0).then(|| plan_window(0));
     while let Some(window) = pieces.take() {

@@ -1,9 +1,9 @@
 //! One stretch of a move planned on its own: fitted, corrected (Sec. 3), its feed scheduled
 //! within the joint limits and slowed where the tip would leave the tolerance.
 
-use std::sync::atomic::AtomicUsize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::cam::budget::count_control_samples;
+use crate::cam::budget::too_much;
 use crate::cam::error::CamError;
 use crate::cam::findings::{DomainFinding, domain_findings, nearest_point};
 use crate::cam::plan::{NotPlanned, PlannedMove, SlowPoint};
@@ -91,24 +91,9 @@ pub(super) fn plan_segment<R: Robot>(
     let motion = match plan_within_tolerance(robot, &path, &arc, &feeds, &within, &mut count) {
         Ok(motion) => motion,
         Err(ToleranceError::Motion(MotionError::TooManySamples {
-            duration_s,
-            period_s,
-            samples,
-            ..
+            duration_s, period_s, ..
         })) => {
-            return Err(CamError::TooMuchWork {
-                first_line: segment.first_line,
-                last_line: segment.last_line,
-                what: "control samples",
-                estimate: samples,
-                cap: settings.max_samples,
-                cause: format!(
-                    "the feed schedule within the joint limits takes {} s over {} mm, checked every {} s",
-                    Sig(duration_s),
-                    Sig(arc.length()),
-                    Sig(period_s)
-                ),
-            });
+            return Err(check_over_cap(segment, settings, (duration_s, period_s), arc.length()));
         }
         Err(ToleranceError::Motion(e)) => return unplanned(domains_left, e),
         Err(ToleranceError::Refused(e)) => return Err(e),
@@ -198,6 +183,24 @@ fn motion_failure<R: Robot>(
     }
 }
 
+/// The error for a stretch whose schedule's check alone, a motion of `duration` s sampled
+/// every `period` s over `length` mm, would pass the cap.
+fn check_over_cap(
+    segment: &PathSegment,
+    settings: &CamSettings,
+    (duration, period): (f64, f64),
+    length: f64,
+) -> CamError {
+    let cause = format!(
+        "the feed schedule within the joint limits takes {} s over {} mm, checked every {} s",
+        Sig(duration),
+        Sig(length),
+        Sig(period)
+    );
+    let samples = duration / period + 1.0;
+    too_much(segment, "control samples", samples, settings.max_samples, cause)
+}
+
 /// Counts a schedule's control samples against what is left of the cap, before the
 /// stretch's motion is stitched and simulated: the joint-limited schedule can be far slower
 /// than the estimate's programmed feed. (The schedule's own check has sampled the stretch
@@ -209,14 +212,21 @@ fn count_samples(
     length: f64,
     sampled: &AtomicUsize,
 ) -> Result<(), CamError> {
-    count_control_samples(segment, settings, duration, sampled, |samples| {
-        format!(
-            "the feed schedule within the joint limits takes {} s over {} mm ({samples} samples at {} s)",
-            Sig(duration),
-            Sig(length),
-            Sig(settings.periods.control)
-        )
-    })
+    let period = settings.periods.control;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let samples = (duration / period).ceil().min(1e15) as usize + 1;
+    let total = sampled.fetch_add(samples, Ordering::Relaxed).saturating_add(samples);
+    if total <= settings.max_samples {
+        return Ok(());
+    }
+    let cause = format!(
+        "the feed schedule within the joint limits takes {} s over {} mm ({samples} samples at {} s)",
+        Sig(duration),
+        Sig(length),
+        Sig(period)
+    );
+    #[allow(clippy::cast_precision_loss)]
+    Err(too_much(segment, "control samples", total as f64, settings.max_samples, cause))
 }
 
 #[cfg(test)]
