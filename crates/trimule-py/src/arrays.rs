@@ -1,12 +1,15 @@
 //! NumPy arrays in and out: a table of `float64` rows checked for its type, dtype and shape
 //! (a clear `TypeError` or `ValueError`, never a crash), read in any layout (C or Fortran
-//! order, strided views); results as a `dict` of one-dimensional arrays that take over the
-//! library's columns without a copy.
+//! order, strided views); results as a `dict` of one-dimensional arrays, either NumPy's own
+//! that the library writes in place or ones that take over the library's columns without a
+//! copy.
+
+use std::borrow::Cow;
 
 use numpy::ndarray::ArrayView2;
 use numpy::{
     PyArray1, PyArray2, PyArrayDescrMethods as _, PyArrayMethods as _, PyReadonlyArray2,
-    PyUntypedArray, PyUntypedArrayMethods as _,
+    PyReadwriteArray1, PyUntypedArray, PyUntypedArrayMethods as _,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -84,15 +87,55 @@ pub(crate) fn columns(view: ArrayView2<'_, f64>) -> Vec<Vec<f64>> {
     }
 }
 
-/// The columns as a `dict` of one-dimensional `float64` arrays, keyed by `names` in order.
+/// The rows of a table one after the other: a C-ordered array's memory as it lies, any other
+/// layout copied into that order.
+pub(crate) fn rows<'a>(view: ArrayView2<'a, f64>) -> Cow<'a, [f64]> {
+    match view.to_slice() {
+        Some(flat) => Cow::Borrowed(flat),
+        None => Cow::Owned(view.iter().copied().collect()),
+    }
+}
+
+/// `count` new one-dimensional `float64` arrays of length `n`, zeroed, from NumPy's allocator:
+/// it asks the kernel for huge pages for large arrays, so that the batch that fills them
+/// takes a page fault per 2 MiB rather than per 4 KiB (a `Vec`'s pages are small ones, and
+/// faulting in ten million-pose columns of them took as long as solving the poses).
+pub(crate) fn zeroed(py: Python<'_>, count: usize, n: usize) -> Vec<Bound<'_, PyArray1<f64>>> {
+    (0..count).map(|_| PyArray1::zeros(py, n, false)).collect()
+}
+
+/// Write access to each array of `arrays`, as [`slices`] hands them to the library.
+pub(crate) fn writers<'py>(
+    arrays: &[Bound<'py, PyArray1<f64>>],
+) -> Vec<PyReadwriteArray1<'py, f64>> {
+    arrays.iter().map(|a| a.readwrite()).collect()
+}
+
+/// The arrays of [`writers`] as slices; arrays made by [`zeroed`] are contiguous.
+pub(crate) fn slices<'a>(writers: &'a mut [PyReadwriteArray1<'_, f64>]) -> Vec<&'a mut [f64]> {
+    writers.iter_mut().map(|w| w.as_slice_mut().expect("a new array is contiguous")).collect()
+}
+
+/// The arrays as a `dict`, keyed by `names` in order.
+pub(crate) fn dict_of_arrays<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    arrays: Vec<Bound<'py, PyArray1<f64>>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (name, array) in names.iter().zip(arrays) {
+        dict.set_item(name, array)?;
+    }
+    Ok(dict)
+}
+
+/// The columns as a `dict` of one-dimensional `float64` arrays that take them over, keyed by
+/// `names` in order.
 pub(crate) fn dict_of<'py>(
     py: Python<'py>,
     names: &[&str],
     columns: Vec<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let dict = PyDict::new(py);
-    for (name, column) in names.iter().zip(columns) {
-        dict.set_item(name, PyArray1::from_vec(py, column))?;
-    }
-    Ok(dict)
+    let arrays = columns.into_iter().map(|column| PyArray1::from_vec(py, column)).collect();
+    dict_of_arrays(py, names, arrays)
 }

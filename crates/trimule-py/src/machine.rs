@@ -4,7 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use trimule::Robot as _;
-use trimule::robot::{BatchError, PoseSlices, forward_columns, forward_table, inverse_table};
+use trimule::robot::{BatchError, PoseRows, forward_columns, forward_table, inverse_rows};
 
 use crate::arrays;
 use crate::errors::{Place, input_error};
@@ -92,13 +92,26 @@ impl Machine {
     /// theta5, eps, mu``), bit for bit what ``trimule ik --format npy`` writes.
     ///
     /// A pose without inverse kinematics within the stroke raises ``trimule.InputError`` with
-    /// its ``row``. The GIL is released while the batch runs on every core.
+    /// its ``row`` (the first such). The GIL is released while the batch runs on every core,
+    /// reading a C-ordered array's rows as they lie (any other layout is copied into one
+    /// first) and writing the arrays it returns in place.
     fn ik<'py>(&self, poses: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let py = poses.py();
         let machine = &self.inner;
-        batch(poses, "poses", 6, &machine.inverse_columns(), |columns, out| {
-            let poses = PoseSlices::from_columns(std::array::from_fn(|c| columns[c].as_slice()));
-            inverse_table(machine, poses, out)
-        })
+        let table = arrays::table(poses, "poses", 6)?;
+        let rows = arrays::rows(table.as_array());
+        let rows = PoseRows::new(&rows).expect("six values a row");
+        let names = machine.inverse_columns();
+        let out = arrays::zeroed(py, names.len(), rows.len());
+        let solved = {
+            let mut writers = arrays::writers(&out);
+            let mut columns = arrays::slices(&mut writers);
+            py.detach(|| inverse_rows(machine, rows, &mut columns))
+        };
+        match solved {
+            Ok(()) => arrays::dict_of_arrays(py, &names, out),
+            Err(e) => Err(row_error(py, &e)),
+        }
     }
 
     /// Forward kinematics of every row: ``joints`` is a ``float64`` array of shape ``(n, 5)``
@@ -142,8 +155,13 @@ fn batch<'py>(
     });
     match solved {
         Ok(out) => arrays::dict_of(py, names, out),
-        Err(e) => Err(input_error(py, e.to_string(), Place::row(e.index))),
+        Err(e) => Err(row_error(py, &e)),
     }
+}
+
+/// A batch's failing row as an `InputError` with its `row`.
+fn row_error(py: Python<'_>, e: &BatchError) -> PyErr {
+    input_error(py, e.to_string(), Place::row(e.index))
 }
 
 /// The machine an argument names (`robot=`): a `Machine`, a configuration's path or text,

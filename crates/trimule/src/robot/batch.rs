@@ -63,6 +63,87 @@ impl<'a> PoseSlices<'a> {
     }
 }
 
+/// Poses as rows of six values, `x, y, z, wx, wy, wz` each (as [`PoseSlices`]), one row after
+/// the other: a C-ordered `(n, 6)` array, read as it lies without splitting it into columns.
+/// An axis whose squared length is not a normal finite number (`1e155` or `1e-300`
+/// components) is normalised as its row is read ([`PoseRows::row`]), as [`inverse_table`]
+/// normalises it on its copy: every pose reaches a batch as it would from [`inverse_table`].
+#[derive(Debug, Clone, Copy)]
+pub struct PoseRows<'a> {
+    values: &'a [f64],
+}
+
+impl<'a> PoseRows<'a> {
+    /// The rows of `values`, six values each; `None` when its length is not a multiple of six.
+    ///
+    /// ```
+    /// let rows = trimule::robot::PoseRows::new(&[0.0, 10.0, 1350.0, 0.0, 0.0, 1.0]).unwrap();
+    /// assert_eq!(rows.len(), 1);
+    /// assert!(trimule::robot::PoseRows::new(&[0.0; 5]).is_none());
+    /// ```
+    #[must_use]
+    pub fn new(values: &'a [f64]) -> Option<Self> {
+        values.len().is_multiple_of(6).then_some(Self { values })
+    }
+
+    /// The number of poses.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.values.len() / 6
+    }
+
+    /// Whether there are none.
+    ///
+    /// ```
+    /// assert!(trimule::robot::PoseRows::new(&[]).unwrap().is_empty());
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// The row at `k`: its six values, the axis normalised when its squared length is not a
+    /// normal finite number, as it is given otherwise.
+    ///
+    /// ```
+    /// let rows = trimule::robot::PoseRows::new(&[0.0, 10.0, 1350.0, 0.0, 0.0, 1e-300]).unwrap();
+    /// assert_eq!(rows.row(0), [0.0, 10.0, 1350.0, 0.0, 0.0, 1.0]);
+    /// ```
+    #[must_use]
+    #[inline]
+    pub fn row(&self, k: usize) -> [f64; 6] {
+        let r = &self.values[6 * k..6 * k + 6];
+        let [wx, wy, wz] = tamed_axis([r[3], r[4], r[5]]);
+        [r[0], r[1], r[2], wx, wy, wz]
+    }
+
+    /// The pose at `k`, its axis normalised ([`Pose::try_new`]).
+    ///
+    /// # Errors
+    /// As [`Pose::try_new`].
+    pub fn pose(&self, k: usize) -> Result<Pose, KinematicsError> {
+        let [x, y, z, wx, wy, wz] = self.row(k);
+        Pose::try_new(Vector3::new(x, y, z), Vector3::new(wx, wy, wz))
+    }
+
+    /// The six columns `x, y, z, wx, wy, wz` of the rows as they are read ([`PoseRows::row`]).
+    ///
+    /// ```
+    /// let rows = trimule::robot::PoseRows::new(&[1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 4.0, 5.0, 6.0, 0.0, 1.0, 0.0]).unwrap();
+    /// assert_eq!(rows.columns()[2], [3.0, 6.0]);
+    /// ```
+    #[must_use]
+    pub fn columns(&self) -> [Vec<f64>; 6] {
+        let mut columns: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(self.len()));
+        for k in 0..self.len() {
+            for (column, v) in columns.iter_mut().zip(self.row(k)) {
+                column.push(v);
+            }
+        }
+        columns
+    }
+}
+
 /// A row of a batch that has no inverse (or forward) kinematics.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("row {index}: {source}")]
@@ -138,26 +219,97 @@ pub fn inverse_table<R: Robot + ?Sized>(
     robot.inverse_batch_columns(poses, out)
 }
 
+/// Whether a batch cannot form the squared length of the axis `(x, y, z)`: it is not a normal
+/// finite number.
+#[inline]
+fn extreme_axis(x: f64, y: f64, z: f64) -> bool {
+    let squared = x * x + y * y + z * z;
+    !(squared.is_finite() && squared >= f64::MIN_POSITIVE)
+}
+
+/// The axis normalised without overflow or underflow ([`normalise`]) when it is extreme
+/// ([`extreme_axis`]) and has a direction, as it is otherwise.
+#[inline]
+fn tamed_axis(axis: [f64; 3]) -> [f64; 3] {
+    let [x, y, z] = axis;
+    if !extreme_axis(x, y, z) {
+        return axis;
+    }
+    normalise(&Vector3::new(x, y, z)).map_or(axis, |u| [u.x, u.y, u.z])
+}
+
 /// The axes' columns with those whose squared length is not a normal finite number
-/// normalised without overflow or underflow ([`normalise`]): the same slices when there are
-/// none, a copy otherwise.
+/// normalised ([`tamed_axis`]): the same slices when there are none, a copy otherwise.
 fn normalised_extreme_axes(poses: PoseSlices<'_>) -> [Cow<'_, [f64]>; 3] {
-    let extreme = |k: usize| {
-        let (x, y, z) = (poses.wx[k], poses.wy[k], poses.wz[k]);
-        let squared = x * x + y * y + z * z;
-        !(squared.is_finite() && squared >= f64::MIN_POSITIVE)
-    };
+    let extreme = |k: usize| extreme_axis(poses.wx[k], poses.wy[k], poses.wz[k]);
     let n = poses.x.len();
     if !(0..n).any(extreme) {
         return [poses.wx, poses.wy, poses.wz].map(Cow::Borrowed);
     }
     let mut axes = [poses.wx, poses.wy, poses.wz].map(<[f64]>::to_vec);
     for k in (0..n).filter(|&k| extreme(k)) {
-        if let Some(u) = normalise(&Vector3::new(axes[0][k], axes[1][k], axes[2][k])) {
-            (axes[0][k], axes[1][k], axes[2][k]) = (u.x, u.y, u.z);
-        }
+        [axes[0][k], axes[1][k], axes[2][k]] = tamed_axis([axes[0][k], axes[1][k], axes[2][k]]);
     }
     axes.map(Cow::Owned)
+}
+
+/// [`inverse_table`] of poses in rows, into columns the caller holds: `out` has one slice per
+/// name of [`Robot::inverse_columns`], each as long as the poses, and every element is
+/// written. The same bits as [`inverse_table`] on the rows' columns, without forming them
+/// where the robot has a batch of its own ([`Robot::inverse_rows_into`]).
+///
+/// # Errors
+/// [`BatchError`] naming the first pose without inverse kinematics within the stroke (`out`
+/// then holds what the batch wrote); a [`KinematicsError::NonFinite`] at index 0 when `out`
+/// does not have the columns' number or length.
+///
+/// ```
+/// use trimule::Robot;
+/// use trimule::robot::{PoseRows, PoseSlices, inverse_rows, inverse_table};
+/// let robot = trimule::Machine::default();
+/// let rows = [0.0, 10.0, 1350.0, 0.0, 0.0, 1.0, 5.0, 10.0, 1360.0, 0.0, 0.1, 1.0];
+/// let mut columns = vec![[0.0; 2]; robot.inverse_columns().len()];
+/// let mut out: Vec<&mut [f64]> = columns.iter_mut().map(|c| &mut c[..]).collect();
+/// inverse_rows(&robot, PoseRows::new(&rows).unwrap(), &mut out)?;
+/// let p = PoseSlices { x: &[0.0, 5.0], y: &[10.0, 10.0], z: &[1350.0, 1360.0], wx: &[0.0, 0.0], wy: &[0.0, 0.1], wz: &[1.0, 1.0] };
+/// let mut table = Vec::new();
+/// inverse_table(&robot, p, &mut table)?;
+/// assert!(columns.iter().zip(&table).all(|(a, b)| a[..] == b[..]));
+/// # Ok::<(), trimule::robot::BatchError>(())
+/// ```
+pub fn inverse_rows<R: Robot + ?Sized>(
+    robot: &R,
+    poses: PoseRows<'_>,
+    out: &mut [&mut [f64]],
+) -> Result<(), BatchError> {
+    let fits = out.len() == robot.inverse_columns().len();
+    if !fits || out.iter().any(|c| c.len() != poses.len()) {
+        return Err(BatchError {
+            index: 0,
+            source: KinematicsError::NonFinite { what: "output columns of the wrong shape" },
+        });
+    }
+    robot.inverse_rows_into(poses, out)
+}
+
+/// [`Robot::inverse_rows_into`] by the robot's columns: the rows split into columns,
+/// [`Robot::inverse_batch_columns`], the results copied into `out`. What a machine without a
+/// batch of its own on rows gives.
+pub(crate) fn inverse_rows_by_columns<R: Robot + ?Sized>(
+    robot: &R,
+    poses: PoseRows<'_>,
+    out: &mut [&mut [f64]],
+) -> Result<(), BatchError> {
+    let columns = poses.columns();
+    let mut table = Vec::new();
+    robot.inverse_batch_columns(
+        PoseSlices::from_columns(columns.each_ref().map(Vec::as_slice)),
+        &mut table,
+    )?;
+    for (out, column) in out.iter_mut().zip(&table) {
+        out.copy_from_slice(column);
+    }
+    Ok(())
 }
 
 /// The columns [`forward_table`] fills, in order: the tool tip `x, y, z` (mm), the tool axis

@@ -10,7 +10,7 @@ use crate::robot::table::{
 };
 use crate::robot::trimule::{DEFAULT_ROBOT_TOML, PassiveLimb, TriMule, TriMuleConfig};
 use crate::robot::{
-    BatchError, ForwardSolution, JointLimits, Joints, KinematicsError, MachineSpec, Pose,
+    BatchError, ForwardSolution, JointLimits, Joints, KinematicsError, MachineSpec, Pose, PoseRows,
     PoseSlices, Robot, Solution,
 };
 
@@ -346,6 +346,14 @@ impl Robot for Machine {
         out: &mut Vec<Vec<f64>>,
     ) -> Result<(), BatchError> {
         on_kind!(self, r => r.inverse_batch_columns(poses, out))
+    }
+
+    fn inverse_rows_into(
+        &self,
+        poses: PoseRows<'_>,
+        out: &mut [&mut [f64]],
+    ) -> Result<(), BatchError> {
+        on_kind!(self, r => r.inverse_rows_into(poses, out))
     }
 
     fn passive_columns(&self) -> &'static [&'static str] {

@@ -17,7 +17,9 @@ pub mod table;
 pub mod trimule;
 mod workpiece;
 
-pub use batch::{BatchError, PoseSlices, forward_columns, forward_table, inverse_table};
+pub use batch::{
+    BatchError, PoseRows, PoseSlices, forward_columns, forward_table, inverse_rows, inverse_table,
+};
 pub use config::{ConfigError, WorkpieceConfig};
 pub use error::KinematicsError;
 pub use floating_frame::{cone_angle, floating_frame, precession_nutation};
@@ -234,6 +236,22 @@ pub trait Robot {
         out: &mut Vec<Vec<f64>>,
     ) -> Result<(), BatchError> {
         batch::inverse_pose_by_pose(self, poses, out)
+    }
+
+    /// [`Robot::inverse_batch_columns`] of poses in rows, into `out`: one slice per name of
+    /// [`Robot::inverse_columns`], each as long as the poses ([`inverse_rows`] sees to that),
+    /// every element written. The same bits as [`Robot::inverse_batch_columns`] on the rows'
+    /// columns. By default it splits the rows into columns and copies the results; a robot
+    /// with a batch of its own reads the rows as they lie and writes `out` in place.
+    ///
+    /// # Errors
+    /// [`BatchError`] naming the first pose without inverse kinematics within the stroke.
+    fn inverse_rows_into(
+        &self,
+        poses: PoseRows<'_>,
+        out: &mut [&mut [f64]],
+    ) -> Result<(), BatchError> {
+        batch::inverse_rows_by_columns(self, poses, out)
     }
 
     /// A stick figure of the machine at a pose reached with `passive`, in {R0}, mm: polylines

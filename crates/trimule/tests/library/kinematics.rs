@@ -380,3 +380,81 @@ fn batch_inverse_matches_the_scalar_inverse() {
         KinematicsError::Singular { .. }
     ));
 }
+
+/// Poses in rows give `inverse_table`'s bits on their columns, on every kind of machine, with
+/// axes of extreme lengths and a last block shorter than the lanes; and the first failing
+/// row is named, whether it has no inverse or legs beyond the stroke.
+#[test]
+fn rows_give_the_bits_of_the_columns() {
+    use trimule::Machine;
+    use trimule::robot::table::DEFAULT_TABLE_AC_TOML;
+    use trimule::robot::{PoseRows, inverse_rows, inverse_table};
+    let n = 10_007;
+    // Tips about `centre`, axes about `wz`'s direction, a few of extreme lengths.
+    let rows_about = |centre: [f64; 3], wz: f64| {
+        let mut rows = Vec::with_capacity(6 * n);
+        for k in 0..n {
+            let t = f64::from(u32::try_from(k).unwrap()) / 10_007.0;
+            let scale = match k % 1000 {
+                3 => 1e200,
+                4 => 1e-300,
+                _ => 1.0 + t,
+            };
+            rows.extend([
+                centre[0] + 100.0 * (5.0 * t).sin(),
+                centre[1] + 100.0 * (3.0 * t).cos(),
+                centre[2] + 80.0 * t,
+                scale * 0.2 * (7.0 * t).sin(),
+                scale * 0.2 * (11.0 * t).cos(),
+                scale * wz,
+            ]);
+        }
+        rows
+    };
+    let columns_of = |rows: &[f64]| -> Vec<Vec<f64>> {
+        (0..6).map(|c| rows.iter().skip(c).step_by(6).copied().collect()).collect()
+    };
+    let solve_rows = |machine: &Machine, rows: &[f64]| {
+        let poses = PoseRows::new(rows).unwrap();
+        let mut out = vec![vec![f64::NAN; poses.len()]; machine.inverse_columns().len()];
+        let mut slices: Vec<&mut [f64]> = out.iter_mut().map(Vec::as_mut_slice).collect();
+        inverse_rows(machine, poses, &mut slices).map(|()| out)
+    };
+    let solve_columns = |machine: &Machine, columns: &[Vec<f64>]| {
+        let mut table = Vec::new();
+        let poses = PoseSlices::from_columns(std::array::from_fn(|c| columns[c].as_slice()));
+        inverse_table(machine, poses, &mut table).map(|()| table)
+    };
+    let machines = [
+        (Machine::default(), rows_about([0.0, -100.0, 1320.0], 1.0)),
+        (
+            Machine::from_toml_str(DEFAULT_TABLE_AC_TOML).unwrap(),
+            rows_about([10.0, 5.0, 20.0], -1.0),
+        ),
+    ];
+    for (machine, rows) in &machines {
+        let table = solve_columns(machine, &columns_of(rows)).unwrap();
+        let out = solve_rows(machine, rows).unwrap();
+        assert_eq!(out.len(), table.len());
+        for (a, b) in out.iter().zip(&table) {
+            assert!(a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits()));
+        }
+    }
+    let rows = &machines[0].1;
+    let machine = Machine::default();
+    // Row 9000 is singular (the tool along r_Q), row 5000 beyond the legs' stroke.
+    let mut bad = rows.clone();
+    bad[6 * 9000..6 * 9001].copy_from_slice(&[0.0, 0.0, 1350.0, 0.0, 0.0, 1.0]);
+    let singular = solve_rows(&machine, &bad).unwrap_err();
+    assert_eq!(singular.index, 9000);
+    assert!(matches!(singular.source, KinematicsError::Singular { .. }));
+    bad[6 * 5000 + 2] = 5000.0;
+    let err = solve_rows(&machine, &bad).unwrap_err();
+    assert_eq!(err.index, 5000);
+    assert!(matches!(err.source, KinematicsError::StrokeExceeded { .. }), "{err}");
+    assert_eq!(solve_columns(&machine, &columns_of(&bad)).unwrap_err(), err);
+    // Output columns of the wrong shape are refused.
+    let mut short = [0.0; 3];
+    let poses = PoseRows::new(rows).unwrap();
+    assert!(inverse_rows(&machine, poses, &mut [&mut short[..]]).is_err());
+}

@@ -7,7 +7,9 @@
 
 use super::{Geometry, TriMule, inverse::SINGULAR_SIN_EPS};
 use crate::math::fast_atan2;
-use crate::robot::{BatchError, KinematicsError, PoseSlices, Robot, batch::uneven_slices};
+use crate::robot::{
+    BatchError, Joints, KinematicsError, Pose, PoseRows, PoseSlices, Robot, batch::uneven_slices,
+};
 
 /// Inverse kinematics results, one vector per quantity, in the order of the poses.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -164,13 +166,60 @@ fn lane(g: &Geometry, p: [f64; 6]) -> Lane {
 /// lanes, which the compiler maps onto SIMD registers.
 const LANES: usize = 16;
 
+/// Where a batch reads its poses: one slice per coordinate ([`PoseSlices`]) or rows of six
+/// ([`PoseRows`]). Either hands each lane the six values of its pose, so the results are the
+/// same to the bit.
+trait Poses: Copy + Sync {
+    /// Coordinate `c` of pose `start + min(k, width - 1)` into `block[c][k]` for every lane
+    /// `k`: a block of fewer than [`LANES`] poses repeats its last one.
+    fn load(&self, start: usize, width: usize, block: &mut [[f64; LANES]; 6]);
+
+    /// The pose at `k`, for the scalar inverse's verdict on it.
+    fn pose_at(&self, k: usize) -> Result<Pose, KinematicsError>;
+}
+
+impl Poses for PoseSlices<'_> {
+    #[inline(always)]
+    fn load(&self, start: usize, width: usize, block: &mut [[f64; LANES]; 6]) {
+        let columns = [self.x, self.y, self.z, self.wx, self.wy, self.wz];
+        for (b, column) in block.iter_mut().zip(columns) {
+            if width == LANES {
+                b.copy_from_slice(&column[start..start + LANES]);
+            } else {
+                for (k, lane) in b.iter_mut().enumerate() {
+                    *lane = column[start + k.min(width - 1)];
+                }
+            }
+        }
+    }
+
+    fn pose_at(&self, k: usize) -> Result<Pose, KinematicsError> {
+        self.pose(k)
+    }
+}
+
+impl Poses for PoseRows<'_> {
+    #[inline(always)]
+    fn load(&self, start: usize, width: usize, block: &mut [[f64; LANES]; 6]) {
+        for k in 0..LANES {
+            for (b, v) in block.iter_mut().zip(self.row(start + k.min(width - 1))) {
+                b[k] = v;
+            }
+        }
+    }
+
+    fn pose_at(&self, k: usize) -> Result<Pose, KinematicsError> {
+        self.pose(k)
+    }
+}
+
 /// [`solve_lanes`] compiled for AVX-512 or AVX2 where the CPU has them (eight or four poses
 /// per instruction instead of SSE2's two), else as built. All run the same operations in the
 /// same order, without fused multiply-adds, so the results are the same to the bit.
 #[allow(unsafe_code)]
-fn solve_lanes_fastest(
+fn solve_lanes_fastest<P: Poses>(
     g: &Geometry,
-    poses: PoseSlices<'_>,
+    poses: P,
     start: usize,
     out: [&mut [f64]; 10],
 ) -> Option<usize> {
@@ -193,9 +242,9 @@ macro_rules! solve_lanes_with {
     ($name:ident, $features:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        fn $name(
+        fn $name<P: Poses>(
             g: &Geometry,
-            poses: PoseSlices<'_>,
+            poses: P,
             start: usize,
             out: [&mut [f64]; 10],
         ) -> Option<usize> {
@@ -210,30 +259,19 @@ solve_lanes_with!(solve_lanes_avx2, "avx2");
 /// Solves the poses from `start` on into the output columns (as long as the columns), and
 /// returns the index of the first pose that failed.
 #[inline(always)]
-fn solve_lanes(
+fn solve_lanes<P: Poses>(
     g: &Geometry,
-    poses: PoseSlices<'_>,
+    poses: P,
     start: usize,
     mut out: [&mut [f64]; 10],
 ) -> Option<usize> {
     let n = out[0].len();
-    let inputs =
-        [poses.x, poses.y, poses.z, poses.wx, poses.wy, poses.wz].map(|c| &c[start..start + n]);
     let mut first_bad = None;
     let mut done = 0;
     while done < n {
-        // A full block of lanes; the last one is padded by repeating its first pose.
         let width = LANES.min(n - done);
         let mut block = [[0.0; LANES]; 6];
-        for (b, column) in block.iter_mut().zip(&inputs) {
-            if width == LANES {
-                b.copy_from_slice(&column[done..done + LANES]);
-            } else {
-                for (k, lane) in b.iter_mut().enumerate() {
-                    *lane = column[done + k.min(width - 1)];
-                }
-            }
-        }
+        poses.load(start + done, width, &mut block);
         let mut values = [[0.0; LANES]; 10];
         let mut ok = [true; LANES];
         for k in 0..LANES {
@@ -370,8 +408,8 @@ impl TriMule {
     }
 
     /// The scalar inverse's verdict on one pose of a batch.
-    fn scalar_error(&self, poses: PoseSlices<'_>, k: usize) -> KinematicsError {
-        match poses.pose(k).and_then(|p| self.inverse(&p)) {
+    fn scalar_error(&self, poses: impl Poses, k: usize) -> KinematicsError {
+        match poses.pose_at(k).and_then(|p| self.inverse(&p)) {
             Err(e) => e,
             // Rounding put the pose on the other side of a threshold than the scalar code.
             Ok(_) => KinematicsError::Singular { sin_eps: SINGULAR_SIN_EPS },
@@ -394,7 +432,8 @@ fn resize(columns: &mut [&mut Vec<f64>; 10], n: usize) {
 }
 
 /// The batch inverse into `columns` (in [`InverseBatch::COLUMNS`] order), over the threads of
-/// the current rayon pool in chunks of 4096 poses where the `parallel` feature is on.
+/// the current rayon pool in chunks of 4096 poses where the `parallel` feature is on; the
+/// stroke is not checked.
 pub(super) fn solve_into(
     robot: &TriMule,
     poses: PoseSlices<'_>,
@@ -402,27 +441,103 @@ pub(super) fn solve_into(
 ) -> Result<(), BatchError> {
     let n = poses.count().ok_or_else(uneven_slices)?;
     resize(&mut columns, n);
-    let g = robot.geometry;
-    #[cfg(feature = "parallel")]
-    let first_bad = {
-        use rayon::prelude::*;
-        const CHUNK: usize = 4096;
-        let mut columns = columns.map(|c| c.chunks_mut(CHUNK));
-        let chunks: Vec<[&mut [f64]; 10]> = (0..n.div_ceil(CHUNK))
-            .map(|_| columns.each_mut().map(|c| c.next().expect("one chunk per column")))
-            .collect();
-        chunks
-            .into_par_iter()
-            .enumerate()
-            .filter_map(|(c, chunk)| solve_lanes_fastest(&g, poses, c * CHUNK, chunk))
-            .min()
+    solve_chunks(robot, poses, columns.map(Vec::as_mut_slice), false)
+}
+
+/// [`solve_into`] with each pose's legs within the stroke ([`Robot::check_stroke`]): the
+/// batch of [`Robot::inverse_batch_columns`].
+pub(super) fn solve_within_stroke(
+    robot: &TriMule,
+    poses: PoseSlices<'_>,
+    mut columns: [&mut Vec<f64>; 10],
+) -> Result<(), BatchError> {
+    let n = poses.count().ok_or_else(uneven_slices)?;
+    resize(&mut columns, n);
+    solve_chunks(robot, poses, columns.map(Vec::as_mut_slice), true)
+}
+
+/// [`solve_within_stroke`] of poses in rows, into columns as long as the rows: the batch of
+/// [`Robot::inverse_rows_into`], which reads each chunk's rows as they lie.
+pub(super) fn solve_rows_within_stroke(
+    robot: &TriMule,
+    poses: PoseRows<'_>,
+    columns: &mut [&mut [f64]],
+) -> Result<(), BatchError> {
+    let wrong = || BatchError {
+        index: 0,
+        source: KinematicsError::NonFinite { what: "output columns of the wrong shape" },
     };
-    #[cfg(not(feature = "parallel"))]
-    let first_bad = solve_lanes_fastest(&g, poses, 0, columns.map(Vec::as_mut_slice));
-    match first_bad {
-        None => Ok(()),
-        Some(index) => Err(BatchError { index, source: robot.scalar_error(poses, index) }),
+    let columns: &mut [&mut [f64]; 10] = columns.try_into().map_err(|_| wrong())?;
+    if columns.iter().any(|c| c.len() != poses.len()) {
+        return Err(wrong());
     }
+    solve_chunks(robot, poses, columns.each_mut().map(|c| &mut **c), true)
+}
+
+/// Why the first failing pose of a batch fails: no inverse kinematics, or legs outside the
+/// stroke (a pose that has both fails for the first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Failure {
+    Inverse,
+    Stroke,
+}
+
+/// The batch inverse of `poses` into `columns` (each as long as the poses), in chunks of
+/// 4096 poses on the threads of the current rayon pool where the `parallel` feature is on.
+/// With `stroke`, each chunk's legs are checked as soon as it is solved, while its columns
+/// are in the cache. The error names the first failing pose in pose order.
+fn solve_chunks(
+    robot: &TriMule,
+    poses: impl Poses,
+    mut columns: [&mut [f64]; 10],
+    stroke: bool,
+) -> Result<(), BatchError> {
+    const CHUNK: usize = 4096;
+    let n = columns[0].len();
+    let g = robot.geometry;
+    let solve = |(c, mut chunk): (usize, [&mut [f64]; 10])| {
+        let start = c * CHUNK;
+        let bad = solve_lanes_fastest(&g, poses, start, chunk.each_mut().map(|c| &mut **c));
+        let over = if stroke {
+            let solved = bad.map_or(chunk[0].len(), |b| b - start);
+            (0..solved).find(|&row| robot.check_stroke(&joints_at(&chunk, row)).is_err())
+        } else {
+            None
+        };
+        over.map(|row| (start + row, Failure::Stroke)).or(bad.map(|b| (b, Failure::Inverse)))
+    };
+    let first = {
+        let mut pieces = columns.each_mut().map(|c| c.chunks_mut(CHUNK));
+        let chunks: Vec<[&mut [f64]; 10]> = (0..n.div_ceil(CHUNK))
+            .map(|_| pieces.each_mut().map(|c| c.next().expect("one chunk per column")))
+            .collect();
+        #[cfg(feature = "parallel")]
+        let first = {
+            use rayon::prelude::*;
+            chunks.into_par_iter().enumerate().filter_map(solve).min()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let first = chunks.into_iter().enumerate().find_map(solve);
+        first
+    };
+    match first {
+        None => Ok(()),
+        Some((index, Failure::Inverse)) => {
+            Err(BatchError { index, source: robot.scalar_error(poses, index) })
+        }
+        Some((index, Failure::Stroke)) => {
+            let source = robot
+                .check_stroke(&joints_at(&columns, index))
+                .expect_err("the stroke check failed on this pose");
+            Err(BatchError { index, source })
+        }
+    }
+}
+
+/// The joints of row `row` of a batch's columns.
+fn joints_at(columns: &[&mut [f64]; 10], row: usize) -> Joints {
+    let [q1, q2, q3, _, _, _, theta4, theta5, ..] = columns.each_ref().map(|c| c[row]);
+    Joints([q1, q2, q3, theta4, theta5])
 }
 
 #[cfg(test)]

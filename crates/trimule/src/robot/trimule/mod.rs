@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::robot::{
     BatchError, ForwardSolution, JointLimits, JointSpec, Joints, KinematicsError, MachineSpec,
-    Pose, PoseSlices, Robot, Solution,
+    Pose, PoseRows, PoseSlices, Robot, Solution,
 };
 
 /// The passive RP limb of the TriMule: its two rotations and its length (Eqs. 8-9).
@@ -255,7 +255,8 @@ impl Robot for TriMule {
         InverseBatch::COLUMNS.to_vec()
     }
 
-    /// [`TriMule::inverse_batch_parallel`] into the columns, then the stroke of each pose.
+    /// [`TriMule::inverse_batch_parallel`] into the columns, each chunk's stroke checked as it
+    /// is solved.
     fn inverse_batch_columns(
         &self,
         poses: PoseSlices<'_>,
@@ -265,13 +266,17 @@ impl Robot for TriMule {
         out.truncate(InverseBatch::COLUMNS.len());
         let columns: &mut [Vec<f64>; 10] =
             out.as_mut_slice().try_into().expect("ten columns, as just sized");
-        batch::solve_into(self, poses, columns.each_mut())?;
-        let [q1, q2, q3, _, _, _, theta4, theta5, ..] = columns.each_ref();
-        for row in 0..q1.len() {
-            let q = Joints([q1[row], q2[row], q3[row], theta4[row], theta5[row]]);
-            self.check_stroke(&q).map_err(|source| BatchError { index: row, source })?;
-        }
-        Ok(())
+        batch::solve_within_stroke(self, poses, columns.each_mut())
+    }
+
+    /// [`TriMule::inverse_batch_columns`] reading the rows chunk by chunk, as they lie, and
+    /// writing `out` in place.
+    fn inverse_rows_into(
+        &self,
+        poses: PoseRows<'_>,
+        out: &mut [&mut [f64]],
+    ) -> Result<(), BatchError> {
+        batch::solve_rows_within_stroke(self, poses, out)
     }
 
     fn passive_columns(&self) -> &'static [&'static str] {
