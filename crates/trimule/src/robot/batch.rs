@@ -117,6 +117,33 @@ impl<'a> PoseRows<'a> {
         [r[0], r[1], r[2], wx, wy, wz]
     }
 
+    /// Rows `start..start + width` side by side, as [`PoseRows::row`] reads them: coordinate
+    /// `c` of row `start + min(k, width - 1)` into `block[c][k]` for every lane `k` (a block
+    /// of fewer than `L` rows repeats its last). The lanes' axes are checked together, and
+    /// normalised only in the rare block that has an extreme one.
+    #[inline(always)]
+    pub(crate) fn gather<const L: usize>(
+        &self,
+        start: usize,
+        width: usize,
+        block: &mut [[f64; L]; 6],
+    ) {
+        let rows = &self.values[6 * start..6 * (start + width)];
+        for k in 0..L {
+            let row = &rows[6 * k.min(width - 1)..][..6];
+            for (b, &v) in block.iter_mut().zip(row) {
+                b[k] = v;
+            }
+        }
+        let [.., wx, wy, wz] = block;
+        let extreme = wx.iter().zip(&*wy).zip(&*wz);
+        if extreme.fold(false, |any, ((&x, &y), &z)| any | extreme_axis(x, y, z)) {
+            for ((x, y), z) in wx.iter_mut().zip(wy).zip(wz) {
+                [*x, *y, *z] = tamed_axis([*x, *y, *z]);
+            }
+        }
+    }
+
     /// The pose at `k`, its axis normalised ([`Pose::try_new`]).
     ///
     /// # Errors

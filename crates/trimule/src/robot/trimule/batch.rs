@@ -201,11 +201,7 @@ impl Poses for PoseSlices<'_> {
 impl Poses for PoseRows<'_> {
     #[inline(always)]
     fn load(&self, start: usize, width: usize, block: &mut [[f64; LANES]; 6]) {
-        for k in 0..LANES {
-            for (b, v) in block.iter_mut().zip(self.row(start + k.min(width - 1))) {
-                b[k] = v;
-            }
-        }
+        self.gather(start, width, block);
     }
 
     fn pose_at(&self, k: usize) -> Result<Pose, KinematicsError> {
@@ -498,12 +494,8 @@ fn solve_chunks(
     let solve = |(c, mut chunk): (usize, [&mut [f64]; 10])| {
         let start = c * CHUNK;
         let bad = solve_lanes_fastest(&g, poses, start, chunk.each_mut().map(|c| &mut **c));
-        let over = if stroke {
-            let solved = bad.map_or(chunk[0].len(), |b| b - start);
-            (0..solved).find(|&row| robot.check_stroke(&joints_at(&chunk, row)).is_err())
-        } else {
-            None
-        };
+        let solved = bad.map_or(chunk[0].len(), |b| b - start);
+        let over = if stroke { first_beyond_stroke(robot, &chunk, solved) } else { None };
         over.map(|row| (start + row, Failure::Stroke)).or(bad.map(|b| (b, Failure::Inverse)))
     };
     let first = {
@@ -532,6 +524,16 @@ fn solve_chunks(
             Err(BatchError { index, source })
         }
     }
+}
+
+/// The first of the first `rows` rows of a batch's columns whose joints fail
+/// [`Robot::check_stroke`].
+fn first_beyond_stroke(robot: &TriMule, columns: &[&mut [f64]; 10], rows: usize) -> Option<usize> {
+    let [q1, q2, q3, _, _, _, theta4, theta5, ..] = columns.each_ref().map(|c| &c[..rows]);
+    let joints = q1.iter().zip(q2).zip(q3).zip(theta4).zip(theta5);
+    joints
+        .map(|((((&a, &b), &c), &d), &e)| Joints([a, b, c, d, e]))
+        .position(|q| robot.check_stroke(&q).is_err())
 }
 
 /// The joints of row `row` of a batch's columns.
