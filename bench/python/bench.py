@@ -4,7 +4,8 @@ On N random poses within the TriMule's reach (default 10^5): the package's
 ``Machine.ik`` in the process (best of 7), ``trimule ik poses.npy --format npy`` as a
 whole process with its .npy read and write (best of 7), the Rust batch in its own process
 (``baseline_timings``: ``inverse_batch_parallel``, the same SIMD lanes on every core, and
-``inverse_table``, what the package calls, with the stroke check; best of 5), NumPy's vectorised IK of bench/baseline (best of 3), and a floor no implementation
+``inverse_table``, the batch the package calls (``inverse_rows``, on the rows as they lie) on
+ready-made columns, with the stroke check; best of 5), NumPy's vectorised IK of bench/baseline (best of 3), and a floor no implementation
 that returns fresh arrays can beat: NumPy filling ten new ``(n,)`` arrays (best of 7).
 Prints each time and the ratios; checks the package's columns against the command line's
 bit for bit first.
@@ -84,7 +85,7 @@ def main() -> None:
     print(f"  Python package Machine.ik      {t_py * 1e3:9.2f} ms  ({t_py / n * 1e9:.0f} ns/pose)")
     print(f"  trimule ik --format npy (proc) {t_cli * 1e3:9.2f} ms")
     print(f"  Rust batch, all threads (proc) {t_rust * 1e3:9.2f} ms  ({rust['threads']} threads)")
-    print(f"  Rust inverse_table (proc)      {t_table * 1e3:9.2f} ms  (the package's call)")
+    print(f"  Rust inverse_table (proc)      {t_table * 1e3:9.2f} ms  (the package's batch, on columns)")
     print(f"  NumPy vectorised IK            {t_np * 1e3:9.2f} ms")
     print(f"  floor: ten fresh (n,) arrays   {t_floor * 1e3:9.2f} ms")
     print(f"  package / Rust batch {t_py / t_rust:.2f}x, / Rust inverse_table {t_py / t_table:.2f}x")

@@ -1,7 +1,7 @@
 //! trimule's side of the baseline comparison in `bench/baseline/`: reads poses and tool tips
 //! written by `baseline.py` (little-endian f64), times inverse kinematics (pose by pose, in a
 //! batch on one thread, on all threads, and as `inverse_table` of the machine, stroke checked,
-//! which the CLI and the Python package call) and the B-spline fit (Eqs. 19-21) of the tips, and
+//! which the CLI calls and the Python package calls on rows as `inverse_rows`) and the B-spline fit (Eqs. 19-21) of the tips, and
 //! prints the figures and a few results to check against the baseline, as JSON.
 //!
 //! `cargo run --release -p trimule --example baseline_timings -- POSES.f64 TIPS.f64 [CONTROL.f64]`
@@ -53,7 +53,8 @@ fn main() {
         best(5, || pose_list.iter().map(|p| robot.inverse(p).unwrap().joints[0]).sum::<f64>());
     let one_thread = best(5, || robot.inverse_batch(slices).unwrap());
     let all_threads = best(5, || robot.inverse_batch_parallel(slices).unwrap());
-    // What the CLI and the Python package call: the machine's batch with its stroke check.
+    // What the CLI calls (the Python package, `inverse_rows` on rows): the machine's batch with
+    // its stroke check.
     let machine = Machine::default();
     let table = best(5, || {
         let mut out = Vec::new();

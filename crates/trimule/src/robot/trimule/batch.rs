@@ -546,7 +546,8 @@ fn joints_at(columns: &[&mut [f64]; 10], row: usize) -> Joints {
 mod tests {
     use super::*;
 
-    /// The dispatched build gives the plain build's results to the bit.
+    /// The dispatched build gives the plain build's results to the bit, from columns and
+    /// from rows alike.
     #[test]
     fn every_build_gives_the_same_bits() {
         let g = Geometry::default();
@@ -570,13 +571,20 @@ mod tests {
             })
             .collect();
         let poses = PoseSlices::from_columns(std::array::from_fn(|c| cols[c].as_slice()));
-        let (mut a, mut b) = (InverseBatch::default(), InverseBatch::default());
-        resize(&mut a.columns_mut(), n);
-        resize(&mut b.columns_mut(), n);
+        let flat: Vec<f64> = (0..n).flat_map(|k| cols.iter().map(move |c| c[k])).collect();
+        let rows = PoseRows::new(&flat).expect("six values a row");
+        let (mut a, mut b, mut c) =
+            (InverseBatch::default(), InverseBatch::default(), InverseBatch::default());
+        for batch in [&mut a, &mut b, &mut c] {
+            resize(&mut batch.columns_mut(), n);
+        }
         assert_eq!(solve_lanes(&g, poses, 0, a.columns_mut().map(Vec::as_mut_slice)), None);
         assert_eq!(solve_lanes_fastest(&g, poses, 0, b.columns_mut().map(Vec::as_mut_slice)), None);
-        for (x, y) in a.columns_mut().iter().zip(b.columns_mut().iter()) {
-            assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+        assert_eq!(solve_lanes_fastest(&g, rows, 0, c.columns_mut().map(Vec::as_mut_slice)), None);
+        for other in [&b, &c] {
+            for (x, y) in a.columns().iter().zip(other.columns()) {
+                assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
+            }
         }
     }
 }
