@@ -189,6 +189,15 @@ pub(crate) fn uneven_slices() -> BatchError {
     }
 }
 
+/// The error of output columns other than a batch fills: not one per name of
+/// [`Robot::inverse_columns`], or not as long as the poses.
+pub(crate) fn wrong_output_shape() -> BatchError {
+    BatchError {
+        index: 0,
+        source: KinematicsError::NonFinite { what: "output columns of the wrong shape" },
+    }
+}
+
 /// [`Robot::inverse_batch_columns`] pose by pose: the joints, then `eps` and `mu`, each pose within
 /// the stroke. What a machine without a batch of its own gives.
 pub(crate) fn inverse_pose_by_pose<R: Robot + ?Sized>(
@@ -311,10 +320,7 @@ pub fn inverse_rows<R: Robot + ?Sized>(
 ) -> Result<(), BatchError> {
     let fits = out.len() == robot.inverse_columns().len();
     if !fits || out.iter().any(|c| c.len() != poses.len()) {
-        return Err(BatchError {
-            index: 0,
-            source: KinematicsError::NonFinite { what: "output columns of the wrong shape" },
-        });
+        return Err(wrong_output_shape());
     }
     robot.inverse_rows_into(poses, out)
 }

@@ -8,7 +8,8 @@
 use super::{Geometry, TriMule, inverse::SINGULAR_SIN_EPS};
 use crate::math::fast_atan2;
 use crate::robot::{
-    BatchError, Joints, KinematicsError, Pose, PoseRows, PoseSlices, Robot, batch::uneven_slices,
+    BatchError, Joints, KinematicsError, Pose, PoseRows, PoseSlices, Robot,
+    batch::{uneven_slices, wrong_output_shape},
 };
 
 /// Inverse kinematics results, one vector per quantity, in the order of the poses.
@@ -400,7 +401,7 @@ impl TriMule {
         poses: PoseSlices<'_>,
         out: &mut InverseBatch,
     ) -> Result<(), BatchError> {
-        solve_into(self, poses, out.columns_mut())
+        solve_into(self, poses, out.columns_mut(), false)
     }
 
     /// The scalar inverse's verdict on one pose of a batch.
@@ -428,44 +429,30 @@ fn resize(columns: &mut [&mut Vec<f64>; 10], n: usize) {
 }
 
 /// The batch inverse into `columns` (in [`InverseBatch::COLUMNS`] order), over the threads of
-/// the current rayon pool in chunks of 4096 poses where the `parallel` feature is on; the
-/// stroke is not checked.
+/// the current rayon pool in chunks of 4096 poses where the `parallel` feature is on; with
+/// `stroke`, each pose's legs within the stroke ([`Robot::check_stroke`]), the batch of
+/// [`Robot::inverse_batch_columns`].
 pub(super) fn solve_into(
     robot: &TriMule,
     poses: PoseSlices<'_>,
     mut columns: [&mut Vec<f64>; 10],
+    stroke: bool,
 ) -> Result<(), BatchError> {
     let n = poses.count().ok_or_else(uneven_slices)?;
     resize(&mut columns, n);
-    solve_chunks(robot, poses, columns.map(Vec::as_mut_slice), false)
+    solve_chunks(robot, poses, columns.map(Vec::as_mut_slice), stroke)
 }
 
-/// [`solve_into`] with each pose's legs within the stroke ([`Robot::check_stroke`]): the
-/// batch of [`Robot::inverse_batch_columns`].
-pub(super) fn solve_within_stroke(
-    robot: &TriMule,
-    poses: PoseSlices<'_>,
-    mut columns: [&mut Vec<f64>; 10],
-) -> Result<(), BatchError> {
-    let n = poses.count().ok_or_else(uneven_slices)?;
-    resize(&mut columns, n);
-    solve_chunks(robot, poses, columns.map(Vec::as_mut_slice), true)
-}
-
-/// [`solve_within_stroke`] of poses in rows, into columns as long as the rows: the batch of
-/// [`Robot::inverse_rows_into`], which reads each chunk's rows as they lie.
+/// [`solve_into`] within the stroke of poses in rows, into columns as long as the rows: the
+/// batch of [`Robot::inverse_rows_into`], which reads each chunk's rows as they lie.
 pub(super) fn solve_rows_within_stroke(
     robot: &TriMule,
     poses: PoseRows<'_>,
     columns: &mut [&mut [f64]],
 ) -> Result<(), BatchError> {
-    let wrong = || BatchError {
-        index: 0,
-        source: KinematicsError::NonFinite { what: "output columns of the wrong shape" },
-    };
-    let columns: &mut [&mut [f64]; 10] = columns.try_into().map_err(|_| wrong())?;
+    let columns: &mut [&mut [f64]; 10] = columns.try_into().map_err(|_| wrong_output_shape())?;
     if columns.iter().any(|c| c.len() != poses.len()) {
-        return Err(wrong());
+        return Err(wrong_output_shape());
     }
     solve_chunks(robot, poses, columns.each_mut().map(|c| &mut **c), true)
 }

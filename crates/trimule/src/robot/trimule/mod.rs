@@ -266,7 +266,7 @@ impl Robot for TriMule {
         out.truncate(InverseBatch::COLUMNS.len());
         let columns: &mut [Vec<f64>; 10] =
             out.as_mut_slice().try_into().expect("ten columns, as just sized");
-        batch::solve_within_stroke(self, poses, columns.each_mut())
+        batch::solve_into(self, poses, columns.each_mut(), true)
     }
 
     /// [`TriMule::inverse_batch_columns`] reading the rows chunk by chunk, as they lie, and
