@@ -9,7 +9,7 @@ use std::borrow::Cow;
 use numpy::ndarray::ArrayView2;
 use numpy::{
     PyArray1, PyArray2, PyArrayDescrMethods as _, PyArrayMethods as _, PyReadonlyArray2,
-    PyReadwriteArray1, PyUntypedArray, PyUntypedArrayMethods as _,
+    PyReadwriteArray2, PyUntypedArray, PyUntypedArrayMethods as _,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -96,35 +96,39 @@ pub(crate) fn rows<'a>(view: ArrayView2<'a, f64>) -> Cow<'a, [f64]> {
     }
 }
 
-/// `count` new one-dimensional `float64` arrays of length `n`, zeroed, from NumPy's allocator:
-/// it asks the kernel for huge pages for large arrays, so that the batch that fills them
-/// takes a page fault per 2 MiB rather than per 4 KiB (a `Vec`'s pages are small ones, and
-/// faulting in ten million-pose columns of them took as long as solving the poses).
-pub(crate) fn zeroed(py: Python<'_>, count: usize, n: usize) -> Vec<Bound<'_, PyArray1<f64>>> {
-    (0..count).map(|_| PyArray1::zeros(py, n, false)).collect()
+/// A new zeroed `(count, n)` block of `float64` from NumPy's allocator, whose rows
+/// [`block_columns`] hands to the library and [`dict_of_block`] returns. One allocation
+/// rather than `count`: NumPy asks the kernel for huge pages for it, which the batch then
+/// faults in 2 MiB at a time over nearly all of it (ten `(n,)` arrays leave more of their
+/// ends to 4 KiB pages, and a `Vec`'s are all 4 KiB ones; faulting in a million poses'
+/// columns that way took as long as solving the poses), and one free when it goes.
+pub(crate) fn block(py: Python<'_>, count: usize, n: usize) -> Bound<'_, PyArray2<f64>> {
+    PyArray2::zeros(py, [count, n], false)
 }
 
-/// Write access to each array of `arrays`, as [`slices`] hands them to the library.
-pub(crate) fn writers<'py>(
-    arrays: &[Bound<'py, PyArray1<f64>>],
-) -> Vec<PyReadwriteArray1<'py, f64>> {
-    arrays.iter().map(|a| a.readwrite()).collect()
+/// The rows of a [`block`], as slices to write.
+pub(crate) fn block_columns<'a>(writer: &'a mut PyReadwriteArray2<'_, f64>) -> Vec<&'a mut [f64]> {
+    let (count, n) = writer.as_array().dim();
+    let mut rest = writer.as_slice_mut().expect("a new array is contiguous");
+    (0..count)
+        .map(|_| {
+            let (row, tail) = std::mem::take(&mut rest).split_at_mut(n);
+            rest = tail;
+            row
+        })
+        .collect()
 }
 
-/// The arrays of [`writers`] as slices; arrays made by [`zeroed`] are contiguous.
-pub(crate) fn slices<'a>(writers: &'a mut [PyReadwriteArray1<'_, f64>]) -> Vec<&'a mut [f64]> {
-    writers.iter_mut().map(|w| w.as_slice_mut().expect("a new array is contiguous")).collect()
-}
-
-/// The arrays as a `dict`, keyed by `names` in order.
-pub(crate) fn dict_of_arrays<'py>(
+/// The rows of a [`block`] as a `dict` of one-dimensional views of it, keyed by `names` in
+/// order.
+pub(crate) fn dict_of_block<'py>(
     py: Python<'py>,
     names: &[&str],
-    arrays: Vec<Bound<'py, PyArray1<f64>>>,
+    block: &Bound<'py, PyArray2<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
-    for (name, array) in names.iter().zip(arrays) {
-        dict.set_item(name, array)?;
+    for (row, name) in names.iter().enumerate() {
+        dict.set_item(name, block.get_item(row)?)?;
     }
     Ok(dict)
 }
@@ -136,6 +140,9 @@ pub(crate) fn dict_of<'py>(
     names: &[&str],
     columns: Vec<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let arrays = columns.into_iter().map(|column| PyArray1::from_vec(py, column)).collect();
-    dict_of_arrays(py, names, arrays)
+    let dict = PyDict::new(py);
+    for (name, column) in names.iter().zip(columns) {
+        dict.set_item(name, PyArray1::from_vec(py, column))?;
+    }
+    Ok(dict)
 }

@@ -1,6 +1,7 @@
 //! `trimule.Machine`: a machine of any kind, from its configuration; its batch inverse and
 //! forward kinematics on NumPy arrays, with the GIL released while they run.
 
+use numpy::PyArrayMethods as _;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use trimule::Robot as _;
@@ -94,7 +95,9 @@ impl Machine {
     /// A pose without inverse kinematics within the stroke raises ``trimule.InputError`` with
     /// its ``row`` (the first such). The GIL is released while the batch runs on every core,
     /// reading a C-ordered array's rows as they lie (any other layout is copied into one
-    /// first) and writing the arrays it returns in place.
+    /// first) and writing the arrays it returns in place. The arrays are the rows of one
+    /// ``(10, n)`` block (their ``base``): a column kept alone keeps the block alive, so
+    /// ``.copy()`` it to let the rest go.
     fn ik<'py>(&self, poses: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let py = poses.py();
         let machine = &self.inner;
@@ -102,14 +105,14 @@ impl Machine {
         let rows = arrays::rows(table.as_array());
         let rows = PoseRows::new(&rows).expect("six values a row");
         let names = machine.inverse_columns();
-        let out = arrays::zeroed(py, names.len(), rows.len());
+        let block = arrays::block(py, names.len(), rows.len());
         let solved = {
-            let mut writers = arrays::writers(&out);
-            let mut columns = arrays::slices(&mut writers);
+            let mut writer = block.readwrite();
+            let mut columns = arrays::block_columns(&mut writer);
             py.detach(|| inverse_rows(machine, rows, &mut columns))
         };
         match solved {
-            Ok(()) => arrays::dict_of_arrays(py, &names, out),
+            Ok(()) => arrays::dict_of_block(py, &names, &block),
             Err(e) => Err(row_error(py, &e)),
         }
     }

@@ -111,6 +111,15 @@ def test_an_unreachable_pose_names_its_row(poses):
     assert e.value.row == 2
 
 
+def test_ik_columns_are_contiguous_arrays_that_outlive_their_dict(poses):
+    out = trimule.Machine.default().ik(poses[:100])
+    expected = out["mu"].copy()
+    mu = out.pop("mu")
+    del out
+    assert mu.shape == (100,) and mu.dtype == np.float64 and mu.flags.c_contiguous
+    assert mu.flags.writeable and mu.tobytes() == expected.tobytes()
+
+
 def test_empty_batches_give_empty_columns():
     out = trimule.Machine.default().ik(np.zeros((0, 6)))
     assert all(v.shape == (0,) for v in out.values())
