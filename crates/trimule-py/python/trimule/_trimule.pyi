@@ -60,7 +60,8 @@ class Machine:
         """The configuration as TOML text, as ``trimule config show`` prints it."""
     def ik(self, poses: npt.NDArray[np.float64]) -> Arrays:
         """Inverse kinematics of an ``(n, 6)`` array of poses (x, y, z, wx, wy, wz): ``(n,)``
-        arrays named as ``trimule ik``'s columns."""
+        arrays named as ``trimule ik``'s columns, the rows of one block (a column kept alone
+        keeps the block alive)."""
     def fk(self, joints: npt.NDArray[np.float64]) -> Arrays:
         """Forward kinematics of an ``(n, 5)`` array of joints: ``x, y, z, wx, wy, wz``, the
         passive joints and ``iterations``, as ``trimule fk``'s columns."""
