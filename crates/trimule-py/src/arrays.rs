@@ -1,12 +1,15 @@
 //! NumPy arrays in and out: a table of `float64` rows checked for its type, dtype and shape
 //! (a clear `TypeError` or `ValueError`, never a crash), read in any layout (C or Fortran
-//! order, strided views); results as a `dict` of one-dimensional arrays that take over the
-//! library's columns without a copy.
+//! order, strided views); results as a `dict` of one-dimensional arrays, either NumPy's own
+//! that the library writes in place or ones that take over the library's columns without a
+//! copy.
+
+use std::borrow::Cow;
 
 use numpy::ndarray::ArrayView2;
 use numpy::{
     PyArray1, PyArray2, PyArrayDescrMethods as _, PyArrayMethods as _, PyReadonlyArray2,
-    PyUntypedArray, PyUntypedArrayMethods as _,
+    PyReadwriteArray2, PyUntypedArray, PyUntypedArrayMethods as _,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -84,7 +87,54 @@ pub(crate) fn columns(view: ArrayView2<'_, f64>) -> Vec<Vec<f64>> {
     }
 }
 
-/// The columns as a `dict` of one-dimensional `float64` arrays, keyed by `names` in order.
+/// The rows of a table one after the other: a C-ordered array's memory as it lies, any other
+/// layout copied into that order.
+pub(crate) fn rows<'a>(view: ArrayView2<'a, f64>) -> Cow<'a, [f64]> {
+    match view.to_slice() {
+        Some(flat) => Cow::Borrowed(flat),
+        None => Cow::Owned(view.iter().copied().collect()),
+    }
+}
+
+/// A new zeroed `(count, n)` block of `float64` from NumPy's allocator, whose rows
+/// [`block_columns`] hands to the library and [`dict_of_block`] returns. One allocation
+/// rather than `count`: NumPy asks the kernel for huge pages for it, which the batch then
+/// faults in 2 MiB at a time over nearly all of it (ten `(n,)` arrays leave more of their
+/// ends to 4 KiB pages, and a `Vec`'s are all 4 KiB ones; faulting in a million poses'
+/// columns that way took as long as solving the poses), and one free when it goes.
+pub(crate) fn block(py: Python<'_>, count: usize, n: usize) -> Bound<'_, PyArray2<f64>> {
+    PyArray2::zeros(py, [count, n], false)
+}
+
+/// The rows of a [`block`], as slices to write.
+pub(crate) fn block_columns<'a>(writer: &'a mut PyReadwriteArray2<'_, f64>) -> Vec<&'a mut [f64]> {
+    let (count, n) = writer.as_array().dim();
+    let mut rest = writer.as_slice_mut().expect("a new array is contiguous");
+    (0..count)
+        .map(|_| {
+            let (row, tail) = std::mem::take(&mut rest).split_at_mut(n);
+            rest = tail;
+            row
+        })
+        .collect()
+}
+
+/// The rows of a [`block`] as a `dict` of one-dimensional views of it, keyed by `names` in
+/// order.
+pub(crate) fn dict_of_block<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    block: &Bound<'py, PyArray2<f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (row, name) in names.iter().enumerate() {
+        dict.set_item(name, block.get_item(row)?)?;
+    }
+    Ok(dict)
+}
+
+/// The columns as a `dict` of one-dimensional `float64` arrays that take them over, keyed by
+/// `names` in order.
 pub(crate) fn dict_of<'py>(
     py: Python<'py>,
     names: &[&str],

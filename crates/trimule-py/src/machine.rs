@@ -1,10 +1,11 @@
 //! `trimule.Machine`: a machine of any kind, from its configuration; its batch inverse and
 //! forward kinematics on NumPy arrays, with the GIL released while they run.
 
+use numpy::PyArrayMethods as _;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use trimule::Robot as _;
-use trimule::robot::{BatchError, PoseSlices, forward_columns, forward_table, inverse_table};
+use trimule::robot::{BatchError, PoseRows, forward_columns, forward_table, inverse_rows};
 
 use crate::arrays;
 use crate::errors::{Place, input_error};
@@ -92,13 +93,28 @@ impl Machine {
     /// theta5, eps, mu``), bit for bit what ``trimule ik --format npy`` writes.
     ///
     /// A pose without inverse kinematics within the stroke raises ``trimule.InputError`` with
-    /// its ``row``. The GIL is released while the batch runs on every core.
+    /// its ``row`` (the first such). The GIL is released while the batch runs on every core,
+    /// reading a C-ordered array's rows as they lie (any other layout is copied into one
+    /// first) and writing the arrays it returns in place. The arrays are the rows of one
+    /// ``(10, n)`` block (their ``base``): a column kept alone keeps the block alive, so
+    /// ``.copy()`` it to let the rest go.
     fn ik<'py>(&self, poses: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let py = poses.py();
         let machine = &self.inner;
-        batch(poses, "poses", 6, &machine.inverse_columns(), |columns, out| {
-            let poses = PoseSlices::from_columns(std::array::from_fn(|c| columns[c].as_slice()));
-            inverse_table(machine, poses, out)
-        })
+        let table = arrays::table(poses, "poses", 6)?;
+        let rows = arrays::rows(table.as_array());
+        let rows = PoseRows::new(&rows).expect("six values a row");
+        let names = machine.inverse_columns();
+        let block = arrays::block(py, names.len(), rows.len());
+        let solved = {
+            let mut writer = block.readwrite();
+            let mut columns = arrays::block_columns(&mut writer);
+            py.detach(|| inverse_rows(machine, rows, &mut columns))
+        };
+        match solved {
+            Ok(()) => arrays::dict_of_block(py, &names, &block),
+            Err(e) => Err(row_error(py, &e)),
+        }
     }
 
     /// Forward kinematics of every row: ``joints`` is a ``float64`` array of shape ``(n, 5)``
@@ -142,8 +158,13 @@ fn batch<'py>(
     });
     match solved {
         Ok(out) => arrays::dict_of(py, names, out),
-        Err(e) => Err(input_error(py, e.to_string(), Place::row(e.index))),
+        Err(e) => Err(row_error(py, &e)),
     }
+}
+
+/// A batch's failing row as an `InputError` with its `row`.
+fn row_error(py: Python<'_>, e: &BatchError) -> PyErr {
+    input_error(py, e.to_string(), Place::row(e.index))
 }
 
 /// The machine an argument names (`robot=`): a `Machine`, a configuration's path or text,
