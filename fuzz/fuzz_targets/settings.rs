@@ -41,7 +41,7 @@ fuzz_target!(|data: &[u8]| {
     settings.periods = trimule::motion::Periods::for_control(within(f[5], 1e-4, 1.0, true));
     settings.schedule.limit_fraction = within(f[6], 0.01, 1.0, false);
     // A small cap keeps each run short: the point is that it holds.
-    settings.max_samples = 2_000;
+    settings.max_samples = 500;
     let robot = TriMule::default();
     let frame = auto_placement(&robot, &program);
     let job = CamJob::new(&robot, &program, &frame, &settings);
