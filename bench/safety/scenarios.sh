@@ -321,6 +321,19 @@ EOPY
 run nurbs_1e5_knots "check (one NURBS of 10^5 knots, $(du -h "$E/nurbs.cls" | cut -f1))" 120 -- "$BIN" -q check "$E/nurbs.cls"
 # Bounded work, not a timing: exit 0 within the run's 120 s timeout (34 s on a loaded machine).
 verdict nurbs "[ $LAST_CODE = 0 ]" "$(tail -n1 "$D/nurbs_1e5_knots.out" | cut -c1-40)"
+# Work a cap bounds before it is taken (the fuzz targets' slowest inputs): a curve from a
+# corrupt GOTO beyond any reach, a joint rapid and a schedule's check at 1 % of the limits
+# and 0.1 ms under a cap of 20,000 samples.
+printf 'FEDRAT/MMPM,600\nGOTO/8.9e27,0,0\nNURBS/\nKNOT/0.02\nCNTRL/28,-3,1\nCNTRL/34,-1,0.5\nCNTRL/38,0,0\nGOTO/38,0,0\nEND-OF-PATH\n' >"$E/far_curve.cls"
+run far_curve "check (a NURBS from a GOTO at 8.9e27 mm)" 10 -- "$BIN" -q check "$E/far_curve.cls"
+verdict far_curve "[ $LAST_CODE = 1 ] && grep -q 'line 3.*beyond any machine' '$D/far_curve.err'" "$(first "$D/far_curve.err" | cut -c1-100)"
+SLOW=(--period 1e-4 --limit-fraction 0.01 --max-samples 20000)
+printf 'x,y,z,i,j,k\n3,0,0,0,0.2,9\n3,0,0,0,0.6,1\n' >"$E/turn.csv"
+run rapid_cap "plan (a rapid of 2.1e6 samples, cap 2e4)" 10 -- "$BIN" -q plan "$E/turn.csv" "${SLOW[@]}"
+verdict rapid_cap "[ $LAST_CODE = 1 ] && grep -q 'joint rapid to it takes' '$D/rapid_cap.err'" "$(first "$D/rapid_cap.err" | cut -c1-100)"
+printf 'x,y,z,i,j,k\n2,0,0,0,20,9\n3,0,5,0,0,1\n' >"$E/slow.csv"
+run check_cap "plan (a schedule's check of 3.2e6 samples, cap 2e4)" 10 -- "$BIN" -q plan "$E/slow.csv" "${SLOW[@]}" --default-feed 607 --accel 2.16e4
+verdict check_cap "[ $LAST_CODE = 1 ] && grep -q 'checked every' '$D/check_cap.err'" "$(first "$D/check_cap.err" | cut -c1-100)"
 
 # Absurd robot configurations: refused at load, naming the key.
 toml_case() { # NAME FROM TO KEY
