@@ -431,15 +431,38 @@ fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
     let circle = programmed("circle_gotos.cls");
     let dir = tempfile::tempdir().unwrap();
     let nc = dir.path().join("circle.nc");
-    let tight = ["--chord-tolerance", "1e-6"];
-    // The fit still holds its half (points inserted on the chords), so `check` is clean; the
-    // joint motion between control samples cannot, even at 1 % of the feed.
+    // At 10 nm the fit holds its half (points inserted on the chords), so `check` is clean,
+    // and `plan` keeps its promise by slowing the stretch (it stopped at 1 % of the feed and
+    // exited 3 before).
+    let tight = ["--chord-tolerance", "1e-5"];
     trimule().arg("check").arg(&circle).args(tight).assert().success().stdout(
         predicate::str::contains("0 moves whose fit leaves the programmed path's tolerance"),
     );
     trimule()
         .arg("plan")
         .arg(&circle)
+        .args(tight)
+        .arg("--verbose")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("of the feed to hold the tolerance"))
+        .stdout(predicate::str::contains("OUTSIDE").not());
+    // A zig-zag of 0.5 mm chords 0.01 mm apart at 1 nm: the fit reaches its cap of points
+    // 1.66e-6 mm off, which no slowing mends. Both say so; the motion is within the joint
+    // limits, so it is written, and its header says so.
+    let zig_zag = dir.path().join("zig_zag.csv");
+    let mut csv = String::from("x,y,z,i,j,k\n");
+    for n in 0..40 {
+        csv.push_str(&format!("{},{},0,0.1,0,1\n", 0.5 * f64::from(n), 0.01 * f64::from(n % 2)));
+    }
+    std::fs::write(&zig_zag, csv).unwrap();
+    let tight = ["--chord-tolerance", "1e-6"];
+    trimule().arg("check").arg(&zig_zag).args(tight).assert().code(3).stdout(
+        predicate::str::contains("1 move whose fit leaves the programmed path's tolerance"),
+    );
+    trimule()
+        .arg("plan")
+        .arg(&zig_zag)
         .args(tight)
         .arg("--program")
         .arg(&nc)
@@ -449,7 +472,6 @@ fn a_tolerance_the_plan_cannot_hold_is_reported_with_exit_status_3() {
             "OUTSIDE the tolerance: the tip leaves the programmed path by",
         ))
         .stderr(predicate::str::contains("OUTSIDE THE TOLERANCE: lines"));
-    // The motion is within the joint limits, so it is written, and its header says so.
     let header = std::fs::read_to_string(&nc).unwrap();
     assert!(header.contains("OUTSIDE THE TOLERANCE"), "{}", &header[..header.len().min(600)]);
     for (option, value) in
