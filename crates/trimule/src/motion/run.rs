@@ -30,21 +30,24 @@ pub const SIMULATION_STEPS: f64 = 10.0;
 
 impl Periods {
     /// The periods for a control period of `control` s: the simulation's is the default 1 ms,
-    /// or the control period where that is shorter (the simulation follows the motion between
-    /// control samples, so it cannot be slower than them), and at most
-    /// [`SIMULATION_STEPS`] to a control period where it is longer: the work of following a
-    /// motion stays within that many times its control samples, which `--max-samples` caps
-    /// (a 1 s control period followed every 1 ms took a thousand times the cap).
+    /// or half the control period where that is shorter (the simulation follows the motion
+    /// between control samples, so it must step between them: at a 1 ms period followed at
+    /// its samples alone, a tool axis sweep left the tolerance by 0.45 % halfway between
+    /// two), and at most [`SIMULATION_STEPS`] to a control period where it is longer: the
+    /// work of following a motion stays within that many times its control samples, which
+    /// `--max-samples` caps (a 1 s control period followed every 1 ms took a thousand times
+    /// the cap).
     ///
     /// ```
     /// use trimule::motion::Periods;
     /// assert_eq!(Periods::for_control(0.01), Periods::default());
-    /// assert_eq!(Periods::for_control(1e-4).simulation, 1e-4);
+    /// assert_eq!(Periods::for_control(1e-3).simulation, 5e-4);
     /// assert_eq!(Periods::for_control(0.5).simulation, 0.05);
     /// ```
     #[must_use]
     pub fn for_control(control: f64) -> Self {
-        let simulation = Self::default().simulation.min(control).max(control / SIMULATION_STEPS);
+        let simulation =
+            Self::default().simulation.min(control / 2.0).max(control / SIMULATION_STEPS);
         Self { control, simulation }
     }
 }

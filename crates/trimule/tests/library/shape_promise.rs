@@ -166,7 +166,7 @@ fn a_tool_axis_turning_within_microns_is_planned_at_a_millisecond() {
         tilt_deg: 0.0,
     };
     let mut settings = CamSettings::default();
-    settings.periods.control = 1e-3;
+    settings.periods = trimule::motion::Periods::for_control(1e-3);
     let text = shape_program(&program);
     match promise(&text, &settings) {
         Ok(Outcome::Planned { .. }) => {}
@@ -233,11 +233,22 @@ fn a_tool_axis_sweeping_back_over_a_plateau_is_planned_at_a_millisecond() {
         feed: 31.62,
         tilt_deg: 17.79,
     };
-    let mut settings = CamSettings { chord_tolerance_mm: 0.001, ..CamSettings::default() };
-    settings.periods.control = 1e-3;
     let text = shape_program(&program);
+    let mut settings = CamSettings { chord_tolerance_mm: 0.001, ..CamSettings::default() };
+    settings.periods = trimule::motion::Periods::for_control(1e-3);
     match promise(&text, &settings) {
         Ok(Outcome::Planned { .. }) => {}
+        other => panic!("{other:?}\n{text}"),
+    }
+    // Faster, at 0.1 um: followed at its 1 ms samples alone, the plan passed a tip 1.0045e-4
+    // mm off halfway between two (by forward kinematics); followed every 0.5 ms it holds.
+    let fast = ShapeProgram { feed: 14_889.5, ..program };
+    let text = shape_program(&fast);
+    settings.chord_tolerance_mm = 1e-4;
+    match promise(&text, &settings) {
+        Ok(Outcome::Planned { largest_deviation_mm, .. }) => {
+            assert!(largest_deviation_mm <= 1e-4, "{largest_deviation_mm}");
+        }
         other => panic!("{other:?}\n{text}"),
     }
 }
@@ -317,7 +328,8 @@ fn settings() -> impl Strategy<Value = CamSettings> {
     (period, tolerance).prop_map(|(control, chord_tolerance_mm)| {
         let defaults = CamSettings::default();
         CamSettings {
-            periods: trimule::motion::Periods { control, ..defaults.periods },
+            // As the commands take them: followed at least twice a control period.
+            periods: trimule::motion::Periods::for_control(control),
             chord_tolerance_mm,
             ..defaults
         }
