@@ -396,7 +396,7 @@ fn a_terminated_plan_leaves_nothing_behind() {
     }
 }
 
-/// `--period` below 1 ms plans (the simulation's period follows it), and `--max-samples 1e10`
+/// `--period` below 1 ms plans (the simulation follows it in two steps), and `--max-samples 1e10`
 /// is read as its help writes the range.
 #[test]
 fn a_short_period_and_a_count_in_exponent_form_work() {
@@ -408,7 +408,7 @@ fn a_short_period_and_a_count_in_exponent_form_work() {
         .timeout(QUICK)
         .assert()
         .success()
-        .stdout(predicate::str::contains("every 0.5 ms"));
+        .stdout(predicate::str::contains("every 0.25 ms"));
     trimule()
         .args(["--max-samples", "1.5", "check"])
         .arg(arc())
