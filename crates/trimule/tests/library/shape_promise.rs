@@ -165,8 +165,8 @@ fn a_tool_axis_turning_within_microns_is_planned_at_a_millisecond() {
         feed: 31.6,
         tilt_deg: 0.0,
     };
-    let mut settings = CamSettings::default();
-    settings.periods = trimule::motion::Periods::for_control(1e-3);
+    let periods = trimule::motion::Periods::for_control(1e-3);
+    let settings = CamSettings { periods, ..CamSettings::default() };
     let text = shape_program(&program);
     match promise(&text, &settings) {
         Ok(Outcome::Planned { .. }) => {}
