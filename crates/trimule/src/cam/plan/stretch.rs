@@ -91,9 +91,13 @@ pub(super) fn plan_segment<R: Robot>(
     let motion = match plan_within_tolerance(robot, &path, &arc, &feeds, &within, &mut count) {
         Ok(motion) => motion,
         Err(ToleranceError::Motion(MotionError::TooManySamples {
-            duration_s, period_s, ..
+            duration_s,
+            period_s,
+            samples,
+            ..
         })) => {
-            return Err(check_over_cap(segment, settings, (duration_s, period_s), arc.length()));
+            let over = (duration_s, period_s, samples);
+            return Err(check_over_cap(segment, settings, over, arc.length()));
         }
         Err(ToleranceError::Motion(e)) => return unplanned(domains_left, e),
         Err(ToleranceError::Refused(e)) => return Err(e),
@@ -188,7 +192,7 @@ fn motion_failure<R: Robot>(
 fn check_over_cap(
     segment: &PathSegment,
     settings: &CamSettings,
-    (duration, period): (f64, f64),
+    (duration, period, samples): (f64, f64, f64),
     length: f64,
 ) -> CamError {
     let cause = format!(
@@ -197,7 +201,6 @@ fn check_over_cap(
         Sig(length),
         Sig(period)
     );
-    let samples = duration / period + 1.0;
     too_much(segment, "control samples", samples, settings.max_samples, cause)
 }
 
